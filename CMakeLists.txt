@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.18)
+project(flexmodal VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(FM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FM_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(FM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(FM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+
+include(GNUInstallDirs)
+
+set(FM_HEADERS
+  fem/fm_base.h fem/fm_model.h fem/fm_fem.h
+  modal/fm_analytic.h modal/fm_modal.h modal/fm_run.h
+  io/fm_io.h)
+
+add_library(flexmodal
+  fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c
+  modal/analytic.c modal/modes.c modal/dense.c modal/refine.c modal/checks.c modal/run.c
+  io/deck.c io/write.c io/atomic.c)
+target_include_directories(flexmodal PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
+target_link_libraries(flexmodal
+  PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON)
+set_target_properties(flexmodal PROPERTIES
+  PUBLIC_HEADER "${FM_HEADERS}" VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/args.c)
+target_link_libraries(flexmodal-cli PRIVATE flexmodal)
+set_target_properties(flexmodal-cli PROPERTIES OUTPUT_NAME flexmodal)
+target_compile_definitions(flexmodal-cli PRIVATE
+  FM_DEFAULT_DECK="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/meshes/steel_cable.ini"
+  FM_SOURCE_DECK="${CMAKE_CURRENT_SOURCE_DIR}/meshes/steel_cable.ini")
+
+install(TARGETS flexmodal flexmodal-cli
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexmodal)
+install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmodal/meshes
+  FILES_MATCHING PATTERN "*.ini")
+configure_file(flexmodal.pc.in flexmodal.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmodal.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

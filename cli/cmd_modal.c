@@ -1,0 +1,163 @@
+/* cmd_modal.c -- `flexmodal modal [DECK] [options]`. */
+#include "fm_cli.h"
+#include "fm_io.h"
+#include "fm_run.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void help(void) {
+  puts("usage: flexmodal modal [DECK] [options]\n"
+       "\n"
+       "Natural frequencies of the link in DECK (INI; default: the bundled Table 1\n"
+       "steel link with cables) from the FE model, beside the exact roots of the\n"
+       "frequency determinant, with their relative difference.  DECK '-' reads stdin.\n"
+       "\n"
+       "options (override the deck):\n"
+       "  --modes N          number of modes                  [analysis] modes\n"
+       "  --elements N       Hermite elements along the link  [mesh] elements\n"
+       "  --no-cable         ignore the [cable] section\n"
+       "  --tol REL          accepted |FE - analytic|/analytic  [analysis] tolerance\n"
+       "  --solver KIND      auto, dense or sparse            [analysis] solver\n"
+       "  --format FMT       text (default), json or csv\n"
+       "  -o, --output FILE  write there (atomically) instead of stdout\n"
+       "  --relax            report failed numerical checks but exit 0\n"
+       "  -h, --help         this help\n"
+       "\n"
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check\n"
+       "failed (FE and analytic differ beyond --tol, solver not converged, residual).");
+}
+
+int fm_cmd_modal(int argc, char **argv) {
+  enum { O_MODES = 256, O_ELEMENTS, O_NOCABLE, O_TOL, O_SOLVER, O_FORMAT, O_RELAX };
+  static const struct option opts[] = {
+      {"modes", required_argument, 0, O_MODES},   {"elements", required_argument, 0, O_ELEMENTS},
+      {"no-cable", no_argument, 0, O_NOCABLE},    {"tol", required_argument, 0, O_TOL},
+      {"solver", required_argument, 0, O_SOLVER}, {"format", required_argument, 0, O_FORMAT},
+      {"output", required_argument, 0, 'o'},      {"relax", no_argument, 0, O_RELAX},
+      {"help", no_argument, 0, 'h'},              {0, 0, 0, 0}};
+  long modes = 0, elements = 0;
+  double tol = 0.0;
+  int nocable = 0, relax = 0, c;
+  const char *solver = NULL, *output = NULL;
+  fm_format fmt = FM_FMT_TEXT;
+  optind = 1;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
+    switch (c) {
+    case O_MODES:
+      if (!fm_cli_long("modal", "--modes", optarg, 1, 100000, &modes))
+        return FM_EINPUT;
+      break;
+    case O_ELEMENTS:
+      if (!fm_cli_long("modal", "--elements", optarg, 1, FM_MAX_ELEMENTS, &elements))
+        return FM_EINPUT;
+      break;
+    case O_NOCABLE:
+      nocable = 1;
+      break;
+    case O_TOL:
+      if (!fm_cli_pos("modal", "--tol", optarg, &tol))
+        return FM_EINPUT;
+      break;
+    case O_SOLVER:
+      solver = optarg;
+      if (strcmp(solver, "auto") && strcmp(solver, "dense") && strcmp(solver, "sparse")) {
+        fprintf(stderr, "flexmodal modal: --solver expects auto, dense or sparse, got '%s'\n",
+                solver);
+        return FM_EINPUT;
+      }
+      break;
+    case O_FORMAT:
+      if (!strcmp(optarg, "text"))
+        fmt = FM_FMT_TEXT;
+      else if (!strcmp(optarg, "json"))
+        fmt = FM_FMT_JSON;
+      else if (!strcmp(optarg, "csv"))
+        fmt = FM_FMT_CSV;
+      else {
+        fprintf(stderr, "flexmodal modal: --format expects text, json or csv, got '%s'\n",
+                optarg);
+        return FM_EINPUT;
+      }
+      break;
+    case 'o':
+      output = optarg;
+      break;
+    case O_RELAX:
+      relax = 1;
+      break;
+    case 'h':
+      help();
+      return FM_OK;
+    case ':':
+      fprintf(stderr, "flexmodal modal: %s needs a value\n", argv[optind - 1]);
+      return FM_EINPUT;
+    default:
+      fprintf(stderr, "flexmodal modal: unknown option '%s' (try 'flexmodal modal --help')\n",
+              argv[optind - 1]);
+      return FM_EINPUT;
+    }
+  }
+  if (argc - optind > 1) {
+    fprintf(stderr, "flexmodal modal: one deck at most, got '%s' and '%s'\n", argv[optind],
+            argv[optind + 1]);
+    return FM_EINPUT;
+  }
+  const char *path = optind < argc ? argv[optind] : fm_cli_default_deck();
+
+  fm_error err = {0};
+  fm_deck *deck = calloc(1, sizeof *deck);
+  fm_modal_result *res = NULL;
+  char *text = NULL;
+  int rc = FM_OK;
+  if (!deck) {
+    fm_fail(&err, FM_ESYS, "out of memory");
+    goto fail;
+  }
+  if (fm_deck_read(path, deck, &err))
+    goto fail;
+  fm_model m = deck->model;
+  if (modes)
+    m.modes = (int)modes;
+  if (elements)
+    m.elements = elements;
+  if (nocable)
+    m.has_cable = 0;
+  if (tol > 0.0)
+    m.tol = tol;
+  if (!solver && deck->solver[0])
+    solver = deck->solver;
+  fm_solve_opts so = fm_solve_opts_default(m.modes);
+  if (solver && !strcmp(solver, "dense"))
+    so.solver = FM_SOLVER_DENSE;
+  else if (solver && !strcmp(solver, "sparse"))
+    so.solver = FM_SOLVER_SPARSE;
+  if (fm_run_modal(&m, &so, &res, &err))
+    goto fail;
+  text = fm_render_modal(res, deck, fmt);
+  if (!text) {
+    fm_fail(&err, FM_ESYS, "out of memory rendering the result");
+    goto fail;
+  }
+  const char *inputs[] = {path, NULL};
+  if (fm_write_atomic(output, text, inputs, &err))
+    goto fail;
+  for (int i = 0; i < res->nwarn; i++)
+    fprintf(stderr, "flexmodal: warning: %s\n", res->warn[i]);
+  if (!(res->tol_ok && res->checks_ok)) {
+    fprintf(stderr, "flexmodal: %s\n",
+            relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
+    rc = relax ? FM_OK : FM_ENUM;
+  }
+  goto done;
+fail:
+  rc = fm_cli_report(&err);
+done:
+  free(text);
+  fm_modal_result_free(res);
+  free(deck);
+  return rc;
+}

@@ -1,0 +1,43 @@
+/* main.c -- `flexmodal COMMAND ...`: dispatch, --help, --version. */
+#include "fm_cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static void usage(FILE *f) {
+  fputs("usage: flexmodal COMMAND [ARGS]\n"
+        "\n"
+        "Finite-element modal analysis of a flexible link stiffened by cables,\n"
+        "cross-checked against the exact frequency determinant.\n"
+        "\n"
+        "commands:\n"
+        "  modal [DECK]   natural frequencies, FE beside analytic (default deck:\n"
+        "                 the paper's Table 1 steel link with cables)\n"
+        "\n"
+        "  flexmodal COMMAND --help   options of a command\n"
+        "  flexmodal --version        version\n"
+        "\n"
+        "exit status: 0 ok, 1 internal or I/O error, 2 bad input (deck or command\n"
+        "line), 3 a numerical check failed (see README, \"Exit codes\").\n",
+        f);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return FM_EINPUT;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    usage(stdout);
+    return FM_OK;
+  }
+  if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
+    printf("flexmodal %s\n", FM_VERSION);
+    return FM_OK;
+  }
+  if (!strcmp(cmd, "modal"))
+    return fm_cmd_modal(argc - 1, argv + 1);
+  fprintf(stderr, "flexmodal: unknown command '%s' (try 'flexmodal --help')\n", cmd);
+  return FM_EINPUT;
+}

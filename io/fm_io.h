@@ -1,0 +1,44 @@
+/*
+ * fm_io.h -- decks in, results out.
+ *
+ * Deck: INI (libinih), '#' and ';' comments, SI units; the keys are
+ * documented in README.md ("Deck reference").  Every problem is reported as
+ * "FILE:LINE: what is wrong" with status FM_EINPUT; nothing is partially
+ * accepted.
+ *
+ * Results: text table, JSON (cJSON) or CSV, rendered to a string first and
+ * written in one piece, to stdout or atomically to a file (temporary name in
+ * the same directory, then rename), so a failure never leaves a partial file.
+ */
+#ifndef FM_IO_H
+#define FM_IO_H
+
+#include "fm_base.h"
+#include "fm_model.h"
+#include "fm_run.h"
+
+typedef struct {
+  fm_model model;       /* the model, ready for fm_model_check */
+  char path[4096];      /* the deck's name as given */
+  int from_material;    /* 1: EI and rho came from E, density, width, thickness */
+  double e, density, width, thickness; /* the material form, when given (SI) */
+  char solver[16];      /* [analysis] solver, "" if absent */
+} fm_deck;
+
+/* Read a deck.  path "-" reads standard input.  On failure FM_EINPUT (or
+ * FM_ESYS) and err->msg = "FILE:LINE: ..." (FILE alone when there is no line,
+ * e.g. a file that cannot be opened). */
+fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err);
+
+typedef enum { FM_FMT_TEXT = 0, FM_FMT_JSON, FM_FMT_CSV } fm_format;
+
+/* Render a modal result; returns a malloc'd NUL-terminated string (caller
+ * frees) or NULL when out of memory. deck may be NULL (library use). */
+char *fm_render_modal(const fm_modal_result *r, const fm_deck *deck, fm_format fmt);
+
+/* Write text to path atomically ("-" or NULL: standard output).  Refuses a
+ * path that names the same file as any of the inputs (NULL-terminated). */
+fm_status fm_write_atomic(const char *path, const char *text, const char *const *inputs,
+                          fm_error *err);
+
+#endif

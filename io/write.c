@@ -1,0 +1,166 @@
+/* write.c -- render a modal result as a text table, JSON or CSV (fm_io.h). */
+#include "fm_io.h"
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *status_word(const fm_modal_result *r) {
+  return r->checks_ok && r->tol_ok ? "ok" : "check_failed";
+}
+
+static char *render_text(const fm_modal_result *r, const fm_deck *d) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  const fm_model *m = &r->model;
+  fprintf(f, "flexmodal %s modal analysis%s%s\n", FM_VERSION, d ? " of " : "", d ? d->path : "");
+  fprintf(f, "link     L = %g m, EI = %g N m^2, rho = %g kg/m%s\n", m->length, m->ei, m->rho,
+          d && d->from_material ? " (from E, density, width, thickness)" : "");
+  fprintf(f, "payload  mp = %g kg, Jp = %g kg m^2\n", m->mp, m->jp);
+  if (m->has_cable)
+    fprintf(f, "cables   k = %g N/m, D = %g m -> kc = k D^2/(D^2+L^2) = %.6g N/m\n", m->k, m->d,
+            r->kc);
+  else
+    fprintf(f, "cables   none\n");
+  fprintf(f, "Eq. 39   Mp = %.4g, Gamma_p = %.4g, K = %.4g\n", r->mp_nd, r->gamma_p, r->k_nd);
+  fprintf(f, "mesh     %ld Hermite elements, %d DOFs; solver %s, %d iteration%s\n\n",
+          m->elements, r->sys->n, r->modes->method, r->modes->iterations,
+          r->modes->iterations == 1 ? "" : "s");
+  fprintf(f, "%4s  %16s  %16s  %10s  %10s  %8s\n", "mode", "FE [Hz]", "analytic [Hz]",
+          "rel. diff", "solver err", "residual");
+  for (int j = 0; j < r->nmodes; j++)
+    fprintf(f, "%4d  %16.10g  %16.10g  %10.2e  %10.1e  %8.2f\n", j + 1, r->fe_hz[j],
+            r->an_hz[j], r->rel_diff[j], r->modes->err_est[j], r->modes->resid[j]);
+  fprintf(f, "\nFE and analytic agree to %.2e (tolerance %.2e): %s\n", r->max_rel_diff, m->tol,
+          r->tol_ok ? "OK" : "FAILED");
+  for (int i = 0; i < r->nwarn; i++)
+    fprintf(f, "warning: %s\n", r->warn[i]);
+  if (fclose(f) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+static char *render_csv(const fm_modal_result *r) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  fprintf(f, "mode,fe_hz,analytic_hz,rel_diff,analytic_bL,err_est,scaled_residual,m_orth_err\n");
+  for (int j = 0; j < r->nmodes; j++)
+    fprintf(f, "%d,%.17g,%.17g,%.6e,%.17g,%.3e,%.4g,%.3e\n", j + 1, r->fe_hz[j], r->an_hz[j],
+            r->rel_diff[j], r->an_bl[j], r->modes->err_est[j], r->modes->resid[j],
+            r->modes->orth[j]);
+  if (fclose(f) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+static cJSON *model_json(const fm_modal_result *r, const fm_deck *d) {
+  const fm_model *m = &r->model;
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "length", m->length);
+  cJSON_AddNumberToObject(o, "EI", m->ei);
+  cJSON_AddNumberToObject(o, "rho", m->rho);
+  if (d && d->from_material) {
+    cJSON *mat = cJSON_AddObjectToObject(o, "material");
+    cJSON_AddNumberToObject(mat, "E", d->e);
+    cJSON_AddNumberToObject(mat, "density", d->density);
+    cJSON_AddNumberToObject(mat, "width", d->width);
+    cJSON_AddNumberToObject(mat, "thickness", d->thickness);
+  }
+  cJSON *pl = cJSON_AddObjectToObject(o, "payload");
+  cJSON_AddNumberToObject(pl, "mass", m->mp);
+  cJSON_AddNumberToObject(pl, "inertia", m->jp);
+  if (m->has_cable) {
+    cJSON *c = cJSON_AddObjectToObject(o, "cable");
+    cJSON_AddNumberToObject(c, "k", m->k);
+    cJSON_AddNumberToObject(c, "D", m->d);
+    cJSON_AddNumberToObject(c, "kc", r->kc);
+  } else {
+    cJSON_AddNullToObject(o, "cable");
+  }
+  cJSON_AddNumberToObject(o, "elements", (double)m->elements);
+  cJSON_AddNumberToObject(o, "dofs", r->sys->n);
+  cJSON *nd = cJSON_AddObjectToObject(o, "nondimensional");
+  cJSON_AddNumberToObject(nd, "Mp", r->mp_nd);
+  cJSON_AddNumberToObject(nd, "Gamma_p", r->gamma_p);
+  cJSON_AddNumberToObject(nd, "K", r->k_nd);
+  cJSON_AddNumberToObject(nd, "Kc", r->kc * m->length * m->length * m->length / m->ei);
+  return o;
+}
+
+static char *render_json(const fm_modal_result *r, const fm_deck *d) {
+  cJSON *root = cJSON_CreateObject();
+  if (!root)
+    return NULL;
+  cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
+  cJSON_AddStringToObject(root, "command", "modal");
+  if (d)
+    cJSON_AddStringToObject(root, "deck", d->path);
+  cJSON_AddStringToObject(root, "status", status_word(r));
+  cJSON_AddItemToObject(root, "model", model_json(r, d));
+  cJSON *sv = cJSON_AddObjectToObject(root, "solver");
+  cJSON_AddStringToObject(sv, "method", r->modes->method);
+  cJSON_AddNumberToObject(sv, "iterations", r->modes->iterations);
+  cJSON_AddBoolToObject(sv, "converged", r->modes->converged);
+  cJSON *modes = cJSON_AddArrayToObject(root, "modes");
+  for (int j = 0; j < r->nmodes; j++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "mode", j + 1);
+    cJSON_AddNumberToObject(o, "fe_hz", r->fe_hz[j]);
+    cJSON_AddNumberToObject(o, "analytic_hz", r->an_hz[j]);
+    cJSON_AddNumberToObject(o, "rel_diff", r->rel_diff[j]);
+    cJSON_AddNumberToObject(o, "analytic_bL", r->an_bl[j]);
+    cJSON_AddNumberToObject(o, "lambda", r->modes->lambda[j]);
+    cJSON_AddNumberToObject(o, "err_est", r->modes->err_est[j]);
+    cJSON_AddNumberToObject(o, "scaled_residual", r->modes->resid[j]);
+    cJSON_AddNumberToObject(o, "m_orth_err", r->modes->orth[j]);
+    cJSON_AddItemToArray(modes, o);
+  }
+  cJSON *ck = cJSON_AddObjectToObject(root, "checks");
+  cJSON_AddNumberToObject(ck, "max_rel_diff", r->max_rel_diff);
+  cJSON_AddNumberToObject(ck, "tolerance", r->model.tol);
+  cJSON_AddBoolToObject(ck, "tolerance_ok", r->tol_ok);
+  cJSON_AddBoolToObject(ck, "solver_ok", r->checks_ok);
+  cJSON *tm = cJSON_AddObjectToObject(root, "timing_s");
+  cJSON_AddNumberToObject(tm, "assemble", r->t_assemble);
+  cJSON_AddNumberToObject(tm, "solve", r->t_solve);
+  cJSON_AddNumberToObject(tm, "analytic", r->t_analytic);
+  cJSON *w = cJSON_AddArrayToObject(root, "warnings");
+  for (int i = 0; i < r->nwarn; i++)
+    cJSON_AddItemToArray(w, cJSON_CreateString(r->warn[i]));
+  char *s = cJSON_Print(root);
+  cJSON_Delete(root);
+  if (!s)
+    return NULL;
+  size_t n = strlen(s);
+  char *out = malloc(n + 2); /* end with a newline; free with free() */
+  if (out) {
+    memcpy(out, s, n);
+    out[n] = '\n';
+    out[n + 1] = '\0';
+  }
+  cJSON_free(s);
+  return out;
+}
+
+char *fm_render_modal(const fm_modal_result *r, const fm_deck *deck, fm_format fmt) {
+  switch (fmt) {
+  case FM_FMT_JSON:
+    return render_json(r, deck);
+  case FM_FMT_CSV:
+    return render_csv(r);
+  case FM_FMT_TEXT:
+  default:
+    return render_text(r, deck);
+  }
+}

@@ -1,0 +1,158 @@
+/* analytic.c -- the frequency determinant, its root count and its roots
+ * (fm_analytic.h). */
+#include "fm_analytic.h"
+
+#include <float.h>
+#include <math.h>
+
+fm_det_params fm_det_params_of(const fm_model *m) {
+  fm_det_params p;
+  double l3 = m->length * m->length * m->length;
+  fm_model_nondim(m, &p.mp_nd, &p.gamma_p, NULL);
+  p.kc_nd = fm_model_kc(m) * l3 / m->ei;
+  return p;
+}
+
+double fm_det_eval(const fm_det_params *p, double x) {
+  double c = cos(x), s = sin(x), t = tanh(x), ich = 1.0 / cosh(x); /* ich -> 0, no overflow */
+  double q = p->kc_nd / (x * x * x) - p->mp_nd * x, g = p->gamma_p * x * x * x;
+  return (ich + c) + q * (s - c * t) - g * (c * t + s) - g * q * (ich - c);
+}
+
+/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
+static int negcount2(double a, double b, double d) {
+  double det = a * d - b * b;
+  if (det < 0.0)
+    return 1;
+  if (det > 0.0)
+    return a < 0.0 ? 2 : 0;
+  return (a + d) < 0.0 ? 1 : 0;
+}
+
+long fm_det_count(const fm_det_params *p, double x) {
+  double c = cos(x), s = sin(x), t = tanh(x), ich = 1.0 / cosh(x);
+  double dl = ich - c; /* (1 - cos cosh)/cosh: the clamped-clamped determinant */
+  long i = (long)floor(x / FM_PI);
+  int sg = dl > 0.0 ? 1 : -1;
+  long j0 = i - (1 - ((i % 2) ? -sg : sg)) / 2;
+  /* Tip dynamic stiffness times dl, non-dimensional (rows scaled by EI b^3 and
+   * EI b): P + dl * Q, P from the member, Q the payload and cable terms. */
+  double qw = p->kc_nd / (x * x * x) - p->mp_nd * x, qt = -p->gamma_p * x * x * x;
+  double a = (c * t + s) + dl * qw, b = s * t, d = (s - c * t) + dl * qt;
+  int neg = negcount2(a, b, d);
+  if (dl < 0.0) /* the matrix was multiplied by a negative number */
+    neg = 2 - neg - (a * d - b * b == 0.0 ? 1 : 0);
+  return j0 + neg;
+}
+
+/* Brent's zeroin on F in [a, b] where F(a) F(b) <= 0. */
+static double brent(const fm_det_params *p, double a, double b, double fa, double fb) {
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 200; it++) {
+    if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (fabs(fc) < fabs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    double tol = 2.0 * DBL_EPSILON * fabs(b), m = 0.5 * (c - b);
+    if (fabs(m) <= tol || fb == 0.0)
+      return b;
+    if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+      double s = fb / fa, pp, qq;
+      if (a == c) {
+        pp = 2.0 * m * s;
+        qq = 1.0 - s;
+      } else {
+        double q = fa / fc, r = fb / fc;
+        pp = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+        qq = (q - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (pp > 0)
+        qq = -qq;
+      else
+        pp = -pp;
+      if (2.0 * pp < fmin(3.0 * m * qq - fabs(tol * qq), fabs(e * qq))) {
+        e = d;
+        d = pp / qq;
+      } else {
+        d = m;
+        e = m;
+      }
+    } else {
+      d = m;
+      e = m;
+    }
+    a = b;
+    fa = fb;
+    b += fabs(d) > tol ? d : (m > 0 ? tol : -tol);
+    fb = fm_det_eval(p, b);
+  }
+  return b;
+}
+
+/* Roots numbered (clo, chi] lie in (lo, hi); store those numbered <= nroots. */
+static fm_status isolate(const fm_det_params *p, double lo, long clo, double hi, long chi,
+                         int nroots, double *x, fm_error *err, int depth) {
+  if (chi <= clo || clo >= nroots)
+    return FM_OK;
+  if (chi - clo > 1) {
+    if (depth > 60 || hi - lo <= 4.0 * DBL_EPSILON * hi)
+      return fm_fail(err, FM_ENUM, "frequency determinant: %ld roots in bL = [%.17g, %.17g]",
+                     chi - clo, lo, hi);
+    double mid = 0.5 * (lo + hi);
+    long cm = fm_det_count(p, mid);
+    if (cm < clo || cm > chi)
+      return fm_fail(err, FM_ENUM, "frequency determinant: root count not monotone near bL = %g",
+                     mid);
+    fm_status st = isolate(p, lo, clo, mid, cm, nroots, x, err, depth + 1);
+    return st ? st : isolate(p, mid, cm, hi, chi, nroots, x, err, depth + 1);
+  }
+  double flo = fm_det_eval(p, lo), fhi = fm_det_eval(p, hi);
+  if (flo * fhi > 0.0) {
+    /* One root by the count but no sign change: shrink by the count alone. */
+    for (int it = 0; it < 200 && hi - lo > 2.0 * DBL_EPSILON * hi; it++) {
+      double mid = 0.5 * (lo + hi);
+      if (fm_det_count(p, mid) > clo)
+        hi = mid;
+      else
+        lo = mid;
+    }
+    x[clo] = 0.5 * (lo + hi);
+    return FM_OK;
+  }
+  x[clo] = brent(p, lo, hi, flo, fhi);
+  return FM_OK;
+}
+
+fm_status fm_det_roots(const fm_det_params *p, int nroots, double *x, fm_error *err) {
+  if (nroots < 1)
+    return fm_fail(err, FM_EINPUT, "number of roots must be >= 1 (got %d)", nroots);
+  const double dx = 0.5; /* below the asymptotic spacing pi; the count refines */
+  double lo = 0.0;
+  long clo = 0;
+  for (long k = 1; clo < nroots; k++) {
+    double hi = dx * (double)k;
+    long chi = fm_det_count(p, hi);
+    if (chi < clo)
+      return fm_fail(err, FM_ENUM, "frequency determinant: root count fell at bL = %g", hi);
+    fm_status st = isolate(p, lo, clo, hi, chi, nroots, x, err, 0);
+    if (st)
+      return st;
+    lo = hi;
+    clo = chi;
+  }
+  return FM_OK;
+}
+
+double fm_det_hz(const fm_model *m, double x) {
+  double b = x / m->length;
+  return b * b * sqrt(m->ei / m->rho) / (2.0 * FM_PI);
+}

@@ -1,0 +1,67 @@
+/*
+ * fm_modal.h -- natural modes of an fm_system: K x = lambda M x,
+ * lambda = omega^2 (rad^2/s^2), the lowest nmodes pairs.
+ *
+ * Every solve ends in the same refinement: subspace iteration on
+ * A = K^{-1} M with the statics solve fm_flex_solve (no factorization of K)
+ * and Rayleigh-Ritz, until the M-norm residual of A x - x/lambda is at
+ * round-off.  The starting subspace comes from
+ *   dense  -- LAPACK's banded generalized driver dsbgvx, modes 1..p only;
+ *   sparse -- ARPACK shift-invert Lanczos on A (fm_modal_sparse.h).
+ * Both paths therefore return the same modes to round-off.  Each mode carries
+ * the checks a user needs to trust it (see fm_modes).
+ */
+#ifndef FM_MODAL_H
+#define FM_MODAL_H
+
+#include "fm_base.h"
+#include "fm_fem.h"
+
+typedef enum { FM_SOLVER_AUTO = 0, FM_SOLVER_DENSE, FM_SOLVER_SPARSE } fm_solver_kind;
+
+typedef struct {
+  int nmodes;            /* modes wanted, 1 <= nmodes <= n */
+  fm_solver_kind solver; /* starting-subspace method */
+  int maxit;             /* cap on refinement iterations (default 50) */
+  double tol;            /* target relative eigenvalue error of the solve (default 1e-14) */
+} fm_solve_opts;
+
+fm_solve_opts fm_solve_opts_default(int nmodes);
+
+/* Largest n the dense path accepts (dsbgvx needs an n x n work matrix). */
+#define FM_DENSE_MAX_N 4000
+
+typedef struct {
+  int n;            /* DOFs */
+  int nmodes;       /* modes returned */
+  double *lambda;   /* eigenvalues omega^2, ascending, rad^2/s^2 [nmodes] */
+  double *x;        /* eigenvectors, n x nmodes column-major, X^T M X = I */
+  double *err_est;  /* estimated |lambda - lambda_exact(FE)| / lambda from the
+                       solve (iteration and round-off, not discretization) */
+  double *resid;    /* LAPACK scaled residual ||Kx - l Mx|| / ((||K|| + |l| ||M||) ||x|| n eps) */
+  double *orth;     /* max_j |(X^T M X - I)_ij| per mode i */
+  int iterations;   /* refinement iterations used */
+  int converged;    /* 1 if every mode met opts.tol (or its round-off floor) */
+  const char *method; /* "dense-dsbgvx+subspace" or "sparse-arpack+subspace" */
+} fm_modes;
+
+/* Solve for the lowest opts->nmodes modes.  On success *out owns the modes
+ * (fm_modes_free).  FM_ESYS out of memory, FM_ENUM a solver failure (err says
+ * which), FM_EINPUT bad options.  A solve that stops short of opts->tol still
+ * returns FM_OK with converged = 0: the caller decides. */
+fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes **out,
+                         fm_error *err);
+void fm_modes_free(fm_modes *md);
+
+/* Internal steps, exposed for tests and for the sparse module. */
+fm_modes *fm_modes_new(int n, int nmodes);
+/* p lowest modes by dsbgvx into x (n x p) and lambda. */
+fm_status fm_dense_start(const fm_system *s, int p, double *x, double *lambda, fm_error *err);
+/* Refine the p columns of x (any basis of a subspace near the lowest modes)
+ * into the lowest nmodes <= p modes of md. */
+fm_status fm_refine(const fm_system *s, double *x, int p, const fm_solve_opts *opts,
+                    fm_modes *md, fm_error *err);
+/* Fill md->resid and md->orth from the assembled K and M. */
+fm_status fm_modes_check(const fm_system *s, fm_modes *md, fm_error *err);
+
+#endif

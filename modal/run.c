@@ -1,0 +1,117 @@
+/* run.c -- fm_run_modal: the whole modal analysis of one model (fm_run.h). */
+#include "fm_run.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void warn(fm_modal_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void warn(fm_modal_result *r, const char *fmt, ...) {
+  if (r->nwarn >= FM_MAX_WARN)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(r->warn[r->nwarn++], sizeof r->warn[0], fmt, ap);
+  va_end(ap);
+}
+
+void fm_modal_result_free(fm_modal_result *r) {
+  if (!r)
+    return;
+  free(r->fe_hz);
+  free(r->an_hz);
+  free(r->an_bl);
+  free(r->rel_diff);
+  fm_system_free(r->sys);
+  fm_modes_free(r->modes);
+  free(r);
+}
+
+fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_result **out,
+                       fm_error *err) {
+  *out = NULL;
+  fm_status st = fm_model_check(m, err);
+  if (st)
+    return st;
+  fm_modal_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  r->model = *m;
+  r->nmodes = opts->nmodes;
+  r->kc = fm_model_kc(m);
+  fm_model_nondim(m, &r->mp_nd, &r->gamma_p, &r->k_nd);
+  size_t k = (size_t)opts->nmodes;
+  r->fe_hz = calloc(k, sizeof(double));
+  r->an_hz = calloc(k, sizeof(double));
+  r->an_bl = calloc(k, sizeof(double));
+  r->rel_diff = calloc(k, sizeof(double));
+  if (!r->fe_hz || !r->an_hz || !r->an_bl || !r->rel_diff) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
+    goto fail;
+  }
+
+  double t0 = now();
+  r->sys = fm_system_new(m, err);
+  if (!r->sys) {
+    st = FM_ESYS;
+    goto fail;
+  }
+  double t1 = now();
+  st = fm_modes_solve(r->sys, opts, &r->modes, err);
+  if (st)
+    goto fail;
+  double t2 = now();
+  fm_det_params dp = fm_det_params_of(m);
+  st = fm_det_roots(&dp, opts->nmodes, r->an_bl, err);
+  if (st)
+    goto fail;
+  double t3 = now();
+  r->t_assemble = t1 - t0;
+  r->t_solve = t2 - t1;
+  r->t_analytic = t3 - t2;
+
+  r->checks_ok = r->modes->converged;
+  if (!r->modes->converged)
+    warn(r, "eigensolver did not reach its tolerance %.1e in %d iterations", opts->tol,
+         r->modes->iterations);
+  for (int j = 0; j < opts->nmodes; j++) {
+    r->fe_hz[j] = fm_hz_from_lambda(r->modes->lambda[j]);
+    r->an_hz[j] = fm_det_hz(m, r->an_bl[j]);
+    r->rel_diff[j] = (r->fe_hz[j] - r->an_hz[j]) / r->an_hz[j];
+    r->max_rel_diff = fmax(r->max_rel_diff, fabs(r->rel_diff[j]));
+    if (!(r->modes->resid[j] <= FM_RESID_MAX)) {
+      r->checks_ok = 0;
+      warn(r, "mode %d: scaled residual %.3g exceeds %g", j + 1, r->modes->resid[j],
+           FM_RESID_MAX);
+    }
+    if (!(r->modes->orth[j] <= FM_ORTH_MAX)) {
+      r->checks_ok = 0;
+      warn(r, "mode %d: M-orthonormality error %.3g exceeds %g", j + 1, r->modes->orth[j],
+           FM_ORTH_MAX);
+    }
+  }
+  r->tol_ok = r->max_rel_diff <= m->tol;
+  if (!r->tol_ok) {
+    int worst = 0;
+    for (int j = 1; j < opts->nmodes; j++)
+      if (fabs(r->rel_diff[j]) > fabs(r->rel_diff[worst]))
+        worst = j;
+    warn(r,
+         "FE and analytic frequencies differ by %.3g (mode %d) > tolerance %.3g: refine the "
+         "mesh (more elements) or relax the tolerance",
+         r->max_rel_diff, worst + 1, m->tol);
+  }
+  *out = r;
+  return FM_OK;
+fail:
+  fm_modal_result_free(r);
+  return st;
+}
