@@ -27,6 +27,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
 
 include(GNUInstallDirs)
 
@@ -37,7 +38,7 @@ set(FM_HEADERS
 
 add_library(flexmodal
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/refine.c modal/checks.c modal/run.c
+  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/run.c
   io/deck.c io/write.c io/atomic.c)
 target_include_directories(flexmodal PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
@@ -46,7 +47,7 @@ target_include_directories(flexmodal PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
-  PRIVATE PkgConfig::INIH PkgConfig::CJSON)
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK)
 set_target_properties(flexmodal PROPERTIES
   PUBLIC_HEADER "${FM_HEADERS}" VERSION ${PROJECT_VERSION} SOVERSION 0)
 

@@ -7,33 +7,47 @@
  * clamp gives the nodal w and w' exactly (Hermite cubics reproduce the exact
  * statics for nodal loads), so this is the FE solve K u = f computed with sums
  * of the loads instead of eliminations on K.  Its round-off is that of the
- * sums, not eps * cond(K).  The cable's tip spring kc is added by
+ * sums, not eps * cond(K); the sums are compensated, so it does not grow with N.  The cable's tip spring kc is added by
  * Sherman-Morrison with the precomputed tip flexibility vtip; 1 + kc vtip_w > 1,
  * so that step cannot break down.
  */
 #include "fm_fem.h"
 
+#include <math.h>
+
+/* Neumaier's compensated sum: s + c carries the running total to about one
+ * rounding, whatever the number of terms (N can reach 10^7). */
+typedef struct {
+  double s, c;
+} ksum;
+static inline void kadd(ksum *k, double x) {
+  double t = k->s + x;
+  k->c += fabs(k->s) >= fabs(x) ? (k->s - t) + x : (x - t) + k->s;
+  k->s = t;
+}
+static inline double kval(const ksum *k) { return k->s + k->c; }
+
 void fm_flex_solve(const fm_system *s, double *x, double *work) {
   const int ne = s->nel;
   /* Backward sweep: moments at the left (mL) and right (mR) end of each
    * element, from the shear V carried by the element. */
-  double v = 0.0, ml_next = 0.0;
+  ksum v = {0, 0}, ml = {0, 0};
   for (int e = ne - 1; e >= 0; e--) {
-    v += x[2 * e];
-    double mr = x[2 * e + 1] + ml_next;
-    double ml = mr + s->h[e] * v;
-    work[2 * e] = ml;
-    work[2 * e + 1] = mr;
-    ml_next = ml;
+    kadd(&v, x[2 * e]);
+    kadd(&ml, x[2 * e + 1]);
+    work[2 * e + 1] = kval(&ml); /* mR */
+    kadd(&ml, s->h[e] * kval(&v));
+    work[2 * e] = kval(&ml); /* mL */
   }
   /* Forward sweep: integrate the (linear) curvature from the clamp. */
-  double w = 0.0, t = 0.0;
+  ksum w = {0, 0}, t = {0, 0};
   for (int e = 0; e < ne; e++) {
-    double h = s->h[e], c = 1.0 / s->ei[e], ml = work[2 * e], mr = work[2 * e + 1];
-    w += h * t + h * h * (2.0 * ml + mr) * c / 6.0;
-    t += h * (ml + mr) * c / 2.0;
-    x[2 * e] = w;
-    x[2 * e + 1] = t;
+    double h = s->h[e], c = 1.0 / s->ei[e], l = work[2 * e], r = work[2 * e + 1];
+    kadd(&w, h * kval(&t));
+    kadd(&w, h * h * (2.0 * l + r) * c / 6.0);
+    kadd(&t, h * (l + r) * c / 2.0);
+    x[2 * e] = kval(&w);
+    x[2 * e + 1] = kval(&t);
   }
   if (s->kc > 0.0) {
     const int tip = s->n - 2;

@@ -24,12 +24,15 @@ typedef struct {
   fm_solver_kind solver; /* starting-subspace method */
   int maxit;             /* cap on refinement iterations (default 50) */
   double tol;            /* target relative eigenvalue error of the solve (default 1e-14) */
+  int lanczos_maxit;     /* cap on ARPACK restarts, sparse path (default 300) */
 } fm_solve_opts;
 
 fm_solve_opts fm_solve_opts_default(int nmodes);
 
 /* Largest n the dense path accepts (dsbgvx needs an n x n work matrix). */
 #define FM_DENSE_MAX_N 4000
+/* Largest n for which `auto` picks the dense path (measured in bench/). */
+#define FM_AUTO_DENSE_MAX_N 400
 
 typedef struct {
   int n;            /* DOFs */
@@ -57,6 +60,9 @@ void fm_modes_free(fm_modes *md);
 fm_modes *fm_modes_new(int n, int nmodes);
 /* p lowest modes by dsbgvx into x (n x p) and lambda. */
 fm_status fm_dense_start(const fm_system *s, int p, double *x, double *lambda, fm_error *err);
+/* p lowest modes by ARPACK shift-invert Lanczos on K^{-1} M (fm_flex_solve). */
+fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
+                          fm_error *err);
 /* Refine the p columns of x (any basis of a subspace near the lowest modes)
  * into the lowest nmodes <= p modes of md. */
 fm_status fm_refine(const fm_system *s, double *x, int p, const fm_solve_opts *opts,

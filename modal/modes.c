@@ -4,7 +4,7 @@
 #include <stdlib.h>
 
 fm_solve_opts fm_solve_opts_default(int nmodes) {
-  fm_solve_opts o = {nmodes, FM_SOLVER_AUTO, 50, 1e-14};
+  fm_solve_opts o = {nmodes, FM_SOLVER_AUTO, 50, 1e-14, 300};
   return o;
 }
 
@@ -52,13 +52,11 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
                    s->nel, opts->nmodes);
   fm_solver_kind kind = opts->solver;
   if (kind == FM_SOLVER_AUTO)
-    kind = s->n <= 1000 ? FM_SOLVER_DENSE : FM_SOLVER_SPARSE;
+    kind = s->n <= FM_AUTO_DENSE_MAX_N ? FM_SOLVER_DENSE : FM_SOLVER_SPARSE;
   if (kind == FM_SOLVER_DENSE && s->n > FM_DENSE_MAX_N)
     return fm_fail(err, FM_EINPUT,
                    "the dense solver is limited to %d DOFs (%d elements); use --solver sparse",
                    FM_DENSE_MAX_N, FM_DENSE_MAX_N / 2);
-  if (kind == FM_SOLVER_SPARSE)
-    return fm_fail(err, FM_EINPUT, "the sparse solver is not available in this build");
 
   int p = subspace_size(opts->nmodes, s->n);
   fm_status st = FM_OK;
@@ -69,13 +67,16 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", p, s->n);
     goto done;
   }
-  st = fm_dense_start(s, p, x, lam, err);
+  if (kind == FM_SOLVER_SPARSE && p >= s->n) /* Lanczos needs room: few DOFs, go dense */
+    kind = FM_SOLVER_DENSE;
+  st = kind == FM_SOLVER_DENSE ? fm_dense_start(s, p, x, lam, err)
+                               : fm_sparse_start(s, p, opts->lanczos_maxit, x, lam, err);
   if (!st)
     st = fm_refine(s, x, p, opts, md, err);
   if (!st)
     st = fm_modes_check(s, md, err);
   if (!st) {
-    md->method = "dense-dsbgvx+subspace";
+    md->method = kind == FM_SOLVER_DENSE ? "dense-dsbgvx+subspace" : "sparse-arpack+subspace";
     *out = md;
     md = NULL;
   }

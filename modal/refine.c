@@ -10,6 +10,12 @@
  * Kato-Temple), gap the distance to the nearest other Ritz value of A.  That
  * bound, relative, is err_est.  Because A is applied without K's conditioning,
  * the bound is honest on meshes where a factorization of K is not.
+ *
+ * The eigenvalue returned is 1/rho, not the Rayleigh-Ritz value: the small
+ * dense solve perturbs lambda_1 by about eps * lambda_p / lambda_1 (the spread
+ * of the subspace), while rho is a ratio of two dot products.  Measured on the
+ * Table 1 link at 10^6 elements: Ritz value 4e-12 off the determinant, 1/rho
+ * 8e-16 (and the stiffness-form quotient ||Gx||^2 / x^T M x 2e-8).
  */
 #include "fm_modal.h"
 
@@ -31,21 +37,28 @@ static void apply(const fm_system *s, const double *x, double *y, double *z, int
   }
 }
 
-/* Relative error bound of each of the first k pairs (see the file comment). */
+/* For each of the first k columns: the flexibility Rayleigh quotient
+ * rho = x^T M A x / x^T M x (~ 1/lambda; a ratio of two well-conditioned dot
+ * products, free of the eigenvalue spread that limits the small dense
+ * Rayleigh-Ritz solve) into nu, and the relative error bound of the file
+ * comment into est. */
 static void bounds(const fm_system *s, const double *x, const double *y, const double *z,
-                   const double *lam, int p, int k, double *r, double *mr, double *est) {
+                   const double *lam, int p, int k, double *r, double *mr, double *nu,
+                   double *est) {
   const size_t n = (size_t)s->n;
   for (int j = 0; j < k; j++) {
-    const double *xj = x + (size_t)j * n, *zj = z + (size_t)j * n;
-    double rho = cblas_ddot((int)n, y + (size_t)j * n, 1, zj, 1); /* x^T M z */
+    const double *xj = x + (size_t)j * n, *zj = z + (size_t)j * n, *yj = y + (size_t)j * n;
+    double xmx = cblas_ddot((int)n, yj, 1, xj, 1);
+    double rho = cblas_ddot((int)n, yj, 1, zj, 1) / xmx;
     for (size_t i = 0; i < n; i++)
       r[i] = zj[i] - rho * xj[i];
     fm_band_mv(s->m, r, mr);
-    double rn = sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1))), gap = INFINITY;
+    double rn = sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / xmx), gap = INFINITY;
     for (int i = 0; i < p; i++)
       if (i != j)
         gap = fmin(gap, fabs(rho - 1.0 / lam[i]));
     double b = gap > rn ? fmin(rn, rn * rn / gap) : rn;
+    nu[j] = rho;
     est[j] = b / rho;
   }
 }
@@ -59,23 +72,26 @@ fm_status fm_refine(const fm_system *s, double *x, int p, const fm_solve_opts *o
   double *kr = malloc((size_t)p * (size_t)p * sizeof *kr);
   double *mr = malloc((size_t)p * (size_t)p * sizeof *mr);
   double *lam = malloc((size_t)p * sizeof *lam), *est = malloc((size_t)p * sizeof *est);
+  double *nu = malloc((size_t)p * sizeof *nu);
   double *work = malloc(2 * n * sizeof *work);
-  if (!y || !z || !kr || !mr || !lam || !est || !work) {
+  if (!y || !z || !kr || !mr || !lam || !est || !nu || !work) {
     st = fm_fail(err, FM_ESYS, "out of memory refining %d modes of %zu DOFs", p, n);
     goto done;
   }
   md->converged = 0;
-  int have = 0; /* x holds Rayleigh-Ritz pairs with eigenvalues lam */
+  int have = 0;    /* x holds Rayleigh-Ritz pairs with eigenvalues lam */
+  int have_nu = 0; /* nu and est describe the current x */
   double best = INFINITY;
   int stall = 0;
   for (int it = 0; it <= opts->maxit; it++) {
     apply(s, x, y, z, p, work);
     if (have) {
-      bounds(s, x, y, z, lam, p, k, work, work + n, est);
+      bounds(s, x, y, z, lam, p, k, work, work + n, nu, est);
       double worst = 0.0;
       for (int j = 0; j < k; j++)
         worst = fmax(worst, est[j]);
       md->iterations = it;
+      have_nu = 1;
       if (worst <= opts->tol) {
         md->converged = 1;
         break;
@@ -108,23 +124,33 @@ fm_status fm_refine(const fm_system *s, double *x, int p, const fm_solve_opts *o
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, p, p, 1.0, z, (int)n, kr,
                 p, 0.0, x, (int)n);
     have = 1;
+    have_nu = 0;
   }
   if (!have) {
     st = fm_fail(err, FM_ENUM, "no refinement iteration was run (maxit %d)", opts->maxit);
     goto done;
   }
-  /* Accept a stalled solve whose bound is within a small multiple of the
-   * round-off a Rayleigh quotient of an n-vector carries. */
-  double floor_ = 64.0 * DBL_EPSILON * sqrt((double)n);
+  if (!have_nu) { /* the loop ended on a Rayleigh-Ritz step: test its pairs */
+    apply(s, x, y, z, p, work);
+    bounds(s, x, y, z, lam, p, k, work, work + n, nu, est);
+    have_nu = 1;
+  }
+  /* Round-off floor of the flexibility quotient: its dot products and the
+   * compensated statics solve.  Calibrated in bench/ against the determinant
+   * (largest error seen from N = 10^2 to 10^6: 26 eps); below it the bound
+   * above is not meaningful, so err_est never claims less. */
+  double floor_ = DBL_EPSILON * (16.0 + sqrt((double)n) / 64.0);
   if (!md->converged) {
     int ok = 1;
     for (int j = 0; j < k; j++)
       ok &= est[j] <= fmax(opts->tol, floor_);
     md->converged = ok;
   }
+  for (int j = 0; j < k; j++)
+    est[j] = fmax(est[j], floor_);
   for (int j = 0; j < k; j++) {
     memcpy(md->x + (size_t)j * n, x + (size_t)j * n, n * sizeof *x);
-    md->lambda[j] = lam[j];
+    md->lambda[j] = have_nu ? 1.0 / nu[j] : lam[j];
     md->err_est[j] = est[j];
   }
 done:
@@ -134,6 +160,7 @@ done:
   free(mr);
   free(lam);
   free(est);
+  free(nu);
   free(work);
   return st;
 }

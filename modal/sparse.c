@@ -1,0 +1,96 @@
+/*
+ * sparse.c -- starting modes from ARPACK-ng: implicitly restarted Lanczos in
+ * shift-invert mode (mode 3, sigma = 0, B = M) on OP = K^{-1} M, with K^{-1}
+ * applied by the statics solve fm_flex_solve.  O(N) per operator application
+ * and no factorization, so nothing here loses the eps * cond(K) that a
+ * Cholesky or LU of K would; fm_refine then polishes the subspace.
+ */
+#include "fm_modal.h"
+
+#include <arpack/arpack.h>
+#include <stdlib.h>
+#include <string.h>
+
+fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
+                          fm_error *err) {
+  const a_int n = s->n, nev = p;
+  a_int ncv = 2 * nev + 1 > nev + 16 ? 2 * nev + 1 : nev + 16;
+  if (ncv > n)
+    ncv = n;
+  if (nev >= n)
+    return fm_fail(err, FM_EINPUT, "sparse solver: %d modes need more than %d DOFs", p, (int)n);
+  const size_t un = (size_t)n, uncv = (size_t)ncv;
+  a_int lworkl = ncv * (ncv + 8), iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 0;
+  fm_status st = FM_OK;
+  double *resid = malloc(un * sizeof(double)), *v = malloc(un * uncv * sizeof(double));
+  double *workd = malloc(3 * un * sizeof(double));
+  double *workl = malloc((size_t)lworkl * sizeof(double));
+  double *work = malloc(un * sizeof(double)), *d = malloc(uncv * sizeof(double));
+  a_int *select = calloc(uncv, sizeof(a_int));
+  if (!resid || !v || !workd || !workl || !work || !d || !select) {
+    st = fm_fail(err, FM_ESYS, "out of memory for Lanczos (%d vectors of %d)", (int)ncv, (int)n);
+    goto done;
+  }
+  iparam[0] = 1;       /* exact shifts */
+  iparam[2] = maxiter; /* restarts */
+  iparam[6] = 3;       /* shift-invert */
+  const double tol = 1e-12;
+  for (;;) {
+    dsaupd_c(&ido, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr, workd, workl,
+             lworkl, &info);
+    double *in = workd + ipntr[0] - 1, *out = workd + ipntr[1] - 1;
+    if (ido == -1) { /* out = K^{-1} M in */
+      fm_band_mv(s->m, in, out);
+      fm_flex_solve(s, out, work);
+    } else if (ido == 1) { /* M in is already at ipntr[2] */
+      memcpy(out, workd + ipntr[2] - 1, un * sizeof(double));
+      fm_flex_solve(s, out, work);
+    } else if (ido == 2) {
+      fm_band_mv(s->m, in, out);
+    } else {
+      break;
+    }
+  }
+  if (info == 1 || (info == 0 && iparam[4] < nev)) {
+    st = fm_fail(err, FM_ENUM,
+                 "Lanczos (ARPACK dsaupd) did not converge: %d of %d modes after %d restarts",
+                 (int)iparam[4], (int)nev, (int)iparam[2]);
+    goto done;
+  }
+  if (info != 0) {
+    st = fm_fail(err, FM_ENUM, "Lanczos (ARPACK dsaupd) failed with info %d", (int)info);
+    goto done;
+  }
+  dseupd_c(1, "A", select, d, v, n, 0.0, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam,
+           ipntr, workd, workl, lworkl, &info);
+  if (info != 0) {
+    st = fm_fail(err, FM_ENUM, "Lanczos (ARPACK dseupd) failed with info %d", (int)info);
+    goto done;
+  }
+  /* Ascending eigenvalues; ARPACK's order is not promised. */
+  for (int j = 0; j < p; j++) {
+    int best = j;
+    for (int i = j + 1; i < p; i++)
+      if (d[i] < d[best])
+        best = i;
+    double t = d[j];
+    d[j] = d[best];
+    d[best] = t;
+    if (best != j) {
+      memcpy(work, v + (size_t)j * un, un * sizeof(double));
+      memcpy(v + (size_t)j * un, v + (size_t)best * un, un * sizeof(double));
+      memcpy(v + (size_t)best * un, work, un * sizeof(double));
+    }
+  }
+  memcpy(x, v, un * (size_t)p * sizeof(double));
+  memcpy(lambda, d, (size_t)p * sizeof(double));
+done:
+  free(resid);
+  free(v);
+  free(workd);
+  free(workl);
+  free(work);
+  free(d);
+  free(select);
+  return st;
+}
