@@ -1,1 +1,14 @@
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
+foreach(t element analytic fe deck)
+  add_executable(test_${t} test_${t}.c)
+  target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
+  target_compile_definitions(test_${t} PRIVATE
+    FM_MESHES="${CMAKE_SOURCE_DIR}/meshes" FM_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME ${t} COMMAND test_${t})
+  set_tests_properties(${t} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=120")
+endforeach()
+
+add_test(NAME cli_bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
