@@ -31,8 +31,10 @@ fm_solve_opts fm_solve_opts_default(int nmodes);
 
 /* Largest n the dense path accepts (dsbgvx needs an n x n work matrix). */
 #define FM_DENSE_MAX_N 4000
-/* Largest n for which `auto` picks the dense path (measured in bench/). */
-#define FM_AUTO_DENSE_MAX_N 400
+/* Largest n for which `auto` picks the dense path.  The sparse path is
+ * faster from very small models up (2 ms against 5-25 ms for dsbgvx at
+ * n = 200, measured); dense also serves where Lanczos has too few DOFs. */
+#define FM_AUTO_DENSE_MAX_N 64
 
 typedef struct {
   int n;            /* DOFs */

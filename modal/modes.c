@@ -53,12 +53,14 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   fm_solver_kind kind = opts->solver;
   if (kind == FM_SOLVER_AUTO)
     kind = s->n <= FM_AUTO_DENSE_MAX_N ? FM_SOLVER_DENSE : FM_SOLVER_SPARSE;
+  int p = subspace_size(opts->nmodes, s->n);
+  if (kind == FM_SOLVER_SPARSE && 2 * p + 16 > s->n) /* too few DOFs for Lanczos */
+    kind = FM_SOLVER_DENSE;
   if (kind == FM_SOLVER_DENSE && s->n > FM_DENSE_MAX_N)
     return fm_fail(err, FM_EINPUT,
                    "the dense solver is limited to %d DOFs (%d elements); use --solver sparse",
                    FM_DENSE_MAX_N, FM_DENSE_MAX_N / 2);
 
-  int p = subspace_size(opts->nmodes, s->n);
   fm_status st = FM_OK;
   double *x = malloc((size_t)s->n * (size_t)p * sizeof *x);
   double *lam = malloc((size_t)p * sizeof *lam);
@@ -67,8 +69,6 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", p, s->n);
     goto done;
   }
-  if (kind == FM_SOLVER_SPARSE && p >= s->n) /* Lanczos needs room: few DOFs, go dense */
-    kind = FM_SOLVER_DENSE;
   st = kind == FM_SOLVER_DENSE ? fm_dense_start(s, p, x, lam, err)
                                : fm_sparse_start(s, p, opts->lanczos_maxit, x, lam, err);
   if (!st)
