@@ -85,6 +85,10 @@ int fm_cmd_modal(int argc, char **argv) {
       break;
     case 'o':
       output = optarg;
+      if (!output[0]) {
+        fputs("flexmodal modal: -o/--output needs a file name\n", stderr);
+        return FM_EINPUT;
+      }
       break;
     case O_RELAX:
       relax = 1;

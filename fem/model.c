@@ -51,6 +51,14 @@ fm_status fm_model_check(const fm_model *m, fm_error *err) {
                    m->elements);
   if (m->modes < 1)
     return fm_fail(err, FM_EINPUT, "modes must be >= 1 (got %d)", m->modes);
+  /* Derived scales must be representable: eigenvalue scale EI/(rho L^4) and
+   * the non-dimensional tip terms. */
+  double l = m->length, lam = m->ei / (m->rho * l * l * l * l), kcn = fm_model_kc(m) * l * l * l / m->ei;
+  if (!(isnormal(lam) && lam < 1e200 && lam > 1e-200) || !isfinite(kcn) ||
+      !isfinite(m->mp / (m->rho * l)) || !isfinite(m->jp / (m->rho * l * l * l)))
+    return fm_fail(err, FM_EINPUT,
+                   "the model's scales are not representable (EI/(rho L^4) = %g): check units",
+                   lam);
   if (!(isfinite(m->tol) && m->tol > 0.0))
     return fm_fail(err, FM_EINPUT, "tolerance must be finite and > 0 (got %g)", m->tol);
   return FM_OK;

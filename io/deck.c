@@ -184,10 +184,13 @@ static char *reader(char *str, int num, void *stream) {
     str[0] = '\0';
     return str;
   }
-  char *cut = strpbrk(str, "#;");
+  char *s = str;
+  if (p->line == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
+      (unsigned char)s[2] == 0xBF)
+    s += 3; /* UTF-8 byte-order mark */
+  char *cut = strpbrk(s, "#;");
   if (cut)
     *cut = '\0';
-  char *s = str;
   while (isspace((unsigned char)*s))
     s++;
   for (char *t = s + strlen(s); t > s && isspace((unsigned char)t[-1]);)
@@ -196,6 +199,8 @@ static char *reader(char *str, int num, void *stream) {
     p->nonblank = 1;
   if (*s == '[')
     header(p, s);
+  else if (*s && !strchr(s, '='))
+    perr(p, p->line, "expected 'key = value', a [section] header or a comment, got '%.40s'", s);
   memmove(str, s, strlen(s) + 1);
   return str;
 }
@@ -220,10 +225,20 @@ static int parse_number(parser *p, int key, const char *v) {
       perr(p, p->line, "'%s' must be > 0, got %s", name, v);
       return 0;
     }
+    if (x < 1e-100 || x > 1e100) {
+      perr(p, p->line, "'%s' = %s is outside the range this tool computes with (1e-100 .. 1e100)",
+           name, v);
+      return 0;
+    }
     break;
   case NONNEG:
     if (!(x >= 0.0)) {
       perr(p, p->line, "'%s' must be >= 0, got %s", name, v);
+      return 0;
+    }
+    if (x > 1e100 || (x > 0.0 && x < 1e-100)) {
+      perr(p, p->line, "'%s' = %s is outside the range this tool computes with (0, 1e-100 .. 1e100)",
+           name, v);
       return 0;
     }
     break;
@@ -377,6 +392,10 @@ static fm_status finish(parser *p, fm_deck *d, int last) {
   if (p->key_line[K_TOL])
     d->model.tol = p->val[K_TOL];
   snprintf(d->solver, sizeof d->solver, "%s", p->word);
+  if (d->model.modes > 2 * d->model.elements)
+    return perr(p, p->key_line[K_MODES] ? p->key_line[K_MODES] : p->key_line[K_ELEMENTS],
+                "%d modes asked of %ld elements, which have only %ld DOFs", d->model.modes,
+                d->model.elements, 2 * d->model.elements);
   fm_error e2 = {0};
   if (fm_model_check(&d->model, &e2)) /* derived values, e.g. EI underflowing to 0 */
     return perr(p, ls, "%s", e2.msg);

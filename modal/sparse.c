@@ -8,6 +8,7 @@
 #include "fm_modal.h"
 
 #include <arpack/arpack.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,6 +62,7 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
     st = fm_fail(err, FM_ENUM, "Lanczos (ARPACK dsaupd) failed with info %d", (int)info);
     goto done;
   }
+  if (getenv("FM_DEBUG")) fprintf(stderr, "arpack: nconv %d iter %d numop %d numopb %d numreo %d ncv %d\n", (int)iparam[4], (int)iparam[2], (int)iparam[8], (int)iparam[9], (int)iparam[10], (int)ncv);
   dseupd_c(1, "A", select, d, v, n, 0.0, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam,
            ipntr, workd, workl, lworkl, &info);
   if (info != 0) {

@@ -1,0 +1,448 @@
+#!/bin/sh
+# bad_input.sh -- bad-input regression suite for the flexmodal command line.
+#
+# usage: tests/cli/bad_input.sh PATH/TO/flexmodal [PATH/TO/meshes]
+#
+# Every case runs the binary once and checks
+#   1. the exact exit status (0 ok, 1 internal/I/O error, 2 bad input deck or
+#      command line, 3 numerical check failed; a signal or a timeout fails),
+#   2. that stderr contains the expected text; deck errors must carry
+#      "flexmodal: FILE:LINE: message" with the right line,
+#   3. that nothing was written to stdout,
+#   4. for runs with -o OUT, that no OUT and no OUT.tmp.* is left behind.
+# Output is TAP-like: "ok N - what" / "not ok N - what: why"; the exit status
+# is 1 when any case failed.  POSIX sh (dash) only.
+#
+# Decks live in tests/cli/decks/ (one per case); binary or huge ones (NUL
+# bytes, a 10,000-character line, BOM, CRLF) are generated in a temp dir.
+set -u
+
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then
+  echo "usage: $0 PATH/TO/flexmodal [PATH/TO/meshes]" >&2
+  exit 2
+fi
+BIN=$1
+case $BIN in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
+HERE=$(cd "$(dirname "$0")" && pwd) || exit 1
+DECKS=$HERE/decks
+MESHES=${2:-$HERE/../../meshes}
+if [ ! -x "$BIN" ] || [ -d "$BIN" ]; then
+  echo "Bail out! $BIN is not an executable" >&2
+  exit 1
+fi
+if [ ! -d "$DECKS" ] || [ ! -d "$MESHES" ]; then
+  echo "Bail out! missing $DECKS or $MESHES" >&2
+  exit 1
+fi
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/flexmodal-bad.XXXXXX") || exit 1
+trap 'rm -rf "$WORK"' EXIT
+trap 'exit 130' INT TERM HUP
+
+TIMEOUT=
+if command -v timeout >/dev/null 2>&1; then TIMEOUT="timeout 120"; fi
+
+N=0
+FAILED=0
+IN=/dev/null   # stdin of the next run (reset after each case)
+OUTF=          # -o target of the next run that must not exist afterwards
+
+pass() { N=$((N + 1)); echo "ok $N - $1"; }
+skip() { N=$((N + 1)); echo "ok $N - $1 # SKIP $2"; }
+fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
+
+# One line of what the program said, for failure messages.
+said() {
+  tr '\n' '|' <"$WORK/err" | cut -c1-240
+}
+
+# run ARGS...: run the binary; sets RC, leaves $WORK/out and $WORK/err.
+run() {
+  $TIMEOUT "$BIN" "$@" <"$IN" >"$WORK/out" 2>"$WORK/err"
+  RC=$?
+}
+
+# why_rc WANT: the complaint about RC, empty when it is WANT.
+why_rc() {
+  if [ "$RC" -eq "$1" ]; then
+    WHY=
+  elif [ -n "$TIMEOUT" ] && [ "$RC" -eq 124 ]; then
+    WHY="timed out (120 s), expected exit $1"
+  elif [ "$RC" -gt 128 ]; then
+    WHY="crashed (signal $((RC - 128))), expected exit $1"
+  else
+    WHY="exit $RC, expected $1"
+  fi
+}
+
+add_why() { WHY="${WHY:+$WHY; }$1"; }
+
+# check_out PATH: complain if PATH or a PATH.tmp.* leftover exists.
+check_out() {
+  if [ -e "$1" ] || [ -L "$1" ]; then add_why "output file $1 was left behind"; fi
+  for t in "$1".tmp.*; do
+    if [ -e "$t" ]; then add_why "temporary $t was left behind"; fi
+  done
+}
+
+# expect DESC RC TEXT ARGS...: the four checks (TEXT may be empty).
+expect() {
+  e_desc=$1 e_rc=$2 e_text=$3
+  shift 3
+  run "$@"
+  why_rc "$e_rc"
+  if [ -n "$e_text" ] && ! grep -qF -e "$e_text" "$WORK/err"; then
+    add_why "stderr lacks \"$e_text\""
+  fi
+  if [ -s "$WORK/out" ]; then add_why "stdout not empty ($(wc -c <"$WORK/out") bytes)"; fi
+  if [ -n "$OUTF" ]; then check_out "$OUTF"; fi
+  if [ -n "$WHY" ]; then fail "$e_desc" "$WHY; stderr: $(said)"; else pass "$e_desc"; fi
+  IN=/dev/null
+  OUTF=
+}
+
+# deck DESC NAME LINE MESSAGE [ARGS...]: tests/cli/decks/NAME.ini must be
+# refused with exit 2 and "flexmodal: PATH:LINE: MESSAGE".
+deck() {
+  d_desc=$1 d_path=$DECKS/$2.ini d_line=$3 d_msg=$4
+  shift 4
+  expect "$d_desc" 2 "flexmodal: $d_path:$d_line: $d_msg" modal "$d_path" "$@"
+}
+
+# same, with -o OUT: also nothing may be written there.
+deck_o() {
+  o_desc=$1 o_name=$2 o_line=$3 o_msg=$4
+  shift 4
+  OUTF=$WORK/out-$N.txt
+  deck "$o_desc (with -o)" "$o_name" "$o_line" "$o_msg" -o "$OUTF" "$@"
+}
+
+# A valid deck in the work dir, copied from the source tree.
+GOOD=$WORK/good.ini
+cp "$MESHES/steel_cable.ini" "$GOOD" || exit 1
+
+# ---------------------------------------------------------------- the file
+deck "empty file" empty 1 "empty deck"
+deck "only comments" comments_only 3 "empty deck"
+if [ -c /dev/null ]; then
+  expect "/dev/null as the deck" 2 "flexmodal: /dev/null:1: empty deck" modal /dev/null
+fi
+
+printf '\211PNG\r\n\032\n\377\376\375junk\001\002\003\n' >"$WORK/junk.bin"
+expect "binary junk (no NUL)" 2 "flexmodal: $WORK/junk.bin:1: " modal "$WORK/junk.bin"
+expect "the program binary as the deck" 2 "flexmodal: $BIN:1: binary data (NUL byte)" \
+  modal "$BIN"
+printf '[link]\nlength = 0.6\nEI = 0.1775\000\nrho = 0.164\n' >"$WORK/nul.ini"
+expect "NUL byte in line 3" 2 "flexmodal: $WORK/nul.ini:3: binary data (NUL byte)" \
+  modal "$WORK/nul.ini"
+printf '[link]\nlength = 0.6\n# \000 in a comment\nEI = 0.1775\nrho = 0.164\n' >"$WORK/nulc.ini"
+expect "NUL byte inside a comment" 2 "flexmodal: $WORK/nulc.ini:3: binary data (NUL byte)" \
+  modal "$WORK/nulc.ini"
+
+mkdir "$WORK/adir"
+expect "a directory as the deck" 2 "flexmodal: $WORK/adir: is a directory" modal "$WORK/adir"
+expect "a missing deck" 2 "flexmodal: $WORK/missing.ini: cannot read deck" \
+  modal "$WORK/missing.ini"
+cp "$GOOD" "$WORK/unreadable.ini"
+chmod 000 "$WORK/unreadable.ini"
+if [ -r "$WORK/unreadable.ini" ]; then
+  skip "an unreadable deck" "running with permission to read mode 000 files"
+else
+  expect "an unreadable deck" 2 "flexmodal: $WORK/unreadable.ini: cannot read deck" \
+    modal "$WORK/unreadable.ini"
+fi
+
+long=x
+for _ in 1 2 3 4 5 6 7 8 9 10 11 12 13; do long=$long$long; done # 8192
+long=$long$(printf '%1808s' '' | tr ' ' y)                   # 10000
+{ printf '[link]\nlength = 0.6\n'; printf '# %s\n' "$long"; printf 'EI = 0.1775\nrho = 0.164\n'; } \
+  >"$WORK/long.ini"
+expect "a 10,000-character line" 2 "flexmodal: $WORK/long.ini:3: line longer than" \
+  modal "$WORK/long.ini"
+l199=$(printf '%198s' '' | tr ' ' z) # '#' + 198 = 199 characters: the limit
+l200=${l199}z
+{ printf '[link]\n'; printf '#%s\n' "$l200"; printf 'length = 0.6\nEI = 0.1775\nrho = 0.164\n'; } \
+  >"$WORK/l200.ini"
+expect "a 200-character line (limit + 1)" 2 "flexmodal: $WORK/l200.ini:2: line longer than" \
+  modal "$WORK/l200.ini"
+{ printf '[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n'; printf '#%s' "$l200"; } \
+  >"$WORK/l200-eof.ini"
+expect "an over-long last line without newline" 2 \
+  "flexmodal: $WORK/l200-eof.ini:5: line longer than" modal "$WORK/l200-eof.ini"
+
+IN=$DECKS/dup_key.ini
+expect "bad deck on stdin ('-')" 2 "flexmodal: <stdin>:5: duplicate key 'rho'" modal -
+
+# ------------------------------------------------------------ the grammar
+deck "key before any section" before_section 2 "'length' appears before any [section] header"
+deck "duplicate key" dup_key 5 "duplicate key 'rho' in [link] (first set at line 4)"
+deck "duplicate section" dup_section 16 "duplicate section [link] (first at line 1)"
+deck "duplicate section, other case" dup_section_case 16 "duplicate section [link]"
+deck "unknown section [cabel], did you mean" typo_cabel 10 \
+  "unknown section [cabel]; did you mean [cable]?"
+deck "unknown section [fluid], list" unknown_section_far 14 \
+  "unknown section [fluid]; expected one of [link], [payload], [cable], [mesh], [analysis]"
+deck "unknown key lenght, did you mean" typo_lenght 2 \
+  "unknown key 'lenght' in [link]; did you mean 'length'?"
+deck "unknown key colour, list" unknown_key_far 7 \
+  "unknown key 'colour' in [payload]; known keys: mass, inertia"
+deck "k in [link]" wrong_section_k 4 "'k' belongs in [cable], not [link]"
+deck "EI in [analysis]" wrong_section_EI 19 "'EI' belongs in [link], not [analysis]"
+deck "malformed header [link" header_unclosed 1 "section header without closing ']'"
+deck "text after a section header" header_trailing_text 6 \
+  "unexpected text after section header [payload]"
+deck "a line with no '='" no_equals 13 "expected 'key = value'"
+deck "first error wins (no '=' on line 3, bad value on 5)" first_error_wins 3 \
+  "expected 'key = value'"
+deck "bad solver word" bad_solver 19 "'solver' must be auto, dense or sparse, got 'fast'"
+deck "empty solver" empty_solver 19 "'solver' has no value"
+deck "key without value" novalue_length 2 "'length' has no value"
+
+# UTF-8 byte order mark: accepting the deck or refusing it at line 1 are both
+# fine; reporting the [link] that is there as missing is not.
+{ printf '\357\273\277'; grep -v '^#' "$GOOD"; } >"$WORK/bom.ini"
+run modal "$WORK/bom.ini"
+if [ "$RC" -eq 0 ] && [ ! -s "$WORK/err" ]; then
+  pass "UTF-8 BOM before [link]"
+elif [ "$RC" -eq 2 ] && grep -qF "$WORK/bom.ini:1: " "$WORK/err" &&
+  ! grep -q 'missing required section' "$WORK/err" && [ ! -s "$WORK/out" ]; then
+  pass "UTF-8 BOM before [link]"
+else
+  fail "UTF-8 BOM before [link]" "exit $RC, expected 0 (accepted) or 2 at line 1; stderr: $(said)"
+fi
+
+# ------------------------------------------------------- required keys
+deck "missing length" missing_length 1 "[link] needs 'length' (m)"
+deck "rho without EI" rho_without_EI 1 "[link] has 'rho' but not 'EI'"
+deck "EI without rho" EI_without_rho 1 "[link] has 'EI' but not 'rho'"
+for k in E density width thickness; do
+  deck "material form without $k" "mat_missing_$k" 2 "[link] material form needs '$k'"
+done
+deck "both property forms" both_forms 5 \
+  "give either EI and rho, or E, density, width and thickness, not both"
+deck "neither property form" neither_form 2 \
+  "[link] needs EI and rho, or E, density, width and thickness"
+deck "missing [link] section" no_link 7 "missing required section [link]"
+deck "[cable] with k but no D" cable_k_no_D 10 "[cable] needs 'D'"
+deck "[cable] with D but no k" cable_D_no_k 10 "[cable] needs 'k'"
+deck "empty [cable] section" cable_empty 7 "[cable] needs 'k'"
+
+# ------------------------------------------------------------- values
+deck "non-numeric length" nonnum_length 2 "'length' expects a number in m, got 'abc'"
+deck "number with a unit after it" trailing_junk_EI 3 \
+  "'EI' expects a number in N m^2, got '0.1775 Nm'"
+deck "thousands separator" comma_k 11 "'k' expects a number in N/m, got '3,700'"
+deck "EI = nan" nan_EI 3 "'EI' must be a finite number, got 'nan'"
+deck "rho = inf" inf_rho 4 "'rho' must be a finite number, got 'inf'"
+deck "length = -inf" neginf_length 2 "'length' must be a finite number, got '-inf'"
+deck "EI = 1e999" huge_EI 3 "'EI' must be a finite number, got '1e999'"
+deck "mass = nan" nan_mass 7 "'mass' must be a finite number, got 'nan'"
+deck "tolerance = 1e-999 (underflows to 0)" underflow_tolerance 19 "'tolerance' must be > 0"
+for kv in length:2 EI:3 rho:4 k:11 D:12 tolerance:19 E:4 density:5 width:6 thickness:7; do
+  k=${kv%:*} n=${kv#*:}
+  deck "$k negative" "neg_$k" "$n" "'$k' must be > 0, got -2"
+  deck "$k zero" "zero_$k" "$n" "'$k' must be > 0, got 0"
+done
+deck "payload mass negative" neg_mass 7 "'mass' must be >= 0, got -2"
+deck "payload inertia negative" neg_inertia 8 "'inertia' must be >= 0, got -2"
+deck "elements negative" neg_elements 15 "'elements' must be a whole number >= 1, got -2"
+deck "elements = 0" elements_0 15 "'elements' must be a whole number >= 1, got 0"
+deck "elements = 1.5" elements_1.5 15 "'elements' must be a whole number >= 1, got 1.5"
+deck "elements = 10^12" elements_1e12 15 \
+  "'elements' = 1000000000000 is too large: at most 10000000 (that mesh would need"
+deck "elements one over the limit" elements_over_max 15 \
+  "'elements' = 10000001 is too large: at most 10000000 (that mesh would need"
+deck "modes negative" neg_modes 18 "'modes' must be a whole number >= 1, got -2"
+deck "modes = 0" modes_0 18 "'modes' must be a whole number >= 1, got 0"
+deck "modes = 2.5" modes_2.5 18 "'modes' must be a whole number >= 1, got 2.5"
+deck "modes over the limit" modes_over_max 18 "'modes' = 100001 is too large: at most 100000"
+deck "derived EI underflows to 0" derived_EI_zero 2 "EI must be finite and > 0"
+deck "derived EI overflows to inf" derived_EI_inf 2 "EI must be finite and > 0"
+deck "deck asks more modes than DOFs" modes_gt_dofs 11 ""
+
+# --------------------------------------------------------- command line
+expect "no command" 2 "usage: flexmodal COMMAND"
+expect "unknown command" 2 "flexmodal: unknown command 'frobnicate'" frobnicate
+expect "unknown long option" 2 "flexmodal modal: unknown option '--frobnicate'" modal --frobnicate
+expect "unknown short option" 2 "flexmodal modal: unknown option '-x'" modal -x
+expect "value given to --no-cable" 2 "'--no-cable=1'" modal --no-cable=1
+expect "--modes without a value" 2 "flexmodal modal: --modes needs a value" modal --modes
+expect "-o without a value" 2 "flexmodal modal: -o needs a value" modal -o
+expect "--modes abc" 2 "--modes expects a whole number in 1..100000, got 'abc'" modal --modes abc
+expect "--modes 0" 2 "--modes expects a whole number in 1..100000, got '0'" modal --modes 0
+expect "--modes=2.5" 2 "--modes expects a whole number in 1..100000, got '2.5'" modal --modes=2.5
+expect "--modes ''" 2 "--modes expects a whole number in 1..100000, got ''" modal --modes ''
+expect "--elements -3" 2 "--elements expects a whole number in 1..10000000, got '-3'" \
+  modal --elements -3
+expect "--elements 1e12" 2 "--elements expects a whole number in 1..10000000, got '1e12'" \
+  modal --elements 1e12
+expect "--format xml" 2 "--format expects text, json or csv, got 'xml'" modal --format xml
+expect "--solver foo" 2 "--solver expects auto, dense or sparse, got 'foo'" modal --solver foo
+expect "--tol 0" 2 "--tol expects a finite number > 0, got '0'" modal --tol 0
+expect "--tol nan" 2 "--tol expects a finite number > 0, got 'nan'" modal --tol nan
+expect "--tol inf" 2 "--tol expects a finite number > 0, got 'inf'" modal --tol inf
+expect "--tol -1e-6" 2 "--tol expects a finite number > 0, got '-1e-6'" modal --tol -1e-6
+expect "two deck arguments" 2 "flexmodal modal: one deck at most" modal "$GOOD" "$GOOD"
+expect "more modes than DOFs (--elements 1 --modes 5)" 2 "modes must be in 1..2" \
+  modal --elements 1 --modes 5
+
+# --------------------------------------------------------------- -o OUT
+OUTF=$WORK/o-bad-deck.txt
+expect "bad deck with -o leaves no output" 2 "$DECKS/dup_key.ini:5: duplicate key" \
+  modal "$DECKS/dup_key.ini" -o "$OUTF"
+deck_o "elements = 10^12" elements_1e12 15 "'elements' = 1000000000000 is too large"
+OUTF=$WORK/o-bad-flag.txt
+expect "bad flag after -o leaves no output" 2 "--format expects" modal -o "$OUTF" --format xml
+OUTF=$WORK/o-dofs.txt
+expect "more modes than DOFs with -o leaves no output" 2 "modes must be in 1..2" \
+  modal --elements 1 --modes 5 -o "$OUTF"
+run modal "$GOOD" -o "$WORK/nodir/out.txt"
+why_rc 1
+grep -qF "$WORK/nodir/out.txt: cannot create output" "$WORK/err" ||
+  add_why "stderr lacks \"$WORK/nodir/out.txt: cannot create output\""
+if [ -s "$WORK/out" ]; then add_why "stdout not empty"; fi
+if [ -e "$WORK/nodir" ]; then add_why "$WORK/nodir was created"; fi
+for t in "$WORK"/nodir*; do
+  if [ -e "$t" ]; then add_why "$t was left behind"; fi
+done
+if [ -n "$WHY" ]; then
+  fail "-o into a missing directory" "$WHY; stderr: $(said)"
+else
+  pass "-o into a missing directory"
+fi
+
+mkdir "$WORK/odir"
+run modal "$GOOD" -o "$WORK/odir"
+why_rc 1
+grep -qF "$WORK/odir: cannot write output" "$WORK/err" ||
+  add_why "stderr lacks \"$WORK/odir: cannot write output\""
+if [ -s "$WORK/out" ]; then add_why "stdout not empty"; fi
+if [ ! -d "$WORK/odir" ] || [ -n "$(ls -A "$WORK/odir")" ]; then add_why "$WORK/odir was changed"; fi
+for t in "$WORK/odir".tmp.*; do
+  if [ -e "$t" ]; then add_why "temporary $t was left behind"; fi
+done
+if [ -n "$WHY" ]; then
+  fail "-o naming an existing directory" "$WHY; stderr: $(said)"
+else
+  pass "-o naming an existing directory"
+fi
+
+# -o naming the input deck, spelled four ways: must be refused, deck unchanged.
+cp "$GOOD" "$WORK/orig.ini"
+mkdir "$WORK/sub"
+ln -s "$WORK/good.ini" "$WORK/link.ini"
+ln "$WORK/good.ini" "$WORK/hard.ini" 2>/dev/null || cp "$GOOD" "$WORK/hard.ini"
+for spelling in "$GOOD" "$WORK/sub/../good.ini" "$WORK/link.ini" "$WORK/hard.ini"; do
+  run modal "$GOOD" -o "$spelling"
+  why_rc 2
+  grep -qF "refusing to overwrite an input file" "$WORK/err" ||
+    add_why "stderr lacks \"refusing to overwrite an input file\""
+  if [ -s "$WORK/out" ]; then add_why "stdout not empty"; fi
+  cmp -s "$GOOD" "$WORK/orig.ini" || add_why "the deck was changed"
+  [ -L "$WORK/link.ini" ] || add_why "the symlink was replaced"
+  for t in "$spelling".tmp.* "$GOOD".tmp.*; do
+    if [ -e "$t" ]; then add_why "temporary $t was left behind"; fi
+  done
+  if [ -n "$WHY" ]; then
+    fail "-o is the input deck ($spelling)" "$WHY; stderr: $(said)"
+  else
+    pass "-o is the input deck ($spelling)"
+  fi
+  cp "$WORK/orig.ini" "$GOOD"
+done
+
+printf 'previous result\n' >"$WORK/keep.txt"
+run modal "$DECKS/neg_k.ini" -o "$WORK/keep.txt"
+why_rc 2
+if [ "$(cat "$WORK/keep.txt")" != "previous result" ]; then add_why "existing output was changed"; fi
+for t in "$WORK/keep.txt".tmp.*; do
+  if [ -e "$t" ]; then add_why "temporary $t was left behind"; fi
+done
+if [ -n "$WHY" ]; then
+  fail "failed run leaves an existing -o file untouched" "$WHY; stderr: $(said)"
+else
+  pass "failed run leaves an existing -o file untouched"
+fi
+
+if [ -c /dev/full ]; then
+  $TIMEOUT "$BIN" modal "$GOOD" </dev/null >/dev/full 2>"$WORK/err"
+  RC=$?
+  why_rc 1
+  grep -qF "cannot write to standard output" "$WORK/err" ||
+    add_why "stderr lacks \"cannot write to standard output\""
+  if [ -n "$WHY" ]; then fail "stdout is /dev/full" "$WHY; stderr: $(said)"; else pass "stdout is /dev/full"; fi
+else
+  skip "stdout is /dev/full" "no /dev/full"
+fi
+
+# ---------------------------------------------------- positive controls
+run modal
+why_rc 0
+if [ ! -s "$WORK/out" ]; then add_why "no output"; fi
+if [ -s "$WORK/err" ]; then add_why "stderr not empty"; fi
+if [ -n "$WHY" ]; then fail "control: default deck" "$WHY; stderr: $(said)"; else pass "control: default deck"; fi
+
+nmesh=0
+for m in "$MESHES"/*.ini; do
+  [ -f "$m" ] || continue
+  nmesh=$((nmesh + 1))
+  o=$WORK/mesh-$nmesh.txt
+  run modal "$m" -o "$o"
+  why_rc 0
+  if [ -s "$WORK/out" ]; then add_why "stdout not empty with -o"; fi
+  if [ -s "$WORK/err" ]; then add_why "stderr not empty"; fi
+  if [ ! -f "$o" ]; then
+    add_why "no $o"
+  else
+    # complete: a row per mode up to the one the deck asks for, the verdict
+    # line last, and a final newline
+    modes=$(sed -n 's/^[[:space:]]*modes[[:space:]]*=[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$m")
+    modes=${modes:-5}
+    rows=$(grep -c '^ *[0-9][0-9]* ' "$o")
+    [ "$rows" -eq "$modes" ] || add_why "$rows mode rows, expected $modes"
+    tail -n 1 "$o" | grep -q '^FE and analytic agree .*: OK$' || add_why "last line is not the OK verdict"
+    [ "$(tail -c 1 "$o" | od -An -c | tr -d ' ')" = '\n' ] || add_why "no final newline"
+  fi
+  for t in "$o".tmp.*; do
+    if [ -e "$t" ]; then add_why "temporary $t was left behind"; fi
+  done
+  if [ -n "$WHY" ]; then
+    fail "control: $(basename "$m") with -o" "$WHY; stderr: $(said)"
+  else
+    pass "control: $(basename "$m") with -o"
+  fi
+done
+if [ "$nmesh" -eq 0 ]; then fail "control: decks in meshes/" "no *.ini in $MESHES"; fi
+
+if command -v python3 >/dev/null 2>&1; then
+  run modal --format json
+  why_rc 0
+  if [ -n "$WHY" ] || ! python3 -m json.tool <"$WORK/out" >/dev/null 2>&1; then
+    add_why "output is not valid JSON"
+    fail "control: --format json parses" "$WHY; stderr: $(said)"
+  else
+    pass "control: --format json parses"
+  fi
+else
+  skip "control: --format json parses" "no python3"
+fi
+
+expect_ok() { # DESC ARGS...: exit 0, stderr empty, something on stdout
+  k_desc=$1
+  shift
+  run "$@"
+  why_rc 0
+  if [ ! -s "$WORK/out" ]; then add_why "no output"; fi
+  if [ -s "$WORK/err" ]; then add_why "stderr not empty"; fi
+  if [ -n "$WHY" ]; then fail "$k_desc" "$WHY; stderr: $(said)"; else pass "$k_desc"; fi
+}
+expect_ok "control: material-form deck" modal "$DECKS/valid_material.ini"
+{ printf '[link]\n'; printf '#%s\n' "$l199"; printf 'length = 0.6\nEI = 0.1775\nrho = 0.164\n'; } \
+  >"$WORK/l199.ini"
+expect_ok "control: a 199-character line is accepted" modal "$WORK/l199.ini"
+sed 's/$/\r/' "$GOOD" >"$WORK/crlf.ini"
+expect_ok "control: CRLF line ends" modal "$WORK/crlf.ini"
+expect_ok "control: modal --help" modal --help
+
+echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
+[ "$FAILED" -eq 0 ]
