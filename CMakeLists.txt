@@ -37,8 +37,8 @@ set(FM_HEADERS
   io/fm_io.h)
 
 add_library(flexmodal
-  fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/run.c
+  fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c fem/products.c
+  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/run.c
   io/deck.c io/write.c io/atomic.c)
 target_include_directories(flexmodal PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>

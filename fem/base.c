@@ -1,10 +1,14 @@
-/* base.c -- the error record and the symmetric band matrix (fm_base.h). */
+/* base.c -- the error record, large allocations and the symmetric band matrix
+ * (fm_base.h). */
+#define _DEFAULT_SOURCE /* madvise(MADV_HUGEPAGE) */
 #include "fm_base.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
 
 fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...) {
   if (err && err->status == FM_OK) {
@@ -17,6 +21,29 @@ fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...) {
   return code;
 }
 
+void *fm_alloc(size_t bytes) {
+  const size_t huge = (size_t)2 << 20;
+  if (bytes < 2 * huge)
+    return malloc(bytes ? bytes : 1);
+  void *p = NULL;
+  size_t rounded = (bytes + huge - 1) / huge * huge;
+  if (posix_memalign(&p, huge, rounded) != 0)
+    return NULL;
+#ifdef MADV_HUGEPAGE
+  madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+  return p;
+}
+
+void *fm_calloc(size_t count, size_t size) {
+  if (size && count > (size_t)-1 / size)
+    return NULL;
+  void *p = fm_alloc(count * size);
+  if (p)
+    memset(p, 0, count * size);
+  return p;
+}
+
 fm_band *fm_band_new(int n, int kd) {
   if (n < 1 || kd < 0)
     return NULL;
@@ -25,7 +52,7 @@ fm_band *fm_band_new(int n, int kd) {
     return NULL;
   b->n = n;
   b->kd = kd;
-  b->ab = calloc((size_t)(kd + 1) * (size_t)n, sizeof(double));
+  b->ab = fm_calloc((size_t)(kd + 1) * (size_t)n, sizeof(double));
   if (!b->ab) {
     free(b);
     return NULL;
@@ -58,7 +85,7 @@ void fm_band_mv(const fm_band *b, const double *x, double *y) {
 
 double fm_band_norm1(const fm_band *b) {
   const int n = b->n, kd = b->kd, ld = kd + 1;
-  double *s = calloc((size_t)n, sizeof *s), best = 0.0;
+  double *s = fm_calloc((size_t)n, sizeof *s), best = 0.0;
   if (!s)
     return NAN;
   for (int j = 0; j < n; j++) {

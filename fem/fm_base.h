@@ -33,6 +33,14 @@ typedef struct {
 fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Allocation for large arrays (vectors over all DOFs, bases): aligned to
+ * 2 MB and marked for transparent huge pages, which cuts the page faults of a
+ * 10^6-element solve by ~500x.  Uninitialised; NULL on failure; release with
+ * free().  Small requests fall back to malloc. */
+void *fm_alloc(size_t bytes);
+/* As fm_alloc, zero-filled. */
+void *fm_calloc(size_t count, size_t size);
+
 /* Symmetric band matrix, upper band storage in LAPACK's 'U' layout:
  * entry (i, j), j-kd <= i <= j, lives at ab[(kd + i - j) + j * (kd + 1)].
  * Columns are 0-based.  n and kd are fixed at creation. */

@@ -4,8 +4,9 @@
  * clamped, payload mass/inertia and the cable's kc lumped at the tip node.
  *
  * DOF numbering: node i = 1..N carries w_i at 2(i-1) and w'_i at 2(i-1)+1;
- * the clamped root node 0 is eliminated, so n = 2N.  K and M are stored as
- * symmetric band matrices with kd = 3.
+ * the clamped root node 0 is eliminated, so n = 2N.  K and M are banded
+ * (kd = 3) but not stored: products are formed element by element
+ * (fm_matrix_rows) and a band is filled only for a factorization.
  *
  * Besides the assembled matrices, this module offers two operations that keep
  * their accuracy on fine meshes, where K's condition number (~N^4) destroys
@@ -35,8 +36,6 @@ typedef struct {
   double mp;      /* tip mass, kg */
   double jp;      /* tip rotary inertia, kg m^2 */
   double kc;      /* tip transverse spring, N/m */
-  fm_band *k;     /* stiffness, N/m (w rows) and N m/rad (w' rows) */
-  fm_band *m;     /* mass, kg and kg m^2 */
   double *vtip;   /* K_cantilever^{-1} e_tip (tip-load flexibility), [n] */
 } fm_system;
 
@@ -50,6 +49,35 @@ void fm_element_mass(double h, double rho, double me[16]);
  * Free with fm_system_free. */
 fm_system *fm_system_new(const fm_model *m, fm_error *err);
 void fm_system_free(fm_system *s);
+
+/* Which matrix a product or a band fill is of. */
+typedef enum { FM_STIFFNESS, FM_MASS } fm_matrix;
+
+/* Rows [r0, r1) of A X, A = K (N/m, N m/rad) or M (kg, kg m^2), for the p
+ * columns of X (leading dimension ldx, n rows) into Y (leading dimension ldy),
+ * formed element by element; K and M are never stored. */
+void fm_matrix_rows(const fm_system *s, fm_matrix which, const double *x, int ldx, int p, int r0,
+                    int r1, double *y, int ldy);
+/* y = A x over all n rows. */
+void fm_matrix_mv(const fm_system *s, fm_matrix which, const double *x, double *y);
+/* One-norm (= infinity-norm) of K or M. */
+double fm_matrix_norm1(const fm_system *s, fm_matrix which);
+/* Fill ab ((FM_KD + 1) x n, LAPACK upper band storage) with K or M. */
+void fm_matrix_band(const fm_system *s, fm_matrix which, double *ab);
+
+/* Prepare the tip flexibility of a system whose nel, n, h, ei, rho,
+ * mp, jp and kc are set (fm_system_new and fm_system_coarsen call it):
+ * the tip flexibility used by fm_flex_solve. */
+fm_status fm_system_assemble(fm_system *s, fm_error *err);
+
+/* The same link on ceil(nel/2) elements (pairs of elements merged), for the
+ * modal cascade and Richardson estimates.  NULL with err on failure. */
+fm_system *fm_system_coarsen(const fm_system *fine, fm_error *err);
+
+/* Hermite-interpolate a vector xc of the coarse system c (from
+ * fm_system_coarsen(f)) onto the fine system's nodes: xf = I xc, exact for
+ * every function the coarse elements represent. */
+void fm_interp_coarse(const fm_system *f, const fm_system *c, const double *xc, double *xf);
 
 /* Bytes fm_system_new needs for nel elements (for refusing impossible meshes
  * before allocating). */

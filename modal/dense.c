@@ -17,8 +17,8 @@ fm_status fm_dense_start(const fm_system *s, int p, double *x, double *lambda, f
     st = fm_fail(err, FM_ESYS, "out of memory for the dense solver (%d DOFs)", n);
     goto done;
   }
-  memcpy(ab, s->k->ab, nb * sizeof *ab);
-  memcpy(bb, s->m->ab, nb * sizeof *bb);
+  fm_matrix_band(s, FM_STIFFNESS, ab);
+  fm_matrix_band(s, FM_MASS, bb);
   double abstol = 2.0 * LAPACKE_dlamch('S');
   lapack_int info = LAPACKE_dsbgvx(LAPACK_COL_MAJOR, 'V', 'I', 'U', n, kd, kd, ab, ld, bb, ld, q,
                                    n, 0.0, 0.0, 1, p, abstol, &m, w, x, n, ifail);

@@ -43,11 +43,19 @@ typedef struct {
   double *x;        /* eigenvectors, n x nmodes column-major, X^T M X = I */
   double *err_est;  /* estimated |lambda - lambda_exact(FE)| / lambda from the
                        solve (iteration and round-off, not discretization) */
+  double *vec_est;  /* bound on sin(angle to the exact FE eigenvector), M-norm */
   double *resid;    /* LAPACK scaled residual ||Kx - l Mx|| / ((||K|| + |l| ||M||) ||x|| n eps) */
   double *orth;     /* max_j |(X^T M X - I)_ij| per mode i */
-  int iterations;   /* refinement iterations used */
+  int iterations;   /* refinement sweeps on the finest mesh */
   int converged;    /* 1 if every mode met opts.tol (or its round-off floor) */
+  int levels;       /* meshes in the cascade (1: started on this mesh) */
   const char *method; /* "dense-dsbgvx+subspace" or "sparse-arpack+subspace" */
+  double *lambda_coarse; /* eigenvalues on the mesh of ceil(N/2) elements (NAN where
+                            not computed), for Richardson's estimate [nmodes] */
+  int nel_coarse;   /* elements of that mesh */
+  double sturm_shift; /* shift of the Sturm check, just above lambda[nmodes-1] */
+  long sturm_count; /* eigenvalues of (K, M) below sturm_shift (-1: undetermined) */
+  int sturm_ok;     /* 1: count == nmodes; 0: a mode was missed; -1: inconclusive */
 } fm_modes;
 
 /* Solve for the lowest opts->nmodes modes.  On success *out owns the modes
@@ -65,10 +73,26 @@ fm_status fm_dense_start(const fm_system *s, int p, double *x, double *lambda, f
 /* p lowest modes by ARPACK shift-invert Lanczos on K^{-1} M (fm_flex_solve). */
 fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
                           fm_error *err);
-/* Refine the p columns of x (any basis of a subspace near the lowest modes)
- * into the lowest nmodes <= p modes of md. */
-fm_status fm_refine(const fm_system *s, double *x, int p, const fm_solve_opts *opts,
-                    fm_modes *md, fm_error *err);
+/* Refine the p columns of x (a basis near the lowest modes; lam: their
+ * eigenvalue estimates, ascending) until the first k meet opts->tol.  On
+ * return x holds the Ritz vectors, lam[0..k) = 1/rho (the flexibility
+ * quotients), est[0..k) their relative error bounds and vec_est[0..k) (may be
+ * NULL) the bounds on the vectors' angles. */
+fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
+                    const fm_solve_opts *opts, double *est, double *vec_est, int *iters,
+                    int *converged, fm_error *err);
+/* Largest accepted bound on sin(angle) between a returned vector and its
+ * eigenvector (||r||_M / gap). */
+#define FM_VECTOR_TOL 1e-9
+/* Relative round-off floor of a refined eigenvalue on n DOFs. */
+double fm_roundoff_floor(int n);
+/* Run the Sturm check on md (next_ritz: an upper bound of the next eigenvalue,
+ * INFINITY if unknown); fills sturm_shift, sturm_count, sturm_ok. */
+fm_status fm_modes_sturm(const fm_system *s, fm_modes *md, double next_ritz);
+/* Number of eigenvalues of (K, M) below shift (rad^2/s^2), by the inertia of
+ * K - shift M in double-double arithmetic (modal/sturm.c); -1 if shift is
+ * exactly an eigenvalue of a leading block (move it and ask again). */
+long fm_sturm_count(const fm_system *s, double shift);
 /* Fill md->resid and md->orth from the assembled K and M. */
 fm_status fm_modes_check(const fm_system *s, fm_modes *md, fm_error *err);
 

@@ -1,7 +1,21 @@
-/* modes.c -- fm_modes lifetime, options and the solve dispatcher. */
+/*
+ * modes.c -- fm_modes lifetime and the solve dispatcher: the cascade of
+ * meshes, the start on the coarsest one, refinement, Richardson's
+ * discretization estimate and the Sturm check.
+ *
+ * A mesh of N elements is solved by first solving its coarsening (N/2,
+ * fm_system_coarsen) and Hermite-interpolating those modes as the start of
+ * the subspace refinement on N; the recursion ends on a mesh small enough for
+ * ARPACK or dsbgvx.  Interpolated coarse modes are already within O(h^2) in
+ * energy of the fine ones, so each level needs one or two sweeps and the whole
+ * cascade costs about twice the finest level.  The N/2 eigenvalues, kept,
+ * give Richardson's estimate of the discretization error for free.
+ */
 #include "fm_modal.h"
 
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 fm_solve_opts fm_solve_opts_default(int nmodes) {
   fm_solve_opts o = {nmodes, FM_SOLVER_AUTO, 50, 1e-14, 300};
@@ -14,15 +28,20 @@ fm_modes *fm_modes_new(int n, int nmodes) {
     return NULL;
   md->n = n;
   md->nmodes = nmodes;
-  md->lambda = calloc((size_t)nmodes, sizeof(double));
-  md->x = calloc((size_t)n * (size_t)nmodes, sizeof(double));
-  md->err_est = calloc((size_t)nmodes, sizeof(double));
-  md->resid = calloc((size_t)nmodes, sizeof(double));
-  md->orth = calloc((size_t)nmodes, sizeof(double));
-  if (!md->lambda || !md->x || !md->err_est || !md->resid || !md->orth) {
+  size_t k = (size_t)nmodes;
+  md->lambda = calloc(k, sizeof(double));
+  md->err_est = calloc(k, sizeof(double));
+  md->resid = calloc(k, sizeof(double));
+  md->orth = calloc(k, sizeof(double));
+  md->vec_est = calloc(k, sizeof(double));
+  md->lambda_coarse = calloc(k, sizeof(double));
+  if (!md->lambda || !md->err_est || !md->resid || !md->orth || !md->vec_est ||
+      !md->lambda_coarse) {
     fm_modes_free(md);
     return NULL;
   }
+  for (size_t j = 0; j < k; j++)
+    md->lambda_coarse[j] = NAN;
   return md;
 }
 
@@ -34,6 +53,8 @@ void fm_modes_free(fm_modes *md) {
   free(md->err_est);
   free(md->resid);
   free(md->orth);
+  free(md->vec_est);
+  free(md->lambda_coarse);
   free(md);
 }
 
@@ -44,45 +65,151 @@ static int subspace_size(int nmodes, int n) {
   return p < n ? p : n;
 }
 
+/* Smallest mesh worth a cascade level for p vectors. */
+static int cascade_min(int p) { return 4 * p > 64 ? 4 * p : 64; }
+
+typedef struct {
+  fm_solver_kind kind; /* kind used on the coarsest level */
+  int levels;          /* meshes solved, this one included */
+  int iters;           /* refinement sweeps on the finest level */
+  int converged;
+} solve_info;
+
+/* The p lowest pairs of s into x (n x p) and lam, the first k refined to
+ * opts->tol (est: their bounds).  lam_half (may be NULL): the first k
+ * eigenvalues of the N/2 mesh, NAN where not computed. */
+static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *opts,
+                         fm_solver_kind kind, int cascade, double *x, double *lam, double *est,
+                         double *vec_est, double *lam_half, solve_info *info, fm_error *err) {
+  fm_status st = FM_OK;
+  fm_system *c = NULL;
+  double *xc = NULL, *lc = NULL, *ec = NULL;
+  int nc = (s->nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
+  int use_coarse = cascade && nc >= cascade_min(p) && pc == p;
+  int want_half = lam_half && s->nel >= 2 && k <= 2 * nc;
+  if (use_coarse || want_half) {
+    c = fm_system_coarsen(s, err);
+    xc = fm_alloc((size_t)c->n * (size_t)pc * sizeof *xc);
+    lc = malloc((size_t)pc * sizeof *lc);
+    ec = malloc((size_t)pc * sizeof *ec);
+    if (!c || !xc || !lc || !ec) {
+      st = c ? fm_fail(err, FM_ESYS, "out of memory for the coarse mesh") : FM_ESYS;
+      goto done;
+    }
+    solve_info ci = {0};
+    int kc = k < pc ? k : pc;
+    st = solve_p(c, kc, pc, opts, kind, cascade, xc, lc, ec, NULL, NULL, &ci, err);
+    if (st)
+      goto done;
+    if (want_half)
+      for (int j = 0; j < kc; j++)
+        lam_half[j] = lc[j];
+    if (use_coarse) {
+      for (int j = 0; j < p; j++)
+        fm_interp_coarse(s, c, xc + (size_t)j * (size_t)c->n, x + (size_t)j * (size_t)s->n);
+      memcpy(lam, lc, (size_t)p * sizeof *lam);
+      info->levels = ci.levels + 1;
+      info->kind = ci.kind;
+    }
+  }
+  if (!use_coarse) {
+    if (kind == FM_SOLVER_SPARSE && 2 * p + 16 > s->n)
+      kind = FM_SOLVER_DENSE; /* too few DOFs for Lanczos */
+    if (kind == FM_SOLVER_DENSE && s->n > FM_DENSE_MAX_N) {
+      st = fm_fail(err, FM_EINPUT,
+                   "the dense solver is limited to %d DOFs (%d elements); use --solver sparse",
+                   FM_DENSE_MAX_N, FM_DENSE_MAX_N / 2);
+      goto done;
+    }
+    st = kind == FM_SOLVER_DENSE ? fm_dense_start(s, p, x, lam, err)
+                                 : fm_sparse_start(s, p, opts->lanczos_maxit, x, lam, err);
+    if (st)
+      goto done;
+    info->levels = 1;
+    info->kind = kind;
+  }
+  st = fm_refine(s, x, lam, p, k, opts, est, vec_est, &info->iters, &info->converged, err);
+done:
+  fm_system_free(c);
+  free(xc);
+  free(lc);
+  free(ec);
+  return st;
+}
+
+/* The Sturm check: the number of eigenvalues below a shift just above the top
+ * computed one must equal the number of modes returned. */
+static void sturm_check(const fm_system *s, fm_modes *md, double next) {
+  const int k = md->nmodes;
+  double lk = md->lambda[k - 1];
+  /* Just above lambda_k, clear of lambda_{k+1} (the next Ritz value is an
+   * upper bound of it): the count's precision is ~1e-8 relative at 10^6
+   * elements, the eigenvalues' ~1e-14. */
+  double rel = 1e-3;
+  if (next > lk)
+    rel = fmin(rel, 0.5 * (next - lk) / lk);
+  md->sturm_shift = lk * (1.0 + fmax(rel, 1e-7));
+  md->sturm_count = fm_sturm_count(s, md->sturm_shift);
+  if (md->sturm_count < 0) { /* exactly singular leading block: move the shift */
+    md->sturm_shift *= 1.0 + 1e-9;
+    md->sturm_count = fm_sturm_count(s, md->sturm_shift);
+  }
+  md->sturm_ok = md->sturm_count == k ? 1 : 0;
+  if (rel < 1e-7 || md->sturm_count < 0)
+    md->sturm_ok = -1; /* a cluster tighter than the count can resolve */
+}
+
+fm_status fm_modes_sturm(const fm_system *s, fm_modes *md, double next_ritz) {
+  sturm_check(s, md, next_ritz);
+  return FM_OK;
+}
+
 fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes **out,
                          fm_error *err) {
   *out = NULL;
-  if (opts->nmodes < 1 || opts->nmodes > s->n)
+  const int k = opts->nmodes;
+  if (k < 1 || k > s->n)
     return fm_fail(err, FM_EINPUT, "modes must be in 1..%d for %d elements (got %d)", s->n,
-                   s->nel, opts->nmodes);
+                   s->nel, k);
   fm_solver_kind kind = opts->solver;
   if (kind == FM_SOLVER_AUTO)
     kind = s->n <= FM_AUTO_DENSE_MAX_N ? FM_SOLVER_DENSE : FM_SOLVER_SPARSE;
-  int p = subspace_size(opts->nmodes, s->n);
-  if (kind == FM_SOLVER_SPARSE && 2 * p + 16 > s->n) /* too few DOFs for Lanczos */
-    kind = FM_SOLVER_DENSE;
-  if (kind == FM_SOLVER_DENSE && s->n > FM_DENSE_MAX_N)
-    return fm_fail(err, FM_EINPUT,
-                   "the dense solver is limited to %d DOFs (%d elements); use --solver sparse",
-                   FM_DENSE_MAX_N, FM_DENSE_MAX_N / 2);
-
+  int p = subspace_size(k, s->n);
   fm_status st = FM_OK;
-  double *x = malloc((size_t)s->n * (size_t)p * sizeof *x);
-  double *lam = malloc((size_t)p * sizeof *lam);
-  fm_modes *md = fm_modes_new(s->n, opts->nmodes);
-  if (!x || !lam || !md) {
+  double *x = fm_alloc((size_t)s->n * (size_t)p * sizeof *x);
+  double *lam = malloc((size_t)p * sizeof *lam), *est = malloc((size_t)p * sizeof *est);
+  fm_modes *md = fm_modes_new(s->n, k);
+  if (!x || !lam || !est || !md) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", p, s->n);
     goto done;
   }
-  st = kind == FM_SOLVER_DENSE ? fm_dense_start(s, p, x, lam, err)
-                               : fm_sparse_start(s, p, opts->lanczos_maxit, x, lam, err);
-  if (!st)
-    st = fm_refine(s, x, p, opts, md, err);
-  if (!st)
-    st = fm_modes_check(s, md, err);
-  if (!st) {
-    md->method = kind == FM_SOLVER_DENSE ? "dense-dsbgvx+subspace" : "sparse-arpack+subspace";
-    *out = md;
-    md = NULL;
+  solve_info info = {0};
+  st = solve_p(s, k, p, opts, kind, kind == FM_SOLVER_SPARSE, x, lam, est, md->vec_est,
+               md->lambda_coarse, &info, err);
+  if (st)
+    goto done;
+  md->nel_coarse = (s->nel + 1) / 2;
+  md->iterations = info.iters;
+  md->converged = info.converged;
+  md->levels = info.levels;
+  md->method = info.kind == FM_SOLVER_DENSE ? "dense-dsbgvx+subspace" : "sparse-arpack+subspace";
+  for (int j = 0; j < k; j++) {
+    md->lambda[j] = lam[j];
+    md->err_est[j] = est[j];
   }
+  double *keep = realloc(x, (size_t)s->n * (size_t)k * sizeof *x); /* the first k columns */
+  md->x = keep ? keep : x;
+  x = NULL;
+  st = fm_modes_check(s, md, err);
+  if (st)
+    goto done;
+  sturm_check(s, md, p > k ? lam[k] : INFINITY);
+  *out = md;
+  md = NULL;
 done:
   free(x);
   free(lam);
+  free(est);
   fm_modes_free(md);
   return st;
 }

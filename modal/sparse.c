@@ -23,10 +23,10 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
   const size_t un = (size_t)n, uncv = (size_t)ncv;
   a_int lworkl = ncv * (ncv + 8), iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 0;
   fm_status st = FM_OK;
-  double *resid = malloc(un * sizeof(double)), *v = malloc(un * uncv * sizeof(double));
-  double *workd = malloc(3 * un * sizeof(double));
+  double *resid = fm_alloc(un * sizeof(double)), *v = fm_alloc(un * uncv * sizeof(double));
+  double *workd = fm_alloc(3 * un * sizeof(double));
   double *workl = malloc((size_t)lworkl * sizeof(double));
-  double *work = malloc(un * sizeof(double)), *d = malloc(uncv * sizeof(double));
+  double *work = fm_alloc(un * sizeof(double)), *d = malloc(uncv * sizeof(double));
   a_int *select = calloc(uncv, sizeof(a_int));
   if (!resid || !v || !workd || !workl || !work || !d || !select) {
     st = fm_fail(err, FM_ESYS, "out of memory for Lanczos (%d vectors of %d)", (int)ncv, (int)n);
@@ -41,13 +41,13 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
              lworkl, &info);
     double *in = workd + ipntr[0] - 1, *out = workd + ipntr[1] - 1;
     if (ido == -1) { /* out = K^{-1} M in */
-      fm_band_mv(s->m, in, out);
+      fm_matrix_mv(s, FM_MASS, in, out);
       fm_flex_solve(s, out, work);
     } else if (ido == 1) { /* M in is already at ipntr[2] */
       memcpy(out, workd + ipntr[2] - 1, un * sizeof(double));
       fm_flex_solve(s, out, work);
     } else if (ido == 2) {
-      fm_band_mv(s->m, in, out);
+      fm_matrix_mv(s, FM_MASS, in, out);
     } else {
       break;
     }

@@ -95,7 +95,7 @@ START_TEST(flex_solve_inverts_assembled_k) {
   }
   memcpy(u, f, n * sizeof *u);
   fm_flex_solve(s, u, w);
-  fm_band_mv(s->k, u, ku);
+  fm_matrix_mv(s, FM_STIFFNESS, u, ku);
   double worst = 0.0;
   for (size_t i = 0; i < n; i++)
     worst = fmax(worst, fabs(ku[i] - f[i]));
@@ -103,7 +103,7 @@ START_TEST(flex_solve_inverts_assembled_k) {
   double un = 0.0;
   for (size_t i = 0; i < n; i++)
     un = fmax(un, fabs(u[i]));
-  double tol = 1e3 * 2.2e-16 * fm_band_norm1(s->k) * un;
+  double tol = 1e3 * 2.2e-16 * fm_matrix_norm1(s, FM_STIFFNESS) * un;
   ck_assert_msg(worst <= tol, "||K u - f||_inf = %g > %g", worst, tol);
   /* the energy form equals u^T K u from the band */
   double quadk = 0.0;
@@ -120,6 +120,15 @@ START_TEST(flex_solve_inverts_assembled_k) {
 }
 END_TEST
 
+/* Diagonal entry (i, i) of K or M from the band fill. */
+static double diag(const fm_system *s, fm_matrix which, int i) {
+  fm_band *b = fm_band_new(s->n, FM_KD);
+  fm_matrix_band(s, which, b->ab);
+  double d = *fm_band_at(b, i, i);
+  fm_band_free(b);
+  return d;
+}
+
 START_TEST(tip_terms_lumped) {
   fm_model m = fm_test_table1(1, 3);
   fm_model bare = m;
@@ -128,9 +137,9 @@ START_TEST(tip_terms_lumped) {
   fm_error e = {0};
   fm_system *s = fm_system_new(&m, &e), *b = fm_system_new(&bare, &e);
   int n = s->n;
-  double dm = *fm_band_at(s->m, n - 2, n - 2) - *fm_band_at(b->m, n - 2, n - 2);
-  double dj = *fm_band_at(s->m, n - 1, n - 1) - *fm_band_at(b->m, n - 1, n - 1);
-  double dk = *fm_band_at(s->k, n - 2, n - 2) - *fm_band_at(b->k, n - 2, n - 2);
+  double dm = diag(s, FM_MASS, n - 2) - diag(b, FM_MASS, n - 2);
+  double dj = diag(s, FM_MASS, n - 1) - diag(b, FM_MASS, n - 1);
+  double dk = diag(s, FM_STIFFNESS, n - 2) - diag(b, FM_STIFFNESS, n - 2);
   double kc = 3700.0 * 0.01 / (0.01 + 0.36); /* k D^2/(D^2+L^2), Eq. 6 */
   ck_assert_msg(fabs(dm - 0.01) < 1e-15, "tip mass added %.17g, want 0.01", dm);
   ck_assert_msg(fabs(dj - 3.537e-3) < 1e-15, "tip inertia added %.17g, want 3.537e-3", dj);
@@ -138,6 +147,36 @@ START_TEST(tip_terms_lumped) {
   ck_assert_msg(fabs(kc - 100.0) < 1e-12, "kc for Table 1 = %.17g, want 100 N/m", kc);
   fm_system_free(s);
   fm_system_free(b);
+}
+END_TEST
+
+/* The element-by-element products and norms equal those of the assembled band. */
+START_TEST(matrix_free_equals_band) {
+  fm_model m = fm_test_table1(1, 9);
+  fm_error e = {0};
+  fm_system *s = fm_system_new(&m, &e);
+  const fm_matrix which[2] = {FM_STIFFNESS, FM_MASS};
+  size_t n = (size_t)s->n;
+  double *x = malloc(n * sizeof *x), *y1 = malloc(n * sizeof *y1), *y2 = malloc(n * sizeof *y2);
+  for (size_t i = 0; i < n; i++)
+    x[i] = sin(1.0 + (double)i);
+  for (int w = 0; w < 2; w++) {
+    fm_band *b = fm_band_new(s->n, FM_KD);
+    fm_matrix_band(s, which[w], b->ab);
+    fm_band_mv(b, x, y1);
+    fm_matrix_mv(s, which[w], x, y2);
+    double scale = fm_band_norm1(b), nf = fm_matrix_norm1(s, which[w]);
+    for (size_t i = 0; i < n; i++)
+      ck_assert_msg(fabs(y1[i] - y2[i]) <= 1e-14 * scale, "%s row %zu: band %.17g, element-wise %.17g",
+                    w ? "M" : "K", i, y1[i], y2[i]);
+    ck_assert_msg(fabs(scale - nf) <= 1e-14 * scale, "%s norm: band %.17g, element-wise %.17g",
+                  w ? "M" : "K", scale, nf);
+    fm_band_free(b);
+  }
+  free(x);
+  free(y1);
+  free(y2);
+  fm_system_free(s);
 }
 END_TEST
 
@@ -150,6 +189,7 @@ static Suite *suite(void) {
   tcase_add_test(t, flex_solve_cantilever_tip_load);
   tcase_add_test(t, flex_solve_inverts_assembled_k);
   tcase_add_test(t, tip_terms_lumped);
+  tcase_add_test(t, matrix_free_equals_band);
   suite_add_tcase(s, t);
   return s;
 }
