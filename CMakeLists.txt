@@ -28,17 +28,19 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 include(GNUInstallDirs)
 
 set(FM_HEADERS
   fem/fm_base.h fem/fm_model.h fem/fm_fem.h
-  modal/fm_analytic.h modal/fm_modal.h modal/fm_run.h
+  modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h
   io/fm_io.h)
 
 add_library(flexmodal
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c fem/products.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/run.c
+  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/shift.c modal/slice.c modal/run.c
   io/deck.c io/write.c io/atomic.c)
 target_include_directories(flexmodal PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
@@ -47,7 +49,8 @@ target_include_directories(flexmodal PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
-  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK)
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK ${CHOLMOD_LIBRARY})
+target_include_directories(flexmodal PRIVATE ${CHOLMOD_INCLUDE_DIR})
 set_target_properties(flexmodal PROPERTIES
   PUBLIC_HEADER "${FM_HEADERS}" VERSION ${PROJECT_VERSION} SOVERSION 0)
 

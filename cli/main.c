@@ -1,7 +1,9 @@
 /* main.c -- `flexmodal COMMAND ...`: dispatch, --help, --version. */
 #include "fm_cli.h"
 
+#include <cblas.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void usage(FILE *f) {
@@ -23,6 +25,11 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+  /* The solver's BLAS work is tall-skinny and memory-bound: threads only
+   * spin (measured: 10^6 elements, 10 modes, 2.2 s with two threads, 1.8 s
+   * with one).  OPENBLAS_NUM_THREADS, when set, wins. */
+  if (!getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS"))
+    openblas_set_num_threads(1);
   if (argc < 2) {
     usage(stderr);
     return FM_EINPUT;

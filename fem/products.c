@@ -63,11 +63,19 @@ static inline void row_of(const fm_system *s, fm_matrix which, int r, elem_cache
 void fm_matrix_rows(const fm_system *s, fm_matrix which, const double *x, int ldx, int p, int r0,
                     int r1, double *y, int ldy) {
   elem_cache left = {.e = -1}, right = {.e = -1};
+  const double *prop = which == FM_STIFFNESS ? s->ei : s->rho;
+  double c[2][6]; /* the node's two rows, kept while the elements repeat */
+  int have = 0;
   for (int r = r0; r < r1;) {
-    double c[2][6]; /* the node's two rows */
     int node = r / 2 + 1, base = 2 * node - 4; /* first DOF of node-1 */
-    row_of(s, which, 2 * node - 2, &left, &right, c[0]);
-    row_of(s, which, 2 * node - 1, &left, &right, c[1]);
+    int same = have && node > 2 && node < s->nel && s->h[node - 1] == s->h[node - 2] &&
+               prop[node - 1] == prop[node - 2] && s->h[node] == s->h[node - 1] &&
+               prop[node] == prop[node - 1];
+    if (!same) {
+      row_of(s, which, 2 * node - 2, &left, &right, c[0]);
+      row_of(s, which, 2 * node - 1, &left, &right, c[1]);
+      have = node > 1 && node < s->nel;
+    }
     int j0 = base < 0 ? 2 : 0, j1 = base + 6 > s->n ? 4 : 6;
     int row0 = 2 * node - 2, d0 = r0 > row0 ? r0 - row0 : 0, d1 = r1 - row0 < 2 ? r1 - row0 : 2;
     for (int q = 0; q < p; q++) {
@@ -104,7 +112,7 @@ double fm_matrix_norm1(const fm_system *s, fm_matrix which) {
     row_of(s, which, r, &left, &right, c);
     for (int j = 0; j < 6; j++)
       sum += fabs(c[j]);
-    best = fmax(best, sum);
+    best = sum > best ? sum : best;
   }
   return best;
 }

@@ -122,6 +122,7 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
     cJSON_AddNumberToObject(o, "analytic_bL", r->an_bl[j]);
     cJSON_AddNumberToObject(o, "lambda", r->modes->lambda[j]);
     cJSON_AddNumberToObject(o, "err_est", r->modes->err_est[j]);
+    cJSON_AddNumberToObject(o, "vec_err_est", r->modes->vec_est[j]);
     cJSON_AddNumberToObject(o, "scaled_residual", r->modes->resid[j]);
     cJSON_AddNumberToObject(o, "m_orth_err", r->modes->orth[j]);
     cJSON_AddItemToArray(modes, o);

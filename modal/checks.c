@@ -30,8 +30,9 @@ fm_status fm_modes_check(const fm_system *s, fm_modes *md, fm_error *err) {
     fm_matrix_mv(s, FM_STIFFNESS, x, kx);
     fm_matrix_mv(s, FM_MASS, x, mx);
     for (size_t i = 0; i < n; i++) {
-      rn = fmax(rn, fabs(kx[i] - l * mx[i]));
-      xn = fmax(xn, fabs(x[i]));
+      double ri = fabs(kx[i] - l * mx[i]), xi = fabs(x[i]);
+      rn = ri > rn ? ri : rn;
+      xn = xi > xn ? xi : xn;
     }
     md->resid[j] = rn / ((knorm + fabs(l) * mnorm) * xn * (double)n * DBL_EPSILON);
   }

@@ -56,7 +56,14 @@ typedef struct {
   double sturm_shift; /* shift of the Sturm check, just above lambda[nmodes-1] */
   long sturm_count; /* eigenvalues of (K, M) below sturm_shift (-1: undetermined) */
   int sturm_ok;     /* 1: count == nmodes; 0: a mode was missed; -1: inconclusive */
+  double sturm_next; /* an upper bound of lambda[nmodes] when known, else INFINITY */
+  int windows;      /* spectrum-slicing windows above the cascade's modes (0: none) */
 } fm_modes;
+
+/* Modes per spectrum-slicing window; more modes than FM_SLICE_MIN are
+ * computed by slicing (modal/slice.c). */
+#define FM_SLICE 100
+#define FM_SLICE_MIN 150
 
 /* Solve for the lowest opts->nmodes modes.  On success *out owns the modes
  * (fm_modes_free).  FM_ESYS out of memory, FM_ENUM a solver failure (err says
@@ -70,6 +77,12 @@ void fm_modes_free(fm_modes *md);
 fm_modes *fm_modes_new(int n, int nmodes);
 /* p lowest modes by dsbgvx into x (n x p) and lambda. */
 fm_status fm_dense_start(const fm_system *s, int p, double *x, double *lambda, fm_error *err);
+struct fm_shift;
+/* The p eigenpairs nearest sigma (ascending) by ARPACK shift-invert Lanczos on
+ * (K - sigma M)^{-1} M: shift NULL means sigma = 0 with fm_flex_solve, else
+ * the factored shift of fm_shift.h.  maxiter caps the restarts. */
+fm_status fm_lanczos(const fm_system *s, struct fm_shift *shift, int p, int maxiter, double *x,
+                     double *lambda, fm_error *err);
 /* p lowest modes by ARPACK shift-invert Lanczos on K^{-1} M (fm_flex_solve). */
 fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
                           fm_error *err);
@@ -77,13 +90,18 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
  * eigenvalue estimates, ascending) until the first k meet opts->tol.  On
  * return x holds the Ritz vectors, lam[0..k) = 1/rho (the flexibility
  * quotients), est[0..k) their relative error bounds and vec_est[0..k) (may be
- * NULL) the bounds on the vectors' angles. */
+ * NULL) the bounds on the vectors' angles.  zwork: n x p doubles of workspace,
+ * or NULL to allocate it. */
 fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
-                    const fm_solve_opts *opts, double *est, double *vec_est, int *iters,
-                    int *converged, fm_error *err);
+                    const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
+                    int *iters, int *converged, fm_error *err);
 /* Largest accepted bound on sin(angle) between a returned vector and its
  * eigenvector (||r||_M / gap). */
 #define FM_VECTOR_TOL 1e-9
+/* Fill modes b..nmodes-1 of md (md->x holds n x nmodes) by spectrum slicing
+ * above lo, given modes 0..b-1 are those below lo (verified by a count). */
+fm_status fm_slice_extend(const fm_system *s, const fm_solve_opts *opts, fm_modes *md, int b,
+                          double lo, fm_error *err);
 /* Relative round-off floor of a refined eigenvalue on n DOFs. */
 double fm_roundoff_floor(int n);
 /* Run the Sturm check on md (next_ritz: an upper bound of the next eigenvalue,

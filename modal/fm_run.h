@@ -43,7 +43,7 @@ void fm_modal_result_free(fm_modal_result *r);
 
 /* Scaled residual above which a mode is reported as not trustworthy. */
 #define FM_RESID_MAX 100.0
-/* M-orthonormality error above which the modes are reported. */
-#define FM_ORTH_MAX 1e-10
+/* A mode fails when its scaled residual, or its M-orthonormality error over
+ * n eps, exceeds FM_RESID_MAX (LAPACK's test-suite convention). */
 
 #endif

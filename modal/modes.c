@@ -75,30 +75,48 @@ typedef struct {
   int converged;
 } solve_info;
 
+/* Workspace (in doubles) that solve_p needs beyond x for a mesh of nel
+ * elements and p vectors: the refinement's Z on this mesh, or the coarse
+ * mesh's x and its own workspace, whichever is larger (they are used one
+ * after the other).  One allocation serves the whole cascade. */
+static size_t work_size(int nel, int p, int cascade, int top) {
+  size_t here = 2 * (size_t)nel * (size_t)p;
+  int nc = (nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
+  int use_coarse = cascade && nc >= cascade_min(p) && pc == p;
+  if (use_coarse || (top && nel >= 2)) {
+    size_t below = 2 * (size_t)nc * (size_t)pc + work_size(nc, pc, cascade, 0);
+    here = here > below ? here : below;
+  }
+  return here;
+}
+
 /* The p lowest pairs of s into x (n x p) and lam, the first k refined to
  * opts->tol (est: their bounds).  lam_half (may be NULL): the first k
- * eigenvalues of the N/2 mesh, NAN where not computed. */
+ * eigenvalues of the N/2 mesh, NAN where not computed.  work: work_size()
+ * doubles. */
 static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *opts,
                          fm_solver_kind kind, int cascade, double *x, double *lam, double *est,
-                         double *vec_est, double *lam_half, solve_info *info, fm_error *err) {
+                         double *vec_est, double *lam_half, double *work, solve_info *info,
+                         fm_error *err) {
   fm_status st = FM_OK;
   fm_system *c = NULL;
-  double *xc = NULL, *lc = NULL, *ec = NULL;
+  double *lc = NULL, *ec = NULL;
   int nc = (s->nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
   int use_coarse = cascade && nc >= cascade_min(p) && pc == p;
   int want_half = lam_half && s->nel >= 2 && k <= 2 * nc;
   if (use_coarse || want_half) {
     c = fm_system_coarsen(s, err);
-    xc = fm_alloc((size_t)c->n * (size_t)pc * sizeof *xc);
     lc = malloc((size_t)pc * sizeof *lc);
     ec = malloc((size_t)pc * sizeof *ec);
-    if (!c || !xc || !lc || !ec) {
+    if (!c || !lc || !ec) {
       st = c ? fm_fail(err, FM_ESYS, "out of memory for the coarse mesh") : FM_ESYS;
       goto done;
     }
+    double *xc = work; /* the coarse x, then the coarse workspace */
     solve_info ci = {0};
     int kc = k < pc ? k : pc;
-    st = solve_p(c, kc, pc, opts, kind, cascade, xc, lc, ec, NULL, NULL, &ci, err);
+    st = solve_p(c, kc, pc, opts, kind, cascade, xc, lc, ec, NULL, NULL,
+                 xc + (size_t)c->n * (size_t)pc, &ci, err);
     if (st)
       goto done;
     if (want_half)
@@ -128,10 +146,10 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
     info->levels = 1;
     info->kind = kind;
   }
-  st = fm_refine(s, x, lam, p, k, opts, est, vec_est, &info->iters, &info->converged, err);
+  st = fm_refine(s, x, lam, p, k, opts, est, vec_est, work, &info->iters, &info->converged,
+                 err);
 done:
   fm_system_free(c);
-  free(xc);
   free(lc);
   free(ec);
   return st;
@@ -174,18 +192,26 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   fm_solver_kind kind = opts->solver;
   if (kind == FM_SOLVER_AUTO)
     kind = s->n <= FM_AUTO_DENSE_MAX_N ? FM_SOLVER_DENSE : FM_SOLVER_SPARSE;
-  int p = subspace_size(k, s->n);
+  /* Many modes: the cascade gives the lowest FM_SLICE, slicing the rest. */
+  const int sliced = kind == FM_SOLVER_SPARSE && k > FM_SLICE_MIN && k < s->n - FM_SLICE;
+  const int k0 = sliced ? FM_SLICE : k;
+  int p = subspace_size(k0, s->n);
   fm_status st = FM_OK;
-  double *x = fm_alloc((size_t)s->n * (size_t)p * sizeof *x);
+  const size_t n = (size_t)s->n;
+  double *x = fm_alloc(n * (size_t)p * sizeof *x);
   double *lam = malloc((size_t)p * sizeof *lam), *est = malloc((size_t)p * sizeof *est);
+  double *vest = malloc((size_t)p * sizeof *vest);
+  double *work = fm_alloc(work_size(s->nel, p, kind == FM_SOLVER_SPARSE, 1) * sizeof *work);
   fm_modes *md = fm_modes_new(s->n, k);
-  if (!x || !lam || !est || !md) {
+  if (!x || !lam || !est || !vest || !work || !md) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", p, s->n);
     goto done;
   }
   solve_info info = {0};
-  st = solve_p(s, k, p, opts, kind, kind == FM_SOLVER_SPARSE, x, lam, est, md->vec_est,
-               md->lambda_coarse, &info, err);
+  st = solve_p(s, k0, p, opts, kind, kind == FM_SOLVER_SPARSE, x, lam, est, vest,
+               md->lambda_coarse, work, &info, err);
+  free(work);
+  work = NULL;
   if (st)
     goto done;
   md->nel_coarse = (s->nel + 1) / 2;
@@ -193,23 +219,53 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   md->converged = info.converged;
   md->levels = info.levels;
   md->method = info.kind == FM_SOLVER_DENSE ? "dense-dsbgvx+subspace" : "sparse-arpack+subspace";
-  for (int j = 0; j < k; j++) {
+  md->sturm_next = p > k0 ? lam[k0] : INFINITY;
+  for (int j = 0; j < k0; j++) {
     md->lambda[j] = lam[j];
     md->err_est[j] = est[j];
+    md->vec_est[j] = vest[j];
   }
-  double *keep = realloc(x, (size_t)s->n * (size_t)k * sizeof *x); /* the first k columns */
-  md->x = keep ? keep : x;
-  x = NULL;
+  if (!sliced) {
+    double *keep = realloc(x, n * (size_t)k * sizeof *x); /* the first k columns */
+    md->x = keep ? keep : x;
+    x = NULL;
+  } else {
+    md->x = fm_alloc(n * (size_t)k * sizeof *md->x);
+    if (!md->x) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", k, s->n);
+      goto done;
+    }
+    memcpy(md->x, x, n * (size_t)k0 * sizeof *x);
+    free(x);
+    x = NULL;
+    /* The windows start between mode k0 and the next Ritz value, which the
+     * count must confirm. */
+    double lo = 0.5 * (lam[k0 - 1] + (p > k0 ? lam[k0] : 1.01 * lam[k0 - 1]));
+    long below = fm_sturm_count(s, lo);
+    if (below != k0) {
+      st = fm_fail(err, FM_ENUM,
+                   "Sturm check: %ld eigenvalues below %.6g, %d computed: a mode was missed", below,
+                   lo, k0);
+      goto done;
+    }
+    md->sturm_next = INFINITY;
+    st = fm_slice_extend(s, opts, md, k0, lo, err);
+    if (st)
+      goto done;
+    md->method = "sparse-arpack+subspace+slicing";
+  }
   st = fm_modes_check(s, md, err);
   if (st)
     goto done;
-  sturm_check(s, md, p > k ? lam[k] : INFINITY);
+  sturm_check(s, md, md->sturm_next);
   *out = md;
   md = NULL;
 done:
   free(x);
+  free(work);
   free(lam);
   free(est);
+  free(vest);
   fm_modes_free(md);
   return st;
 }

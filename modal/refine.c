@@ -81,16 +81,18 @@ static void test_column(const fm_system *s, const double *xj, double *zj, const 
 double fm_roundoff_floor(int n) { return DBL_EPSILON * (16.0 + sqrt((double)n) / 64.0); }
 
 fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
-                    const fm_solve_opts *opts, double *est, double *vec_est, int *iters,
-                    int *converged, fm_error *err) {
+                    const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
+                    int *iters, int *converged, fm_error *err) {
   const size_t n = (size_t)s->n, np = n * (size_t)p;
   fm_status st = FM_OK;
-  double *z = fm_alloc(np * sizeof *z), *tmp = fm_alloc(4 * n * sizeof *tmp);
+  double *zown = zwork ? NULL : fm_alloc(np * sizeof *zown), *z = zwork ? zwork : zown;
+  double *tmp = fm_alloc(4 * n * sizeof *tmp);
   double *kr = malloc((size_t)p * (size_t)p * sizeof *kr);
   double *mr = malloc((size_t)p * (size_t)p * sizeof *mr);
   double *w = malloc((size_t)ROWBLOCK * (size_t)p * sizeof *w);
   double *nu = malloc((size_t)p * sizeof *nu), *ang = malloc((size_t)p * sizeof *ang);
-  if (!z || !tmp || !kr || !mr || !w || !nu || !ang) {
+  double *nu_scale = malloc((size_t)p * sizeof *nu_scale);
+  if (!z || !tmp || !kr || !mr || !w || !nu || !ang || !nu_scale) {
     st = fm_fail(err, FM_ESYS, "out of memory refining %d modes of %zu DOFs", p, n);
     goto done;
   }
@@ -111,17 +113,30 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       worst_ang = fmax(worst_ang, ang[j]);
     }
     *iters = it;
-    if (worst <= fmax(opts->tol, floor_) && worst_ang <= FM_VECTOR_TOL) {
-      *converged = 1;
+    /* Converged: every eigenvalue bound at the tolerance (or the round-off
+     * floor).  Keep sweeping while the vectors still improve: their angle
+     * bound must reach FM_VECTOR_TOL or stop halving (its floor grows like
+     * eps (bL)^4 for high modes, the statics solve's cancellation). */
+    *converged = worst <= fmax(opts->tol, floor_);
+    if (*converged && worst_ang <= FM_VECTOR_TOL)
       break;
-    }
-    stall = worst_ang < 0.5 * best ? 0 : stall + 1; /* at the round-off floor */
+    stall = worst_ang < 0.5 * best ? 0 : stall + 1;
     best = fmin(best, worst_ang);
-    if (stall >= 3 || it >= opts->maxit)
+    if (stall >= 2 || it >= opts->maxit)
       break;
     for (int j = k; j < p; j++) /* the guard columns, for Rayleigh-Ritz */
       test_column(s, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL);
     grams(s, x, z, p, kr, mr, w);
+    /* Scale the columns of Z to unit M-norm: ||z_j||_M ~ 1/lambda_j spans the
+     * subspace's spectrum, and an unscaled Mr (spread squared) would spoil
+     * dsygv's Cholesky step for any but a narrow block. */
+    for (int j = 0; j < p; j++)
+      nu_scale[j] = mr[j + j * p] > 0.0 ? 1.0 / sqrt(mr[j + j * p]) : 1.0;
+    for (int j = 0; j < p; j++)
+      for (int i = 0; i < p; i++) {
+        kr[i + j * p] *= nu_scale[i] * nu_scale[j];
+        mr[i + j * p] *= nu_scale[i] * nu_scale[j];
+      }
     lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'U', p, kr, p, mr, p, lam);
     if (info != 0) {
       st = fm_fail(err, FM_ENUM,
@@ -130,6 +145,9 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
                    (int)info);
       goto done;
     }
+    for (int j = 0; j < p; j++) /* C <- D C */
+      for (int i = 0; i < p; i++)
+        kr[i + j * p] *= nu_scale[i];
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, p, p, 1.0, z, (int)n, kr, p,
                 0.0, x, (int)n); /* X = Z C */
   }
@@ -140,12 +158,13 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       vec_est[j] = ang[j];
   }
 done:
-  free(z);
+  free(zown);
   free(tmp);
   free(kr);
   free(mr);
   free(w);
   free(nu);
   free(ang);
+  free(nu_scale);
   return st;
 }

@@ -1,6 +1,7 @@
 /* run.c -- fm_run_modal: the whole modal analysis of one model (fm_run.h). */
 #include "fm_run.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -92,10 +93,11 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
       warn(r, "mode %d: scaled residual %.3g exceeds %g", j + 1, r->modes->resid[j],
            FM_RESID_MAX);
     }
-    if (!(r->modes->orth[j] <= FM_ORTH_MAX)) {
+    double orth_max = FM_RESID_MAX * (double)r->sys->n * DBL_EPSILON;
+    if (!(r->modes->orth[j] <= orth_max)) {
       r->checks_ok = 0;
-      warn(r, "mode %d: M-orthonormality error %.3g exceeds %g", j + 1, r->modes->orth[j],
-           FM_ORTH_MAX);
+      warn(r, "mode %d: M-orthonormality error %.3g exceeds %.3g (%g n eps)", j + 1,
+           r->modes->orth[j], orth_max, FM_RESID_MAX);
     }
   }
   r->tol_ok = r->max_rel_diff <= m->tol;

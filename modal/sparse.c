@@ -1,20 +1,22 @@
 /*
- * sparse.c -- starting modes from ARPACK-ng: implicitly restarted Lanczos in
- * shift-invert mode (mode 3, sigma = 0, B = M) on OP = K^{-1} M, with K^{-1}
- * applied by the statics solve fm_flex_solve.  O(N) per operator application
- * and no factorization, so nothing here loses the eps * cond(K) that a
- * Cholesky or LU of K would; fm_refine then polishes the subspace.
+ * sparse.c -- ARPACK-ng: implicitly restarted Lanczos in shift-invert mode
+ * (mode 3, B = M) on OP = (K - sigma M)^{-1} M.  At sigma = 0 the inverse is
+ * the statics solve fm_flex_solve: O(N) per application and no
+ * factorization, so nothing loses the eps * cond(K) that a Cholesky or LU of K
+ * would (fm_refine then polishes the subspace).  Away from zero the inverse
+ * is a CHOLMOD LDL^T of K - sigma M (fm_shift.h).
  */
 #include "fm_modal.h"
+#include "fm_shift.h"
 
 #include <arpack/arpack.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
-                          fm_error *err) {
+fm_status fm_lanczos(const fm_system *s, fm_shift *shift, int p, int maxiter, double *x,
+                     double *lambda, fm_error *err) {
   const a_int n = s->n, nev = p;
+  const double sigma = shift ? fm_shift_sigma(shift) : 0.0;
   a_int ncv = 2 * nev + 1 > nev + 16 ? 2 * nev + 1 : nev + 16;
   if (ncv > n)
     ncv = n;
@@ -40,12 +42,17 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
     dsaupd_c(&ido, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr, workd, workl,
              lworkl, &info);
     double *in = workd + ipntr[0] - 1, *out = workd + ipntr[1] - 1;
-    if (ido == -1) { /* out = K^{-1} M in */
-      fm_matrix_mv(s, FM_MASS, in, out);
-      fm_flex_solve(s, out, work);
-    } else if (ido == 1) { /* M in is already at ipntr[2] */
-      memcpy(out, workd + ipntr[2] - 1, un * sizeof(double));
-      fm_flex_solve(s, out, work);
+    if (ido == -1 || ido == 1) { /* out = (K - sigma M)^{-1} M in */
+      if (ido == -1)
+        fm_matrix_mv(s, FM_MASS, in, out);
+      else /* M in is already at ipntr[2] */
+        memcpy(out, workd + ipntr[2] - 1, un * sizeof(double));
+      if (!shift)
+        fm_flex_solve(s, out, work);
+      else if (fm_shift_solve(shift, out) != 0) {
+        st = fm_fail(err, FM_ENUM, "solve with K - sigma M failed (sigma = %g)", sigma);
+        goto done;
+      }
     } else if (ido == 2) {
       fm_matrix_mv(s, FM_MASS, in, out);
     } else {
@@ -62,8 +69,7 @@ fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, dou
     st = fm_fail(err, FM_ENUM, "Lanczos (ARPACK dsaupd) failed with info %d", (int)info);
     goto done;
   }
-  if (getenv("FM_DEBUG")) fprintf(stderr, "arpack: nconv %d iter %d numop %d numopb %d numreo %d ncv %d\n", (int)iparam[4], (int)iparam[2], (int)iparam[8], (int)iparam[9], (int)iparam[10], (int)ncv);
-  dseupd_c(1, "A", select, d, v, n, 0.0, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam,
+  dseupd_c(1, "A", select, d, v, n, sigma, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam,
            ipntr, workd, workl, lworkl, &info);
   if (info != 0) {
     st = fm_fail(err, FM_ENUM, "Lanczos (ARPACK dseupd) failed with info %d", (int)info);
@@ -95,4 +101,9 @@ done:
   free(d);
   free(select);
   return st;
+}
+
+fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
+                          fm_error *err) {
+  return fm_lanczos(s, NULL, p, maxiter, x, lambda, err);
 }

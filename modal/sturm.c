@@ -91,8 +91,9 @@ static int eliminate(dd f[16], dd out[4]) {
     if (d.hi == 0.0)
       return -1;
     neg += d.hi < 0.0;
+    dd inv = dd_div(D(1.0), d);
     for (int i = p + 1; i < 4; i++) {
-      dd l = dd_div(f[4 * i + p], d);
+      dd l = dd_mul(f[4 * i + p], inv);
       for (int j = p + 1; j <= i; j++) {
         f[4 * i + j] = dd_sub(f[4 * i + j], dd_mul(l, f[4 * j + p]));
         f[4 * j + i] = f[4 * i + j];
