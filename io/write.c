@@ -2,6 +2,7 @@
 #include "fm_io.h"
 
 #include <cjson/cJSON.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,16 +28,22 @@ static char *render_text(const fm_modal_result *r, const fm_deck *d) {
   else
     fprintf(f, "cables   none\n");
   fprintf(f, "Eq. 39   Mp = %.4g, Gamma_p = %.4g, K = %.4g\n", r->mp_nd, r->gamma_p, r->k_nd);
-  fprintf(f, "mesh     %ld Hermite elements, %d DOFs; solver %s, %d iteration%s\n\n",
-          m->elements, r->sys->n, r->modes->method, r->modes->iterations,
-          r->modes->iterations == 1 ? "" : "s");
+  const fm_modes *md = r->modes;
+  fprintf(f, "mesh     %ld Hermite elements, %d DOFs; solver %s (%d mesh level%s", m->elements,
+          r->sys->n, md->method, md->levels, md->levels == 1 ? "" : "s");
+  if (md->windows)
+    fprintf(f, ", %d slicing window%s", md->windows, md->windows == 1 ? "" : "s");
+  fprintf(f, ")\n\n");
   fprintf(f, "%4s  %16s  %16s  %10s  %10s  %8s\n", "mode", "FE [Hz]", "analytic [Hz]",
-          "rel. diff", "solver err", "residual");
+          "rel. diff", "est. error", "residual");
   for (int j = 0; j < r->nmodes; j++)
-    fprintf(f, "%4d  %16.10g  %16.10g  %10.2e  %10.1e  %8.2f\n", j + 1, r->fe_hz[j],
-            r->an_hz[j], r->rel_diff[j], r->modes->err_est[j], r->modes->resid[j]);
+    fprintf(f, "%4d  %16.10g  %16.10g  %10.2e  %10.1e  %8.2g\n", j + 1, r->fe_hz[j],
+            r->an_hz[j], r->rel_diff[j], r->err_total[j], md->resid[j]);
   fprintf(f, "\nFE and analytic agree to %.2e (tolerance %.2e): %s\n", r->max_rel_diff, m->tol,
           r->tol_ok ? "OK" : "FAILED");
+  fprintf(f, "Sturm check: %ld eigenvalues below %.6g rad^2/s^2 (just above mode %d): %s\n",
+          md->sturm_count, md->sturm_shift, md->nmodes,
+          md->sturm_ok == 1 ? "none missed" : md->sturm_ok == 0 ? "MODES MISSED" : "inconclusive");
   for (int i = 0; i < r->nwarn; i++)
     fprintf(f, "warning: %s\n", r->warn[i]);
   if (fclose(f) != 0) {
@@ -52,16 +59,24 @@ static char *render_csv(const fm_modal_result *r) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  fprintf(f, "mode,fe_hz,analytic_hz,rel_diff,analytic_bL,err_est,scaled_residual,m_orth_err\n");
+  fprintf(f, "mode,fe_hz,analytic_hz,rel_diff,analytic_bL,err_total,err_disc,err_solver,"
+             "vec_err_est,scaled_residual,m_orth_err\n");
   for (int j = 0; j < r->nmodes; j++)
-    fprintf(f, "%d,%.17g,%.17g,%.6e,%.17g,%.3e,%.4g,%.3e\n", j + 1, r->fe_hz[j], r->an_hz[j],
-            r->rel_diff[j], r->an_bl[j], r->modes->err_est[j], r->modes->resid[j],
-            r->modes->orth[j]);
+    fprintf(f, "%d,%.17g,%.17g,%.6e,%.17g,%.3e,%.3e,%.3e,%.3e,%.4g,%.3e\n", j + 1, r->fe_hz[j],
+            r->an_hz[j], r->rel_diff[j], r->an_bl[j], r->err_total[j], r->err_disc[j],
+            r->err_solver[j], r->modes->vec_est[j], r->modes->resid[j], r->modes->orth[j]);
   if (fclose(f) != 0) {
     free(buf);
     return NULL;
   }
   return buf;
+}
+
+static void add_num_or_null(cJSON *o, const char *key, double v) {
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, key, v);
+  else
+    cJSON_AddNullToObject(o, key);
 }
 
 static cJSON *model_json(const fm_modal_result *r, const fm_deck *d) {
@@ -112,6 +127,16 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   cJSON_AddStringToObject(sv, "method", r->modes->method);
   cJSON_AddNumberToObject(sv, "iterations", r->modes->iterations);
   cJSON_AddBoolToObject(sv, "converged", r->modes->converged);
+  cJSON_AddNumberToObject(sv, "mesh_levels", r->modes->levels);
+  cJSON_AddNumberToObject(sv, "slicing_windows", r->modes->windows);
+  cJSON_AddNumberToObject(sv, "coarse_elements", r->modes->nel_coarse);
+  cJSON *sturm = cJSON_AddObjectToObject(root, "sturm");
+  cJSON_AddNumberToObject(sturm, "shift", r->modes->sturm_shift);
+  cJSON_AddNumberToObject(sturm, "count", (double)r->modes->sturm_count);
+  cJSON_AddNumberToObject(sturm, "expected", r->nmodes);
+  cJSON_AddStringToObject(sturm, "result", r->modes->sturm_ok == 1   ? "ok"
+                                           : r->modes->sturm_ok == 0 ? "modes_missed"
+                                                                     : "inconclusive");
   cJSON *modes = cJSON_AddArrayToObject(root, "modes");
   for (int j = 0; j < r->nmodes; j++) {
     cJSON *o = cJSON_CreateObject();
@@ -121,7 +146,10 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
     cJSON_AddNumberToObject(o, "rel_diff", r->rel_diff[j]);
     cJSON_AddNumberToObject(o, "analytic_bL", r->an_bl[j]);
     cJSON_AddNumberToObject(o, "lambda", r->modes->lambda[j]);
-    cJSON_AddNumberToObject(o, "err_est", r->modes->err_est[j]);
+    cJSON_AddNumberToObject(o, "err_est", r->err_total[j]);
+    add_num_or_null(o, "err_disc", r->err_disc[j]);
+    cJSON_AddNumberToObject(o, "err_solver", r->err_solver[j]);
+    add_num_or_null(o, "fe_hz_half", r->fe_hz_half[j]);
     cJSON_AddNumberToObject(o, "vec_err_est", r->modes->vec_est[j]);
     cJSON_AddNumberToObject(o, "scaled_residual", r->modes->resid[j]);
     cJSON_AddNumberToObject(o, "m_orth_err", r->modes->orth[j]);
@@ -132,6 +160,7 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   cJSON_AddNumberToObject(ck, "tolerance", r->model.tol);
   cJSON_AddBoolToObject(ck, "tolerance_ok", r->tol_ok);
   cJSON_AddBoolToObject(ck, "solver_ok", r->checks_ok);
+  cJSON_AddBoolToObject(ck, "refinement_useless", r->refine_useless);
   cJSON *tm = cJSON_AddObjectToObject(root, "timing_s");
   cJSON_AddNumberToObject(tm, "assemble", r->t_assemble);
   cJSON_AddNumberToObject(tm, "solve", r->t_solve);

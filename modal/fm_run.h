@@ -24,12 +24,20 @@ typedef struct {
   double *an_hz;       /* analytic (determinant) frequencies, Hz [nmodes] */
   double *an_bl;       /* analytic roots bL [nmodes] */
   double *rel_diff;    /* (fe - analytic) / analytic [nmodes] */
+  double *fe_hz_half;  /* FE frequencies on the mesh of ceil(N/2) elements (NAN: none) */
+  double *err_disc;    /* Richardson estimate of |fe - exact| / exact from the N/2 mesh,
+                          O(h^4), with Roache's factor 1.25:
+                          1.25 |f_N - f_N/2| / ((N/N_c)^4 - 1) / f_N (NAN: none) */
+  double *err_solver;  /* the solver's bound on |fe - FE model's exact| / fe (round-off,
+                          iteration) */
+  double *err_total;   /* err_disc + err_solver: the estimate of |fe - exact| / exact */
   fm_system *sys;      /* the FE system (owned) */
   fm_modes *modes;     /* the FE modes (owned) */
   double t_assemble, t_solve, t_analytic; /* wall time, s */
   double max_rel_diff; /* max |rel_diff| */
   int tol_ok;          /* max_rel_diff <= model.tol */
-  int checks_ok;       /* solver converged and residual/orthogonality checks hold */
+  int checks_ok;       /* solver converged, residual/orthogonality and Sturm checks hold */
+  int refine_useless;  /* discretization below round-off for every mode */
   int nwarn;
   char warn[FM_MAX_WARN][256]; /* problems the numbers carry, for stderr and JSON */
 } fm_modal_result;

@@ -78,7 +78,7 @@ static void test_column(const fm_system *s, const double *xj, double *zj, const 
   ang[j] = fmin(1.0, rn / gap); /* sin of the angle to the eigenvector (Davis-Kahan) */
 }
 
-double fm_roundoff_floor(int n) { return DBL_EPSILON * (16.0 + sqrt((double)n) / 64.0); }
+double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) / 32.0); }
 
 fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
                     const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
@@ -98,7 +98,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
   }
   /* Round-off floor of the flexibility quotient: its dot products and the
    * compensated statics solve.  Calibrated against the determinant (largest
-   * error seen from N = 10^2 to 10^6: 26 eps); the bound is not meaningful
+   * error seen from N = 10^2 to 10^6: 49 eps, at 10^6); the bound is not meaningful
    * below it, so no estimate claims less. */
   const double floor_ = fm_roundoff_floor(s->n);
   *converged = 0;

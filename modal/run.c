@@ -31,6 +31,10 @@ void fm_modal_result_free(fm_modal_result *r) {
   free(r->an_hz);
   free(r->an_bl);
   free(r->rel_diff);
+  free(r->fe_hz_half);
+  free(r->err_disc);
+  free(r->err_solver);
+  free(r->err_total);
   fm_system_free(r->sys);
   fm_modes_free(r->modes);
   free(r);
@@ -54,7 +58,12 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
   r->an_hz = calloc(k, sizeof(double));
   r->an_bl = calloc(k, sizeof(double));
   r->rel_diff = calloc(k, sizeof(double));
-  if (!r->fe_hz || !r->an_hz || !r->an_bl || !r->rel_diff) {
+  r->fe_hz_half = calloc(k, sizeof(double));
+  r->err_disc = calloc(k, sizeof(double));
+  r->err_solver = calloc(k, sizeof(double));
+  r->err_total = calloc(k, sizeof(double));
+  if (!r->fe_hz || !r->an_hz || !r->an_bl || !r->rel_diff || !r->fe_hz_half || !r->err_disc ||
+      !r->err_solver || !r->err_total) {
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto fail;
   }
@@ -83,8 +92,23 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
   if (!r->modes->converged)
     warn(r, "eigensolver did not reach its tolerance %.1e in %d iterations", opts->tol,
          r->modes->iterations);
+  const fm_modes *md = r->modes;
+  const double ratio4 = pow((double)m->elements / md->nel_coarse, 4.0) - 1.0;
+  int ndisc = 0, nuseless = 0;
   for (int j = 0; j < opts->nmodes; j++) {
-    r->fe_hz[j] = fm_hz_from_lambda(r->modes->lambda[j]);
+    r->fe_hz[j] = fm_hz_from_lambda(md->lambda[j]);
+    r->err_solver[j] = 0.5 * md->err_est[j]; /* lambda relative -> frequency relative */
+    r->fe_hz_half[j] = isfinite(md->lambda_coarse[j]) ? fm_hz_from_lambda(md->lambda_coarse[j])
+                                                       : NAN;
+    /* Richardson for O(h^4), with Roache's safety factor 1.25 (GCI) */
+    r->err_disc[j] = isfinite(r->fe_hz_half[j]) && ratio4 > 0.0
+                         ? 1.25 * fabs(r->fe_hz[j] - r->fe_hz_half[j]) / ratio4 / r->fe_hz[j]
+                         : NAN;
+    r->err_total[j] = (isfinite(r->err_disc[j]) ? r->err_disc[j] : 0.0) + r->err_solver[j];
+    if (isfinite(r->err_disc[j])) {
+      ndisc++;
+      nuseless += r->err_disc[j] <= r->err_solver[j];
+    }
     r->an_hz[j] = fm_det_hz(m, r->an_bl[j]);
     r->rel_diff[j] = (r->fe_hz[j] - r->an_hz[j]) / r->an_hz[j];
     r->max_rel_diff = fmax(r->max_rel_diff, fabs(r->rel_diff[j]));
@@ -100,6 +124,22 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
            r->modes->orth[j], orth_max, FM_RESID_MAX);
     }
   }
+  if (md->sturm_ok != 1) {
+    r->checks_ok = 0;
+    if (md->sturm_ok == 0)
+      warn(r,
+           "Sturm check failed: %ld eigenvalues lie below %.6g rad^2/s^2 (just above mode %d), "
+           "%d were computed: a mode was missed",
+           md->sturm_count, md->sturm_shift, md->nmodes, md->nmodes);
+    else
+      warn(r, "Sturm check inconclusive at %.6g rad^2/s^2: modes %d and %d too close to separate",
+           md->sturm_shift, md->nmodes, md->nmodes + 1);
+  }
+  r->refine_useless = ndisc > 0 && nuseless == ndisc;
+  if (r->refine_useless)
+    warn(r,
+         "the mesh is finer than helps: every mode's discretization error (Richardson) is below "
+         "its round-off level; fewer elements give the same frequencies");
   r->tol_ok = r->max_rel_diff <= m->tol;
   if (!r->tol_ok) {
     int worst = 0;

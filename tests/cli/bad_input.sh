@@ -395,12 +395,13 @@ for m in "$MESHES"/*.ini; do
     add_why "no $o"
   else
     # complete: a row per mode up to the one the deck asks for, the verdict
-    # line last, and a final newline
+    # lines (tolerance, then Sturm check) last, and a final newline
     modes=$(sed -n 's/^[[:space:]]*modes[[:space:]]*=[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$m")
     modes=${modes:-5}
     rows=$(grep -c '^ *[0-9][0-9]* ' "$o")
     [ "$rows" -eq "$modes" ] || add_why "$rows mode rows, expected $modes"
-    tail -n 1 "$o" | grep -q '^FE and analytic agree .*: OK$' || add_why "last line is not the OK verdict"
+    tail -n 2 "$o" | head -n 1 | grep -q '^FE and analytic agree .*: OK$' || add_why "the tolerance verdict is not OK"
+    tail -n 1 "$o" | grep -q '^Sturm check: .*: none missed$' || add_why "last line is not the Sturm verdict"
     [ "$(tail -c 1 "$o" | od -An -c | tr -d ' ')" = '\n' ] || add_why "no final newline"
   fi
   for t in "$o".tmp.*; do
