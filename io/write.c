@@ -165,6 +165,7 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   cJSON_AddNumberToObject(tm, "assemble", r->t_assemble);
   cJSON_AddNumberToObject(tm, "solve", r->t_solve);
   cJSON_AddNumberToObject(tm, "analytic", r->t_analytic);
+  cJSON_AddNumberToObject(root, "peak_rss_mb", r->peak_rss_mb);
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");
   for (int i = 0; i < r->nwarn; i++)
     cJSON_AddItemToArray(w, cJSON_CreateString(r->warn[i]));

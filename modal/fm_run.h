@@ -34,6 +34,7 @@ typedef struct {
   fm_system *sys;      /* the FE system (owned) */
   fm_modes *modes;     /* the FE modes (owned) */
   double t_assemble, t_solve, t_analytic; /* wall time, s */
+  double peak_rss_mb;  /* the process's peak resident memory when the analysis ended, MB */
   double max_rel_diff; /* max |rel_diff| */
   int tol_ok;          /* max_rel_diff <= model.tol */
   int checks_ok;       /* solver converged, residual/orthogonality and Sturm checks hold */

@@ -73,18 +73,34 @@ typedef struct {
   int levels;          /* meshes solved, this one included */
   int iters;           /* refinement sweeps on the finest level */
   int converged;
+  int p;               /* vectors refined on the finest level */
 } solve_info;
 
+/* Vectors refined on a mesh that starts from interpolated coarse modes: on
+ * large meshes only two guards beyond the k wanted (the interpolated modes
+ * are already converged to O(h^2) in energy, so the guards' only job left
+ * is the gap in the error bound), which saves memory where it counts. */
+#define FM_LEAN_N 200000
+static int level_p(int n, int k, int p, int from_coarse) {
+  return from_coarse && n >= FM_LEAN_N && k + 2 < p ? k + 2 : p;
+}
+
 /* Workspace (in doubles) that solve_p needs beyond x for a mesh of nel
- * elements and p vectors: the refinement's Z on this mesh, or the coarse
- * mesh's x and its own workspace, whichever is larger (they are used one
- * after the other).  One allocation serves the whole cascade. */
-static size_t work_size(int nel, int p, int cascade, int top) {
-  size_t here = 2 * (size_t)nel * (size_t)p;
+ * elements, k wanted modes and p vectors: the refinement's Z on this mesh,
+ * or the coarse mesh's x and its own workspace, whichever is larger (they
+ * are used one after the other).  One allocation serves the whole cascade. */
+static int uses_coarse(int nel, int p, int cascade) {
+  int nc = (nel + 1) / 2;
+  return cascade && nc >= cascade_min(p) && p <= 2 * nc;
+}
+
+static size_t work_size(int nel, int k, int p, int cascade, int top) {
   int nc = (nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
-  int use_coarse = cascade && nc >= cascade_min(p) && pc == p;
+  int use_coarse = uses_coarse(nel, p, cascade);
+  size_t here = 2 * (size_t)nel * (size_t)level_p(2 * nel, k, p, use_coarse);
   if (use_coarse || (top && nel >= 2)) {
-    size_t below = 2 * (size_t)nc * (size_t)pc + work_size(nc, pc, cascade, 0);
+    int kc = k < pc ? k : pc;
+    size_t below = 2 * (size_t)nc * (size_t)pc + work_size(nc, kc, pc, cascade, 0);
     here = here > below ? here : below;
   }
   return here;
@@ -102,7 +118,7 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
   fm_system *c = NULL;
   double *lc = NULL, *ec = NULL;
   int nc = (s->nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
-  int use_coarse = cascade && nc >= cascade_min(p) && pc == p;
+  int use_coarse = uses_coarse(s->nel, p, cascade);
   int want_half = lam_half && s->nel >= 2 && k <= 2 * nc;
   if (use_coarse || want_half) {
     c = fm_system_coarsen(s, err);
@@ -123,6 +139,7 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
       for (int j = 0; j < kc; j++)
         lam_half[j] = lc[j];
     if (use_coarse) {
+      p = level_p(s->n, k, p, 1);
       for (int j = 0; j < p; j++)
         fm_interp_coarse(s, c, xc + (size_t)j * (size_t)c->n, x + (size_t)j * (size_t)s->n);
       memcpy(lam, lc, (size_t)p * sizeof *lam);
@@ -146,6 +163,7 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
     info->levels = 1;
     info->kind = kind;
   }
+  info->p = p;
   st = fm_refine(s, x, lam, p, k, opts, est, vec_est, work, &info->iters, &info->converged,
                  err);
 done:
@@ -198,10 +216,13 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   int p = subspace_size(k0, s->n);
   fm_status st = FM_OK;
   const size_t n = (size_t)s->n;
-  double *x = fm_alloc(n * (size_t)p * sizeof *x);
+  const int cascade = kind == FM_SOLVER_SPARSE;
+  const int px = uses_coarse(s->nel, p, cascade) ? level_p(s->n, k0, p, 1) : p; /* x's columns */
+  double *x = fm_alloc(n * (size_t)px * sizeof *x);
   double *lam = malloc((size_t)p * sizeof *lam), *est = malloc((size_t)p * sizeof *est);
   double *vest = malloc((size_t)p * sizeof *vest);
-  double *work = fm_alloc(work_size(s->nel, p, kind == FM_SOLVER_SPARSE, 1) * sizeof *work);
+  double *work =
+      fm_alloc(work_size(s->nel, k0, p, kind == FM_SOLVER_SPARSE, 1) * sizeof *work);
   fm_modes *md = fm_modes_new(s->n, k);
   if (!x || !lam || !est || !vest || !work || !md) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", p, s->n);
@@ -219,7 +240,7 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   md->converged = info.converged;
   md->levels = info.levels;
   md->method = info.kind == FM_SOLVER_DENSE ? "dense-dsbgvx+subspace" : "sparse-arpack+subspace";
-  md->sturm_next = p > k0 ? lam[k0] : INFINITY;
+  md->sturm_next = info.p > k0 ? lam[k0] : INFINITY;
   for (int j = 0; j < k0; j++) {
     md->lambda[j] = lam[j];
     md->err_est[j] = est[j];
@@ -240,7 +261,7 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
     x = NULL;
     /* The windows start between mode k0 and the next Ritz value, which the
      * count must confirm. */
-    double lo = 0.5 * (lam[k0 - 1] + (p > k0 ? lam[k0] : 1.01 * lam[k0 - 1]));
+    double lo = 0.5 * (lam[k0 - 1] + (info.p > k0 ? lam[k0] : 1.01 * lam[k0 - 1]));
     long below = fm_sturm_count(s, lo);
     if (below != k0) {
       st = fm_fail(err, FM_ENUM,

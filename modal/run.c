@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <time.h>
 
 static double now(void) {
@@ -151,6 +152,9 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
          "mesh (more elements) or relax the tolerance",
          r->max_rel_diff, worst + 1, m->tol);
   }
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) == 0)
+    r->peak_rss_mb = (double)ru.ru_maxrss / 1024.0;
   *out = r;
   return FM_OK;
 fail:
