@@ -76,3 +76,6 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+add_executable(bench_roots bench/roots.c)
+target_link_libraries(bench_roots PRIVATE flexmodal)

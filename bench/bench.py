@@ -98,13 +98,16 @@ def main():
         worst = max(abs(x["rel_diff"]) for x in first)
         # a true error of exactly 0 (the FE value hit the determinant's double)
         # is counted as one unit of round-off
-        ratio = max(x["err_est"] / max(abs(x["rel_diff"]), 2.220446049250313e-16) for x in first)
-        under = sum(1 for x in first if x["err_est"] < abs(x["rel_diff"]))
+        eps = 2.220446049250313e-16
+        est = [x["err_est"] if x["err_est"] is not None else float("nan") for x in first]
+        ratio = max(e / max(abs(x["rel_diff"]), eps) for e, x in zip(est, first))
+        ratio_worst = max(est) / max(worst, eps)
+        under = sum(1 for e, x in zip(est, first) if not e >= abs(x["rel_diff"]))
         allw = max(abs(x["rel_diff"]) for x in m)
         res = max(x["scaled_residual"] for x in m)
         row = dict(n=n, k=k, runs=r, wall=statistics.median(walls), asm=statistics.median(asm),
                    solve=statistics.median(sol), rss=rss / 1024.0, worst5=worst, worst_all=allw,
-                   est_ratio=ratio, under=under, sturm=last["sturm"]["result"],
+                   est_ratio=ratio, est_worst=ratio_worst, under=under, sturm=last["sturm"]["result"],
                    levels=last["solver"]["mesh_levels"], windows=last["solver"]["slicing_windows"],
                    resid=res, method=last["solver"]["method"])
         rows.append(row)
@@ -131,21 +134,25 @@ def main():
                 "analysis) over the runs.\n\n")
         f.write("| elements | modes | runs | whole [ms] | assemble [ms] | solve [ms] | peak RSS [MB] "
                 "| levels | windows | max rel. err, modes 1-5 | max rel. err, all modes "
-                "| est/true, modes 1-5 (max) | est < true | Sturm | max scaled residual |\n")
-        f.write("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n")
+                "| est/true, modes 1-5 (max) | max est / max true | est < true | Sturm "
+                "| max scaled residual |\n")
+        f.write("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n")
         for r in rows:
             f.write(f"| {r['n']:,} | {r['k']} | {r['runs']} | {r['wall']*1e3:.1f} | "
                     f"{r['asm']*1e3:.1f} | {r['solve']*1e3:.1f} | {r['rss']:.1f} | {r['levels']} | "
                     f"{r['windows']} | {r['worst5']:.1e} | {r['worst_all']:.1e} | "
-                    f"{r['est_ratio']:.3g} | {r['under']} | {r['sturm']} | {r['resid']:.2g} |\n")
+                    f"{r['est_ratio']:.3g} | {r['est_worst']:.3g} | {r['under']} | {r['sturm']} | "
+                    f"{r['resid']:.2g} |\n")
         if slope is not None:
             f.write(f"\nWhole-process time against N for 10 modes, N = 10^4 .. 10^6: "
                     f"exponent {slope:.3f} (least squares on log-log).\n")
         f.write("\n`max rel. err` is |f_FE - f_exact| / f_exact against the frequency "
                 "determinant (discretization plus round-off); `est/true` is the reported "
                 "`err_est` over that error, the error floored at eps = 2.2e-16 (>= 1: the "
-                "estimate bounds it); `est < true` counts "
-                "modes 1-5 whose estimate fell below the true error.\n")
+                "estimate bounds it); `max est / max true` "
+                "compares the largest estimate with the largest error over modes 1-5; "
+                "`est < true` counts modes 1-5 whose estimate fell below the true error (or "
+                "had none).\n")
     print(f"wrote {a.out}" + (f"; exponent {slope:.3f}" if slope is not None else ""))
 
 

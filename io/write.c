@@ -146,7 +146,7 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
     cJSON_AddNumberToObject(o, "rel_diff", r->rel_diff[j]);
     cJSON_AddNumberToObject(o, "analytic_bL", r->an_bl[j]);
     cJSON_AddNumberToObject(o, "lambda", r->modes->lambda[j]);
-    cJSON_AddNumberToObject(o, "err_est", r->err_total[j]);
+    add_num_or_null(o, "err_est", r->err_total[j]);
     add_num_or_null(o, "err_disc", r->err_disc[j]);
     cJSON_AddNumberToObject(o, "err_solver", r->err_solver[j]);
     add_num_or_null(o, "fe_hz_half", r->fe_hz_half[j]);

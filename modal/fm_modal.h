@@ -97,7 +97,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
                     int *iters, int *converged, fm_error *err);
 /* Largest accepted bound on sin(angle) between a returned vector and its
  * eigenvector (||r||_M / gap). */
-#define FM_VECTOR_TOL 1e-9
+#define FM_VECTOR_TOL 1e-11
 /* Fill modes b..nmodes-1 of md (md->x holds n x nmodes) by spectrum slicing
  * above lo, given modes 0..b-1 are those below lo (verified by a count). */
 fm_status fm_slice_extend(const fm_system *s, const fm_solve_opts *opts, fm_modes *md, int b,

@@ -30,7 +30,8 @@ typedef struct {
                           1.25 |f_N - f_N/2| / ((N/N_c)^4 - 1) / f_N (NAN: none) */
   double *err_solver;  /* the solver's bound on |fe - FE model's exact| / fe (round-off,
                           iteration) */
-  double *err_total;   /* err_disc + err_solver: the estimate of |fe - exact| / exact */
+  double *err_total;   /* err_disc + err_solver: the estimate of |fe - exact| / exact
+                          (NAN where err_disc is) */
   fm_system *sys;      /* the FE system (owned) */
   fm_modes *modes;     /* the FE modes (owned) */
   double t_assemble, t_solve, t_analytic; /* wall time, s */

@@ -119,7 +119,7 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
   double *lc = NULL, *ec = NULL;
   int nc = (s->nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
   int use_coarse = uses_coarse(s->nel, p, cascade);
-  int want_half = lam_half && s->nel >= 2 && k <= 2 * nc;
+  int want_half = lam_half && s->nel >= 2;
   if (use_coarse || want_half) {
     c = fm_system_coarsen(s, err);
     lc = malloc((size_t)pc * sizeof *lc);

@@ -105,7 +105,7 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
     r->err_disc[j] = isfinite(r->fe_hz_half[j]) && ratio4 > 0.0
                          ? 1.25 * fabs(r->fe_hz[j] - r->fe_hz_half[j]) / ratio4 / r->fe_hz[j]
                          : NAN;
-    r->err_total[j] = (isfinite(r->err_disc[j]) ? r->err_disc[j] : 0.0) + r->err_solver[j];
+    r->err_total[j] = r->err_disc[j] + r->err_solver[j]; /* NAN: no discretization estimate */
     if (isfinite(r->err_disc[j])) {
       ndisc++;
       nuseless += r->err_disc[j] <= r->err_solver[j];
@@ -136,6 +136,24 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
       warn(r, "Sturm check inconclusive at %.6g rad^2/s^2: modes %d and %d too close to separate",
            md->sturm_shift, md->nmodes, md->nmodes + 1);
   }
+  /* Richardson needs the N/2 mesh in the asymptotic range: at least two
+   * elements per half-wavelength of the mode (bL / pi half-waves). */
+  int first_coarse = 0;
+  for (int j = 0; j < opts->nmodes && !first_coarse; j++) {
+    double bl = m->length * pow(md->lambda[j] * m->rho / m->ei, 0.25);
+    if (isfinite(r->err_disc[j]) && md->nel_coarse < 2.0 * bl / FM_PI)
+      first_coarse = j + 1;
+  }
+  if (first_coarse)
+    warn(r,
+         "discretization estimates from mode %d up are unreliable: the %d-element mesh of the "
+         "Richardson estimate has fewer than two elements per half-wavelength there",
+         first_coarse, md->nel_coarse);
+  if (ndisc < opts->nmodes)
+    warn(r,
+         "no discretization estimate for modes %d..%d: the %d-element mesh of the Richardson "
+         "estimate has too few DOFs",
+         ndisc + 1, opts->nmodes, md->nel_coarse);
   r->refine_useless = ndisc > 0 && nuseless == ndisc;
   if (r->refine_useless)
     warn(r,
