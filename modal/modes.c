@@ -200,8 +200,37 @@ fm_status fm_modes_sturm(const fm_system *s, fm_modes *md, double next_ritz) {
   return FM_OK;
 }
 
+static fm_status modes_solve(const fm_system *s, const fm_solve_opts *opts, int want_half,
+                             fm_modes **out, fm_error *err);
+
 fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes **out,
                          fm_error *err) {
+  return modes_solve(s, opts, 1, out, err);
+}
+
+/* The sliced modes' Richardson data: the same solve on the N/2 mesh. */
+static fm_status sliced_half(const fm_system *s, const fm_solve_opts *opts, fm_modes *md,
+                             fm_error *err) {
+  fm_system *c = fm_system_coarsen(s, err);
+  if (!c)
+    return err->status;
+  fm_solve_opts oc = *opts;
+  oc.nmodes = md->nmodes;
+  fm_modes *mc = NULL;
+  fm_status st = FM_OK;
+  if (oc.nmodes < c->n - FM_SLICE) {
+    st = modes_solve(c, &oc, 0, &mc, err);
+    if (!st)
+      for (int j = 0; j < md->nmodes; j++)
+        md->lambda_coarse[j] = mc->lambda[j];
+  }
+  fm_modes_free(mc);
+  fm_system_free(c);
+  return st;
+}
+
+static fm_status modes_solve(const fm_system *s, const fm_solve_opts *opts, int want_half,
+                             fm_modes **out, fm_error *err) {
   *out = NULL;
   const int k = opts->nmodes;
   if (k < 1 || k > s->n)
@@ -230,7 +259,7 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
   }
   solve_info info = {0};
   st = solve_p(s, k0, p, opts, kind, kind == FM_SOLVER_SPARSE, x, lam, est, vest,
-               md->lambda_coarse, work, &info, err);
+               want_half ? md->lambda_coarse : NULL, work, &info, err);
   free(work);
   work = NULL;
   if (st)
@@ -274,6 +303,11 @@ fm_status fm_modes_solve(const fm_system *s, const fm_solve_opts *opts, fm_modes
     if (st)
       goto done;
     md->method = "sparse-arpack+subspace+slicing";
+    if (want_half) {
+      st = sliced_half(s, opts, md, err);
+      if (st)
+        goto done;
+    }
   }
   st = fm_modes_check(s, md, err);
   if (st)

@@ -152,7 +152,7 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
   if (ndisc < opts->nmodes)
     warn(r,
          "no discretization estimate for modes %d..%d: the %d-element mesh of the Richardson "
-         "estimate has too few DOFs",
+         "estimate has too few DOFs for them",
          ndisc + 1, opts->nmodes, md->nel_coarse);
   r->refine_useless = ndisc > 0 && nuseless == ndisc;
   if (r->refine_useless)

@@ -12,3 +12,8 @@ endforeach()
 add_test(NAME cli_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
+
+add_test(NAME valgrind_decks
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
+set_tests_properties(valgrind_decks PROPERTIES SKIP_RETURN_CODE 77)
