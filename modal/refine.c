@@ -110,15 +110,17 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
     for (int j = 0; j < k; j++) {
       test_column(s, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, nu, est, ang);
       worst = fmax(worst, est[j]);
-      worst_ang = fmax(worst_ang, ang[j]);
+      /* the angle bound's floor grows like eps lambda_j / lambda_1 (~ (bL)^4:
+       * the statics solve's cancellation for oscillating loads) */
+      double vtol = fmax(FM_VECTOR_TOL, 64.0 * DBL_EPSILON * nu[0] / nu[j]);
+      worst_ang = fmax(worst_ang, ang[j] / vtol);
     }
     *iters = it;
     /* Converged: every eigenvalue bound at the tolerance (or the round-off
      * floor).  Keep sweeping while the vectors still improve: their angle
-     * bound must reach FM_VECTOR_TOL or stop halving (its floor grows like
-     * eps (bL)^4 for high modes, the statics solve's cancellation). */
+     * bound (scaled by its tolerance, worst_ang) must reach 1 or stop halving. */
     *converged = worst <= fmax(opts->tol, floor_);
-    if (*converged && worst_ang <= FM_VECTOR_TOL)
+    if (*converged && worst_ang <= 1.0)
       break;
     stall = worst_ang < 0.5 * best ? 0 : stall + 1;
     best = fmin(best, worst_ang);
