@@ -97,7 +97,8 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
                     int *iters, int *converged, fm_error *err);
 /* Largest accepted bound on sin(angle) between a returned vector and its
  * eigenvector (||r||_M / gap), for mode 1; mode j is allowed
- * max(FM_VECTOR_TOL, 64 eps lambda_j / lambda_1), the statics solve's floor. */
+ * min(1e-8, max(FM_VECTOR_TOL, 64 eps lambda_j / lambda_1)), the statics
+ * solve's floor. */
 #define FM_VECTOR_TOL 1e-11
 /* Fill modes b..nmodes-1 of md (md->x holds n x nmodes) by spectrum slicing
  * above lo, given modes 0..b-1 are those below lo (verified by a count). */

@@ -53,7 +53,10 @@ void fm_modal_result_free(fm_modal_result *r);
 
 /* Scaled residual above which a mode is reported as not trustworthy. */
 #define FM_RESID_MAX 100.0
-/* A mode fails when its scaled residual, or its M-orthonormality error over
- * n eps, exceeds FM_RESID_MAX (LAPACK's test-suite convention). */
+/* A mode fails when its scaled residual exceeds FM_RESID_MAX (LAPACK's
+ * test-suite convention), or its M-orthonormality error exceeds
+ * max(FM_RESID_MAX n eps, FM_ORTH_MAX): modes from different slicing windows
+ * or high in a block are orthogonal only to their vectors' accuracy. */
+#define FM_ORTH_MAX 1e-9
 
 #endif

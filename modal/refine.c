@@ -112,7 +112,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       worst = fmax(worst, est[j]);
       /* the angle bound's floor grows like eps lambda_j / lambda_1 (~ (bL)^4:
        * the statics solve's cancellation for oscillating loads) */
-      double vtol = fmax(FM_VECTOR_TOL, 64.0 * DBL_EPSILON * nu[0] / nu[j]);
+      double vtol = fmin(1e-8, fmax(FM_VECTOR_TOL, 64.0 * DBL_EPSILON * nu[0] / nu[j]));
       worst_ang = fmax(worst_ang, ang[j] / vtol);
     }
     *iters = it;

@@ -118,11 +118,11 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
       warn(r, "mode %d: scaled residual %.3g exceeds %g", j + 1, r->modes->resid[j],
            FM_RESID_MAX);
     }
-    double orth_max = FM_RESID_MAX * (double)r->sys->n * DBL_EPSILON;
+    double orth_max = fmax(FM_RESID_MAX * (double)r->sys->n * DBL_EPSILON, FM_ORTH_MAX);
     if (!(r->modes->orth[j] <= orth_max)) {
       r->checks_ok = 0;
-      warn(r, "mode %d: M-orthonormality error %.3g exceeds %.3g (%g n eps)", j + 1,
-           r->modes->orth[j], orth_max, FM_RESID_MAX);
+      warn(r, "mode %d: M-orthonormality error %.3g exceeds %.3g", j + 1, r->modes->orth[j],
+           orth_max);
     }
   }
   if (md->sturm_ok != 1) {
