@@ -24,6 +24,9 @@ static void help(void) {
        "  --format FMT       text (default), json or csv\n"
        "  -o, --output FILE  write there (atomically) instead of stdout\n"
        "  --relax            report failed numerical checks but exit 0\n"
+       "  --max-iter N       cap on refinement sweeps per mesh (default 50)\n"
+       "  --lanczos-restarts N  cap on ARPACK restarts (default 300)\n"
+       "  --residual-max X   largest accepted scaled residual (default 100)\n"
        "  -h, --help         this help\n"
        "\n"
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check\n"
@@ -31,15 +34,20 @@ static void help(void) {
 }
 
 int fm_cmd_modal(int argc, char **argv) {
-  enum { O_MODES = 256, O_ELEMENTS, O_NOCABLE, O_TOL, O_SOLVER, O_FORMAT, O_RELAX };
+  enum {
+    O_MODES = 256, O_ELEMENTS, O_NOCABLE, O_TOL, O_SOLVER, O_FORMAT, O_RELAX, O_MAXIT,
+    O_RESTARTS, O_RESID
+  };
   static const struct option opts[] = {
       {"modes", required_argument, 0, O_MODES},   {"elements", required_argument, 0, O_ELEMENTS},
       {"no-cable", no_argument, 0, O_NOCABLE},    {"tol", required_argument, 0, O_TOL},
       {"solver", required_argument, 0, O_SOLVER}, {"format", required_argument, 0, O_FORMAT},
       {"output", required_argument, 0, 'o'},      {"relax", no_argument, 0, O_RELAX},
+      {"max-iter", required_argument, 0, O_MAXIT}, {"lanczos-restarts", required_argument, 0, O_RESTARTS},
+      {"residual-max", required_argument, 0, O_RESID},
       {"help", no_argument, 0, 'h'},              {0, 0, 0, 0}};
-  long modes = 0, elements = 0;
-  double tol = 0.0;
+  long modes = 0, elements = 0, maxit = -1, restarts = -1;
+  double tol = 0.0, resid_max = 0.0;
   int nocable = 0, relax = 0, c;
   const char *solver = NULL, *output = NULL;
   fm_format fmt = FM_FMT_TEXT;
@@ -93,6 +101,18 @@ int fm_cmd_modal(int argc, char **argv) {
     case O_RELAX:
       relax = 1;
       break;
+    case O_MAXIT:
+      if (!fm_cli_long("modal", "--max-iter", optarg, 0, 100000, &maxit))
+        return FM_EINPUT;
+      break;
+    case O_RESTARTS:
+      if (!fm_cli_long("modal", "--lanczos-restarts", optarg, 1, 100000, &restarts))
+        return FM_EINPUT;
+      break;
+    case O_RESID:
+      if (!fm_cli_pos("modal", "--residual-max", optarg, &resid_max))
+        return FM_EINPUT;
+      break;
     case 'h':
       help();
       return FM_OK;
@@ -135,6 +155,12 @@ int fm_cmd_modal(int argc, char **argv) {
   if (!solver && deck->solver[0])
     solver = deck->solver;
   fm_solve_opts so = fm_solve_opts_default(m.modes);
+  if (maxit >= 0)
+    so.maxit = (int)maxit;
+  if (restarts > 0)
+    so.lanczos_maxit = (int)restarts;
+  if (resid_max > 0.0)
+    so.resid_max = resid_max;
   if (solver && !strcmp(solver, "dense"))
     so.solver = FM_SOLVER_DENSE;
   else if (solver && !strcmp(solver, "sparse"))

@@ -402,36 +402,55 @@ static fm_status finish(parser *p, fm_deck *d, int last) {
   return FM_OK;
 }
 
-fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err) {
-  memset(deck, 0, sizeof *deck);
-  deck->model = fm_model_default();
-  snprintf(deck->path, sizeof deck->path, "%s", strcmp(path, "-") ? path : "<stdin>");
+/* Parse an open stream named name (for messages) into deck. */
+static fm_status parse_stream(FILE *f, const char *name, fm_deck *deck, fm_error *err) {
   parser p = {0};
+  snprintf(deck->path, sizeof deck->path, "%s", name);
   p.path = deck->path;
   p.err = err;
-  if (strcmp(path, "-") == 0) {
-    p.f = stdin;
-  } else {
-    struct stat sb;
-    if (stat(path, &sb) != 0)
-      return fm_fail(err, FM_EINPUT, "%s: cannot read deck: %s", path, strerror(errno));
-    if (S_ISDIR(sb.st_mode))
-      return fm_fail(err, FM_EINPUT, "%s: is a directory, expected a deck file", path);
-    p.f = fopen(path, "r");
-    if (!p.f)
-      return fm_fail(err, FM_EINPUT, "%s: cannot read deck: %s", path, strerror(errno));
-  }
+  p.f = f;
   int rc = ini_parse_stream(reader, &p, handler, &p);
-  int read_failed = ferror(p.f);
-  if (p.f != stdin)
-    fclose(p.f);
   if (err->status)
     return err->status;
-  if (read_failed)
+  if (ferror(f))
     return fm_fail(err, FM_EINPUT, "%s: read error", deck->path);
   if (rc == -2)
     return fm_fail(err, FM_ESYS, "%s: out of memory reading the deck", deck->path);
   if (rc != 0)
     return perr(&p, rc, "expected 'key = value', a [section] header or a comment");
   return finish(&p, deck, p.line);
+}
+
+static void deck_init(fm_deck *deck) {
+  memset(deck, 0, sizeof *deck);
+  deck->model = fm_model_default();
+}
+
+fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err) {
+  deck_init(deck);
+  if (strcmp(path, "-") == 0)
+    return parse_stream(stdin, "<stdin>", deck, err);
+  struct stat sb;
+  if (stat(path, &sb) != 0)
+    return fm_fail(err, FM_EINPUT, "%s: cannot read deck: %s", path, strerror(errno));
+  if (S_ISDIR(sb.st_mode))
+    return fm_fail(err, FM_EINPUT, "%s: is a directory, expected a deck file", path);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return fm_fail(err, FM_EINPUT, "%s: cannot read deck: %s", path, strerror(errno));
+  fm_status st = parse_stream(f, path, deck, err);
+  fclose(f);
+  return st;
+}
+
+fm_status fm_deck_read_mem(const char *name, const char *buf, size_t len, fm_deck *deck,
+                           fm_error *err) {
+  deck_init(deck);
+  /* fmemopen refuses an empty buffer: read an empty stream instead */
+  FILE *f = len ? fmemopen((void *)buf, len, "r") : fopen("/dev/null", "r");
+  if (!f)
+    return fm_fail(err, FM_ESYS, "%s: cannot open the deck buffer: %s", name, strerror(errno));
+  fm_status st = parse_stream(f, name, deck, err);
+  fclose(f);
+  return st;
 }

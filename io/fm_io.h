@@ -30,6 +30,11 @@ typedef struct {
  * e.g. a file that cannot be opened). */
 fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err);
 
+/* The same, from len bytes at buf (need not be NUL-terminated); name is used
+ * in messages in place of the file name. */
+fm_status fm_deck_read_mem(const char *name, const char *buf, size_t len, fm_deck *deck,
+                           fm_error *err);
+
 typedef enum { FM_FMT_TEXT = 0, FM_FMT_JSON, FM_FMT_CSV } fm_format;
 
 /* Render a modal result; returns a malloc'd NUL-terminated string (caller

@@ -25,6 +25,7 @@ typedef struct {
   int maxit;             /* cap on refinement iterations (default 50) */
   double tol;            /* target relative eigenvalue error of the solve (default 1e-14) */
   int lanczos_maxit;     /* cap on ARPACK restarts, sparse path (default 300) */
+  double resid_max;      /* largest accepted scaled residual (default FM_RESID_MAX, 100) */
 } fm_solve_opts;
 
 fm_solve_opts fm_solve_opts_default(int nmodes);

@@ -18,7 +18,7 @@
 #include <string.h>
 
 fm_solve_opts fm_solve_opts_default(int nmodes) {
-  fm_solve_opts o = {nmodes, FM_SOLVER_AUTO, 50, 1e-14, 300};
+  fm_solve_opts o = {nmodes, FM_SOLVER_AUTO, 50, 1e-14, 300, 100.0};
   return o;
 }
 
@@ -229,9 +229,34 @@ static fm_status sliced_half(const fm_system *s, const fm_solve_opts *opts, fm_m
   return st;
 }
 
+/* Every DOF must carry mass, or M is not positive definite (a massless
+ * rotational DOF, say) and no eigensolver applies. */
+static fm_status mass_check(const fm_system *s, fm_error *err) {
+  for (int node = 1; node <= s->nel; node++) {
+    for (int d = 0; d < 2; d++) {
+      double diag = 0.0;
+      for (int e = node - 1; e <= node && e < s->nel; e++) {
+        double h = s->h[e], c = s->rho[e] * h / 420.0;
+        diag += d == 0 ? 156.0 * c : 4.0 * h * h * c;
+      }
+      if (node == s->nel)
+        diag += d == 0 ? s->mp : s->jp;
+      if (!(diag > 0.0) || !isfinite(diag))
+        return fm_fail(err, FM_ENUM,
+                       "the mass matrix is not positive definite: the %s DOF of node %d has mass "
+                       "%g (a massless %s DOF)",
+                       d ? "rotation" : "deflection", node, diag, d ? "rotational" : "transverse");
+    }
+  }
+  return FM_OK;
+}
+
 static fm_status modes_solve(const fm_system *s, const fm_solve_opts *opts, int want_half,
                              fm_modes **out, fm_error *err) {
   *out = NULL;
+  fm_status mst = mass_check(s, err);
+  if (mst)
+    return mst;
   const int k = opts->nmodes;
   if (k < 1 || k > s->n)
     return fm_fail(err, FM_EINPUT, "modes must be in 1..%d for %d elements (got %d)", s->n,

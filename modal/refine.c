@@ -124,8 +124,12 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       break;
     stall = worst_ang < 0.5 * best ? 0 : stall + 1;
     best = fmin(best, worst_ang);
-    if (stall >= 2 || it >= opts->maxit)
+    if (stall >= 2) /* the vectors are at their round-off floor */
       break;
+    if (it >= opts->maxit) { /* stopped by the cap with the vectors still improving */
+      *converged = 0;
+      break;
+    }
     for (int j = k; j < p; j++) /* the guard columns, for Rayleigh-Ritz */
       test_column(s, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL);
     grams(s, x, z, p, kr, mr, w);

@@ -113,10 +113,10 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
     r->an_hz[j] = fm_det_hz(m, r->an_bl[j]);
     r->rel_diff[j] = (r->fe_hz[j] - r->an_hz[j]) / r->an_hz[j];
     r->max_rel_diff = fmax(r->max_rel_diff, fabs(r->rel_diff[j]));
-    if (!(r->modes->resid[j] <= FM_RESID_MAX)) {
+    if (!(r->modes->resid[j] <= opts->resid_max)) {
       r->checks_ok = 0;
       warn(r, "mode %d: scaled residual %.3g exceeds %g", j + 1, r->modes->resid[j],
-           FM_RESID_MAX);
+           opts->resid_max);
     }
     double orth_max = fmax(FM_RESID_MAX * (double)r->sys->n * DBL_EPSILON, FM_ORTH_MAX);
     if (!(r->modes->orth[j] <= orth_max)) {

@@ -286,6 +286,31 @@ expect "two deck arguments" 2 "flexmodal modal: one deck at most" modal "$GOOD" 
 expect "more modes than DOFs (--elements 1 --modes 5)" 2 "modes must be in 1..2" \
   modal --elements 1 --modes 5
 
+# ------------------------------------------------- numerical failure paths
+# expect_num DESC TEXT ARGS...: a numerical check fails: exit 3, TEXT on
+# stderr, and the result still written (it records the failure).
+expect_num() {
+  n_desc=$1 n_text=$2
+  shift 2
+  run "$@"
+  why_rc 3
+  grep -qF -e "$n_text" "$WORK/err" || add_why "stderr lacks \"$n_text\""
+  grep -qF -e "numerical checks failed" "$WORK/err" || add_why "no 'numerical checks failed'"
+  [ -s "$WORK/out" ] || add_why "no result written"
+  if [ -n "$WHY" ]; then fail "$n_desc" "$WHY; stderr: $(said)"; else pass "$n_desc"; fi
+  IN=/dev/null
+}
+expect_num "FE vs analytic beyond --tol (4 elements)" "> tolerance 1e-06" modal --elements 4
+expect_num "refinement capped (--max-iter 0)" "eigensolver did not reach its tolerance" \
+  modal --elements 1000 --max-iter 0
+expect_num "residual check (--residual-max 1e-9)" "scaled residual" modal --residual-max 1e-9
+expect_num "tolerance failure in JSON" "> tolerance" modal --elements 4 --format json
+run modal --elements 4 --relax
+if [ "$RC" -eq 0 ] && grep -qF "(--relax: exit 0)" "$WORK/err"; then pass "--relax turns exit 3 into 0"
+else fail "--relax turns exit 3 into 0" "exit $RC; stderr: $(said)"; fi
+expect "--max-iter -1" 2 "--max-iter expects a whole number" modal --max-iter -1
+expect "--residual-max 0" 2 "--residual-max expects a finite number > 0" modal --residual-max 0
+
 # --------------------------------------------------------------- -o OUT
 OUTF=$WORK/o-bad-deck.txt
 expect "bad deck with -o leaves no output" 2 "$DECKS/dup_key.ini:5: duplicate key" \
