@@ -10,7 +10,6 @@
 #include "fm_fem.h"
 
 #include <math.h>
-#include <stdlib.h>
 
 /* The two deformation rows of element e for vector x, scaled so that the
  * element energy is g0^2 + g1^2. */
@@ -31,31 +30,4 @@ double fm_energy(const fm_system *s, const double *x, const double *y) {
     sum += gx[0] * gy[0] + gx[1] * gy[1];
   }
   return sum + s->kc * x[s->n - 2] * y[s->n - 2];
-}
-
-void fm_energy_gram(const fm_system *s, const double *x, int p, double *kr) {
-  const size_t n = (size_t)s->n;
-  double *g = malloc(2 * (size_t)p * sizeof *g);
-  for (int i = 0; i < p * p; i++)
-    kr[i] = 0.0;
-  if (!g) { /* fall back to the pairwise form: same numbers, slower */
-    for (int j = 0; j < p; j++)
-      for (int i = 0; i <= j; i++)
-        kr[i + j * p] = kr[j + i * p] = fm_energy(s, x + (size_t)i * n, x + (size_t)j * n);
-    return;
-  }
-  for (int e = 0; e < s->nel; e++) {
-    for (int j = 0; j < p; j++)
-      rows(s, e, x + (size_t)j * n, g + 2 * j);
-    for (int j = 0; j < p; j++)
-      for (int i = 0; i <= j; i++)
-        kr[i + j * p] += g[2 * i] * g[2 * j] + g[2 * i + 1] * g[2 * j + 1];
-  }
-  const size_t tip = n - 2;
-  for (int j = 0; j < p; j++)
-    for (int i = 0; i <= j; i++) {
-      kr[i + j * p] += s->kc * x[tip + (size_t)i * n] * x[tip + (size_t)j * n];
-      kr[j + i * p] = kr[i + j * p];
-    }
-  free(g);
 }

@@ -91,8 +91,4 @@ void fm_flex_solve(const fm_system *s, double *x, double *work);
 /* x^T K y evaluated element by element (see the file comment). */
 double fm_energy(const fm_system *s, const double *x, const double *y);
 
-/* Kr = X^T K X for the p columns of X (column-major, leading dimension n),
- * element by element; Kr is p x p column-major, full. */
-void fm_energy_gram(const fm_system *s, const double *x, int p, double *kr);
-
 #endif

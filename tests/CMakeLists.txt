@@ -17,3 +17,11 @@ add_test(NAME valgrind_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
 set_tests_properties(valgrind_decks PROPERTIES SKIP_RETURN_CODE 77)
+
+# Allocation-failure injection: the library's malloc family wrapped at link time.
+add_executable(test_oom test_oom.c)
+target_link_libraries(test_oom PRIVATE flexmodal PkgConfig::CHECK)
+target_link_options(test_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
+                    -Wl,--wrap=posix_memalign)
+add_test(NAME oom COMMAND test_oom)
+set_tests_properties(oom PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300;CK_FORK=no")

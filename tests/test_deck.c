@@ -103,6 +103,38 @@ START_TEST(missing_file_and_directory) {
 }
 END_TEST
 
+/* The three renderings carry the model as read and one row per mode. */
+START_TEST(render_formats) {
+  fm_deck d;
+  fm_error e = {0};
+  const char *deck = "[link]\nlength = 0.6\nE = 207e9\ndensity = 7850\nwidth = 0.02\n"
+                     "thickness = 1e-3\n[mesh]\nelements = 30\n[analysis]\nmodes = 3\ntolerance = 1e-4\n";
+  ck_assert_msg(read_text(deck, &d, &e) == FM_OK, "%s", e.msg);
+  fm_solve_opts o = fm_solve_opts_default(3);
+  fm_modal_result *r = NULL;
+  ck_assert_int_eq(fm_run_modal(&d.model, &o, &r, &e), FM_OK);
+  char *json = fm_render_modal(r, &d, FM_FMT_JSON), *csv = fm_render_modal(r, &d, FM_FMT_CSV);
+  char *text = fm_render_modal(r, &d, FM_FMT_TEXT), *bare = fm_render_modal(r, NULL, FM_FMT_JSON);
+  ck_assert(json && csv && text && bare);
+  const char *in_json[] = {"\"material\"", "\"E\":", "\"cable\":\tnull", "\"modes\":",
+                           "\"sturm\":", "\"err_disc\":", "\"fe_hz_half\":", "\"status\":\t\"ok\""};
+  for (size_t i = 0; i < sizeof in_json / sizeof *in_json; i++)
+    ck_assert_msg(strstr(json, in_json[i]) != NULL, "JSON lacks %s", in_json[i]);
+  ck_assert_msg(strstr(bare, "\"deck\"") == NULL, "JSON without a deck names one");
+  int rows = 0;
+  for (const char *c = csv; *c; c++)
+    rows += *c == '\n';
+  ck_assert_msg(rows == 4, "CSV has %d lines, want header + 3", rows);
+  ck_assert_msg(strstr(text, "(from E, density, width, thickness)") && strstr(text, "cables   none"),
+                "text lacks the material note or the cable line");
+  free(json);
+  free(csv);
+  free(text);
+  free(bare);
+  fm_modal_result_free(r);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("deck");
   TCase *t = tcase_create("core");
@@ -110,6 +142,7 @@ static Suite *suite(void) {
   tcase_add_test(t, material_form);
   tcase_add_loop_test(t, bad_deck_line_numbers, 0, (int)(sizeof BAD / sizeof BAD[0]));
   tcase_add_test(t, missing_file_and_directory);
+  tcase_add_test(t, render_formats);
   suite_add_tcase(s, t);
   return s;
 }
