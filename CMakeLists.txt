@@ -38,6 +38,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
@@ -45,13 +46,13 @@ include(GNUInstallDirs)
 
 set(FM_HEADERS
   fem/fm_base.h fem/fm_model.h fem/fm_fem.h
-  modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h
-  io/fm_io.h)
+  modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h modal/fm_study.h
+  io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h)
 
 add_library(flexmodal
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c fem/products.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/shift.c modal/slice.c modal/run.c
-  io/deck.c io/write.c io/atomic.c)
+  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
+  io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c)
 target_include_directories(flexmodal PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
@@ -59,17 +60,20 @@ target_include_directories(flexmodal PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
-  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK ${CHOLMOD_LIBRARY})
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK PkgConfig::PLPLOT ${CHOLMOD_LIBRARY})
 target_include_directories(flexmodal PRIVATE ${CHOLMOD_INCLUDE_DIR})
 set_target_properties(flexmodal PROPERTIES
   PUBLIC_HEADER "${FM_HEADERS}" VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/args.c)
+add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/cmd_converge.c cli/cmd_sweep.c
+  cli/cmd_shapes.c cli/cmd_validate.c cli/args.c)
 target_link_libraries(flexmodal-cli PRIVATE flexmodal)
 set_target_properties(flexmodal-cli PROPERTIES OUTPUT_NAME flexmodal)
 target_compile_definitions(flexmodal-cli PRIVATE
   FM_DEFAULT_DECK="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/meshes/steel_cable.ini"
-  FM_SOURCE_DECK="${CMAKE_CURRENT_SOURCE_DIR}/meshes/steel_cable.ini")
+  FM_SOURCE_DECK="${CMAKE_CURRENT_SOURCE_DIR}/meshes/steel_cable.ini"
+  FM_DEFAULT_DATA="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/paper_reference.csv"
+  FM_SOURCE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data/paper_reference.csv")
 
 install(TARGETS flexmodal flexmodal-cli
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -78,6 +82,7 @@ install(TARGETS flexmodal flexmodal-cli
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexmodal)
 install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmodal/meshes
   FILES_MATCHING PATTERN "*.ini")
+install(FILES tests/data/paper_reference.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmodal)
 configure_file(flexmodal.pc.in flexmodal.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmodal.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

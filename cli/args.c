@@ -1,10 +1,14 @@
 /* args.c -- option-value parsing and error reporting for the subcommands. */
 #include "fm_cli.h"
 
+#include "fm_io.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 int fm_cli_long(const char *cmd, const char *opt, const char *v, long lo, long hi, long *out) {
@@ -43,4 +47,89 @@ const char *fm_cli_default_deck(void) {
 int fm_cli_report(const fm_error *err) {
   fprintf(stderr, "flexmodal: %s\n", err->msg[0] ? err->msg : "unknown error");
   return err->status ? (int)err->status : FM_ESYS;
+}
+
+int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co) {
+  switch (c) {
+  case 'f':
+    if (!strcmp(arg, "text"))
+      co->format = FM_FMT_TEXT;
+    else if (!strcmp(arg, "json"))
+      co->format = FM_FMT_JSON;
+    else if (!strcmp(arg, "csv"))
+      co->format = FM_FMT_CSV;
+    else {
+      fprintf(stderr, "flexmodal %s: --format expects text, json or csv, got '%s'\n", cmd, arg);
+      return -1;
+    }
+    return 1;
+  case 'p': {
+    const char *dot = strrchr(arg, '.');
+    if (!dot || (strcmp(dot, ".png") && strcmp(dot, ".svg"))) {
+      fprintf(stderr, "flexmodal %s: --plot expects a .png or .svg file, got '%s'\n", cmd, arg);
+      return -1;
+    }
+    co->plot = arg;
+    return 1;
+  }
+  case 'o':
+    if (!arg[0]) {
+      fprintf(stderr, "flexmodal %s: -o/--output needs a file name\n", cmd);
+      return -1;
+    }
+    co->output = arg;
+    return 1;
+  case 'm':
+    return fm_cli_long(cmd, "--modes", arg, 1, 100000, &co->modes) ? 1 : -1;
+  default:
+    return 0;
+  }
+}
+
+int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_common *co) {
+  if (argc - optind_ > 1) {
+    fprintf(stderr, "flexmodal %s: one deck at most, got '%s' and '%s'\n", cmd, argv[optind_],
+            argv[optind_ + 1]);
+    return 0;
+  }
+  co->deck = optind_ < argc ? argv[optind_] : fm_cli_default_deck();
+  return 1;
+}
+
+int fm_cli_emit(const fm_cli_common *co, const char *text) {
+  fm_error err = {0};
+  const char *inputs[] = {co->deck, co->plot, NULL};
+  if (co->plot && co->output && !strcmp(co->plot, co->output)) {
+    fprintf(stderr, "flexmodal: --plot and --output name the same file\n");
+    return FM_EINPUT;
+  }
+  if (fm_write_atomic(co->output, text, inputs, &err))
+    return fm_cli_report(&err);
+  return FM_OK;
+}
+
+static double mono(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void fm_cli_progress_init(fm_cli_progress *p, const char *what) {
+  p->what = what;
+  p->t0 = mono();
+  p->shown = 0;
+}
+
+void fm_cli_progress_cb(void *ctx, int done, int total) {
+  fm_cli_progress *p = ctx;
+  if (!isatty(STDERR_FILENO) || mono() - p->t0 < 1.0)
+    return;
+  fprintf(stderr, "\r%s: %d/%d (%.0f s)   ", p->what, done, total, mono() - p->t0);
+  fflush(stderr);
+  p->shown = 1;
+}
+
+void fm_cli_progress_end(fm_cli_progress *p) {
+  if (p->shown)
+    fputs("\n", stderr);
 }

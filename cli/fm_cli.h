@@ -18,6 +18,39 @@ const char *fm_cli_default_deck(void);
 /* Print "flexmodal: MSG" for a library error; return its status as exit code. */
 int fm_cli_report(const fm_error *err);
 
+/* Options every study shares. */
+typedef struct {
+  const char *deck;   /* DECK argument or the bundled default */
+  int format;         /* fm_format */
+  const char *output; /* -o FILE or NULL (stdout) */
+  const char *plot;   /* --plot FILE.png|FILE.svg or NULL */
+  long modes;         /* --modes, 0 if not given */
+} fm_cli_common;
+
+/* Handle one of the shared options (c from getopt_long: 'f' --format, 'p'
+ * --plot, 'o' --output, 'm' --modes); 1 if handled, 0 if not c's, -1 on a bad
+ * value (message printed). */
+int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co);
+/* The DECK operand (at most one). 0 on a bad command line (message printed). */
+int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_common *co);
+/* Write text (stdout or -o, atomically); 0 or the exit status. */
+int fm_cli_emit(const fm_cli_common *co, const char *text);
+
+/* A progress line on stderr for a long study, only when stderr is a terminal
+ * and the work has run for more than a second (fm_progress_fn). */
+typedef struct {
+  const char *what;
+  double t0;
+  int shown;
+} fm_cli_progress;
+void fm_cli_progress_init(fm_cli_progress *p, const char *what);
+void fm_cli_progress_cb(void *ctx, int done, int total);
+void fm_cli_progress_end(fm_cli_progress *p);
+
 int fm_cmd_modal(int argc, char **argv);
+int fm_cmd_converge(int argc, char **argv);
+int fm_cmd_sweep(int argc, char **argv);
+int fm_cmd_shapes(int argc, char **argv);
+int fm_cmd_validate(int argc, char **argv);
 
 #endif

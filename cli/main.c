@@ -13,8 +13,12 @@ static void usage(FILE *f) {
         "cross-checked against the exact frequency determinant.\n"
         "\n"
         "commands:\n"
-        "  modal [DECK]   natural frequencies, FE beside analytic (default deck:\n"
-        "                 the paper's Table 1 steel link with cables)\n"
+        "  modal [DECK]     natural frequencies, FE beside analytic (default deck:\n"
+        "                   the paper's Table 1 steel link with cables)\n"
+        "  converge [DECK]  mesh convergence: errors, observed order, recommended mesh\n"
+        "  sweep [DECK]     frequencies against Mp, Gamma_p, K or a physical input\n"
+        "  shapes [DECK]    mode shapes, modal masses, participation in a hub rotation\n"
+        "  validate         every comparison of the paper (Tables 2, 4, Eqs. 36, 37, ...)\n"
         "\n"
         "  flexmodal COMMAND --help   options of a command\n"
         "  flexmodal --version        version\n"
@@ -43,8 +47,15 @@ int main(int argc, char **argv) {
     printf("flexmodal %s\n", FM_VERSION);
     return FM_OK;
   }
-  if (!strcmp(cmd, "modal"))
-    return fm_cmd_modal(argc - 1, argv + 1);
+  static const struct {
+    const char *name;
+    int (*run)(int, char **);
+  } CMDS[] = {{"modal", fm_cmd_modal},   {"converge", fm_cmd_converge},
+              {"sweep", fm_cmd_sweep},   {"shapes", fm_cmd_shapes},
+              {"validate", fm_cmd_validate}};
+  for (size_t i = 0; i < sizeof CMDS / sizeof CMDS[0]; i++)
+    if (!strcmp(cmd, CMDS[i].name))
+      return CMDS[i].run(argc - 1, argv + 1);
   fprintf(stderr, "flexmodal: unknown command '%s' (try 'flexmodal --help')\n", cmd);
   return FM_EINPUT;
 }

@@ -47,11 +47,11 @@ START_TEST(paper_tables_printed_digits) {
   int checked = 0, misprints = 0;
   fm_modal_result *r[6] = {0};
   while (fgets(line, sizeof line, f)) {
-    if (line[0] == '#' || !strncmp(line, "case,", 5))
-      continue;
+    if (line[0] == '#' || strncmp(line, "table,", 6))
+      continue; /* the comment header, the column names and the other kinds */
     char name[64], val[32], src[32], note[256] = "";
     int mode;
-    if (sscanf(line, "%63[^,],%d,%31[^,],%31[^,],%255[^\n]", name, &mode, val, src, note) < 4)
+    if (sscanf(line + 6, "%63[^,],%d,%31[^,],%31[^,],%255[^\n]", name, &mode, val, src, note) < 4)
       continue;
     int c = -1;
     for (int i = 0; i < 6; i++)

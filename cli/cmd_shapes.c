@@ -1,0 +1,149 @@
+/* cmd_shapes.c -- `flexmodal shapes [DECK]`: mode shapes and hub participation. */
+#include "fm_cli.h"
+#include "fm_studyio.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static void help(void) {
+  puts("usage: flexmodal shapes [DECK] [--modes K] [--out DIR] [--elements N]\n"
+       "                        [--format text|json|csv] [--plot FILE] [-o FILE]\n"
+       "\n"
+       "Mass-normalised mode shapes (w and w' at the nodes), modal mass and stiffness, and\n"
+       "each mode's participation in a rigid rotation of the hub (what the motor excites):\n"
+       "gamma = x^T M r with r: w = s, w' = 1, and the effective rotary inertia gamma^2,\n"
+       "whose sum over all modes is the rigid inertia about the hub.\n"
+       "\n"
+       "  --out DIR   also write DIR/shapes.csv, DIR/shapes.json and DIR/shapes.vtk\n"
+       "              (ParaView: one point-data vector per mode, to warp and animate)\n"
+       "  --format    of the summary on stdout (or -o FILE): text, json (with the shapes)\n"
+       "              or csv (the shapes)\n"
+       "\n"
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed.");
+}
+
+int fm_cmd_shapes(int argc, char **argv) {
+  enum { O_OUTDIR = 256, O_ELEMENTS };
+  static const struct option opts[] = {
+      {"out", required_argument, 0, O_OUTDIR},  {"elements", required_argument, 0, O_ELEMENTS},
+      {"modes", required_argument, 0, 'm'},     {"format", required_argument, 0, 'f'},
+      {"plot", required_argument, 0, 'p'},      {"output", required_argument, 0, 'o'},
+      {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+  fm_cli_common co = {0};
+  const char *outdir = NULL;
+  long elements = 0;
+  int c;
+  optind = 1;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
+    int h = fm_cli_common_opt("shapes", c, optarg, &co);
+    if (h < 0)
+      return FM_EINPUT;
+    if (h)
+      continue;
+    switch (c) {
+    case O_OUTDIR:
+      outdir = optarg;
+      break;
+    case O_ELEMENTS:
+      if (!fm_cli_long("shapes", "--elements", optarg, 1, FM_MAX_ELEMENTS, &elements))
+        return FM_EINPUT;
+      break;
+    case 'h':
+      help();
+      return FM_OK;
+    case ':':
+      fprintf(stderr, "flexmodal shapes: %s needs a value\n", argv[optind - 1]);
+      return FM_EINPUT;
+    default:
+      fprintf(stderr, "flexmodal shapes: unknown option '%s' (try --help)\n", argv[optind - 1]);
+      return FM_EINPUT;
+    }
+  }
+  if (!fm_cli_deck_arg("shapes", argc, argv, optind, &co))
+    return FM_EINPUT;
+  fm_error err = {0};
+  fm_deck deck;
+  fm_modal_result *r = NULL;
+  double *pos = NULL, *gamma = NULL, *meff = NULL;
+  char *text = NULL, *files[3] = {NULL, NULL, NULL};
+  int rc = FM_OK;
+  if (outdir) {
+    struct stat sb;
+    if (stat(outdir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+      fm_fail(&err, FM_EINPUT, "%s: --out needs an existing directory", outdir);
+      goto fail;
+    }
+  }
+  if (fm_deck_read(co.deck, &deck, &err))
+    goto fail;
+  fm_model m = deck.model;
+  if (co.modes)
+    m.modes = (int)co.modes;
+  if (elements)
+    m.elements = elements;
+  fm_solve_opts o = fm_solve_opts_default(m.modes);
+  if (fm_run_modal(&m, &o, &r, &err))
+    goto fail;
+  pos = malloc(((size_t)r->sys->nel + 1) * sizeof *pos);
+  gamma = malloc((size_t)r->nmodes * sizeof *gamma);
+  meff = malloc((size_t)r->nmodes * sizeof *meff);
+  if (!pos || !gamma || !meff) {
+    fm_fail(&err, FM_ESYS, "out of memory");
+    goto fail;
+  }
+  fm_node_positions(r->sys, pos);
+  fm_shapes sh = {r, pos, gamma, meff, 0.0};
+  fm_hub_participation(r->sys, r->modes, gamma, meff, &sh.total);
+  if (co.plot && fm_plot_shapes(&sh, co.plot, &err))
+    goto fail;
+  if (outdir) {
+    static const char *const NAME[3] = {"shapes.csv", "shapes.json", "shapes.vtk"};
+    char *body[3] = {fm_render_shapes(&sh, deck.path, FM_FMT_CSV),
+                     fm_render_shapes(&sh, deck.path, FM_FMT_JSON), fm_render_vtk(&sh)};
+    for (int i = 0; i < 3; i++) {
+      size_t len = strlen(outdir) + 16;
+      files[i] = malloc(len);
+      if (files[i])
+        snprintf(files[i], len, "%s/%s", outdir, NAME[i]);
+    }
+    const char *inputs[] = {co.deck, NULL};
+    for (int i = 0; i < 3 && !err.status; i++)
+      if (!body[i] || !files[i])
+        fm_fail(&err, FM_ESYS, "out of memory");
+      else
+        fm_write_atomic(files[i], body[i], inputs, &err);
+    for (int i = 0; i < 3; i++)
+      free(body[i]);
+    if (err.status)
+      goto fail;
+  }
+  text = fm_render_shapes(&sh, deck.path, (fm_format)co.format);
+  if (!text) {
+    fm_fail(&err, FM_ESYS, "out of memory rendering the result");
+    goto fail;
+  }
+  rc = fm_cli_emit(&co, text);
+  for (int i = 0; i < r->nwarn; i++)
+    fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
+  if (!rc && !r->checks_ok) {
+    fputs("flexmodal: numerical checks failed\n", stderr);
+    rc = FM_ENUM;
+  }
+  goto done;
+fail:
+  rc = fm_cli_report(&err);
+done:
+  free(text);
+  for (int i = 0; i < 3; i++)
+    free(files[i]);
+  free(pos);
+  free(gamma);
+  free(meff);
+  fm_modal_result_free(r);
+  return rc;
+}

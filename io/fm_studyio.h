@@ -1,0 +1,45 @@
+/*
+ * fm_studyio.h -- the studies' results as text, JSON or CSV, mode shapes as
+ * VTK, and their figures (fm_plot.h).  Strings are malloc'd (caller frees),
+ * NULL when out of memory.
+ */
+#ifndef FM_STUDYIO_H
+#define FM_STUDYIO_H
+
+#include "fm_io.h"
+#include "fm_study.h"
+#include "fm_validate.h"
+
+char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_format fmt);
+fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_error *err);
+
+/* A sweep of one parameter: values [nv], frequencies row per value. */
+typedef struct {
+  fm_param param;
+  int nv, nmodes;
+  double *values, *fe_hz, *an_hz;
+} fm_sweep_data;
+char *fm_render_sweep(const fm_sweep_data *s, int ns, const char *deck, fm_format fmt);
+/* One panel per swept parameter, modes 1..min(3, nmodes) (the paper's Fig. 12). */
+fm_status fm_plot_sweep(const fm_sweep_data *s, int ns, const char *path, fm_error *err);
+
+/* Mode shapes: positions [nel+1] (m), the modes (M-normalised), their
+ * participation in a hub rotation. */
+typedef struct {
+  const fm_modal_result *res;
+  const double *pos;
+  const double *gamma, *meff;
+  double total; /* rigid rotary inertia about the hub, kg m^2 */
+} fm_shapes;
+char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt);
+/* Legacy-VTK polydata: the link's nodes as points along x, one vector
+ * point-data array per mode (deflection along y) and one scalar of slopes. */
+char *fm_render_vtk(const fm_shapes *sh);
+fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err);
+
+/* Fig. 5 (chi per material and mode, bars) and Fig. 4 (frequencies by
+ * material, with and without cables) from a validation run. */
+fm_status fm_plot_chi(const fm_validation *v, const char *path, fm_error *err);
+fm_status fm_plot_materials(const fm_validation *v, const char *path, fm_error *err);
+
+#endif

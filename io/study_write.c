@@ -1,0 +1,440 @@
+/* study_write.c -- studies as text, JSON, CSV, VTK and figures (fm_studyio.h). */
+#include "fm_plot.h"
+#include "fm_studyio.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* cJSON_Print with a final newline, in malloc'd memory. */
+static char *json_text(cJSON *root) {
+  char *s = root ? cJSON_Print(root) : NULL;
+  cJSON_Delete(root);
+  if (!s)
+    return NULL;
+  size_t n = strlen(s);
+  char *out = malloc(n + 2);
+  if (out) {
+    memcpy(out, s, n);
+    memcpy(out + n, "\n", 2);
+  }
+  cJSON_free(s);
+  return out;
+}
+
+static void num_or_null(cJSON *o, const char *k, double v) {
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, k, v);
+  else
+    cJSON_AddNullToObject(o, k);
+}
+
+/* Close an open_memstream stream; its buffer is final only after fclose. */
+static char *close_stream(FILE *f, char **buf) {
+  if (fclose(f) != 0) {
+    free(*buf);
+    return NULL;
+  }
+  return *buf;
+}
+
+/* ------------------------------------------------------------ converge */
+
+char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_format fmt) {
+  const int nm = r->nmeshes, k = r->nmodes;
+  if (fmt == FM_FMT_JSON) {
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
+    cJSON_AddStringToObject(root, "command", "converge");
+    if (deck)
+      cJSON_AddStringToObject(root, "deck", deck);
+    cJSON *ex = cJSON_AddArrayToObject(root, "exact_hz");
+    for (int j = 0; j < k; j++)
+      cJSON_AddItemToArray(ex, cJSON_CreateNumber(r->exact_hz[j]));
+    cJSON *meshes = cJSON_AddArrayToObject(root, "meshes");
+    for (int i = 0; i < nm; i++) {
+      cJSON *o = cJSON_CreateObject(), *md = cJSON_AddArrayToObject(o, "modes");
+      cJSON_AddNumberToObject(o, "elements", (double)r->elements[i]);
+      for (int j = 0; j < k; j++) {
+        size_t q = (size_t)i * (size_t)k + (size_t)j;
+        cJSON *m = cJSON_CreateObject();
+        cJSON_AddNumberToObject(m, "mode", j + 1);
+        cJSON_AddNumberToObject(m, "fe_hz", r->hz[q]);
+        cJSON_AddNumberToObject(m, "rel_err", r->err[q]);
+        num_or_null(m, "err_est", r->est[q]);
+        num_or_null(m, "order", r->order[q]);
+        cJSON_AddBoolToObject(m, "roundoff", r->roundoff[q]);
+        cJSON_AddItemToArray(md, m);
+      }
+      cJSON_AddItemToArray(meshes, o);
+    }
+    cJSON_AddNumberToObject(root, "tolerance", r->tol);
+    cJSON_AddNumberToObject(root, "recommended_elements", (double)r->recommended);
+    cJSON_AddNumberToObject(root, "predicted_elements", (double)r->predicted);
+    return json_text(root);
+  }
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  if (fmt == FM_FMT_CSV) {
+    fprintf(f, "elements,mode,fe_hz,exact_hz,rel_err,err_est,order,roundoff\n");
+    for (int i = 0; i < nm; i++)
+      for (int j = 0; j < k; j++) {
+        size_t q = (size_t)i * (size_t)k + (size_t)j;
+        fprintf(f, "%ld,%d,%.17g,%.17g,%.4e,%.4e,%.4f,%d\n", r->elements[i], j + 1, r->hz[q],
+                r->exact_hz[j], r->err[q], r->est[q], r->order[q], r->roundoff[q]);
+      }
+    return close_stream(f, &buf);
+  }
+  fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
+          deck ? deck : "");
+  fprintf(f, "relative error |FE - exact| / exact per mode (exact: frequency determinant), "
+             "observed order log2(e_N/2 / e_N)\n\n%10s", "elements");
+  for (int j = 0; j < k; j++)
+    fprintf(f, "   mode %d error  order", j + 1);
+  fprintf(f, "\n");
+  int any_round = 0;
+  for (int i = 0; i < nm; i++) {
+    fprintf(f, "%10ld", r->elements[i]);
+    for (int j = 0; j < k; j++) {
+      size_t q = (size_t)i * (size_t)k + (size_t)j;
+      any_round |= r->roundoff[q];
+      if (isfinite(r->order[q]))
+        fprintf(f, "   %10.2e%c %6.2f", r->err[q], r->roundoff[q] ? '*' : ' ', r->order[q]);
+      else
+        fprintf(f, "   %10.2e%c %6s", r->err[q], r->roundoff[q] ? '*' : ' ', "-");
+    }
+    fprintf(f, "\n");
+  }
+  if (any_round)
+    fprintf(f, "\n* round-off level: the error is within 2x of the solver's round-off floor; "
+               "refining further does not help and the order is not meaningful there\n");
+  if (r->recommended)
+    fprintf(f, "\nsmallest mesh here meeting tol %.1e for all %d modes: %ld elements\n", r->tol,
+            k, r->recommended);
+  else
+    fprintf(f, "\nno mesh here meets tol %.1e for all %d modes\n", r->tol, k);
+  if (r->predicted)
+    fprintf(f, "O(h^4) prediction for tol %.1e: %ld elements\n", r->tol, r->predicted);
+  return close_stream(f, &buf);
+}
+
+fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_error *err) {
+  const int nm = r->nmeshes, k = r->nmodes;
+  fm_series *s = calloc((size_t)k + 2, sizeof *s);
+  double *x = malloc((size_t)nm * sizeof *x), *y = malloc((size_t)(k + 2) * (size_t)nm * sizeof *y);
+  char(*lab)[32] = malloc((size_t)(k + 2) * sizeof *lab);
+  fm_status st = FM_OK;
+  if (!s || !x || !y || !lab) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
+    goto done;
+  }
+  for (int i = 0; i < nm; i++)
+    x[i] = (double)r->elements[i];
+  for (int j = 0; j < k; j++) {
+    for (int i = 0; i < nm; i++)
+      y[(size_t)j * (size_t)nm + (size_t)i] = r->err[(size_t)i * (size_t)k + (size_t)j];
+    snprintf(lab[j], sizeof lab[j], "mode %d", j + 1);
+    s[j] = (fm_series){lab[j], nm, x, y + (size_t)j * (size_t)nm, 0};
+  }
+  /* O(h^4) guide a decade under mode 1, and the solver's round-off floor */
+  double *g = y + (size_t)k * (size_t)nm, *fl = g + nm;
+  for (int i = 0; i < nm; i++) {
+    g[i] = 0.1 * r->err[0] * pow(x[0] / x[i], 4.0);
+    fl[i] = r->floor[(size_t)i * (size_t)k];
+  }
+  snprintf(lab[k], sizeof lab[k], "O(h#u4#d) guide");
+  s[k] = (fm_series){lab[k], nm, x, g, 1};
+  snprintf(lab[k + 1], sizeof lab[k + 1], "round-off floor");
+  s[k + 1] = (fm_series){lab[k + 1], nm, x, fl, 1};
+  fm_panel p = {"Mesh convergence against the frequency determinant", "elements N",
+                "relative error of the frequency", 1, 1, 0, NULL, k + 2, s};
+  st = fm_plot(path, &p, 1, 1, 900, 650, err);
+done:
+  free(s);
+  free(x);
+  free(y);
+  free(lab);
+  return st;
+}
+
+/* --------------------------------------------------------------- sweep */
+
+char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_format fmt) {
+  if (fmt == FM_FMT_JSON) {
+    cJSON *root = cJSON_CreateObject(), *arr = cJSON_AddArrayToObject(root, "sweeps");
+    cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
+    cJSON_AddStringToObject(root, "command", "sweep");
+    if (deck)
+      cJSON_AddStringToObject(root, "deck", deck);
+    for (int q = 0; q < ns; q++) {
+      const fm_sweep_data *s = &sw[q];
+      cJSON *o = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(o, "points");
+      cJSON_AddStringToObject(o, "param", fm_param_name(s->param));
+      for (int i = 0; i < s->nv; i++) {
+        cJSON *pt = cJSON_CreateObject(), *fe = cJSON_AddArrayToObject(pt, "fe_hz");
+        cJSON *an = cJSON_AddArrayToObject(pt, "analytic_hz");
+        cJSON_AddNumberToObject(pt, "value", s->values[i]);
+        for (int j = 0; j < s->nmodes; j++) {
+          cJSON_AddItemToArray(fe, cJSON_CreateNumber(s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
+          cJSON_AddItemToArray(an, cJSON_CreateNumber(s->an_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
+        }
+        cJSON_AddItemToArray(pts, pt);
+      }
+      cJSON_AddItemToArray(arr, o);
+    }
+    return json_text(root);
+  }
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  if (fmt == FM_FMT_CSV)
+    fprintf(f, "param,value,mode,fe_hz,analytic_hz\n");
+  else
+    fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz; the others at the deck's values)\n",
+            FM_VERSION, deck ? " of " : "", deck ? deck : "");
+  for (int q = 0; q < ns; q++) {
+    const fm_sweep_data *s = &sw[q];
+    if (fmt != FM_FMT_CSV) {
+      fprintf(f, "\n%14s", fm_param_name(s->param));
+      for (int j = 0; j < s->nmodes; j++)
+        fprintf(f, "  %12s%d", "mode ", j + 1);
+      fprintf(f, "\n");
+    }
+    for (int i = 0; i < s->nv; i++) {
+      if (fmt != FM_FMT_CSV)
+        fprintf(f, "%14.6g", s->values[i]);
+      for (int j = 0; j < s->nmodes; j++) {
+        size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
+        if (fmt == FM_FMT_CSV)
+          fprintf(f, "%s,%.10g,%d,%.12g,%.12g\n", fm_param_name(s->param), s->values[i], j + 1,
+                  s->fe_hz[o], s->an_hz[o]);
+        else
+          fprintf(f, "  %13.6g", s->fe_hz[o]);
+      }
+      if (fmt != FM_FMT_CSV)
+        fprintf(f, "\n");
+    }
+  }
+  return close_stream(f, &buf);
+}
+
+fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_error *err) {
+  fm_panel *p = calloc((size_t)ns, sizeof *p);
+  fm_series *s = calloc((size_t)ns * 3, sizeof *s);
+  char titles[FM_NPARAM][48];
+  double *y = NULL;
+  size_t tot = 0;
+  for (int q = 0; q < ns; q++)
+    tot += (size_t)sw[q].nv * 3;
+  y = malloc(tot * sizeof *y);
+  static const char *const LAB[3] = {"mode 1", "mode 2", "mode 3"};
+  fm_status st = FM_OK;
+  if (!p || !s || !y) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
+    goto done;
+  }
+  size_t off = 0;
+  for (int q = 0; q < ns; q++) {
+    const fm_sweep_data *d = &sw[q];
+    int km = d->nmodes < 3 ? d->nmodes : 3;
+    for (int j = 0; j < km; j++) {
+      for (int i = 0; i < d->nv; i++)
+        y[off + (size_t)i] = d->fe_hz[(size_t)i * (size_t)d->nmodes + (size_t)j];
+      s[3 * q + j] = (fm_series){LAB[j], d->nv, d->values, y + off, 0};
+      off += (size_t)d->nv;
+    }
+    snprintf(titles[q], sizeof titles[q], "sweep of %s", fm_param_name(d->param));
+    p[q] = (fm_panel){titles[q], fm_param_label(d->param), "natural frequency [Hz]", 0, 0, 0, NULL,
+                      km, s + 3 * q};
+  }
+  st = fm_plot(path, p, ns, ns < 3 ? ns : 3, ns > 1 ? 1600 : 800, 600, err);
+done:
+  free(p);
+  free(s);
+  free(y);
+  return st;
+}
+
+/* -------------------------------------------------------------- shapes */
+
+char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
+  const fm_modal_result *r = sh->res;
+  const int k = r->nmodes, ne = r->sys->nel;
+  const size_t n = (size_t)r->sys->n;
+  if (fmt == FM_FMT_JSON) {
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
+    cJSON_AddStringToObject(root, "command", "shapes");
+    if (deck)
+      cJSON_AddStringToObject(root, "deck", deck);
+    cJSON_AddStringToObject(root, "normalisation", "x^T M x = 1 (kg^-1/2 units)");
+    cJSON_AddNumberToObject(root, "hub_rigid_inertia", sh->total);
+    cJSON *pos = cJSON_AddArrayToObject(root, "positions");
+    for (int i = 0; i <= ne; i++)
+      cJSON_AddItemToArray(pos, cJSON_CreateNumber(sh->pos[i]));
+    cJSON *modes = cJSON_AddArrayToObject(root, "modes");
+    double cum = 0.0;
+    for (int j = 0; j < k; j++) {
+      const double *x = r->modes->x + (size_t)j * n;
+      cJSON *o = cJSON_CreateObject(), *w = cJSON_AddArrayToObject(o, "w");
+      cJSON *t = cJSON_AddArrayToObject(o, "slope");
+      cJSON_AddNumberToObject(o, "mode", j + 1);
+      cJSON_AddNumberToObject(o, "fe_hz", r->fe_hz[j]);
+      cJSON_AddNumberToObject(o, "modal_mass", 1.0);
+      cJSON_AddNumberToObject(o, "modal_stiffness", r->modes->lambda[j]);
+      cJSON_AddNumberToObject(o, "participation", sh->gamma[j]);
+      cJSON_AddNumberToObject(o, "effective_inertia", sh->meff[j]);
+      cum += sh->meff[j] / sh->total;
+      cJSON_AddNumberToObject(o, "effective_fraction", sh->meff[j] / sh->total);
+      cJSON_AddNumberToObject(o, "cumulative_fraction", cum);
+      cJSON_AddItemToArray(w, cJSON_CreateNumber(0.0));
+      cJSON_AddItemToArray(t, cJSON_CreateNumber(0.0));
+      for (int i = 0; i < ne; i++) {
+        cJSON_AddItemToArray(w, cJSON_CreateNumber(x[2 * i]));
+        cJSON_AddItemToArray(t, cJSON_CreateNumber(x[2 * i + 1]));
+      }
+      cJSON_AddItemToArray(modes, o);
+    }
+    return json_text(root);
+  }
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  if (fmt == FM_FMT_CSV) {
+    fprintf(f, "s");
+    for (int j = 0; j < k; j++)
+      fprintf(f, ",w%d,slope%d", j + 1, j + 1);
+    fprintf(f, "\n");
+    for (int i = 0; i <= ne; i++) {
+      fprintf(f, "%.10g", sh->pos[i]);
+      for (int j = 0; j < k; j++) {
+        const double *x = r->modes->x + (size_t)j * n;
+        fprintf(f, ",%.10g,%.10g", i ? x[2 * i - 2] : 0.0, i ? x[2 * i - 1] : 0.0);
+      }
+      fprintf(f, "\n");
+    }
+    return close_stream(f, &buf);
+  }
+  fprintf(f, "flexmodal %s mode shapes%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "");
+  fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
+             "r: w = s, w' = 1\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
+          sh->total);
+  fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w", "gamma [kg^1/2 m]",
+          "eff. [%]", "cum. [%]");
+  double cum = 0.0;
+  for (int j = 0; j < k; j++) {
+    const double *x = r->modes->x + (size_t)j * n;
+    cum += sh->meff[j] / sh->total;
+    fprintf(f, "%4d  %14.8g  %14.6g  %16.6g  %10.4f  %10.4f\n", j + 1, r->fe_hz[j], x[n - 2],
+            sh->gamma[j], 100.0 * sh->meff[j] / sh->total, 100.0 * cum);
+  }
+  return close_stream(f, &buf);
+}
+
+char *fm_render_vtk(const fm_shapes *sh) {
+  const fm_modal_result *r = sh->res;
+  const int k = r->nmodes, ne = r->sys->nel;
+  const size_t n = (size_t)r->sys->n;
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  fprintf(f, "# vtk DataFile Version 3.0\nflexmodal %s mode shapes (M-normalised)\nASCII\n"
+             "DATASET POLYDATA\nPOINTS %d double\n",
+          FM_VERSION, ne + 1);
+  for (int i = 0; i <= ne; i++)
+    fprintf(f, "%.10g 0 0\n", sh->pos[i]);
+  fprintf(f, "LINES 1 %d\n%d", ne + 2, ne + 1);
+  for (int i = 0; i <= ne; i++)
+    fprintf(f, " %d", i);
+  fprintf(f, "\nPOINT_DATA %d\n", ne + 1);
+  for (int j = 0; j < k; j++) {
+    const double *x = r->modes->x + (size_t)j * n;
+    fprintf(f, "VECTORS mode%d_%.4gHz double\n", j + 1, r->fe_hz[j]);
+    for (int i = 0; i <= ne; i++)
+      fprintf(f, "0 %.10g 0\n", i ? x[2 * i - 2] : 0.0);
+  }
+  for (int j = 0; j < k; j++) {
+    const double *x = r->modes->x + (size_t)j * n;
+    fprintf(f, "SCALARS slope%d double 1\nLOOKUP_TABLE default\n", j + 1);
+    for (int i = 0; i <= ne; i++)
+      fprintf(f, "%.10g\n", i ? x[2 * i - 1] : 0.0);
+  }
+  return close_stream(f, &buf);
+}
+
+fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {
+  const fm_modal_result *r = sh->res;
+  const int k = r->nmodes < 8 ? r->nmodes : 8, ne = r->sys->nel;
+  const size_t n = (size_t)r->sys->n;
+  double *y = malloc((size_t)k * (size_t)(ne + 1) * sizeof *y);
+  fm_series *s = calloc((size_t)k, sizeof *s);
+  char(*lab)[40] = malloc((size_t)k * sizeof *lab);
+  fm_status st = FM_OK;
+  if (!y || !s || !lab) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
+    goto done;
+  }
+  for (int j = 0; j < k; j++) {
+    const double *x = r->modes->x + (size_t)j * n;
+    double *yj = y + (size_t)j * (size_t)(ne + 1), peak = 0.0;
+    yj[0] = 0.0;
+    for (int i = 1; i <= ne; i++) {
+      yj[i] = x[2 * i - 2];
+      peak = fabs(yj[i]) > fabs(peak) ? yj[i] : peak;
+    }
+    for (int i = 0; i <= ne; i++) /* unit peak, positive: shapes read better */
+      yj[i] /= peak;
+    snprintf(lab[j], sizeof lab[j], "mode %d, %.4g Hz", j + 1, r->fe_hz[j]);
+    s[j] = (fm_series){lab[j], ne + 1, sh->pos, yj, 0};
+  }
+  fm_panel p = {"Mode shapes (deflection, scaled to unit peak)", "position along the link s [m]",
+                "deflection w / max|w|", 0, 0, 0, NULL, k, s};
+  st = fm_plot(path, &p, 1, 1, 900, 650, err);
+done:
+  free(y);
+  free(s);
+  free(lab);
+  return st;
+}
+
+/* ---------------------------------------------------- validation plots */
+
+fm_status fm_plot_chi(const fm_validation *v, const char *path, fm_error *err) {
+  static const char *const CAT[5] = {"mode 1", "mode 2", "mode 3", "mode 4", "mode 5"};
+  double y[3][5], x[5] = {1, 2, 3, 4, 5};
+  fm_series s[3];
+  for (int m = 0; m < 3; m++) {
+    for (int j = 0; j < 5; j++)
+      y[m][j] = 100.0 * v->chi[m][j];
+    s[m] = (fm_series){FM_MATERIALS[m], 5, x, y[m], 0};
+  }
+  fm_panel p = {"Cable effect index (Eq. 37, Fig. 5)", "",
+                "#gx = (#gw#dcable#u - #gw#dno cable#u) / #gw#dno cable#u  [%]", 0, 0, 1, CAT, 3,
+                s};
+  return fm_plot(path, &p, 1, 1, 900, 600, err);
+}
+
+fm_status fm_plot_materials(const fm_validation *v, const char *path, fm_error *err) {
+  static const char *const LAB[6] = {"steel, no cable",     "steel, cables",
+                                     "copper, no cable",    "copper, cables",
+                                     "aluminium, no cable", "aluminium, cables"};
+  static const char *const CAT[5] = {"mode 1", "mode 2", "mode 3", "mode 4", "mode 5"};
+  double x[5] = {1, 2, 3, 4, 5};
+  fm_series s[6];
+  for (int c = 0; c < 6; c++)
+    s[c] = (fm_series){LAB[c], 5, x, v->fe[c], 0};
+  fm_panel p = {"Natural frequencies by material, with and without cables (Fig. 4)", "",
+                "natural frequency [Hz]", 0, 1, 1, CAT, 6, s};
+  return fm_plot(path, &p, 1, 1, 1000, 620, err);
+}

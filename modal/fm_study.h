@@ -1,0 +1,79 @@
+/*
+ * fm_study.h -- the studies run after a first analysis: mesh convergence,
+ * parameter sweeps, the participation of each mode in a hub rotation.  All
+ * built on fm_run_modal and the frequency determinant; no printing.
+ */
+#ifndef FM_STUDY_H
+#define FM_STUDY_H
+
+#include "fm_base.h"
+#include "fm_modal.h"
+#include "fm_model.h"
+#include "fm_run.h"
+
+/* Called after each step of a long study (done of total); may be NULL. */
+typedef void (*fm_progress_fn)(void *ctx, int done, int total);
+
+typedef struct {
+  int nmeshes, nmodes;
+  long *elements;   /* meshes, doubling [nmeshes] */
+  double *exact_hz; /* determinant [nmodes] */
+  double *hz;       /* FE, row per mesh [nmeshes * nmodes] */
+  double *err;      /* |FE - exact| / exact [nmeshes * nmodes] */
+  double *est;      /* the run's own error estimate (NAN: none) [nmeshes * nmodes] */
+  double *floor;    /* the solver's round-off level for the mode [nmeshes * nmodes] */
+  double *order;    /* observed order log2(err_{i-1}/err_i) (NAN for the first mesh or
+                       where round-off dominates) [nmeshes * nmodes] */
+  int *roundoff;    /* 1 where the error is at the round-off level [nmeshes * nmodes] */
+  long recommended; /* smallest mesh of the sequence with every err <= tol (0: none) */
+  long predicted;   /* smallest N the O(h^4) law predicts for tol, from the finest
+                       mesh still dominated by discretization (0: none) */
+  double tol;
+} fm_converge_result;
+
+/* Modes 1..nmodes on meshes n0, 2 n0, ... <= n1 elements. */
+fm_status fm_converge(const fm_model *m, long n0, long n1, int nmodes, double tol,
+                      fm_progress_fn progress, void *ctx, fm_converge_result **out,
+                      fm_error *err);
+void fm_converge_result_free(fm_converge_result *r);
+
+typedef enum {
+  FM_P_MP, FM_P_GAMMA, FM_P_K,                               /* Eq. 39, non-dimensional */
+  FM_P_MASS, FM_P_JP, FM_P_KCABLE, FM_P_D, FM_P_EI, FM_P_RHO, FM_P_L, /* physical, SI */
+  FM_NPARAM
+} fm_param;
+
+/* "Mp", "Gamma_p", "K", "mp", "Jp", "k", "D", "EI", "rho", "L"; FM_EINPUT if
+ * unknown. */
+fm_status fm_param_parse(const char *name, fm_param *p, fm_error *err);
+const char *fm_param_name(fm_param p);
+const char *fm_param_label(fm_param p); /* axis label with unit */
+/* The parameter's value in model m. */
+double fm_param_get(const fm_model *m, fm_param p);
+/* m with the parameter set to v (others as in m: a non-dimensional one moves
+ * its physical input, K through the cable k; K = 0 or k = 0 removes the
+ * cables); FM_EINPUT if v is outside the physics (or K, k, D without a
+ * [cable] section to take D from). */
+fm_status fm_param_set(const fm_model *m, fm_param p, double v, fm_model *out, fm_error *err);
+
+/* FE and analytic frequencies (Hz) of modes 1..nmodes at each value:
+ * fe_hz and an_hz are [nv * nmodes], row per value. */
+fm_status fm_sweep(const fm_model *m, fm_param p, const double *values, int nv, int nmodes,
+                   fm_progress_fn progress, void *ctx, double *fe_hz, double *an_hz,
+                   fm_error *err);
+
+/* Participation of each returned mode in a rigid rotation of the hub (the
+ * motor's motion): with r the rotation's nodal field (w = s, w' = 1, the
+ * clamped root's slope included) and x_j M-normalised, gamma_j = x_j^T (M r)
+ * over the free DOFs (kg^1/2 m), the load a hub acceleration puts on mode j,
+ * and the effective rotary inertia gamma_j^2 (kg m^2); total = r^T M r, the
+ * rigid link's and payload's inertia about the hub (rho L^3/3 + mp L^2 + Jp).
+ * The effective inertias of all modes sum to total less the root element's
+ * share, O(rho h^3): they converge to it as the mesh is refined. */
+void fm_hub_participation(const fm_system *s, const fm_modes *md, double *gamma, double *meff,
+                          double *total);
+
+/* Node positions s_i (m) of the system, i = 0..nel (0 is the hub). */
+void fm_node_positions(const fm_system *s, double *pos);
+
+#endif
