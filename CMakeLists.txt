@@ -33,6 +33,7 @@ if(FM_SANITIZE)
 endif()
 
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
@@ -49,25 +50,45 @@ set(FM_HEADERS
   modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h modal/fm_study.h
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h)
 
-add_library(flexmodal
-  fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c fem/products.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
+set(FM_SOURCES
+  fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
+  fem/products.c
+  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
+  modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c)
-target_include_directories(flexmodal PUBLIC
+set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io>)
+
+# The numerics, compiled once: the installed static library and the command
+# both take these objects.
+add_library(flexmodal_obj OBJECT ${FM_SOURCES})
+target_include_directories(flexmodal_obj PUBLIC ${FM_INCLUDES}
+  PRIVATE ${CHOLMOD_INCLUDE_DIR} ${INIH_INCLUDE_DIRS} ${CJSON_INCLUDE_DIRS} ${ARPACK_INCLUDE_DIRS}
+          ${LAPACKE_INCLUDE_DIRS} ${OPENBLAS_INCLUDE_DIRS})
+target_compile_definitions(flexmodal_obj PRIVATE
+  FM_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/flexmodal/libflexmodal-plot.so"
+  FM_PLOT_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/libflexmodal-plot.so")
+
+add_library(flexmodal STATIC $<TARGET_OBJECTS:flexmodal_obj>)
+target_include_directories(flexmodal PUBLIC ${FM_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
-  PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
-  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK PkgConfig::PLPLOT ${CHOLMOD_LIBRARY})
-target_include_directories(flexmodal PRIVATE ${CHOLMOD_INCLUDE_DIR})
-set_target_properties(flexmodal PROPERTIES
-  PUBLIC_HEADER "${FM_HEADERS}" VERSION ${PROJECT_VERSION} SOVERSION 0)
+  PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m ${CMAKE_DL_LIBS}
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK ${CHOLMOD_LIBRARY})
+set_target_properties(flexmodal PROPERTIES PUBLIC_HEADER "${FM_HEADERS}")
+
+# Figures: PLplot in a plugin that fm_plot loads on first use, so PLplot and
+# its dozen libraries are not loaded by every run.
+add_library(flexmodal-plot MODULE io/plot_plplot.c)
+target_include_directories(flexmodal-plot PRIVATE ${FM_INCLUDES})
+target_link_libraries(flexmodal-plot PRIVATE PkgConfig::PLPLOT m)
+set_target_properties(flexmodal-plot PROPERTIES PREFIX "lib")
+add_dependencies(flexmodal flexmodal-plot)
 
 add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/cmd_converge.c cli/cmd_sweep.c
   cli/cmd_shapes.c cli/cmd_validate.c cli/args.c)
-target_link_libraries(flexmodal-cli PRIVATE flexmodal)
 set_target_properties(flexmodal-cli PROPERTIES OUTPUT_NAME flexmodal)
 target_compile_definitions(flexmodal-cli PRIVATE
   FM_DEFAULT_DECK="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/meshes/steel_cable.ini"
@@ -75,6 +96,44 @@ target_compile_definitions(flexmodal-cli PRIVATE
   FM_DEFAULT_DATA="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/paper_reference.csv"
   FM_SOURCE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data/paper_reference.csv")
 
+# The command links single-threaded OpenBLAS, LAPACKE, ARPACK and CHOLMOD
+# statically when their archives are there: loading them as shared libraries
+# costs more than a whole small analysis (measured: 12 ms against 4.4 ms for
+# the default deck).  The solver's BLAS work is single-threaded by design.
+option(FM_STATIC_CLI "Link the command with static OpenBLAS (serial), LAPACKE, ARPACK, CHOLMOD" ON)
+set(FM_ARCH ${CMAKE_LIBRARY_ARCHITECTURE})
+find_file(FM_OPENBLAS_A libopenblas.a PATHS /usr/lib/${FM_ARCH}/openblas-serial NO_DEFAULT_PATH)
+set(FM_STATIC_LIBS "")
+foreach(lib lapacke arpack cholmod amd colamd camd ccolamd suitesparseconfig inih)
+  find_file(FM_${lib}_A lib${lib}.a PATHS /usr/lib/${FM_ARCH} NO_DEFAULT_PATH)
+  list(APPEND FM_STATIC_LIBS ${FM_${lib}_A})
+endforeach()
+find_library(FM_METIS NAMES metis libmetis.so.5)
+find_library(FM_GFORTRAN NAMES gfortran libgfortran.so.5)
+find_library(FM_GOMP NAMES gomp libgomp.so.1)
+set(FM_STATIC_OK ${FM_STATIC_CLI})
+foreach(f FM_OPENBLAS_A FM_lapacke_A FM_arpack_A FM_cholmod_A FM_amd_A FM_colamd_A FM_camd_A
+          FM_ccolamd_A FM_suitesparseconfig_A FM_inih_A FM_METIS FM_GFORTRAN FM_GOMP)
+  if(NOT ${f})
+    set(FM_STATIC_OK OFF)
+  endif()
+endforeach()
+if(FM_STATIC_OK)
+  message(STATUS "flexmodal command: static OpenBLAS (serial), LAPACKE, ARPACK, CHOLMOD")
+  target_include_directories(flexmodal-cli PRIVATE ${FM_INCLUDES})
+  target_link_libraries(flexmodal-cli PRIVATE $<TARGET_OBJECTS:flexmodal_obj> ${FM_STATIC_LIBS}
+    ${FM_OPENBLAS_A} PkgConfig::CJSON ${FM_METIS} ${FM_GOMP} ${FM_GFORTRAN} Threads::Threads m
+    ${CMAKE_DL_LIBS})
+  # not position-independent: the loader would otherwise relocate OpenBLAS's
+  # dispatch tables at every start (about a millisecond here)
+  target_link_options(flexmodal-cli PRIVATE -no-pie)
+  add_dependencies(flexmodal-cli flexmodal-plot)
+else()
+  message(STATUS "flexmodal command: shared libraries")
+  target_link_libraries(flexmodal-cli PRIVATE flexmodal)
+endif()
+
+install(TARGETS flexmodal-plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/flexmodal)
 install(TARGETS flexmodal flexmodal-cli
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -89,14 +89,17 @@ static int level_p(int n, int k, int p, int from_coarse) {
  * elements, k wanted modes and p vectors: the refinement's Z on this mesh,
  * or the coarse mesh's x and its own workspace, whichever is larger (they
  * are used one after the other).  One allocation serves the whole cascade. */
-static int uses_coarse(int nel, int p, int cascade) {
+/* Whether a mesh starts from its coarsening's modes: when the coarse mesh is
+ * big enough to be worth a level, or, on the top mesh, where it is solved
+ * anyway for Richardson, when it holds the p vectors comfortably. */
+static int uses_coarse(int nel, int p, int cascade, int top) {
   int nc = (nel + 1) / 2;
-  return cascade && nc >= cascade_min(p) && p <= 2 * nc;
+  return cascade && p <= 2 * nc && (nc >= cascade_min(p) || (top && nc >= 2 * p));
 }
 
 static size_t work_size(int nel, int k, int p, int cascade, int top) {
   int nc = (nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
-  int use_coarse = uses_coarse(nel, p, cascade);
+  int use_coarse = uses_coarse(nel, p, cascade, top);
   size_t here = 2 * (size_t)nel * (size_t)level_p(2 * nel, k, p, use_coarse);
   if (use_coarse || (top && nel >= 2)) {
     int kc = k < pc ? k : pc;
@@ -118,7 +121,7 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
   fm_system *c = NULL;
   double *lc = NULL, *ec = NULL;
   int nc = (s->nel + 1) / 2, pc = p < 2 * nc ? p : 2 * nc;
-  int use_coarse = uses_coarse(s->nel, p, cascade);
+  int use_coarse = uses_coarse(s->nel, p, cascade, lam_half != NULL);
   int want_half = lam_half && s->nel >= 2;
   if (use_coarse || want_half) {
     c = fm_system_coarsen(s, err);
@@ -271,7 +274,7 @@ static fm_status modes_solve(const fm_system *s, const fm_solve_opts *opts, int 
   fm_status st = FM_OK;
   const size_t n = (size_t)s->n;
   const int cascade = kind == FM_SOLVER_SPARSE;
-  const int px = uses_coarse(s->nel, p, cascade) ? level_p(s->n, k0, p, 1) : p; /* x's columns */
+  const int px = uses_coarse(s->nel, p, cascade, want_half) ? level_p(s->n, k0, p, 1) : p;
   double *x = fm_alloc(n * (size_t)px * sizeof *x);
   double *lam = malloc((size_t)p * sizeof *lam), *est = malloc((size_t)p * sizeof *est);
   double *vest = malloc((size_t)p * sizeof *vest);
