@@ -133,3 +133,16 @@ void fm_cli_progress_end(fm_cli_progress *p) {
   if (p->shown)
     fputs("\n", stderr);
 }
+
+int fm_cli_opt_tail(const char *cmd, int c, char **argv, int optind_, void (*help)(void)) {
+  if (c == 'h') {
+    help();
+    return FM_OK;
+  }
+  if (c == ':')
+    fprintf(stderr, "flexmodal %s: %s needs a value\n", cmd, argv[optind_ - 1]);
+  else
+    fprintf(stderr, "flexmodal %s: unknown option '%s' (try 'flexmodal %s --help')\n", cmd,
+            argv[optind_ - 1], cmd);
+  return FM_EINPUT;
+}

@@ -58,15 +58,8 @@ int fm_cmd_converge(int argc, char **argv) {
     case O_NOCABLE:
       nocable = 1;
       break;
-    case 'h':
-      help();
-      return FM_OK;
-    case ':':
-      fprintf(stderr, "flexmodal converge: %s needs a value\n", argv[optind - 1]);
-      return FM_EINPUT;
     default:
-      fprintf(stderr, "flexmodal converge: unknown option '%s' (try --help)\n", argv[optind - 1]);
-      return FM_EINPUT;
+      return fm_cli_opt_tail("converge", c, argv, optind, help);
     }
   }
   if (!fm_cli_deck_arg("converge", argc, argv, optind, &co))

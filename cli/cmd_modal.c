@@ -113,16 +113,8 @@ int fm_cmd_modal(int argc, char **argv) {
       if (!fm_cli_pos("modal", "--residual-max", optarg, &resid_max))
         return FM_EINPUT;
       break;
-    case 'h':
-      help();
-      return FM_OK;
-    case ':':
-      fprintf(stderr, "flexmodal modal: %s needs a value\n", argv[optind - 1]);
-      return FM_EINPUT;
     default:
-      fprintf(stderr, "flexmodal modal: unknown option '%s' (try 'flexmodal modal --help')\n",
-              argv[optind - 1]);
-      return FM_EINPUT;
+      return fm_cli_opt_tail("modal", c, argv, optind, help);
     }
   }
   if (argc - optind > 1) {

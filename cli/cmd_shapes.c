@@ -53,15 +53,8 @@ int fm_cmd_shapes(int argc, char **argv) {
       if (!fm_cli_long("shapes", "--elements", optarg, 1, FM_MAX_ELEMENTS, &elements))
         return FM_EINPUT;
       break;
-    case 'h':
-      help();
-      return FM_OK;
-    case ':':
-      fprintf(stderr, "flexmodal shapes: %s needs a value\n", argv[optind - 1]);
-      return FM_EINPUT;
     default:
-      fprintf(stderr, "flexmodal shapes: unknown option '%s' (try --help)\n", argv[optind - 1]);
-      return FM_EINPUT;
+      return fm_cli_opt_tail("shapes", c, argv, optind, help);
     }
   }
   if (!fm_cli_deck_arg("shapes", argc, argv, optind, &co))

@@ -88,15 +88,8 @@ int fm_cmd_sweep(int argc, char **argv) {
     case O_LOG:
       logsp = 1;
       break;
-    case 'h':
-      help();
-      return FM_OK;
-    case ':':
-      fprintf(stderr, "flexmodal sweep: %s needs a value\n", argv[optind - 1]);
-      return FM_EINPUT;
     default:
-      fprintf(stderr, "flexmodal sweep: unknown option '%s' (try --help)\n", argv[optind - 1]);
-      return FM_EINPUT;
+      return fm_cli_opt_tail("sweep", c, argv, optind, help);
     }
   }
   if (!fm_cli_deck_arg("sweep", argc, argv, optind, &co))

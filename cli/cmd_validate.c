@@ -57,15 +57,8 @@ int fm_cmd_validate(int argc, char **argv) {
     case O_REF:
       ref = optarg;
       break;
-    case 'h':
-      help();
-      return FM_OK;
-    case ':':
-      fprintf(stderr, "flexmodal validate: %s needs a value\n", argv[optind - 1]);
-      return FM_EINPUT;
     default:
-      fprintf(stderr, "flexmodal validate: unknown option '%s' (try --help)\n", argv[optind - 1]);
-      return FM_EINPUT;
+      return fm_cli_opt_tail("validate", c, argv, optind, help);
     }
   }
   if (optind < argc) {

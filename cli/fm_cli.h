@@ -31,6 +31,10 @@ typedef struct {
  * --plot, 'o' --output, 'm' --modes); 1 if handled, 0 if not c's, -1 on a bad
  * value (message printed). */
 int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co);
+/* The end of every command's option switch: 'h' prints help (returns FM_OK),
+ * ':' (missing value) and anything else (unknown option) print a message and
+ * return FM_EINPUT. */
+int fm_cli_opt_tail(const char *cmd, int c, char **argv, int optind_, void (*help)(void));
 /* The DECK operand (at most one). 0 on a bad command line (message printed). */
 int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_common *co);
 /* Write text (stdout or -o, atomically); 0 or the exit status. */

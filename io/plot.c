@@ -9,6 +9,7 @@
 #include <dlfcn.h>
 #include <stdint.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,6 +60,14 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   if (!tmp)
     return fm_fail(err, FM_ESYS, "out of memory");
   snprintf(tmp, len, "%s.tmp%s", path, dot); /* keep the extension for the driver */
+  /* PLplot exits the process when it cannot open its file: make sure it can */
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) {
+    fm_status st = fm_fail(err, FM_ESYS, "%s: cannot write the plot: %s", path, strerror(errno));
+    free(tmp);
+    return st;
+  }
+  close(fd);
   draw(tmp, dev, panels, npanels, ncols, width, height);
   if (access(tmp, F_OK) != 0 || rename(tmp, path) != 0) {
     fm_status st = fm_fail(err, FM_ESYS, "%s: cannot write the plot: %s", path, strerror(errno));

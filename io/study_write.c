@@ -1,6 +1,7 @@
 /* study_write.c -- studies as text, JSON, CSV, VTK and figures (fm_studyio.h). */
 #include "fm_plot.h"
 #include "fm_studyio.h"
+#include "io_internal.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -8,36 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* cJSON_Print with a final newline, in malloc'd memory. */
-static char *json_text(cJSON *root) {
-  char *s = root ? cJSON_Print(root) : NULL;
-  cJSON_Delete(root);
-  if (!s)
-    return NULL;
-  size_t n = strlen(s);
-  char *out = malloc(n + 2);
-  if (out) {
-    memcpy(out, s, n);
-    memcpy(out + n, "\n", 2);
-  }
-  cJSON_free(s);
-  return out;
-}
-
 static void num_or_null(cJSON *o, const char *k, double v) {
   if (isfinite(v))
     cJSON_AddNumberToObject(o, k, v);
   else
     cJSON_AddNullToObject(o, k);
-}
-
-/* Close an open_memstream stream; its buffer is final only after fclose. */
-static char *close_stream(FILE *f, char **buf) {
-  if (fclose(f) != 0) {
-    free(*buf);
-    return NULL;
-  }
-  return *buf;
 }
 
 /* ------------------------------------------------------------ converge */
@@ -73,7 +49,7 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     cJSON_AddNumberToObject(root, "tolerance", r->tol);
     cJSON_AddNumberToObject(root, "recommended_elements", (double)r->recommended);
     cJSON_AddNumberToObject(root, "predicted_elements", (double)r->predicted);
-    return json_text(root);
+    return fm_json_finish(root);
   }
   char *buf = NULL;
   size_t len = 0;
@@ -88,7 +64,7 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
         fprintf(f, "%ld,%d,%.17g,%.17g,%.4e,%.4e,%.4f,%d\n", r->elements[i], j + 1, r->hz[q],
                 r->exact_hz[j], r->err[q], r->est[q], r->order[q], r->roundoff[q]);
       }
-    return close_stream(f, &buf);
+    return fm_memstream_finish(f, &buf);
   }
   fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
           deck ? deck : "");
@@ -120,7 +96,7 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     fprintf(f, "\nno mesh here meets tol %.1e for all %d modes\n", r->tol, k);
   if (r->predicted)
     fprintf(f, "O(h^4) prediction for tol %.1e: %ld elements\n", r->tol, r->predicted);
-  return close_stream(f, &buf);
+  return fm_memstream_finish(f, &buf);
 }
 
 fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_error *err) {
@@ -187,7 +163,7 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
       }
       cJSON_AddItemToArray(arr, o);
     }
-    return json_text(root);
+    return fm_json_finish(root);
   }
   char *buf = NULL;
   size_t len = 0;
@@ -222,7 +198,7 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
         fprintf(f, "\n");
     }
   }
-  return close_stream(f, &buf);
+  return fm_memstream_finish(f, &buf);
 }
 
 fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_error *err) {
@@ -302,7 +278,7 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
       }
       cJSON_AddItemToArray(modes, o);
     }
-    return json_text(root);
+    return fm_json_finish(root);
   }
   char *buf = NULL;
   size_t len = 0;
@@ -322,7 +298,7 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
       }
       fprintf(f, "\n");
     }
-    return close_stream(f, &buf);
+    return fm_memstream_finish(f, &buf);
   }
   fprintf(f, "flexmodal %s mode shapes%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "");
   fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
@@ -337,7 +313,7 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
     fprintf(f, "%4d  %14.8g  %14.6g  %16.6g  %10.4f  %10.4f\n", j + 1, r->fe_hz[j], x[n - 2],
             sh->gamma[j], 100.0 * sh->meff[j] / sh->total, 100.0 * cum);
   }
-  return close_stream(f, &buf);
+  return fm_memstream_finish(f, &buf);
 }
 
 char *fm_render_vtk(const fm_shapes *sh) {
@@ -370,7 +346,7 @@ char *fm_render_vtk(const fm_shapes *sh) {
     for (int i = 0; i <= ne; i++)
       fprintf(f, "%.10g\n", i ? x[2 * i - 1] : 0.0);
   }
-  return close_stream(f, &buf);
+  return fm_memstream_finish(f, &buf);
 }
 
 fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {

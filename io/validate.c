@@ -1,5 +1,6 @@
 /* validate.c -- the paper's comparisons (fm_validate.h). */
 #include "fm_validate.h"
+#include "io_internal.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -240,18 +241,7 @@ char *fm_render_validation(const fm_validation *v, fm_format fmt) {
       cJSON_AddStringToObject(o, "note", r->note);
       cJSON_AddItemToArray(rows, o);
     }
-    char *s = cJSON_Print(root);
-    cJSON_Delete(root);
-    if (!s)
-      return NULL;
-    size_t n = strlen(s);
-    char *out = malloc(n + 2);
-    if (out) {
-      memcpy(out, s, n);
-      memcpy(out + n, "\n", 2);
-    }
-    cJSON_free(s);
-    return out;
+    return fm_json_finish(root);
   }
   char *buf = NULL;
   size_t len = 0;
@@ -284,9 +274,5 @@ char *fm_render_validation(const fm_validation *v, fm_format fmt) {
             v->failures == 1 ? "" : "s",
             v->failures ? "" : " (copper with cables, mode 1, is the misprint REFERENCE.md notes)");
   }
-  if (fclose(f) != 0) {
-    free(buf);
-    return NULL;
-  }
-  return buf;
+  return fm_memstream_finish(f, &buf);
 }

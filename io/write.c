@@ -1,5 +1,6 @@
 /* write.c -- render a modal result as a text table, JSON or CSV (fm_io.h). */
 #include "fm_io.h"
+#include "io_internal.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -46,11 +47,7 @@ static char *render_text(const fm_modal_result *r, const fm_deck *d) {
           md->sturm_ok == 1 ? "none missed" : md->sturm_ok == 0 ? "MODES MISSED" : "inconclusive");
   for (int i = 0; i < r->nwarn; i++)
     fprintf(f, "warning: %s\n", r->warn[i]);
-  if (fclose(f) != 0) {
-    free(buf);
-    return NULL;
-  }
-  return buf;
+  return fm_memstream_finish(f, &buf);
 }
 
 static char *render_csv(const fm_modal_result *r) {
@@ -65,11 +62,7 @@ static char *render_csv(const fm_modal_result *r) {
     fprintf(f, "%d,%.17g,%.17g,%.6e,%.17g,%.3e,%.3e,%.3e,%.3e,%.4g,%.3e\n", j + 1, r->fe_hz[j],
             r->an_hz[j], r->rel_diff[j], r->an_bl[j], r->err_total[j], r->err_disc[j],
             r->err_solver[j], r->modes->vec_est[j], r->modes->resid[j], r->modes->orth[j]);
-  if (fclose(f) != 0) {
-    free(buf);
-    return NULL;
-  }
-  return buf;
+  return fm_memstream_finish(f, &buf);
 }
 
 static void add_num_or_null(cJSON *o, const char *key, double v) {
@@ -169,7 +162,11 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");
   for (int i = 0; i < r->nwarn; i++)
     cJSON_AddItemToArray(w, cJSON_CreateString(r->warn[i]));
-  char *s = cJSON_Print(root);
+  return fm_json_finish(root);
+}
+
+char *fm_json_finish(cJSON *root) {
+  char *s = root ? cJSON_Print(root) : NULL;
   cJSON_Delete(root);
   if (!s)
     return NULL;
@@ -177,11 +174,18 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   char *out = malloc(n + 2); /* end with a newline; free with free() */
   if (out) {
     memcpy(out, s, n);
-    out[n] = '\n';
-    out[n + 1] = '\0';
+    memcpy(out + n, "\n", 2);
   }
   cJSON_free(s);
   return out;
+}
+
+char *fm_memstream_finish(FILE *f, char **buf) {
+  if (fclose(f) != 0) {
+    free(*buf);
+    return NULL;
+  }
+  return *buf;
 }
 
 char *fm_render_modal(const fm_modal_result *r, const fm_deck *deck, fm_format fmt) {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
 
 static double now(void) {
   struct timespec t;
@@ -47,6 +48,17 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
   fm_status st = fm_model_check(m, err);
   if (st)
     return st;
+  /* Refuse, before allocating, a model the machine cannot hold: the mesh
+   * arrays, the vectors of the solve (about 3 n (k + 4) doubles at the top of
+   * the cascade) and the modes kept. */
+  double ndof = 2.0 * (double)m->elements, nk = opts->nmodes;
+  double need = fm_system_bytes((double)m->elements) + 8.0 * ndof * (3.0 * (nk + 4.0) + nk);
+  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+  double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
+  if (need > 0.8 * have)
+    return fm_fail(err, FM_EINPUT,
+                   "%ld elements and %d modes need about %.3g GB; this machine has %.3g GB",
+                   m->elements, opts->nmodes, need / 1e9, have / 1e9);
   fm_modal_result *r = calloc(1, sizeof *r);
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");

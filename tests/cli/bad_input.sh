@@ -311,6 +311,8 @@ else fail "--relax turns exit 3 into 0" "exit $RC; stderr: $(said)"; fi
 expect "--max-iter -1" 2 "--max-iter expects a whole number" modal --max-iter -1
 expect "--residual-max 0" 2 "--residual-max expects a finite number > 0" modal --residual-max 0
 
+expect "a mesh the machine cannot hold, refused before allocating" 2 "need about" \
+  modal --elements 10000000 --modes 100000
 # ---------------------------------------------------------------- studies
 expect "sweep without --param" 2 "--param is required" sweep
 expect "sweep, unknown parameter" 2 "unknown parameter 'Q'" sweep --param Q
@@ -320,6 +322,7 @@ expect "sweep, --log from 0" 2 "--log needs 0 < from < to" sweep --param Mp --fr
 expect "sweep, negative payload mass" 2 "mp = -1" sweep --param mp --from -1 --to 1
 expect "converge, --to below --from" 2 "is below --from" converge --from 64 --to 8
 expect "converge, more modes than the first mesh has" 2 "modes must be in 1..2" converge --from 1 --modes 5
+expect "--plot into a missing directory" 1 "cannot write the plot" converge --to 16 --plot /nonexistent/x.png
 expect "--plot with a bad extension" 2 "--plot expects a .png or .svg file" converge --plot out.jpg
 expect "shapes, --out not a directory" 2 "--out needs an existing directory" shapes --out /nonexistent
 expect "validate, missing reference file" 2 "cannot read the paper's reference data" validate --reference /nonexistent.csv

@@ -1,0 +1,15 @@
+/* io_internal.h -- helpers the io/ writers share; not installed. */
+#ifndef FM_IO_INTERNAL_H
+#define FM_IO_INTERNAL_H
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+
+/* Print root (then free it) as malloc'd text ending in a newline; NULL when
+ * out of memory (root is freed either way). */
+char *fm_json_finish(cJSON *root);
+/* Close an open_memstream stream and return its buffer (NULL on failure,
+ * the buffer freed): the buffer is final only after fclose. */
+char *fm_memstream_finish(FILE *f, char **buf);
+
+#endif
