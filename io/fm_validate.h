@@ -47,6 +47,11 @@ extern const char *const FM_MATERIALS[3]; /* "steel", "copper", "aluminium" */
 fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation **out,
                       fm_error *err);
 void fm_validation_free(fm_validation *v);
+/* Parse reference data from len bytes at buf without running anything (the
+ * fuzz harness's entry): FM_OK and the number of data rows, or FM_EINPUT with
+ * "name:LINE: ..." */
+fm_status fm_refdata_check_mem(const char *name, const char *buf, size_t len, int *nrows,
+                               fm_error *err);
 char *fm_render_validation(const fm_validation *v, fm_format fmt);
 
 #endif

@@ -72,12 +72,84 @@ static const char *case_words(int c) {
   return W[c];
 }
 
+/* One data line of the reference file. */
+typedef struct {
+  char kind[32], name[64], val[32], src[64], note[160];
+  int mode, line, cas;
+} refrow;
+
+static const char *const KINDS[] = {"table",           "ansys_modal", "empirical",   "adams_fft",
+                                    "ansys_transient", "experiment",  "stated_error"};
+
+/* Parse the reference data (kind,case,mode,value,source,note lines, '#'
+ * comments, the column-name line) from f; name is for messages. */
+static fm_status ref_parse(FILE *f, const char *name, refrow **rows, int *nrows, fm_error *err) {
+  char line[512];
+  int lineno = 0, cap = 0;
+  *rows = NULL;
+  *nrows = 0;
+  while (fgets(line, sizeof line, f)) {
+    lineno++;
+    size_t len = strlen(line);
+    if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f))
+      return fm_fail(err, FM_EINPUT, "%s:%d: line longer than %zu characters", name, lineno,
+                     sizeof line - 2);
+    line[strcspn(line, "\r\n")] = '\0';
+    if (line[0] == '#' || line[0] == '\0' || !strncmp(line, "kind,", 5))
+      continue;
+    refrow r = {0};
+    if (sscanf(line, "%31[^,],%63[^,],%d,%31[^,],%63[^,],%159[^\n]", r.kind, r.name, &r.mode,
+               r.val, r.src, r.note) < 5)
+      return fm_fail(err, FM_EINPUT, "%s:%d: expected kind,case,mode,value,source,note", name,
+                     lineno);
+    r.line = lineno;
+    r.cas = case_index(r.name);
+    if (r.cas < 0 || r.mode < 1 || r.mode > 5)
+      return fm_fail(err, FM_EINPUT, "%s:%d: unknown case '%s' or mode %d", name, lineno, r.name,
+                     r.mode);
+    int known = 0;
+    for (size_t k = 0; k < sizeof KINDS / sizeof *KINDS; k++)
+      known |= !strcmp(r.kind, KINDS[k]);
+    if (!known)
+      return fm_fail(err, FM_EINPUT, "%s:%d: unknown kind '%s'", name, lineno, r.kind);
+    char *end;
+    double x = strtod(r.val, &end);
+    if (end == r.val || *end || !isfinite(x))
+      return fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a number", name, lineno, r.val);
+    if (*nrows == cap) {
+      cap = cap ? 2 * cap : 64;
+      refrow *grown = realloc(*rows, (size_t)cap * sizeof *grown);
+      if (!grown)
+        return fm_fail(err, FM_ESYS, "out of memory reading %s", name);
+      *rows = grown;
+    }
+    (*rows)[(*nrows)++] = r;
+  }
+  if (ferror(f))
+    return fm_fail(err, FM_EINPUT, "%s: read error", name);
+  return FM_OK;
+}
+
+fm_status fm_refdata_check_mem(const char *name, const char *buf, size_t len, int *nrows,
+                               fm_error *err) {
+  FILE *f = len ? fmemopen((void *)buf, len, "r") : fopen("/dev/null", "r");
+  if (!f)
+    return fm_fail(err, FM_ESYS, "%s: cannot open the buffer", name);
+  refrow *rows = NULL;
+  fm_status st = ref_parse(f, name, &rows, nrows, err);
+  fclose(f);
+  free(rows);
+  return st;
+}
+
 fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation **out,
                       fm_error *err) {
   *out = NULL;
   fm_validation *v = calloc(1, sizeof *v);
   fm_deck *deck = malloc(sizeof *deck);
   FILE *f = NULL;
+  refrow *rows = NULL;
+  int nrows = 0;
   fm_status st = FM_OK;
   if (!v || !deck) {
     st = fm_fail(err, FM_ESYS, "out of memory");
@@ -109,33 +181,18 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
                  strerror(errno));
     goto fail;
   }
+  if ((st = ref_parse(f, ref_csv, &rows, &nrows, err)))
+    goto fail;
   /* Eq. 36 for the steel link without cables */
   const fm_model *s0 = &models[0];
   double l = s0->length;
   double w36 = sqrt(3.0 * s0->ei / ((s0->mp + 33.0 / 140.0 * s0->rho * l) * l * l * l));
   double f36 = w36 / (2.0 * FM_PI), ansys = NAN, adams = NAN, exper[6] = {NAN, NAN, NAN, NAN, NAN, NAN};
   double printed_steel1 = NAN, printed_copper1 = NAN, printed_cable1 = NAN;
-  char line[512];
-  int lineno = 0;
-  while (fgets(line, sizeof line, f)) {
-    lineno++;
-    if (line[0] == '#' || !strncmp(line, "kind,", 5) || line[0] == '\n')
-      continue;
-    char kind[32], name[64], val[32], src[64], note[160] = "";
-    int mode;
-    line[strcspn(line, "\r\n")] = '\0';
-    if (sscanf(line, "%31[^,],%63[^,],%d,%31[^,],%63[^,],%159[^\n]", kind, name, &mode, val, src,
-               note) < 5) {
-      st = fm_fail(err, FM_EINPUT, "%s:%d: expected kind,case,mode,value,source,note", ref_csv,
-                   lineno);
-      goto fail;
-    }
-    int c = case_index(name);
-    if (c < 0 || mode < 1 || mode > 5) {
-      st = fm_fail(err, FM_EINPUT, "%s:%d: unknown case '%s' or mode %d", ref_csv, lineno, name,
-                   mode);
-      goto fail;
-    }
+  for (int ri = 0; ri < nrows; ri++) {
+    const refrow *rr = &rows[ri];
+    const char *kind = rr->kind, *val = rr->val, *src = rr->src, *note = rr->note;
+    int c = rr->cas, mode = rr->mode;
     double x = atof(val);
     if (!strcmp(kind, "table")) {
       int known = strstr(note, "misprint") != NULL;
@@ -189,9 +246,6 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
       if (r)
         snprintf(r->note, sizeof r->note, "from the paper's own printed values: %.2f %%%s",
                  theirs, fabs(theirs - x) > 0.051 ? " (does not reproduce the stated value)" : "");
-    } else {
-      st = fm_fail(err, FM_EINPUT, "%s:%d: unknown kind '%s'", ref_csv, lineno, kind);
-      goto fail;
     }
     if (v->n == 0) {
       st = fm_fail(err, FM_ESYS, "out of memory");
@@ -204,12 +258,14 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
           FM_MATERIALS[m], j + 1);
   fclose(f);
   free(deck);
+  free(rows);
   *out = v;
   return FM_OK;
 fail:
   if (f)
     fclose(f);
   free(deck);
+  free(rows);
   fm_validation_free(v);
   return st;
 }

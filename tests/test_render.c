@@ -133,6 +133,30 @@ START_TEST(validation_renderings) {
   ck_assert_int_eq(fm_validate(FM_MESHES, "/tmp/fm_test_ref.csv", &v, &e3), FM_EINPUT);
   ck_assert_msg(strstr(e3.msg, "unknown case 'titanium_cable'") != NULL, "%s", e3.msg);
   unlink("/tmp/fm_test_ref.csv");
+  /* the reader alone, from memory (what the fuzz harness drives) */
+  const struct {
+    const char *text, *words;
+  } bad[] = {{"table,steel_cable,1,abc,Table 2,\n", "ref.csv:1: 'abc' is not a number"},
+             {"\n# c\nspline,steel_cable,1,2.7,Table 2,\n", "ref.csv:3: unknown kind 'spline'"},
+             {"table,steel_cable,7,2.7,Table 2,\n", "ref.csv:1: unknown case 'steel_cable' or mode 7"}};
+  for (int i = 0; i < 3; i++) {
+    fm_error eb = {0};
+    int n;
+    ck_assert_int_eq(fm_refdata_check_mem("ref.csv", bad[i].text, strlen(bad[i].text), &n, &eb),
+                     FM_EINPUT);
+    ck_assert_msg(strstr(eb.msg, bad[i].words) != NULL, "'%s' lacks '%s'", eb.msg, bad[i].words);
+  }
+  char longline[700];
+  memset(longline, 'x', sizeof longline - 1);
+  longline[sizeof longline - 1] = '\0';
+  fm_error el = {0};
+  int n = 0;
+  ck_assert_int_eq(fm_refdata_check_mem("ref.csv", longline, strlen(longline), &n, &el), FM_EINPUT);
+  ck_assert_msg(strstr(el.msg, "ref.csv:1: line longer than") != NULL, "%s", el.msg);
+  fm_error eg = {0};
+  ck_assert_int_eq(fm_refdata_check_mem("ref.csv", "table,steel_cable,1,2.724,Table 2,\n", 34, &n,
+                                        &eg), FM_OK);
+  ck_assert_int_eq(n, 1);
 }
 END_TEST
 
