@@ -51,14 +51,29 @@ fm_status fm_model_check(const fm_model *m, fm_error *err) {
                    m->elements);
   if (m->modes < 1)
     return fm_fail(err, FM_EINPUT, "modes must be >= 1 (got %d)", m->modes);
-  /* Derived scales must be representable: eigenvalue scale EI/(rho L^4) and
-   * the non-dimensional tip terms. */
-  double l = m->length, lam = m->ei / (m->rho * l * l * l * l), kcn = fm_model_kc(m) * l * l * l / m->ei;
-  if (!(isnormal(lam) && lam < 1e200 && lam > 1e-200) || !isfinite(kcn) ||
-      !isfinite(m->mp / (m->rho * l)) || !isfinite(m->jp / (m->rho * l * l * l)))
-    return fm_fail(err, FM_EINPUT,
-                   "the model's scales are not representable (EI/(rho L^4) = %g): check units",
-                   lam);
+  /* Derived scales must be representable with room to spare: the element
+   * matrices' entries (EI/h^3 ... EI/h, rho h ... rho h^3), the eigenvalue
+   * scale EI/(rho L^4) and the non-dimensional tip terms, each within
+   * 1e-150 .. 1e150, so that no factorization or norm inside LAPACK
+   * overflows or underflows. */
+  if (m->elements >= 1) {
+    double l = m->length, h = l / (double)m->elements;
+    const double sc[] = {m->ei / (h * h * h), m->ei / h, m->rho * h, m->rho * h * h * h,
+                         m->ei / (m->rho * l * l * l * l)};
+    for (size_t i = 0; i < sizeof sc / sizeof *sc; i++)
+      if (!(sc[i] > 1e-150 && sc[i] < 1e150))
+        return fm_fail(err, FM_EINPUT,
+                       "the model's scales are out of range (EI = %g N m^2, rho = %g kg/m, L = "
+                       "%g m, %ld elements): check the units",
+                       m->ei, m->rho, l, m->elements);
+    const double nd[] = {fm_model_kc(m) * l * l * l / m->ei, m->mp / (m->rho * l),
+                         m->jp / (m->rho * l * l * l)};
+    for (size_t i = 0; i < sizeof nd / sizeof *nd; i++)
+      if (!(nd[i] < 1e150))
+        return fm_fail(err, FM_EINPUT,
+                       "the payload or cable is out of range against the link (Kc, Mp or "
+                       "Gamma_p above 1e150): check the units");
+  }
   if (!(isfinite(m->tol) && m->tol > 0.0))
     return fm_fail(err, FM_EINPUT, "tolerance must be finite and > 0 (got %g)", m->tol);
   return FM_OK;

@@ -259,6 +259,7 @@ deck "modes over the limit" modes_over_max 18 "'modes' = 100001 is too large: at
 deck "derived EI underflows to 0" derived_EI_zero 2 "EI must be finite and > 0"
 deck "derived EI overflows to inf" derived_EI_inf 2 "EI must be finite and > 0"
 deck "deck asks more modes than DOFs" modes_gt_dofs 11 ""
+deck "element scales out of range for LAPACK" scales_out_of_range 2 "the model's scales are out of range"
 
 # --------------------------------------------------------- command line
 expect "no command" 2 "usage: flexmodal COMMAND"
