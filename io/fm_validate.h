@@ -34,6 +34,7 @@ typedef struct {
   int n, cap;
   fm_vrow *rows;
   int failures;        /* rows with FM_V_OFF */
+  int oom;             /* 1 if a row could not be stored (out of memory) */
   double fe[6][5];     /* FE frequencies of the six cases, Hz: steel, copper, aluminium x
                           (no cable, cables), modes 1-5 */
   double chi[3][5];    /* Eq. 37 per material and mode */

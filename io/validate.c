@@ -28,8 +28,10 @@ static fm_vrow *add(fm_validation *v, const char *section, double ours, double p
   if (v->n == v->cap) {
     int cap = v->cap ? 2 * v->cap : 64;
     fm_vrow *r = realloc(v->rows, (size_t)cap * sizeof *r);
-    if (!r)
+    if (!r) {
+      v->oom = 1;
       return NULL;
+    }
     v->rows = r;
     v->cap = cap;
   }
@@ -247,15 +249,15 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
         snprintf(r->note, sizeof r->note, "from the paper's own printed values: %.2f %%%s",
                  theirs, fabs(theirs - x) > 0.051 ? " (does not reproduce the stated value)" : "");
     }
-    if (v->n == 0) {
-      st = fm_fail(err, FM_ESYS, "out of memory");
-      goto fail;
-    }
   }
   for (int m = 0; m < 3; m++)
     for (int j = 0; j < 5; j++)
       add(v, "Eq. 37 (Fig. 5)", v->chi[m][j], NAN, FM_V_INFO, "chi, %s, mode %d",
           FM_MATERIALS[m], j + 1);
+  if (v->oom) {
+    st = fm_fail(err, FM_ESYS, "out of memory building the validation report");
+    goto fail;
+  }
   fclose(f);
   free(deck);
   free(rows);

@@ -105,6 +105,17 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
  * above lo, given modes 0..b-1 are those below lo (verified by a count). */
 fm_status fm_slice_extend(const fm_system *s, const fm_solve_opts *opts, fm_modes *md, int b,
                           double lo, fm_error *err);
+/* With y = M x and z = A y for an M-symmetric operator A (K^{-1} or
+ * (K - sigma M)^{-1}): the quotient rho = y.z / y.x into *rho, x^T M x into
+ * *xmx, and the return value ||z - rho x||_M / ||x||_M.  r, mr: n doubles of
+ * scratch each. */
+double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
+                      double *r, double *mr, double *rho, double *xmx);
+/* Kato-Temple / Krylov-Weinstein bound on |nu_exact - rho| from the residual
+ * norm rn and the gap to the nearest other Ritz value. */
+static inline double fm_kato_temple(double rn, double gap) {
+  return gap > rn ? (rn < rn * rn / gap ? rn : rn * rn / gap) : rn;
+}
 /* Relative round-off floor of a refined eigenvalue on n DOFs. */
 double fm_roundoff_floor(int n);
 /* Run the Sturm check on md (next_ritz: an upper bound of the next eigenvalue,

@@ -63,19 +63,25 @@ static void test_column(const fm_system *s, const double *xj, double *zj, const 
   fm_flex_solve(s, zj, work);
   if (!nu)
     return;
-  double xmx = cblas_ddot((int)n, y, 1, xj, 1);
-  double rho = cblas_ddot((int)n, y, 1, zj, 1) / xmx;
-  for (size_t i = 0; i < n; i++)
-    r[i] = zj[i] - rho * xj[i];
-  fm_matrix_mv(s, FM_MASS, r, mr);
-  double rn = sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / xmx), gap = INFINITY;
+  double rho, xmx, rn = fm_op_residual(s, xj, y, zj, r, mr, &rho, &xmx), gap = INFINITY;
   for (int i = 0; i < p; i++)
     if (i != j && lam[i] > 0.0)
       gap = fmin(gap, fabs(rho - 1.0 / lam[i]));
-  double b = gap > rn ? fmin(rn, rn * rn / gap) : rn;
+  double b = fm_kato_temple(rn, gap);
   nu[j] = rho;
   est[j] = b / rho;
   ang[j] = fmin(1.0, rn / gap); /* sin of the angle to the eigenvector (Davis-Kahan) */
+}
+
+double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
+                      double *r, double *mr, double *rho, double *xmx) {
+  const size_t n = (size_t)s->n;
+  *xmx = cblas_ddot((int)n, y, 1, x, 1);
+  *rho = cblas_ddot((int)n, y, 1, z, 1) / *xmx;
+  for (size_t i = 0; i < n; i++)
+    r[i] = z[i] - *rho * x[i];
+  fm_matrix_mv(s, FM_MASS, r, mr);
+  return sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / *xmx);
 }
 
 double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) / 32.0); }

@@ -19,7 +19,6 @@
 #include "fm_modal.h"
 #include "fm_shift.h"
 
-#include <cblas.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -49,16 +48,11 @@ static fm_status window_bounds(const fm_system *s, fm_shift *f, double *x, int m
       free(nu);
       return fm_fail(err, FM_ENUM, "solve with K - sigma M failed (sigma = %g)", sigma);
     }
-    double xmx = cblas_ddot((int)n, y, 1, xj, 1);
-    double rho = cblas_ddot((int)n, y, 1, z, 1) / xmx;
-    for (size_t i = 0; i < n; i++)
-      r[i] = z[i] - rho * xj[i];
-    fm_matrix_mv(s, FM_MASS, r, mr);
-    double rn = sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / xmx), gap = INFINITY;
+    double rho, xmx, rn = fm_op_residual(s, xj, y, z, r, mr, &rho, &xmx), gap = INFINITY;
     for (int i = 0; i < m; i++)
       if (i != j)
         gap = fmin(gap, fabs(rho - nu[i]));
-    double b = gap > rn ? fmin(rn, rn * rn / gap) : rn;
+    double b = fm_kato_temple(rn, gap);
     /* Two independent values: the shifted quotient carries the factorization's
      * backward error (up to eps lambda_max absolute), the stiffness-form
      * quotient ||G x||^2 / x^T M x does not and is quadratic in the vector's
