@@ -40,6 +40,7 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
@@ -48,14 +49,19 @@ include(GNUInstallDirs)
 set(FM_HEADERS
   fem/fm_base.h fem/fm_model.h fem/fm_fem.h
   modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h modal/fm_study.h
-  io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h)
+  io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
+  io/fm_table.h modal/fm_identify.h io/fm_identio.h
+  fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
-  io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c)
+  modal/identify.c modal/fit.c
+  modal/transient.c modal/integrate.c modal/transient_post.c
+  io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
+  io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
@@ -66,7 +72,7 @@ set(FM_INCLUDES
 add_library(flexmodal_obj OBJECT ${FM_SOURCES})
 target_include_directories(flexmodal_obj PUBLIC ${FM_INCLUDES}
   PRIVATE ${CHOLMOD_INCLUDE_DIR} ${INIH_INCLUDE_DIRS} ${CJSON_INCLUDE_DIRS} ${ARPACK_INCLUDE_DIRS}
-          ${LAPACKE_INCLUDE_DIRS} ${OPENBLAS_INCLUDE_DIRS})
+          ${LAPACKE_INCLUDE_DIRS} ${OPENBLAS_INCLUDE_DIRS} ${FFTW3_INCLUDE_DIRS})
 target_compile_definitions(flexmodal_obj PRIVATE
   FM_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/flexmodal/libflexmodal-plot.so"
   FM_PLOT_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/libflexmodal-plot.so")
@@ -76,7 +82,7 @@ target_include_directories(flexmodal PUBLIC ${FM_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m ${CMAKE_DL_LIBS}
-  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK ${CHOLMOD_LIBRARY})
+  PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK PkgConfig::FFTW3 ${CHOLMOD_LIBRARY})
 set_target_properties(flexmodal PROPERTIES PUBLIC_HEADER "${FM_HEADERS}")
 
 # Figures: PLplot in a plugin that fm_plot loads on first use, so PLplot and
@@ -88,7 +94,7 @@ set_target_properties(flexmodal-plot PROPERTIES PREFIX "lib")
 add_dependencies(flexmodal flexmodal-plot)
 
 add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/cmd_converge.c cli/cmd_sweep.c
-  cli/cmd_shapes.c cli/cmd_validate.c cli/args.c)
+  cli/cmd_shapes.c cli/cmd_validate.c cli/cmd_identify.c cli/cmd_simulate.c cli/args.c)
 set_target_properties(flexmodal-cli PROPERTIES OUTPUT_NAME flexmodal)
 target_compile_definitions(flexmodal-cli PRIVATE
   FM_DEFAULT_DECK="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/meshes/steel_cable.ini"
@@ -108,6 +114,13 @@ foreach(lib lapacke arpack cholmod amd colamd camd ccolamd suitesparseconfig ini
   find_file(FM_${lib}_A lib${lib}.a PATHS /usr/lib/${FM_ARCH} NO_DEFAULT_PATH)
   list(APPEND FM_STATIC_LIBS ${FM_${lib}_A})
 endforeach()
+# FFTW (identify's spectrum): its archive when there, else the shared library
+find_file(FM_fftw3_A libfftw3.a PATHS /usr/lib/${FM_ARCH} NO_DEFAULT_PATH)
+if(FM_fftw3_A)
+  set(FM_FFTW_CLI ${FM_fftw3_A})
+else()
+  set(FM_FFTW_CLI PkgConfig::FFTW3)
+endif()
 find_library(FM_METIS NAMES metis libmetis.so.5)
 find_library(FM_GFORTRAN NAMES gfortran libgfortran.so.5)
 find_library(FM_GOMP NAMES gomp libgomp.so.1)
@@ -122,7 +135,7 @@ if(FM_STATIC_OK)
   message(STATUS "flexmodal command: static OpenBLAS (serial), LAPACKE, ARPACK, CHOLMOD")
   target_include_directories(flexmodal-cli PRIVATE ${FM_INCLUDES})
   target_link_libraries(flexmodal-cli PRIVATE $<TARGET_OBJECTS:flexmodal_obj> ${FM_STATIC_LIBS}
-    ${FM_OPENBLAS_A} PkgConfig::CJSON ${FM_METIS} ${FM_GOMP} ${FM_GFORTRAN} Threads::Threads m
+    ${FM_FFTW_CLI} ${FM_OPENBLAS_A} PkgConfig::CJSON ${FM_METIS} ${FM_GOMP} ${FM_GFORTRAN} Threads::Threads m
     ${CMAKE_DL_LIBS})
   # not position-independent: the loader would otherwise relocate OpenBLAS's
   # dispatch tables at every start (about a millisecond here)
@@ -161,4 +174,7 @@ if(FM_FUZZ)
   add_executable(fuzz_refdata tests/fuzz/fuzz_refdata.c)
   target_link_libraries(fuzz_refdata PRIVATE flexmodal)
   target_link_options(fuzz_refdata PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_table tests/fuzz/fuzz_table.c)
+  target_link_libraries(fuzz_table PRIVATE flexmodal)
+  target_link_options(fuzz_table PRIVATE -fsanitize=fuzzer)
 endif()

@@ -56,5 +56,7 @@ int fm_cmd_converge(int argc, char **argv);
 int fm_cmd_sweep(int argc, char **argv);
 int fm_cmd_shapes(int argc, char **argv);
 int fm_cmd_validate(int argc, char **argv);
+int fm_cmd_identify(int argc, char **argv);
+int fm_cmd_simulate(int argc, char **argv);
 
 #endif

@@ -19,6 +19,9 @@ static void usage(FILE *f) {
         "  sweep [DECK]     frequencies against Mp, Gamma_p, K or a physical input\n"
         "  shapes [DECK]    mode shapes, modal masses, participation in a hub rotation\n"
         "  validate         every comparison of the paper (Tables 2, 4, Eqs. 36, 37, ...)\n"
+        "  simulate [DECK]  transient response to a hub move: overshoot, settling, cable\n"
+        "                   tensions, the frequency identified from d_rtp\n"
+        "  identify FILE    frequencies and damping ratios of a signal in a CSV table\n"
         "\n"
         "  flexmodal COMMAND --help   options of a command\n"
         "  flexmodal --version        version\n"
@@ -52,7 +55,8 @@ int main(int argc, char **argv) {
     int (*run)(int, char **);
   } CMDS[] = {{"modal", fm_cmd_modal},   {"converge", fm_cmd_converge},
               {"sweep", fm_cmd_sweep},   {"shapes", fm_cmd_shapes},
-              {"validate", fm_cmd_validate}};
+              {"validate", fm_cmd_validate}, {"identify", fm_cmd_identify},
+              {"simulate", fm_cmd_simulate}};
   for (size_t i = 0; i < sizeof CMDS / sizeof CMDS[0]; i++)
     if (!strcmp(cmd, CMDS[i].name))
       return CMDS[i].run(argc - 1, argv + 1);

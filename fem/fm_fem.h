@@ -91,4 +91,15 @@ void fm_flex_solve(const fm_system *s, double *x, double *work);
 /* x^T K y evaluated element by element (see the file comment). */
 double fm_energy(const fm_system *s, const double *x, const double *y);
 
+/* Axial-force distributions for the geometric stiffness K_G = int P w'^T w' dx. */
+typedef enum {
+  FM_AXIAL_UNIT, /* P = 1 N: q^T K_G q = int w'^2 dx (m), the foreshortening */
+  FM_AXIAL_SPIN  /* P(x) = int_x^L rho s ds + mp L, per unit theta-dot^2 (kg m):
+                    the tension spinning puts into the link and its payload */
+} fm_axial;
+/* Fill ab ((FM_KD + 1) x n, LAPACK upper band storage) with K_G for the
+ * axial force P (tension positive), consistent Hermite interpolation,
+ * integrated exactly (4-point Gauss). */
+void fm_geometric_band(const fm_system *s, fm_axial which, double *ab);
+
 #endif

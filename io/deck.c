@@ -22,13 +22,21 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-enum { SEC_LINK, SEC_PAYLOAD, SEC_CABLE, SEC_MESH, SEC_ANALYSIS, NSEC };
-static const char *const SECTIONS[NSEC] = {"link", "payload", "cable", "mesh", "analysis"};
+enum {
+  SEC_LINK, SEC_PAYLOAD, SEC_CABLE, SEC_MESH, SEC_ANALYSIS, SEC_MOTION, SEC_DAMPING,
+  SEC_SIMULATE, NSEC
+};
+static const char *const SECTIONS[NSEC] = {"link",   "payload", "cable",   "mesh",
+                                           "analysis", "motion", "damping", "simulate"};
 
-typedef enum { POS, NONNEG, COUNT, WORD } rule;
+/* POS: > 0; NONNEG: >= 0; ANY: any finite number; COUNT: whole >= 1; WORD:
+ * one of the words listed in the key's unit field ("a|b|c"); PATH: a file name */
+typedef enum { POS, NONNEG, COUNT, WORD, ANY, PATH } rule;
 enum {
   K_LENGTH, K_EI, K_RHO, K_E, K_DENSITY, K_WIDTH, K_THICK, K_MASS, K_INERTIA, K_K, K_D,
-  K_ELEMENTS, K_MODES, K_TOL, K_SOLVER, NKEYS
+  K_ELEMENTS, K_MODES, K_TOL, K_SOLVER, K_PRETENSION, K_PROFILE, K_ANGLE, K_START,
+  K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT, K_BASIS,
+  K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, NKEYS
 };
 static const struct {
   int sec;
@@ -43,7 +51,18 @@ static const struct {
     {SEC_PAYLOAD, "inertia", NONNEG, "kg m^2"}, {SEC_CABLE, "k", POS, "N/m"},
     {SEC_CABLE, "D", POS, "m"},               {SEC_MESH, "elements", COUNT, ""},
     {SEC_ANALYSIS, "modes", COUNT, ""},       {SEC_ANALYSIS, "tolerance", POS, ""},
-    {SEC_ANALYSIS, "solver", WORD, ""},
+    {SEC_ANALYSIS, "solver", WORD, "auto|dense|sparse"},
+    {SEC_CABLE, "pretension", NONNEG, "N"},
+    {SEC_MOTION, "profile", WORD, "quintic|cycloidal|table|hold"},
+    {SEC_MOTION, "angle", ANY, "degrees"},   {SEC_MOTION, "start", NONNEG, "s"},
+    {SEC_MOTION, "duration", POS, "s"},      {SEC_MOTION, "table", PATH, ""},
+    {SEC_DAMPING, "alpha_m", NONNEG, "1/s"}, {SEC_DAMPING, "beta_k", NONNEG, "s"},
+    {SEC_DAMPING, "ratio", NONNEG, ""},      {SEC_SIMULATE, "t_end", POS, "s"},
+    {SEC_SIMULATE, "dt", POS, "s"},          {SEC_SIMULATE, "alpha", ANY, ""},
+    {SEC_SIMULATE, "basis", COUNT, "modes"}, {SEC_SIMULATE, "resolve_modes", COUNT, "modes"},
+    {SEC_SIMULATE, "centrifugal", WORD, "yes|no"},
+    {SEC_SIMULATE, "initial_tip", ANY, "m"}, {SEC_SIMULATE, "every", COUNT, "steps"},
+    {SEC_SIMULATE, "settle_tol", POS, "m"},
 };
 #define MAX_MODES 100000L
 
@@ -55,7 +74,8 @@ typedef struct {
   int sec_line[NSEC];      /* header line of each section, 0 if absent */
   int key_line[NKEYS];     /* line each key was set on, 0 if absent */
   double val[NKEYS];
-  char word[16];
+  char word[NKEYS][16];     /* WORD keys' values */
+  char table[4096];         /* [motion] table as written */
   int nonblank;            /* any non-comment content seen */
 } parser;
 
@@ -258,7 +278,14 @@ static int parse_number(parser *p, int key, const char *v) {
     }
     break;
   }
+  case ANY:
+    if (fabs(x) > 1e100) {
+      perr(p, p->line, "'%s' = %s is outside the range this tool computes with", name, v);
+      return 0;
+    }
+    break;
   case WORD:
+  case PATH:
     break;
   }
   p->val[key] = x;
@@ -319,14 +346,145 @@ static int handler(void *user, const char *section, const char *name, const char
     return 0;
   }
   if (KEYS[key].r == WORD) {
-    if (strcmp(value, "auto") && strcmp(value, "dense") && strcmp(value, "sparse")) {
-      perr(p, p->line, "'solver' must be auto, dense or sparse, got '%s'", value);
+    const char *w = KEYS[key].unit;
+    size_t lv = strlen(value);
+    for (const char *q = w; *q;) {
+      size_t l = strcspn(q, "|");
+      if (l == lv && strncasecmp(q, value, l) == 0) {
+        snprintf(p->word[key], sizeof p->word[key], "%s", value);
+        for (char *c = p->word[key]; *c; c++)
+          *c = (char)tolower((unsigned char)*c);
+        return 1;
+      }
+      q += l + (q[l] == '|');
+    }
+    char list[128] = ""; /* "a, b or c" */
+    for (const char *q = w; *q;) {
+      size_t l = strcspn(q, "|");
+      const char *sep = list[0] ? (q[l] ? ", " : " or ") : "";
+      size_t used = strlen(list);
+      snprintf(list + used, sizeof list - used, "%s%.*s", sep, (int)l, q);
+      q += l + (q[l] == '|');
+    }
+    perr(p, p->line, "'%s' must be %s, got '%s'", KEYS[key].name, list, value);
+    return 0;
+  }
+  if (KEYS[key].r == PATH) {
+    if (strlen(value) >= sizeof p->table) {
+      perr(p, p->line, "'%s' is longer than %zu characters", KEYS[key].name,
+           sizeof p->table - 1);
       return 0;
     }
-    snprintf(p->word, sizeof p->word, "%s", value);
+    snprintf(p->table, sizeof p->table, "%s", value);
     return 1;
   }
   return parse_number(p, key, value);
+}
+
+/* The transient sections: fill d->sim, check what one key alone cannot. */
+static fm_status finish_sim(parser *p, fm_deck *d) {
+  fm_sim_opts *o = &d->sim;
+  *o = fm_sim_opts_default();
+  o->t_end = p->key_line[K_T_END] ? p->val[K_T_END] : 0.0;
+  if (p->key_line[K_PRETENSION]) {
+    if (!p->sec_line[SEC_CABLE] || !p->key_line[K_K])
+      return perr(p, p->key_line[K_PRETENSION], "'pretension' needs the cable's k and D");
+    o->t0 = p->val[K_PRETENSION];
+    double l0 = hypot(p->val[K_LENGTH], p->val[K_D]);
+    if (p->key_line[K_D] && o->t0 >= p->val[K_K] * l0)
+      return perr(p, p->key_line[K_PRETENSION],
+                  "'pretension' = %g N stretches each cable by more than its own length "
+                  "(k l0 = %g N)",
+                  o->t0, p->val[K_K] * l0);
+  }
+  d->line_pretension = p->key_line[K_PRETENSION];
+  const char *prof = p->word[K_PROFILE];
+  fm_motion *mo = &o->motion;
+  if (!strcmp(prof, "cycloidal"))
+    mo->profile = FM_PROFILE_CYCLOIDAL;
+  else if (!strcmp(prof, "table"))
+    mo->profile = FM_PROFILE_TABLE;
+  else if (!strcmp(prof, "hold"))
+    mo->profile = FM_PROFILE_HOLD;
+  if (p->key_line[K_ANGLE])
+    mo->angle = p->val[K_ANGLE] * FM_PI / 180.0;
+  if (p->key_line[K_START])
+    mo->start = p->val[K_START];
+  if (p->key_line[K_DURATION])
+    mo->duration = p->val[K_DURATION];
+  int ms = p->sec_line[SEC_MOTION];
+  if (mo->profile == FM_PROFILE_TABLE) {
+    if (!p->key_line[K_TABLE])
+      return perr(p, p->key_line[K_PROFILE], "profile = table needs 'table = FILE.csv' "
+                                             "(columns t in s, theta in degrees)");
+    for (int k = K_ANGLE; k <= K_DURATION; k++)
+      if (p->key_line[k])
+        return perr(p, p->key_line[k], "'%s' does not apply to profile = table (the table "
+                                       "gives the motion)", KEYS[k].name);
+    /* relative to the deck's directory */
+    const char *slash = strrchr(d->path, '/');
+    if (p->table[0] == '/' || !slash || !strcmp(d->path, "<stdin>"))
+      snprintf(d->motion_table, sizeof d->motion_table, "%s", p->table);
+    else if (snprintf(d->motion_table, sizeof d->motion_table, "%.*s/%s",
+                      (int)(slash - d->path), d->path, p->table) >= (int)sizeof d->motion_table)
+      return perr(p, p->key_line[K_TABLE], "the table's path is too long");
+    d->line_table = p->key_line[K_TABLE];
+  } else if (p->key_line[K_TABLE])
+    return perr(p, p->key_line[K_TABLE], "'table' needs profile = table");
+  if (mo->profile == FM_PROFILE_HOLD)
+    for (int k = K_ANGLE; k <= K_DURATION; k++)
+      if (p->key_line[k])
+        return perr(p, p->key_line[k], "'%s' does not apply to profile = hold", KEYS[k].name);
+  (void)ms;
+  o->ray_a = p->val[K_ALPHA_M];
+  o->ray_b = p->val[K_BETA_K];
+  if (p->key_line[K_RATIO]) {
+    if (p->val[K_RATIO] >= 1.0)
+      return perr(p, p->key_line[K_RATIO], "'ratio' is a damping ratio: it must be < 1, got %g",
+                  p->val[K_RATIO]);
+    o->zeta = p->val[K_RATIO];
+  }
+  if (p->key_line[K_DT])
+    o->dt = p->val[K_DT];
+  if (p->key_line[K_HHT]) {
+    double a = p->val[K_HHT];
+    if (!(a >= -1.0 / 3.0 && a <= 0.0))
+      return perr(p, p->key_line[K_HHT], "'alpha' (HHT) must lie in [-1/3, 0], got %g", a);
+    o->hht_alpha = a;
+  }
+  if (p->key_line[K_BASIS]) {
+    o->basis = (int)p->val[K_BASIS];
+    long nd = 2 * (p->key_line[K_ELEMENTS] ? (long)p->val[K_ELEMENTS] : d->model.elements);
+    if (o->basis > 400 || o->basis > nd)
+      return perr(p, p->key_line[K_BASIS], "'basis' = %d modes: at most %ld (and 400)",
+                  o->basis, nd);
+  }
+  if (o->zeta > 0.0 && !o->basis)
+    return perr(p, p->key_line[K_RATIO],
+                "modal damping 'ratio' needs a modal basis ([simulate] basis = number of "
+                "modes); the full FE model takes Rayleigh damping (alpha_m, beta_k)");
+  if (p->key_line[K_RESOLVE]) {
+    o->resolve_modes = (int)p->val[K_RESOLVE];
+    if (o->resolve_modes > 400)
+      return perr(p, p->key_line[K_RESOLVE], "'resolve_modes' must be at most 400");
+  }
+  o->centrifugal = !strcmp(p->word[K_CENTRIFUGAL], "yes");
+  if (p->key_line[K_W0]) {
+    o->w0 = p->val[K_W0];
+    if (fabs(o->w0) > 0.1 * p->val[K_LENGTH])
+      return perr(p, p->key_line[K_W0],
+                  "'initial_tip' = %g m is beyond 10 %% of the link length: this is a small-"
+                  "deflection model",
+                  o->w0);
+  }
+  if (p->key_line[K_EVERY]) {
+    if (p->val[K_EVERY] > 1e9)
+      return perr(p, p->key_line[K_EVERY], "'every' is too large");
+    o->every = (int)p->val[K_EVERY];
+  }
+  if (p->key_line[K_SETTLE])
+    o->settle_tol = p->val[K_SETTLE];
+  return FM_OK;
 }
 
 /* Whole-deck rules: required keys and the two property forms. */
@@ -391,7 +549,10 @@ static fm_status finish(parser *p, fm_deck *d, int last) {
     d->model.modes = (int)p->val[K_MODES];
   if (p->key_line[K_TOL])
     d->model.tol = p->val[K_TOL];
-  snprintf(d->solver, sizeof d->solver, "%s", p->word);
+  snprintf(d->solver, sizeof d->solver, "%s", p->word[K_SOLVER]);
+  fm_status st = finish_sim(p, d);
+  if (st)
+    return st;
   if (d->model.modes > 2 * d->model.elements)
     return perr(p, p->key_line[K_MODES] ? p->key_line[K_MODES] : p->key_line[K_ELEMENTS],
                 "%d modes asked of %ld elements, which have only %ld DOFs", d->model.modes,

@@ -16,6 +16,7 @@
 #include "fm_base.h"
 #include "fm_model.h"
 #include "fm_run.h"
+#include "fm_transient.h"
 
 typedef struct {
   fm_model model;       /* the model, ready for fm_model_check */
@@ -23,6 +24,12 @@ typedef struct {
   int from_material;    /* 1: EI and rho came from E, density, width, thickness */
   double e, density, width, thickness; /* the material form, when given (SI) */
   char solver[16];      /* [analysis] solver, "" if absent */
+  fm_sim_opts sim;      /* [motion], [damping], [simulate], [cable] pretension; t_end 0
+                           when the deck gives none.  sim.motion of a table profile has
+                           no points until fm_deck_motion loads them. */
+  char motion_table[4096]; /* [motion] table, relative to the deck's directory ("" none) */
+  int line_table;       /* deck line of 'table' (0: none) */
+  int line_pretension;  /* deck line of 'pretension' (0: none) */
 } fm_deck;
 
 /* Read a deck.  path "-" reads standard input.  On failure FM_EINPUT (or
@@ -34,6 +41,12 @@ fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err);
  * in messages in place of the file name. */
 fm_status fm_deck_read_mem(const char *name, const char *buf, size_t len, fm_deck *deck,
                            fm_error *err);
+
+/* Load the motion table of a table profile into deck->sim.motion (columns t
+ * in s and theta in degrees, any order, other columns ignored); nothing to do
+ * for other profiles.  Errors name the table's FILE:LINE.  Release with
+ * fm_motion_clear(&deck->sim.motion). */
+fm_status fm_deck_motion(fm_deck *deck, fm_error *err);
 
 typedef enum { FM_FMT_TEXT = 0, FM_FMT_JSON, FM_FMT_CSV } fm_format;
 

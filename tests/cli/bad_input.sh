@@ -489,5 +489,93 @@ sed 's/$/\r/' "$GOOD" >"$WORK/crlf.ini"
 expect_ok "control: CRLF line ends" modal "$WORK/crlf.ini"
 expect_ok "control: modal --help" modal --help
 
+# ------------------------------------------------------------- identify
+# Tables are generated here: SIG (t, d_rtp: a damped 5 Hz sinusoid at 200 Hz,
+# 800 rows, header on line 2) and variants broken at a known line.
+SIG=$WORK/identify_sig.csv
+awk 'BEGIN { print "# a damped 5 Hz sinusoid"; print "t,theta,d_rtp";
+  for (i = 0; i < 800; i++) { t = i / 200; printf "%.4f,0,%.9g\n", t, exp(-0.5 * t) * cos(31.4159265 * t) } }' \
+  >"$SIG"
+idbad() { # DESC LINE MESSAGE FILE [ARGS...]: exit 2, "flexmodal: FILE:LINE: MESSAGE"
+  i_desc=$1 i_line=$2 i_msg=$3 i_file=$4
+  shift 4
+  expect "identify: $i_desc" 2 "flexmodal: $i_file:$i_line: $i_msg" identify "$i_file" "$@"
+}
+expect "identify: a missing file" 2 "flexmodal: $WORK/nope.csv: cannot read table" \
+  identify "$WORK/nope.csv"
+expect "identify: a directory" 2 "flexmodal: $WORK/adir: is a directory" identify "$WORK/adir"
+: >"$WORK/identify_empty.csv"
+idbad "an empty file" 1 "empty table" "$WORK/identify_empty.csv"
+printf '# comment\nt,d_rtp\n' >"$WORK/identify_header.csv"
+idbad "header only" 2 "header but no data rows" "$WORK/identify_header.csv"
+sed '40s/,0,.*/,0,abc/' "$SIG" >"$WORK/identify_nonnum.csv"
+idbad "non-numeric field" 40 "field 3 ('d_rtp') is not a number: 'abc'" "$WORK/identify_nonnum.csv"
+sed '41s/,0,.*//' "$SIG" >"$WORK/identify_fields.csv"
+idbad "wrong field count" 41 "1 field, expected 3 (t, theta, d_rtp)" "$WORK/identify_fields.csv"
+sed '50s/,0,/,nan,/' "$SIG" >"$WORK/identify_nan.csv"
+idbad "nan field" 50 "field 2 ('theta') is not a finite number: 'nan'" "$WORK/identify_nan.csv"
+sed '100s/^[^,]*,/0.1,/' "$SIG" >"$WORK/identify_decreasing.csv"
+idbad "time going back" 100 "time 0.1 is not after 0.48 on line 99: identify needs strictly increasing" \
+  "$WORK/identify_decreasing.csv"
+sed '200s/^[^,]*,/0.9865,/' "$SIG" >"$WORK/identify_jitter.csv"
+idbad "non-uniform time" 200 "time step 0.0065 s (from line 199) differs from the mean step 0.005 s by more than 0.1 %: identify needs uniform sampling" \
+  "$WORK/identify_jitter.csv"
+printf 't,y\n0,1\n0.1,\0002\n' >"$WORK/identify_nul.csv"
+idbad "NUL byte" 3 "binary data (NUL byte)" "$WORK/identify_nul.csv"
+{ printf 't,y\n0,1\n'; printf '0,%s\n' "$long"; } >"$WORK/identify_long.csv"
+idbad "a 10,000-character line" 3 "line longer than 4096 characters" "$WORK/identify_long.csv"
+printf 't,y,T\n0,1,2\n' >"$WORK/identify_dup.csv"
+idbad "duplicate column name" 1 "duplicate column name 'T'" "$WORK/identify_dup.csv"
+head -n 12 "$SIG" >"$WORK/identify_short.csv"
+expect "identify: too few samples" 2 "10 samples between t = 0 and 0.045 s, identify needs at least 16" \
+  identify "$WORK/identify_short.csv"
+expect "identify: unknown --column" 2 "no signal column 'zz'; the columns are: t, theta, d_rtp" \
+  identify "$SIG" --column zz
+expect "identify: unknown --time" 2 "no time column 'clock'; the columns are: t, theta, d_rtp" \
+  identify "$SIG" --time clock
+expect "identify: a constant column" 2 "column 'theta': the signal is constant" \
+  identify "$SIG" --column theta
+expect "identify: --from beyond the end" 2 "--from 20 s is beyond the end of the record (t = 0 .. 3.995 s)" \
+  identify "$SIG" --from 20
+expect "identify: --from above --to" 2 "--from 2 must be below --to 1" identify "$SIG" --from 2 --to 1
+expect "identify: --from 3.95 leaves too few samples" 2 "identify needs at least 16" \
+  identify "$SIG" --from 3.95
+expect "identify: no FILE" 2 "flexmodal identify: which FILE.csv?" identify
+expect "identify: two FILEs" 2 "flexmodal identify: one FILE.csv" identify "$SIG" "$SIG"
+expect "identify: --peaks 0" 2 "--peaks expects a whole number in 1..16, got '0'" identify "$SIG" --peaks 0
+expect "identify: --peaks 17" 2 "--peaks expects a whole number in 1..16, got '17'" identify "$SIG" --peaks 17
+expect "identify: --fmax -1" 2 "--fmax expects a finite number > 0" identify "$SIG" --fmax -1
+expect "identify: --fmin abc" 2 "--fmin expects a finite number, got 'abc'" identify "$SIG" --fmin abc
+expect "identify: --format xml" 2 "--format expects text, json or csv, got 'xml'" identify "$SIG" --format xml
+expect "identify: unknown option" 2 "flexmodal identify: unknown option '--frobnicate'" identify "$SIG" --frobnicate
+expect "identify: --plot .jpg" 2 "--plot expects a .png or .svg file" identify "$SIG" --plot x.jpg
+OUTF=$WORK/identify-out.txt
+idbad "bad table with -o leaves no output" 40 "field 3 ('d_rtp') is not a number" "$WORK/identify_nonnum.csv" -o "$OUTF"
+OUTF=$WORK/identify-out.png
+expect "identify: bad --column with --plot leaves no figure" 2 "no signal column 'zz'" \
+  identify "$SIG" --column zz --plot "$OUTF"
+run identify "$SIG" -o "$SIG"
+why_rc 2
+grep -qF "refusing to overwrite an input file" "$WORK/err" || add_why "stderr lacks \"refusing to overwrite\""
+if [ -n "$WHY" ]; then fail "identify: -o is the input table" "$WHY; stderr: $(said)"; else pass "identify: -o is the input table"; fi
+expect "identify: no peak in --fmin..--fmax (exit 3)" 3 "no spectral peak between" \
+  identify "$SIG" --fmin 40 --fmax 90
+run identify "$SIG" --fmin 40 --fmax 90 --relax
+if [ "$RC" -eq 0 ] && grep -qF "(--relax: exit 0)" "$WORK/err"; then pass "identify: --relax turns exit 3 into 0"
+else fail "identify: --relax turns exit 3 into 0" "exit $RC; stderr: $(said)"; fi
+run identify "$SIG"
+why_rc 0
+grep -q '^ *1  *[0-9.]*  *4\.99999999[0-9]*  .* 0\.01591' "$WORK/out" ||
+  add_why "no component at 5 Hz (4.99999999), zeta 0.01591 in the table"
+grep -q '^status: ok$' "$WORK/out" || add_why "no 'status: ok'"
+if [ -s "$WORK/err" ]; then add_why "stderr not empty"; fi
+if [ -n "$WHY" ]; then fail "control: identify a damped 5 Hz sinusoid" "$WHY; stderr: $(said)"
+else pass "control: identify a damped 5 Hz sinusoid"; fi
+IN=$SIG
+expect_ok "control: identify - (stdin) --format csv" identify - --format csv
+IN=$SIG
+expect_ok "control: identify --format json" identify - --format json --from 0.5 --to 3
+expect_ok "control: identify --help" identify --help
+
 echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]

@@ -1,0 +1,281 @@
+/* cmd_identify.c -- `flexmodal identify FILE.csv`: frequencies and damping of
+ * a recorded or simulated signal. */
+#include "fm_cli.h"
+#include "fm_identio.h"
+#include "fm_table.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void help(void) {
+  puts("usage: flexmodal identify FILE.csv [--column NAME] [--time NAME] [--from T0] [--to T1]\n"
+       "                          [--peaks N] [--fmin F] [--fmax F] [--format text|json|csv]\n"
+       "                          [-o FILE] [--plot FILE.png|FILE.svg] [--relax]\n"
+       "\n"
+       "Dominant frequencies and damping ratios of a uniformly sampled signal in a CSV\n"
+       "table (a header of column names, then rows of numbers; '#' comments).  The\n"
+       "spectrum (Hann window, zero-padded FFT) gives the peaks; a Levenberg-Marquardt\n"
+       "fit of c + sum exp(-sigma t)(a cos wt + b sin wt) refines each frequency far\n"
+       "below the FFT bin and gives its damping ratio, with standard errors.\n"
+       "FILE '-' reads stdin.\n"
+       "\n"
+       "  --column NAME      the signal (default: d_rtp, else the first non-time column)\n"
+       "  --time NAME        the time in s (default: a column t or time, else the first)\n"
+       "  --from T0, --to T1 use the samples with T0 <= t <= T1 only (s)\n"
+       "  --peaks N          most components fitted, 1..16 (default 3)\n"
+       "  --fmin F, --fmax F band searched for peaks, Hz (default 0 .. Nyquist)\n"
+       "  --format FMT       text (default), json or csv\n"
+       "  -o, --output FILE  write there (atomically) instead of stdout\n"
+       "  --plot FILE        the signal with the model, and the spectrum (.png or .svg)\n"
+       "  --relax            report a failed fit but exit 0\n"
+       "  -h, --help         this help\n"
+       "\n"
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input (table, columns, sampling,\n"
+       "command line), 3 a numerical check failed (no peak, the fit did not converge).");
+}
+
+/* A finite number, any sign. */
+static int finite_arg(const char *opt, const char *v, double *out) {
+  char *end;
+  double x = strtod(v, &end);
+  if (end == v || *end || !isfinite(x)) {
+    fprintf(stderr, "flexmodal identify: %s expects a finite number, got '%s'\n", opt, v);
+    return 0;
+  }
+  *out = x;
+  return 1;
+}
+
+/* Column index by --NAME, or the default; -1 (message in err) if unknown. */
+static int pick_column(const fm_table *t, const char *want, const char *what, fm_error *err) {
+  int c = fm_table_column(t, want);
+  if (c >= 0)
+    return c;
+  char list[512] = "";
+  for (int i = 0; i < t->ncols; i++) {
+    size_t u = strlen(list);
+    snprintf(list + u, sizeof list - u, "%s%s", i ? ", " : "", t->names[i]);
+  }
+  fm_fail(err, FM_EINPUT, "%s: no %s column '%s'; the columns are: %s", t->path, what, want, list);
+  return -1;
+}
+
+/* Rows [*r0, *r1) with from <= t <= to; checks t increases uniformly. */
+static fm_status select_rows(const fm_table *t, int ct, double from, double to, long *r0, long *r1,
+                             double *dt, fm_error *err) {
+  long a = 0, b = t->nrows;
+  double first = fm_table_at(t, 0, ct), last = fm_table_at(t, t->nrows - 1, ct);
+  for (long r = 1; r < t->nrows; r++) /* increasing first: --from/--to need order */
+    if (!(fm_table_at(t, r, ct) > fm_table_at(t, r - 1, ct)))
+      return fm_fail(err, FM_EINPUT,
+                     "%s:%d: time %.10g is not after %.10g on line %d: identify needs "
+                     "strictly increasing, uniformly sampled time",
+                     t->path, t->line[r], fm_table_at(t, r, ct), fm_table_at(t, r - 1, ct),
+                     t->line[r - 1]);
+  if (from > last)
+    return fm_fail(err, FM_EINPUT,
+                   "%s: --from %g s is beyond the end of the record (t = %g .. %g s)", t->path,
+                   from, first, last);
+  if (to < first)
+    return fm_fail(err, FM_EINPUT,
+                   "%s: --to %g s is before the start of the record (t = %g .. %g s)", t->path, to,
+                   first, last);
+  while (a < b && fm_table_at(t, a, ct) < from)
+    a++;
+  while (b > a && fm_table_at(t, b - 1, ct) > to)
+    b--;
+  if (b - a < 16)
+    return fm_fail(err, FM_EINPUT,
+                   "%s: %ld sample%s between t = %g and %g s, identify needs at least 16", t->path,
+                   b - a, b - a == 1 ? "" : "s", fmax(from, first), fmin(to, last));
+  double mean = (fm_table_at(t, b - 1, ct) - fm_table_at(t, a, ct)) / (double)(b - a - 1);
+  for (long r = a + 1; r < b; r++) {
+    double step = fm_table_at(t, r, ct) - fm_table_at(t, r - 1, ct);
+    if (fabs(step - mean) > 1e-3 * mean)
+      return fm_fail(err, FM_EINPUT,
+                     "%s:%d: time step %.6g s (from line %d) differs from the mean step %.6g s "
+                     "by more than 0.1 %%: identify needs uniform sampling",
+                     t->path, t->line[r], step, t->line[r - 1], mean);
+  }
+  *r0 = a;
+  *r1 = b;
+  *dt = mean;
+  return FM_OK;
+}
+
+int fm_cmd_identify(int argc, char **argv) {
+  enum { O_COLUMN = 256, O_TIME, O_FROM, O_TO, O_PEAKS, O_FMIN, O_FMAX, O_RELAX };
+  static const struct option opts[] = {{"column", required_argument, 0, O_COLUMN},
+                                       {"time", required_argument, 0, O_TIME},
+                                       {"from", required_argument, 0, O_FROM},
+                                       {"to", required_argument, 0, O_TO},
+                                       {"peaks", required_argument, 0, O_PEAKS},
+                                       {"fmin", required_argument, 0, O_FMIN},
+                                       {"fmax", required_argument, 0, O_FMAX},
+                                       {"relax", no_argument, 0, O_RELAX},
+                                       {"format", required_argument, 0, 'f'},
+                                       {"plot", required_argument, 0, 'p'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  fm_cli_common co = {0};
+  fm_identify_opts io = fm_identify_opts_default();
+  const char *column = NULL, *tname = NULL;
+  double from = -INFINITY, to = INFINITY;
+  long peaks = 0;
+  int relax = 0, c;
+  optind = 1;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
+    int h = fm_cli_common_opt("identify", c, optarg, &co);
+    if (h < 0)
+      return FM_EINPUT;
+    if (h)
+      continue;
+    switch (c) {
+    case O_COLUMN:
+      column = optarg;
+      break;
+    case O_TIME:
+      tname = optarg;
+      break;
+    case O_FROM:
+      if (!finite_arg("--from", optarg, &from))
+        return FM_EINPUT;
+      break;
+    case O_TO:
+      if (!finite_arg("--to", optarg, &to))
+        return FM_EINPUT;
+      break;
+    case O_PEAKS:
+      if (!fm_cli_long("identify", "--peaks", optarg, 1, 16, &peaks))
+        return FM_EINPUT;
+      io.max_peaks = (int)peaks;
+      break;
+    case O_FMIN:
+      if (!finite_arg("--fmin", optarg, &io.fmin))
+        return FM_EINPUT;
+      if (io.fmin < 0.0) {
+        fprintf(stderr, "flexmodal identify: --fmin expects a number >= 0, got '%s'\n", optarg);
+        return FM_EINPUT;
+      }
+      break;
+    case O_FMAX:
+      if (!fm_cli_pos("identify", "--fmax", optarg, &io.fmax))
+        return FM_EINPUT;
+      break;
+    case O_RELAX:
+      relax = 1;
+      break;
+    default:
+      return fm_cli_opt_tail("identify", c, argv, optind, help);
+    }
+  }
+  if (argc - optind != 1) {
+    if (argc - optind > 1)
+      fprintf(stderr, "flexmodal identify: one FILE.csv, got '%s' and '%s'\n", argv[optind],
+              argv[optind + 1]);
+    else
+      fputs("flexmodal identify: which FILE.csv? (try 'flexmodal identify --help')\n", stderr);
+    return FM_EINPUT;
+  }
+  if (!(from < to)) {
+    fprintf(stderr, "flexmodal identify: --from %g must be below --to %g\n", from, to);
+    return FM_EINPUT;
+  }
+  if (!(io.fmin < io.fmax)) {
+    fprintf(stderr, "flexmodal identify: --fmin %g must be below --fmax %g\n", io.fmin, io.fmax);
+    return FM_EINPUT;
+  }
+  co.deck = argv[optind];
+
+  fm_error err = {0};
+  fm_table *t = NULL;
+  fm_identification *id = NULL;
+  double *tv = NULL, *yv = NULL;
+  char *text = NULL;
+  int rc = FM_OK;
+  if (fm_table_read(co.deck, &t, &err))
+    goto fail;
+  int ct = 0, cy = -1;
+  if (tname)
+    ct = pick_column(t, tname, "time", &err);
+  else if ((ct = fm_table_column(t, "t")) < 0 && (ct = fm_table_column(t, "time")) < 0)
+    ct = 0;
+  if (ct < 0)
+    goto fail;
+  if (column)
+    cy = pick_column(t, column, "signal", &err);
+  else if ((cy = fm_table_column(t, "d_rtp")) < 0)
+    for (int i = 0; i < t->ncols && cy < 0; i++)
+      if (i != ct)
+        cy = i;
+  if (column && cy < 0)
+    goto fail;
+  if (cy < 0 || cy == ct) {
+    fm_fail(&err, FM_EINPUT, "%s: %s, expected a signal column besides the time '%s'", t->path,
+            t->ncols == 1 ? "one column only" : "the signal column is the time column",
+            t->names[ct]);
+    goto fail;
+  }
+  long r0 = 0, r1 = 0;
+  double dt = 0.0;
+  if (select_rows(t, ct, from, to, &r0, &r1, &dt, &err))
+    goto fail;
+  long n = r1 - r0;
+  tv = malloc((size_t)n * sizeof *tv);
+  yv = malloc((size_t)n * sizeof *yv);
+  if (!tv || !yv) {
+    fm_fail(&err, FM_ESYS, "out of memory");
+    goto fail;
+  }
+  for (long i = 0; i < n; i++) {
+    tv[i] = fm_table_at(t, r0 + i, ct);
+    yv[i] = fm_table_at(t, r0 + i, cy);
+  }
+  fm_error e2 = {0};
+  fm_status st = fm_identify(yv, n, dt, &io, &id, &e2);
+  if (st) {
+    fm_fail(&err, st, "%s: column '%s': %s", t->path, t->names[cy], e2.msg);
+    goto fail;
+  }
+  fm_ident_report rep = {t->path, t->names[cy], t->names[ct], tv[0], tv[n - 1], tv, yv, id};
+  if (co.plot && co.output && !strcmp(co.plot, co.output)) {
+    fm_fail(&err, FM_EINPUT, "--plot and --output name the same file");
+    goto fail;
+  }
+  if (co.plot && fm_plot_identify(&rep, co.plot, &err))
+    goto fail;
+  text = fm_render_identify(&rep, (fm_format)co.format);
+  if (!text) {
+    fm_fail(&err, FM_ESYS, "out of memory rendering the result");
+    goto fail;
+  }
+  if ((rc = fm_cli_emit(&co, text)))
+    goto done;
+  if (!id->fit_converged) {
+    fputs("flexmodal: warning: the fit did not converge: frequencies are the spectral peaks, "
+          "no damping\n",
+          stderr);
+    fprintf(stderr, "flexmodal: %s\n",
+            relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
+    rc = relax ? FM_OK : FM_ENUM;
+  }
+  goto done;
+fail:
+  rc = fm_cli_report(&err);
+  if (rc == FM_ENUM && relax) {
+    fputs("flexmodal: numerical checks failed (--relax: exit 0)\n", stderr);
+    rc = FM_OK;
+  }
+done:
+  free(text);
+  free(tv);
+  free(yv);
+  fm_identification_free(id);
+  fm_table_free(t);
+  return rc;
+}

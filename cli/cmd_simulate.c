@@ -1,0 +1,191 @@
+/* cmd_simulate.c -- `flexmodal simulate [DECK]`: the hub move of Sect. 4. */
+#include "fm_cli.h"
+#include "fm_simio.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void help(void) {
+  puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT] [--out FILE.csv]\n"
+       "                          [--plot FILE.png|.svg] [--format text|json|csv] [-o FILE]\n"
+       "                          [--elements N] [--basis M] [--pretension T0] [--alpha A]\n"
+       "                          [--every K] [--no-cable] [--relax]\n"
+       "\n"
+       "Transient response to the hub motion of the deck's [motion] section (default: the\n"
+       "paper's move, 0 -> 90 degrees in 1 s, quintic profile), in the frame turning with\n"
+       "the hub; the two cables are tension-only springs of true length.  Prints the\n"
+       "summary: overshoot, settling, peak cable tensions, energy checks, and the frequency\n"
+       "and damping identified from d_rtp after the move beside the linearised modal one.\n"
+       "\n"
+       "  --t-end T      end time, s (default: [simulate] t_end, else the move's end + 10 s)\n"
+       "  --dt DT        time step, s (default: 20 steps per period of mode resolve_modes)\n"
+       "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
+       "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
+       "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg)\n"
+       "  --format       of the summary on stdout (or -o FILE): text, json, or csv (the\n"
+       "                 history)\n"
+       "  --elements N   Hermite elements (overrides [mesh] elements)\n"
+       "  --basis M      integrate in the M lowest modes (cables stay nonlinear); 0: full FE\n"
+       "  --pretension T cable pre-tension, N (overrides [cable] pretension)\n"
+       "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
+       "  --every K      keep every K-th step in the history\n"
+       "  --no-cable     drop the cables\n"
+       "  --relax        exit 0 even when a check failed (the warnings still print)\n"
+       "\n"
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed\n"
+       "(Newton did not converge, no frequency could be identified).");
+}
+
+int fm_cmd_simulate(int argc, char **argv) {
+  enum { O_TEND = 256, O_DT, O_OUT, O_ELEMENTS, O_BASIS, O_PRETENSION, O_ALPHA, O_EVERY,
+         O_NOCABLE, O_RELAX };
+  static const struct option opts[] = {
+      {"t-end", required_argument, 0, O_TEND},        {"dt", required_argument, 0, O_DT},
+      {"out", required_argument, 0, O_OUT},           {"elements", required_argument, 0, O_ELEMENTS},
+      {"basis", required_argument, 0, O_BASIS},       {"pretension", required_argument, 0, O_PRETENSION},
+      {"alpha", required_argument, 0, O_ALPHA},       {"every", required_argument, 0, O_EVERY},
+      {"no-cable", no_argument, 0, O_NOCABLE},        {"relax", no_argument, 0, O_RELAX},
+      {"format", required_argument, 0, 'f'},          {"plot", required_argument, 0, 'p'},
+      {"output", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
+      {0, 0, 0, 0}};
+  fm_cli_common co = {0};
+  const char *out = NULL;
+  double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0;
+  long elements = 0, basis = -1, every = 0;
+  int nocable = 0, relax = 0, c;
+  optind = 1;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
+    if (c == 'm')
+      return fm_cli_opt_tail("simulate", '?', argv, optind, help);
+    int h = fm_cli_common_opt("simulate", c, optarg, &co);
+    if (h < 0)
+      return FM_EINPUT;
+    if (h)
+      continue;
+    char *end;
+    switch (c) {
+    case O_TEND:
+      if (!fm_cli_pos("simulate", "--t-end", optarg, &t_end))
+        return FM_EINPUT;
+      break;
+    case O_DT:
+      if (!fm_cli_pos("simulate", "--dt", optarg, &dt))
+        return FM_EINPUT;
+      break;
+    case O_OUT:
+      out = optarg;
+      break;
+    case O_ELEMENTS:
+      if (!fm_cli_long("simulate", "--elements", optarg, 1, FM_MAX_ELEMENTS, &elements))
+        return FM_EINPUT;
+      break;
+    case O_BASIS:
+      if (!fm_cli_long("simulate", "--basis", optarg, 0, 400, &basis))
+        return FM_EINPUT;
+      break;
+    case O_EVERY:
+      if (!fm_cli_long("simulate", "--every", optarg, 1, 1000000000L, &every))
+        return FM_EINPUT;
+      break;
+    case O_PRETENSION:
+      t0 = strtod(optarg, &end);
+      if (end == optarg || *end || !isfinite(t0) || t0 < 0.0) {
+        fprintf(stderr, "flexmodal simulate: --pretension expects a force >= 0 N, got '%s'\n",
+                optarg);
+        return FM_EINPUT;
+      }
+      break;
+    case O_ALPHA:
+      alpha = strtod(optarg, &end);
+      if (end == optarg || *end || !(alpha >= -1.0 / 3.0 && alpha <= 0.0)) {
+        fprintf(stderr, "flexmodal simulate: --alpha expects a number in [-1/3, 0], got '%s'\n",
+                optarg);
+        return FM_EINPUT;
+      }
+      break;
+    case O_NOCABLE:
+      nocable = 1;
+      break;
+    case O_RELAX:
+      relax = 1;
+      break;
+    default:
+      return fm_cli_opt_tail("simulate", c, argv, optind, help);
+    }
+  }
+  if (!fm_cli_deck_arg("simulate", argc, argv, optind, &co))
+    return FM_EINPUT;
+  fm_error err = {0};
+  fm_deck deck;
+  fm_sim_result *r = NULL;
+  char *text = NULL, *hist = NULL;
+  int rc = FM_OK;
+  memset(&deck, 0, sizeof deck);
+  if (out && ((co.output && !strcmp(out, co.output)) || (co.plot && !strcmp(out, co.plot)))) {
+    fm_fail(&err, FM_EINPUT, "--out names the same file as -o or --plot");
+    goto fail;
+  }
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_motion(&deck, &err))
+    goto fail;
+  fm_model m = deck.model;
+  fm_sim_opts o = deck.sim;
+  if (elements)
+    m.elements = elements;
+  if (nocable) {
+    m.has_cable = 0;
+    o.t0 = 0.0;
+  }
+  if (basis >= 0)
+    o.basis = (int)basis;
+  if (t0 >= 0.0)
+    o.t0 = t0;
+  if (alpha <= 0.0)
+    o.hht_alpha = alpha;
+  if (every)
+    o.every = (int)every;
+  if (dt > 0.0)
+    o.dt = dt;
+  if (t_end > 0.0)
+    o.t_end = t_end;
+  if (!(o.t_end > 0.0))
+    o.t_end = fm_motion_end(&o.motion) + 10.0;
+  if (fm_simulate(&m, &o, &r, &err))
+    goto fail;
+  if (out) {
+    const char *inputs[] = {co.deck, deck.motion_table[0] ? deck.motion_table : NULL, NULL};
+    if (!(hist = fm_render_history(r))) {
+      fm_fail(&err, FM_ESYS, "out of memory rendering the history");
+      goto fail;
+    }
+    if (fm_write_atomic(out, hist, inputs, &err))
+      goto fail;
+  }
+  if (co.plot && fm_plot_sim(r, co.plot, &err))
+    goto fail;
+  text = fm_render_sim(r, &deck, &m, &o, (fm_format)co.format);
+  if (!text) {
+    fm_fail(&err, FM_ESYS, "out of memory rendering the result");
+    goto fail;
+  }
+  rc = fm_cli_emit(&co, text);
+  for (int i = 0; i < r->nwarn; i++)
+    fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
+  if (!rc && isnan(r->f_ident) && r->peak_free > 0.0) {
+    fputs("flexmodal: no frequency could be identified from d_rtp after the move\n", stderr);
+    if (!relax)
+      rc = FM_ENUM;
+  }
+  goto done;
+fail:
+  rc = fm_cli_report(&err);
+done:
+  free(text);
+  free(hist);
+  fm_sim_result_free(r);
+  fm_motion_clear(&deck.sim.motion);
+  return rc;
+}

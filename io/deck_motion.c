@@ -1,0 +1,59 @@
+/* deck_motion.c -- load a deck's hub-motion table (fm_io.h, fm_deck_motion). */
+#include "fm_io.h"
+#include "fm_table.h"
+
+#include <stdlib.h>
+
+fm_status fm_deck_motion(fm_deck *deck, fm_error *err) {
+  fm_motion *mo = &deck->sim.motion;
+  if (mo->profile != FM_PROFILE_TABLE || mo->npts)
+    return FM_OK;
+  fm_table *t = NULL;
+  fm_status st = fm_table_read(deck->motion_table, &t, err);
+  if (st)
+    return st;
+  int ct = fm_table_column(t, "t"), ch = fm_table_column(t, "theta");
+  if (ct < 0 || ch < 0) {
+    st = fm_fail(err, FM_EINPUT,
+                 "%s:1: a motion table needs columns 't' (s) and 'theta' (degrees) in its "
+                 "header (named in %s:%d)",
+                 t->path, deck->path, deck->line_table);
+    fm_table_free(t);
+    return st;
+  }
+  if (t->nrows < 2) {
+    st = fm_fail(err, FM_EINPUT, "%s:%d: a motion table needs at least 2 rows, got 1", t->path,
+                 t->line[0]);
+    fm_table_free(t);
+    return st;
+  }
+  double *tt = malloc((size_t)t->nrows * sizeof(double));
+  double *th = malloc((size_t)t->nrows * sizeof(double));
+  if (!tt || !th || t->nrows > 10000000L) {
+    free(tt);
+    free(th);
+    fm_table_free(t);
+    return fm_fail(err, FM_ESYS, "%s: out of memory for the motion table", deck->motion_table);
+  }
+  for (long r = 0; r < t->nrows; r++) {
+    tt[r] = fm_table_at(t, r, ct);
+    th[r] = fm_table_at(t, r, ch) * FM_PI / 180.0;
+    if (r && !(tt[r] > tt[r - 1])) {
+      st = fm_fail(err, FM_EINPUT,
+                   "%s:%d: times must increase strictly: t = %g s after t = %g s", t->path,
+                   t->line[r], tt[r], tt[r - 1]);
+      break;
+    }
+    if (tt[r] < 0.0) {
+      st = fm_fail(err, FM_EINPUT, "%s:%d: time %g s is negative: the run starts at t = 0",
+                   t->path, t->line[r], tt[r]);
+      break;
+    }
+  }
+  if (!st)
+    st = fm_motion_table(mo, tt, th, (int)t->nrows, err);
+  free(tt);
+  free(th);
+  fm_table_free(t);
+  return st;
+}

@@ -1,0 +1,251 @@
+/* sim_write.c -- summary, history and figure of a transient run (fm_simio.h). */
+#include "fm_simio.h"
+#include "fm_plot.h"
+#include "io_internal.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *profile_name(fm_profile p) {
+  static const char *const N[] = {"quintic", "cycloidal", "table", "hold"};
+  return N[p];
+}
+
+static void describe(FILE *f, const fm_sim_result *r, const fm_model *m, const fm_sim_opts *o) {
+  const fm_motion *mo = &o->motion;
+  fprintf(f, "link     L = %g m, EI = %g N m^2, rho = %g kg/m; payload mp = %g kg, Jp = %g kg m^2\n",
+          m->length, m->ei, m->rho, m->mp, m->jp);
+  if (m->has_cable)
+    fprintf(f, "cables   k = %g N/m each from (0, +-%g m), tension-only, true lengths, "
+               "pre-tension %g N\n         linearised tip stiffness %.6g N/m (%s)\n",
+            m->k, m->d, o->t0, r->k_lin,
+            o->t0 > 0.0 ? "both taut: 2 (k D^2/l0^2 + T0 L^2/l0^3)" : "one taut: kc = k D^2/l0^2");
+  else
+    fprintf(f, "cables   none\n");
+  if (mo->profile == FM_PROFILE_HOLD)
+    fprintf(f, "motion   hub held (initial tip deflection %g m)\n", o->w0);
+  else if (mo->profile == FM_PROFILE_TABLE)
+    fprintf(f, "motion   table of %d points, %g -> %g deg over [%g, %g] s (clamped cubic spline)\n",
+            mo->npts, mo->th[0] * 180.0 / FM_PI, mo->th[mo->npts - 1] * 180.0 / FM_PI, mo->t[0],
+            mo->t[mo->npts - 1]);
+  else
+    fprintf(f, "motion   %s, 0 -> %g deg in %g s from t = %g s, then held\n",
+            profile_name(mo->profile), mo->angle * 180.0 / FM_PI, mo->duration, mo->start);
+  if (o->ray_a > 0.0 || o->ray_b > 0.0 || o->zeta > 0.0)
+    fprintf(f, "damping  Rayleigh alpha_m = %g 1/s, beta_k = %g s; modal ratio %g\n", o->ray_a,
+            o->ray_b, o->zeta);
+  else
+    fprintf(f, "damping  none\n");
+  fprintf(f, "model    %ld Hermite elements; %s (%d unknowns); centrifugal stiffening %s\n",
+          m->elements, r->basis ? "modal basis" : "full FE", r->ndof,
+          o->centrifugal ? "on" : "off");
+  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s, HHT alpha = %g%s; Newton %.2f mean, "
+             "%d max; %ld halvings; %.3g s\n",
+          r->dt, r->nsteps, r->dt * (double)r->nsteps, o->hht_alpha,
+          o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
+          r->substeps, r->wall);
+  fprintf(f, "modal    linearised model:");
+  for (int i = 0; i < r->nmodal && i < 5; i++)
+    fprintf(f, " %.6g", r->modal_hz[i]);
+  fprintf(f, " Hz\n");
+}
+
+static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_model *m,
+                         const fm_sim_opts *o) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  fprintf(f, "flexmodal %s transient simulation%s%s\n", FM_VERSION, d ? " of " : "",
+          d ? d->path : "");
+  describe(f, r, m, o);
+  fprintf(f, "\nafter the move ends at t = %g s:\n", r->t_move_end);
+  fprintf(f, "  peak |d_rtp| during the move   %.6g mm\n", 1e3 * r->peak_move);
+  fprintf(f, "  overshoot (peak |d_rtp|)       %.6g mm = %.4g deg at the payload\n",
+          1e3 * r->peak_free, r->overshoot_deg);
+  if (isnan(r->settle_time))
+    fprintf(f, "  settling to |d_rtp| < %.3g mm   not settled by t_end\n", 1e3 * r->settle_tol);
+  else
+    fprintf(f, "  settling to |d_rtp| < %.3g mm   %.4g s\n", 1e3 * r->settle_tol,
+            r->settle_time);
+  if (m->has_cable) {
+    fprintf(f, "  peak tensions                  %.6g N (+D cable), %.6g N (-D cable)\n",
+            r->tmax[0], r->tmax[1]);
+    fprintf(f, "  least tensions                 %.3g N, %.3g N (tension-only)\n", r->tmin[0],
+            r->tmin[1]);
+    fprintf(f, "  steps with both taut / slack   %ld / %ld; taut cable alternated %ld times\n",
+            r->both_taut, r->both_slack, r->alternations);
+  }
+  fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
+          r->energy_drift);
+  fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
+  if (r->id) {
+    const fm_identification *id = r->id;
+    fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; FFT bin %.3g "
+               "Hz, fit %s):\n",
+            id->nsamples, id->fs, id->bin, id->fit_converged ? "converged" : "NOT converged");
+    fprintf(f, "  %4s  %12s  %14s  %10s  %10s  %12s\n", "comp", "f_fft [Hz]", "f_fit [Hz]",
+            "+-", "zeta", "amplitude");
+    for (int i = 0; i < id->ncomp; i++)
+      fprintf(f, "  %4d  %12.6g  %14.9g  %10.2g  %10.3g  %12.4g\n", i + 1, id->comp[i].freq_fft,
+              id->comp[i].freq, id->comp[i].freq_se, id->comp[i].zeta, id->comp[i].amplitude);
+  }
+  if (!isnan(r->f_ident))
+    fprintf(f, "  mode 1 (component nearest the linearised f1) %.9g Hz, zeta %.3g;\n  linearised modal f1 %.9g Hz: rel. diff %.2e\n",
+            r->f_ident, r->zeta_ident, r->modal_hz[0], r->f_rel);
+  for (int i = 0; i < r->nwarn; i++)
+    fprintf(f, "warning: %s\n", r->warn[i]);
+  return fm_memstream_finish(f, &buf);
+}
+
+static cJSON *num(double x) { return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull(); }
+
+static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_model *m,
+                         const fm_sim_opts *o) {
+  cJSON *root = cJSON_CreateObject();
+  if (!root)
+    return NULL;
+  cJSON_AddStringToObject(root, "program", "flexmodal " FM_VERSION);
+  cJSON_AddStringToObject(root, "command", "simulate");
+  if (d)
+    cJSON_AddStringToObject(root, "deck", d->path);
+  cJSON *run = cJSON_AddObjectToObject(root, "run");
+  if (run) {
+    cJSON_AddNumberToObject(run, "elements", (double)m->elements);
+    cJSON_AddNumberToObject(run, "basis_modes", r->basis);
+    cJSON_AddNumberToObject(run, "unknowns", r->ndof);
+    cJSON_AddStringToObject(run, "profile", profile_name(o->motion.profile));
+    cJSON_AddNumberToObject(run, "dt_s", r->dt);
+    cJSON_AddNumberToObject(run, "steps", (double)r->nsteps);
+    cJSON_AddNumberToObject(run, "t_end_s", r->dt * (double)r->nsteps);
+    cJSON_AddNumberToObject(run, "hht_alpha", o->hht_alpha);
+    cJSON_AddNumberToObject(run, "halvings", (double)r->substeps);
+    cJSON_AddNumberToObject(run, "newton_mean", r->newton_mean);
+    cJSON_AddNumberToObject(run, "newton_max", r->newton_max);
+    cJSON_AddNumberToObject(run, "pretension_N", o->t0);
+    cJSON_AddNumberToObject(run, "rayleigh_alpha_m", o->ray_a);
+    cJSON_AddNumberToObject(run, "rayleigh_beta_k", o->ray_b);
+    cJSON_AddNumberToObject(run, "modal_ratio", o->zeta);
+    cJSON_AddBoolToObject(run, "centrifugal", o->centrifugal);
+    cJSON_AddNumberToObject(run, "k_lin_N_per_m", r->k_lin);
+    cJSON_AddNumberToObject(run, "wall_s", r->wall);
+    cJSON *mh = cJSON_AddArrayToObject(run, "modal_hz");
+    for (int i = 0; mh && i < r->nmodal; i++)
+      cJSON_AddItemToArray(mh, num(r->modal_hz[i]));
+  }
+  cJSON *s = cJSON_AddObjectToObject(root, "summary");
+  if (s) {
+    cJSON_AddItemToObject(s, "t_move_end_s", num(r->t_move_end));
+    cJSON_AddItemToObject(s, "peak_drtp_move_m", num(r->peak_move));
+    cJSON_AddItemToObject(s, "overshoot_m", num(r->peak_free));
+    cJSON_AddItemToObject(s, "overshoot_deg", num(r->overshoot_deg));
+    cJSON_AddItemToObject(s, "settle_tol_m", num(r->settle_tol));
+    cJSON_AddItemToObject(s, "settling_time_s", num(r->settle_time));
+    cJSON_AddItemToObject(s, "peak_tension_N", cJSON_CreateDoubleArray(r->tmax, 2));
+    cJSON_AddItemToObject(s, "least_tension_N", cJSON_CreateDoubleArray(r->tmin, 2));
+    cJSON_AddNumberToObject(s, "steps_both_taut", (double)r->both_taut);
+    cJSON_AddNumberToObject(s, "steps_both_slack", (double)r->both_slack);
+    cJSON_AddNumberToObject(s, "alternations", (double)r->alternations);
+    cJSON_AddItemToObject(s, "energy_drift", num(r->energy_drift));
+    cJSON_AddItemToObject(s, "energy_balance_error", num(r->balance_err));
+    cJSON_AddItemToObject(s, "identified_hz", num(r->f_ident));
+    cJSON_AddItemToObject(s, "identified_zeta", num(r->zeta_ident));
+    cJSON_AddItemToObject(s, "modal_f1_hz", num(r->nmodal ? r->modal_hz[0] : NAN));
+    cJSON_AddItemToObject(s, "identified_rel_diff", num(r->f_rel));
+    if (r->id) {
+      cJSON_AddBoolToObject(s, "fit_converged", r->id->fit_converged);
+      cJSON *cs = cJSON_AddArrayToObject(s, "components");
+      for (int i = 0; cs && i < r->id->ncomp; i++) {
+        const fm_component *c = &r->id->comp[i];
+        cJSON *o2 = cJSON_CreateObject();
+        if (!o2)
+          continue;
+        cJSON_AddItemToObject(o2, "f_fft_hz", num(c->freq_fft));
+        cJSON_AddItemToObject(o2, "f_hz", num(c->freq));
+        cJSON_AddItemToObject(o2, "f_se_hz", num(c->freq_se));
+        cJSON_AddItemToObject(o2, "zeta", num(c->zeta));
+        cJSON_AddItemToObject(o2, "zeta_se", num(c->zeta_se));
+        cJSON_AddItemToObject(o2, "amplitude", num(c->amplitude));
+        cJSON_AddItemToArray(cs, o2);
+      }
+    }
+  }
+  cJSON *w = cJSON_AddArrayToObject(root, "warnings");
+  for (int i = 0; w && i < r->nwarn; i++)
+    cJSON_AddItemToArray(w, cJSON_CreateString(r->warn[i]));
+  return fm_json_finish(root);
+}
+
+char *fm_render_history(const fm_sim_result *r) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  fprintf(f, "# units:");
+  for (int c = 0; c < FM_H_NCOL; c++)
+    fprintf(f, " %s [%s]%s", fm_history_names[c], fm_history_units[c],
+            c + 1 < FM_H_NCOL ? "," : "\n");
+  for (int c = 0; c < FM_H_NCOL; c++)
+    fprintf(f, "%s%c", fm_history_names[c], c + 1 < FM_H_NCOL ? ',' : '\n');
+  for (long k = 0; k < r->nout; k++)
+    for (int c = 0; c < FM_H_NCOL; c++)
+      fprintf(f, "%.10g%c", r->h[c][k], c + 1 < FM_H_NCOL ? ',' : '\n');
+  return fm_memstream_finish(f, &buf);
+}
+
+char *fm_render_sim(const fm_sim_result *r, const fm_deck *deck, const fm_model *m,
+                    const fm_sim_opts *o, fm_format fmt) {
+  switch (fmt) {
+  case FM_FMT_JSON:
+    return render_json(r, deck, m, o);
+  case FM_FMT_CSV:
+    return fm_render_history(r);
+  case FM_FMT_TEXT:
+    break;
+  }
+  return render_text(r, deck, m, o);
+}
+
+fm_status fm_plot_sim(const fm_sim_result *r, const char *path, fm_error *err) {
+  long n = r->nout, stride = n > 4000 ? (n + 3999) / 4000 : 1, np = (n + stride - 1) / stride;
+  double *buf = malloc((size_t)np * 4 * sizeof(double));
+  if (!buf)
+    return fm_fail(err, FM_ESYS, "out of memory for the plot");
+  double *t = buf, *d = buf + np, *a = buf + 2 * np, *b = buf + 3 * np;
+  for (long i = 0; i < np; i++) {
+    long k = i * stride;
+    t[i] = r->h[FM_H_T][k];
+    d[i] = 1e3 * r->h[FM_H_DRTP][k];
+    a[i] = r->h[FM_H_T1][k];
+    b[i] = r->h[FM_H_T2][k];
+  }
+  fm_series s1[] = {{"d_rtp", (int)np, t, d, 0}};
+  fm_series s2[] = {{"+D cable", (int)np, t, a, 0}, {"-D cable", (int)np, t, b, 0}};
+  fm_panel p[3] = {
+      {"Payload deviation from its rigid position", "t [s]", "d_rtp [mm]", 0, 0, 0, NULL, 1, s1},
+      {"Cable tensions (tension-only)", "t [s]", "tension [N]", 0, 0, 0, NULL, 2, s2},
+      {0}};
+  int np3 = 2;
+  fm_series s3[1];
+  if (r->id && r->id->nspec > 1) {
+    /* up to twice the highest of the identified and the first five modal frequencies */
+    double top = r->nmodal ? r->modal_hz[r->nmodal < 5 ? r->nmodal - 1 : 4] : 0.0;
+    for (int i = 0; i < r->id->ncomp; i++)
+      top = r->id->comp[i].freq > top ? r->id->comp[i].freq : top;
+    int ns = 0;
+    while (ns < r->id->nspec && (top <= 0.0 || r->id->spec_f[ns] <= 2.0 * top))
+      ns++;
+    s3[0] = (fm_series){"|FFT d_rtp|", ns, r->id->spec_f, r->id->spec_mag, 0};
+    p[2] = (fm_panel){"Spectrum of d_rtp after the move", "frequency [Hz]", "magnitude [m]", 0, 1,
+                      0, NULL, 1, s3};
+    np3 = 3;
+  }
+  fm_status st = fm_plot(path, p, np3, 1, 900, 300 * np3, err);
+  free(buf);
+  return st;
+}

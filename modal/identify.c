@@ -1,0 +1,260 @@
+/*
+ * identify.c -- fm_identify (fm_identify.h): the spectrum, its peaks, and
+ * the hand-over to the damped-sinusoid fit (fit.c).
+ *
+ * Spectrum: the mean removed, a Hann window, zero padding to 4x the next
+ * power of two (FFTW r2c), magnitude scaled so that a sinusoid of amplitude
+ * A shows a peak of about A.  Peaks: local maxima in [fmin, fmax] above
+ * min_rel x the largest, located by a parabola through the log magnitude of
+ * the three bins around the maximum.  They are taken largest first, each at
+ * least two un-padded bins (2 / record length) from those already taken; a
+ * peak within 8 x max(un-padded bin, half width at half maximum) of a
+ * stronger one and below 5 % of it is taken for a side lobe of the window
+ * (Hann's first is at -31.5 dB, 2.7 %; a decay narrows the effective window
+ * and widens its lobes) and dropped, as is one from which the magnitude does
+ * not fall to half on the way to a stronger peak (noise on that peak's skirt).
+ */
+#include "fm_identify.h"
+#include "identify_internal.h"
+
+#include <fftw3.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+fm_identify_opts fm_identify_opts_default(void) {
+  return (fm_identify_opts){3, 0.01, 0.0, INFINITY};
+}
+
+void fm_identification_free(fm_identification *id) {
+  if (!id)
+    return;
+  free(id->spec_f);
+  free(id->spec_mag);
+  free(id);
+}
+
+double fm_identify_model(const fm_identification *id, double t) {
+  double y = id->offset;
+  for (int k = 0; k < id->ncomp; k++) {
+    const fm_component *c = &id->comp[k];
+    double w = 2.0 * FM_PI * c->freq;
+    y += exp(-c->sigma * t) * (c->a * cos(w * t) + c->b * sin(w * t));
+  }
+  return y;
+}
+
+typedef struct {
+  double mag;
+  long k;
+} cand;
+
+static int by_mag(const void *pa, const void *pb) {
+  const cand *a = pa, *b = pb;
+  return (a->mag < b->mag) - (a->mag > b->mag);
+}
+
+/* Check the arguments and the signal; fills mean and rms. */
+static fm_status check(const double *y, long n, double dt, const fm_identify_opts *o, double *mean,
+                       double *rms, fm_error *err) {
+  if (!y || n < 16)
+    return fm_fail(err, FM_EINPUT, "%ld samples, identify needs at least 16", y ? n : 0L);
+  if (!(dt > 0.0) || !isfinite(dt))
+    return fm_fail(err, FM_EINPUT, "sampling interval dt = %g s, expected a finite dt > 0", dt);
+  if (o->max_peaks < 1 || o->max_peaks > FM_FIT_MAXK)
+    return fm_fail(err, FM_EINPUT, "max_peaks = %d, expected 1..%d", o->max_peaks, FM_FIT_MAXK);
+  if (!(o->min_rel >= 0.0 && o->min_rel < 1.0))
+    return fm_fail(err, FM_EINPUT, "min_rel = %g, expected 0 <= min_rel < 1", o->min_rel);
+  if (!(o->fmin >= 0.0) || !isfinite(o->fmin) || !(o->fmax > o->fmin))
+    return fm_fail(err, FM_EINPUT, "band %g .. %g Hz, expected 0 <= fmin < fmax", o->fmin, o->fmax);
+  double s = 0.0;
+  for (long i = 0; i < n; i++) {
+    if (!isfinite(y[i]))
+      return fm_fail(err, FM_EINPUT, "sample %ld is not finite (%g)", i + 1, y[i]);
+    s += y[i];
+  }
+  *mean = s / (double)n;
+  double ss = 0.0;
+  for (long i = 0; i < n; i++)
+    ss += (y[i] - *mean) * (y[i] - *mean);
+  *rms = sqrt(ss / (double)n);
+  if (!(*rms > 1e-14 * fmax(fabs(*mean), 1e-300)))
+    return fm_fail(err, FM_EINPUT, "the signal is constant (%g): nothing to identify", *mean);
+  return FM_OK;
+}
+
+/* The windowed, padded magnitude spectrum into id->spec_*. */
+static fm_status spectrum(const double *y, long n, double mean, fm_identification *id,
+                          fm_error *err) {
+  long p2 = 1;
+  while (p2 < n)
+    p2 *= 2;
+  long N = 4 * p2;
+  if (N > 1L << 30)
+    return fm_fail(err, FM_EINPUT, "%ld samples: too many for the spectrum", n);
+  double *in = fftw_malloc((size_t)N * sizeof *in);
+  fftw_complex *out = fftw_malloc((size_t)(N / 2 + 1) * sizeof *out);
+  id->nspec = (int)(N / 2 + 1);
+  id->spec_f = malloc((size_t)id->nspec * sizeof *id->spec_f);
+  id->spec_mag = malloc((size_t)id->nspec * sizeof *id->spec_mag);
+  fftw_plan plan = in && out ? fftw_plan_dft_r2c_1d((int)N, in, out, FFTW_ESTIMATE) : NULL;
+  fm_status st = FM_OK;
+  if (!plan || !id->spec_f || !id->spec_mag) {
+    st = fm_fail(err, FM_ESYS, "out of memory for a %ld-point FFT", N);
+    goto done;
+  }
+  double wsum = 0.0;
+  for (long i = 0; i < n; i++) {
+    double w = 0.5 - 0.5 * cos(2.0 * FM_PI * (double)i / (double)(n - 1));
+    in[i] = (y[i] - mean) * w;
+    wsum += w;
+  }
+  memset(in + n, 0, (size_t)(N - n) * sizeof *in);
+  fftw_execute(plan);
+  id->bin = id->fs / (double)N;
+  for (long k = 0; k < N / 2 + 1; k++) {
+    id->spec_f[k] = (double)k * id->bin;
+    id->spec_mag[k] = 2.0 * hypot(out[k][0], out[k][1]) / wsum;
+  }
+done:
+  if (plan)
+    fftw_destroy_plan(plan);
+  fftw_free(in);
+  fftw_free(out);
+  return st;
+}
+
+/* Does the magnitude fall to half of m[k] somewhere between bin k and the
+ * stronger peak at bin j?  Wiggles of noise on a peak's skirt do not. */
+static int valley(const double *m, long k, long j) {
+  long step = j > k ? 1 : -1;
+  for (long i = k; i != j; i += step)
+    if (m[i] <= 0.5 * m[k])
+      return 1;
+  return 0;
+}
+
+/* The peaks, largest first, into id->comp[].freq_fft, amp_fft. */
+static fm_status peaks(fm_identification *id, const fm_identify_opts *o, fm_error *err) {
+  const double *m = id->spec_mag;
+  long k0 = (long)ceil(o->fmin / id->bin), k1 = (long)floor(fmin(o->fmax, 0.5 * id->fs) / id->bin);
+  if (k0 < 1)
+    k0 = 1;
+  if (k1 > id->nspec - 2)
+    k1 = id->nspec - 2;
+  cand *c = malloc((size_t)(k1 > k0 ? k1 - k0 + 1 : 1) * sizeof *c);
+  if (!c)
+    return fm_fail(err, FM_ESYS, "out of memory picking peaks");
+  long nc = 0;
+  double top = 0.0;
+  for (long k = 1; k < id->nspec; k++) /* the largest of the whole spectrum */
+    top = fmax(top, m[k]);
+  for (long k = k0; k <= k1; k++)
+    if (m[k] > m[k - 1] && m[k] >= m[k + 1])
+      c[nc++] = (cand){m[k], k};
+  qsort(c, (size_t)nc, sizeof *c, by_mag);
+  id->ncomp = 0;
+  double amp[FM_FIT_MAXK], guard[FM_FIT_MAXK];
+  long kpk[FM_FIT_MAXK];
+  for (long i = 0; i < nc && id->ncomp < o->max_peaks && c[i].mag >= o->min_rel * top; i++) {
+    long k = c[i].k;
+    double al = log(m[k - 1]), be = log(m[k]), ga = log(m[k + 1]), d = al - 2.0 * be + ga;
+    double p = m[k - 1] > 0.0 && m[k + 1] > 0.0 && d < 0.0 ? 0.5 * (al - ga) / d : 0.0;
+    double f = ((double)k + p) * id->bin, a = exp(be - 0.25 * (al - ga) * p);
+    int keep = 1;
+    for (int j = 0; j < id->ncomp && keep; j++) {
+      double df = fabs(f - id->comp[j].freq_fft);
+      keep = df >= 2.0 * id->resolution && !(df < guard[j] && a < 0.05 * amp[j]) &&
+             valley(m, k, kpk[j]);
+    }
+    if (!keep)
+      continue;
+    long lo = k, hi = k; /* half width at half maximum, for the side-lobe guard */
+    while (lo > 0 && m[lo] > 0.5 * m[k])
+      lo--;
+    while (hi < id->nspec - 1 && m[hi] > 0.5 * m[k])
+      hi++;
+    guard[id->ncomp] = 8.0 * fmax(id->resolution, 0.5 * (double)(hi - lo) * id->bin);
+    amp[id->ncomp] = a;
+    kpk[id->ncomp] = k;
+    id->comp[id->ncomp].freq_fft = f;
+    id->comp[id->ncomp].amp_fft = a;
+    id->ncomp++;
+  }
+  free(c);
+  if (id->ncomp == 0)
+    return fm_fail(err, FM_ENUM, "no spectral peak between %g and %g Hz", (double)k0 * id->bin,
+                   (double)k1 * id->bin);
+  return FM_OK;
+}
+
+static int by_amplitude(const void *pa, const void *pb) {
+  const fm_component *a = pa, *b = pb;
+  return (a->amplitude < b->amplitude) - (a->amplitude > b->amplitude);
+}
+
+/* The fit, started from the peaks; the components sorted by amplitude. */
+static fm_status fit(const double *y, fm_identification *id, fm_error *err) {
+  const int K = id->ncomp;
+  double w0[FM_FIT_MAXK], nb[FM_FIT_MAXK];
+  for (int k = 0; k < K; k++) {
+    double near = 2.0 * id->resolution;
+    for (int j = 0; j < K; j++)
+      if (j != k)
+        near = fmin(near, 0.5 * fabs(id->comp[j].freq_fft - id->comp[k].freq_fft));
+    w0[k] = 2.0 * FM_PI * id->comp[k].freq_fft;
+    nb[k] = 2.0 * FM_PI * near;
+  }
+  fm_fit_result *r = malloc(sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  fm_status st = fm_fit_damped(y, id->nsamples, 1.0 / id->fs, K, w0, nb, r, err);
+  if (!st) {
+    id->fit_converged = r->converged;
+    id->offset = r->offset;
+    id->rms_resid = r->rms_resid;
+    id->iterations = r->iterations;
+    for (int k = 0; k < K; k++) {
+      fm_component *c = &id->comp[k];
+      double s = r->sigma[k], w = r->omega[k];
+      c->a = r->a[k];
+      c->b = r->b[k];
+      c->amplitude = hypot(c->a, c->b);
+      c->sigma = r->converged ? s : 0.0;
+      c->freq = r->converged ? w / (2.0 * FM_PI) : c->freq_fft;
+      c->zeta = r->converged ? s / sqrt(s * s + w * w) : NAN;
+      c->freq_se = r->omega_se[k] / (2.0 * FM_PI);
+      c->zeta_se = r->zeta_se[k];
+    }
+    if (r->converged)
+      qsort(id->comp, (size_t)K, sizeof id->comp[0], by_amplitude);
+  }
+  free(r);
+  return st;
+}
+
+fm_status fm_identify(const double *y, long n, double dt, const fm_identify_opts *opts,
+                      fm_identification **out, fm_error *err) {
+  *out = NULL;
+  fm_identify_opts o = opts ? *opts : fm_identify_opts_default();
+  double mean = 0.0, rms = 0.0;
+  fm_status st = check(y, n, dt, &o, &mean, &rms, err);
+  if (st)
+    return st;
+  fm_identification *id = calloc(1, sizeof *id);
+  if (!id)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  id->fs = 1.0 / dt;
+  id->nsamples = n;
+  id->resolution = 1.0 / ((double)n * dt);
+  id->rms_signal = rms;
+  id->rms_resid = NAN;
+  if (!(st = spectrum(y, n, mean, id, err)) && !(st = peaks(id, &o, err)))
+    st = fit(y, id, err);
+  if (st) {
+    fm_identification_free(id);
+    return st;
+  }
+  *out = id;
+  return FM_OK;
+}

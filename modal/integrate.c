@@ -1,0 +1,345 @@
+/*
+ * integrate.c -- the time loop of fm_simulate (fm_transient.h): HHT-alpha
+ * with Newton iterations, step halving where Newton does not converge, and
+ * the energy bookkeeping of every kept step.
+ */
+#include "fm_transient.h"
+
+#include "transient_internal.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define NEWTON_MAXIT 25
+#define NEWTON_TOL 1e-11 /* |dq|_inf relative to |q|_inf */
+#define MAX_HALVINGS 10
+
+void fm_sim_warn(fm_sim_result *res, const char *fmt, ...) {
+  if (res->nwarn >= FM_SIM_MAX_WARN)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(res->warn[res->nwarn++], sizeof res->warn[0], fmt, ap);
+  va_end(ap);
+}
+
+void fm_sim_result_free(fm_sim_result *r) {
+  if (!r)
+    return;
+  for (int c = 0; c < FM_H_NCOL; c++)
+    free(r->h[c]);
+  fm_identification_free(r->id);
+  free(r);
+}
+
+typedef struct {
+  const fm_simsys *ss;
+  const fm_motion *mo;
+  double alpha, beta, gamma;
+  double *q, *v, *a;       /* state at the current time */
+  double *q1, *v1, *a1;    /* trial state at the end of the step */
+  double *r, *f, *fold, *tmp;
+  double power, cvv;       /* torque x theta-dot and v^T C v at the current time */
+  double work, diss;       /* their integrals since t = 0, J */
+  long substeps, iters, solves, taken;
+  int newton_max;
+} integ;
+
+static double dot(const double *x, const double *y, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; i++)
+    s += x[i] * y[i];
+  return s;
+}
+
+static double amax(const double *x, int n) {
+  double m = 0.0;
+  for (int i = 0; i < n; i++)
+    m = fabs(x[i]) > m ? fabs(x[i]) : m;
+  return m;
+}
+
+/* out = C v + (K - thd^2 Mth) q + e f_c(e^T q); the cable's df/dw in *kt. */
+static void internal_force(integ *it, const double *q, const double *v, double thd, double *out,
+                           double *kt) {
+  const fm_simsys *ss = it->ss;
+  int n = ss->n;
+  fm_band_mv(ss->C, v, out);
+  fm_band_mv(ss->K, q, it->tmp);
+  for (int i = 0; i < n; i++)
+    out[i] += it->tmp[i];
+  if (thd != 0.0) {
+    fm_band_mv(ss->Mth, q, it->tmp);
+    for (int i = 0; i < n; i++)
+      out[i] -= thd * thd * it->tmp[i];
+  }
+  double fc = 0.0;
+  fm_cables_eval(&ss->cables, dot(ss->e, q, n), &fc, kt, NULL, NULL);
+  if (fc != 0.0)
+    for (int i = 0; i < n; i++)
+      out[i] += fc * ss->e[i];
+}
+
+/* Hub torque on link and payload, tau = dH/dt with H = fth^T v + thd irig +
+ * thd q^T Mth q; uses it->tmp. */
+static double torque(integ *it, const double *q, const double *v, const double *a, double thd,
+                     double thdd) {
+  const fm_simsys *ss = it->ss;
+  int n = ss->n;
+  fm_band_mv(ss->Mth, q, it->tmp);
+  return dot(ss->fth, a, n) + thdd * ss->irig + thdd * dot(q, it->tmp, n) +
+         2.0 * thd * dot(v, it->tmp, n);
+}
+
+static double vcv(integ *it, const double *v) {
+  fm_band_mv(it->ss->C, v, it->tmp);
+  return dot(v, it->tmp, it->ss->n);
+}
+
+/* Factor J (band) and solve J x = b in place; 0 or the LAPACK info. */
+static int band_solve(fm_band *J, double *b) {
+  int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', J->n, J->kd, J->ab, J->kd + 1);
+  if (info)
+    return info;
+  return LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', J->n, J->kd, 1, J->ab, J->kd + 1, b, J->n);
+}
+
+/* One HHT step of length h from t: the trial state in q1, v1, a1.
+ * 0 on convergence, -1 if Newton did not converge or J was not positive
+ * definite. */
+static int step(integ *it, double t, double h) {
+  const fm_simsys *ss = it->ss;
+  const int n = ss->n, ld = ss->kd + 1;
+  const double al = it->alpha, be = it->beta, ga = it->gamma;
+  double th, thd0, thdd0, thd1, thdd1, kt;
+  fm_motion_eval(it->mo, t, &th, &thd0, &thdd0);
+  fm_motion_eval(it->mo, t + h, &th, &thd1, &thdd1);
+  internal_force(it, it->q, it->v, thd0, it->fold, &kt);
+  for (int i = 0; i < n; i++) {
+    it->fold[i] += thdd0 * ss->fth[i];
+    it->q1[i] = it->q[i] + h * it->v[i] + 0.5 * h * h * it->a[i];
+  }
+  const double c0 = 1.0 / (be * h * h), c1 = ga / (be * h), ca = 1.0 / (2.0 * be) - 1.0;
+  const size_t nb = (size_t)ld * (size_t)n;
+  for (int iter = 1; iter <= NEWTON_MAXIT; iter++) {
+    for (int i = 0; i < n; i++) {
+      it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
+      it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
+    }
+    internal_force(it, it->q1, it->v1, thd1, it->f, &kt);
+    fm_band_mv(ss->M, it->a1, it->r);
+    for (int i = 0; i < n; i++)
+      it->r[i] = -(it->r[i] + (1.0 + al) * (it->f[i] + thdd1 * ss->fth[i]) - al * it->fold[i]);
+    double *J = ss->J->ab;
+    const double s1 = 1.0 + al, sth = s1 * thd1 * thd1;
+    for (size_t k = 0; k < nb; k++)
+      J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k];
+    if (kt != 0.0) {
+      if (ss->e_idx >= 0)
+        J[(size_t)ss->kd + (size_t)ss->e_idx * (size_t)ld] += s1 * kt;
+      else
+        for (int j = 0; j < n; j++)
+          for (int i = j - ss->kd < 0 ? 0 : j - ss->kd; i <= j; i++)
+            J[(size_t)(ss->kd + i - j) + (size_t)j * (size_t)ld] += s1 * kt * ss->e[i] * ss->e[j];
+    }
+    it->solves++;
+    if (band_solve(ss->J, it->r))
+      return -1;
+    for (int i = 0; i < n; i++)
+      it->q1[i] += it->r[i];
+    double dq = amax(it->r, n), qn = amax(it->q1, n);
+    if (dq <= NEWTON_TOL * qn || dq == 0.0) {
+      for (int i = 0; i < n; i++) {
+        it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
+        it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
+      }
+      it->iters += iter;
+      it->taken++;
+      if (iter > it->newton_max)
+        it->newton_max = iter;
+      return 0;
+    }
+  }
+  return -1;
+}
+
+/* Accept the trial state at time t (end of a step of length h). */
+static void commit(integ *it, double t, double h) {
+  double *sw;
+  sw = it->q, it->q = it->q1, it->q1 = sw;
+  sw = it->v, it->v = it->v1, it->v1 = sw;
+  sw = it->a, it->a = it->a1, it->a1 = sw;
+  double th, thd, thdd;
+  fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+  double p = torque(it, it->q, it->v, it->a, thd, thdd) * thd, c = vcv(it, it->v);
+  it->work += 0.5 * h * (it->power + p);
+  it->diss += 0.5 * h * (it->cvv + c);
+  it->power = p;
+  it->cvv = c;
+}
+
+/* Advance from t by h, halving where Newton fails. */
+static int advance(integ *it, double t, double h, int depth) {
+  if (step(it, t, h) == 0) {
+    commit(it, t + h, h);
+    return 0;
+  }
+  if (depth >= MAX_HALVINGS)
+    return -1;
+  it->substeps++;
+  if (advance(it, t, 0.5 * h, depth + 1))
+    return -1;
+  return advance(it, t + 0.5 * h, 0.5 * h, depth + 1);
+}
+
+static void record(integ *it, fm_sim_result *r, long k, double t) {
+  const fm_simsys *ss = it->ss;
+  int n = ss->n;
+  double th, thd, thdd, ten[2], vc;
+  fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+  double w = dot(ss->e, it->q, n);
+  fm_cables_eval(&ss->cables, w, NULL, NULL, &vc, ten);
+  fm_band_mv(ss->G1, it->q, it->tmp);
+  double u = -0.5 * dot(it->q, it->tmp, n);
+  fm_band_mv(ss->M, it->v, it->tmp);
+  double kin = 0.5 * dot(it->v, it->tmp, n) + thd * dot(ss->fth, it->v, n) +
+               0.5 * thd * thd * ss->irig;
+  fm_band_mv(ss->Mth, it->q, it->tmp);
+  kin += 0.5 * thd * thd * dot(it->q, it->tmp, n);
+  fm_band_mv(ss->K, it->q, it->tmp);
+  double strain = 0.5 * dot(it->q, it->tmp, n);
+  double *h[FM_H_NCOL];
+  for (int c = 0; c < FM_H_NCOL; c++)
+    h[c] = r->h[c];
+  h[FM_H_T][k] = t;
+  h[FM_H_THETA][k] = th;
+  h[FM_H_THD][k] = thd;
+  h[FM_H_W][k] = w;
+  h[FM_H_SLOPE][k] = dot(ss->es, it->q, n);
+  h[FM_H_DRTP][k] = copysign(hypot(w, u), w);
+  h[FM_H_T1][k] = ten[0];
+  h[FM_H_T2][k] = ten[1];
+  h[FM_H_KIN][k] = kin;
+  h[FM_H_STRAIN][k] = strain;
+  h[FM_H_CABLE][k] = vc;
+  h[FM_H_TOTAL][k] = kin + strain + vc;
+  h[FM_H_WORK][k] = it->work;
+  h[FM_H_DISS][k] = it->diss;
+  h[FM_H_TORQUE][k] = torque(it, it->q, it->v, it->a, thd, thdd);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **out,
+                      fm_error *err) {
+  *out = NULL;
+  fm_status st = fm_model_check(m, err);
+  if (st || (st = fm_sim_opts_check(m, o, err)))
+    return st;
+  fm_sim_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
+  r->fund = -1;
+  fm_simsys *ss = NULL;
+  double *buf = NULL;
+  if ((st = fm_simsys_build(m, o, &ss, r, err)))
+    goto fail;
+  double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
+  double nst = ceil(o->t_end / dt * (1.0 - 1e-12));
+  if (nst > FM_SIM_MAX_STEPS) {
+    st = fm_fail(err, FM_EINPUT,
+                 "%.3g steps of %.3g s: more than %.0e; give a larger dt or fewer "
+                 "resolve_modes",
+                 nst, dt, FM_SIM_MAX_STEPS);
+    goto fail;
+  }
+  long nsteps = nst < 1.0 ? 1 : (long)nst;
+  dt = o->t_end / (double)nsteps;
+  r->dt = dt;
+  r->nsteps = nsteps;
+  r->nout = nsteps / o->every + 1 + (nsteps % o->every ? 1 : 0);
+  for (int c = 0; c < FM_H_NCOL; c++)
+    if (!(r->h[c] = malloc((size_t)r->nout * sizeof(double)))) {
+      st = fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", r->nout);
+      goto fail;
+    }
+  int n = ss->n;
+  buf = fm_calloc((size_t)n * 10, sizeof(double));
+  if (!buf) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the integrator");
+    goto fail;
+  }
+  integ it = {.ss = ss, .mo = &o->motion, .alpha = o->hht_alpha};
+  it.gamma = 0.5 - it.alpha;
+  it.beta = 0.25 * (1.0 - it.alpha) * (1.0 - it.alpha);
+  double *p = buf;
+  it.q = p, p += n;
+  it.v = p, p += n;
+  it.a = p, p += n;
+  it.q1 = p, p += n;
+  it.v1 = p, p += n;
+  it.a1 = p, p += n;
+  it.r = p, p += n;
+  it.f = p, p += n;
+  it.fold = p, p += n;
+  it.tmp = p;
+  /* initial state: at rest, the tip deflected by w0; a0 from the equations */
+  for (int i = 0; i < n; i++)
+    it.q[i] = o->w0 * ss->shape0[i];
+  double th, thd, thdd, kt;
+  fm_motion_eval(it.mo, 0.0, &th, &thd, &thdd);
+  internal_force(&it, it.q, it.v, thd, it.a, &kt);
+  for (int i = 0; i < n; i++)
+    it.a[i] = -(it.a[i] + thdd * ss->fth[i]);
+  memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));
+  if (band_solve(ss->J, it.a)) {
+    st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
+    goto fail;
+  }
+  it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
+  it.cvv = vcv(&it, it.v);
+  double t0 = now();
+  long k = 0;
+  record(&it, r, k++, 0.0);
+  for (long i = 1; i <= nsteps; i++) {
+    double t = (double)(i - 1) * dt;
+    if (advance(&it, t, dt, 0)) {
+      st = fm_fail(err, FM_ENUM,
+                   "Newton iterations did not converge at t = %.6g s even with the step "
+                   "halved %d times (dt = %.3g s): the cable nonlinearity or the spin "
+                   "softening is too strong for this step",
+                   t, MAX_HALVINGS, dt / pow(2.0, MAX_HALVINGS));
+      goto fail;
+    }
+    if (i % o->every == 0 || i == nsteps)
+      record(&it, r, k++, (double)i * dt);
+  }
+  r->wall = now() - t0;
+  r->nout = k;
+  r->substeps = it.substeps;
+  r->newton_max = it.newton_max;
+  r->newton_mean = (double)it.iters / (double)(it.taken ? it.taken : 1);
+  free(buf);
+  buf = NULL;
+  fm_simsys_free(ss);
+  ss = NULL;
+  if ((st = fm_sim_summarize(m, o, r, err)))
+    goto fail;
+  *out = r;
+  return FM_OK;
+
+fail:
+  free(buf);
+  fm_simsys_free(ss);
+  fm_sim_result_free(r);
+  return st;
+}

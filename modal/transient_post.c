@@ -1,0 +1,156 @@
+/* transient_post.c -- the summary of a simulated history (fm_transient.h):
+ * overshoot, settling, cable tensions and slack, energy checks, and the
+ * frequency identified from d_rtp after the move. */
+#include "fm_transient.h"
+
+#include "transient_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+fm_status fm_sim_summarize(const fm_model *m, const fm_sim_opts *o, fm_sim_result *r,
+                           fm_error *err) {
+  const long n = r->nout;
+  double *t = r->h[FM_H_T], *d = r->h[FM_H_DRTP], *t1 = r->h[FM_H_T1], *t2 = r->h[FM_H_T2];
+  double *e = r->h[FM_H_TOTAL], *w = r->h[FM_H_WORK], *ds = r->h[FM_H_DISS];
+  r->t_move_end = fm_motion_end(&o->motion);
+  long kf = 0; /* first kept step at or after the move's end */
+  while (kf < n && t[kf] < r->t_move_end * (1.0 - 1e-12))
+    kf++;
+  r->peak_move = r->peak_free = 0.0;
+  double wmax = 0.0, emax = 0.0;
+  for (long k = 0; k < n; k++) {
+    double a = fabs(d[k]);
+    if (k < kf)
+      r->peak_move = a > r->peak_move ? a : r->peak_move;
+    else
+      r->peak_free = a > r->peak_free ? a : r->peak_free;
+    double aw = fabs(r->h[FM_H_W][k]);
+    wmax = aw > wmax ? aw : wmax;
+    emax = e[k] > emax ? e[k] : emax;
+  }
+  r->overshoot_deg = atan(r->peak_free / m->length) * 180.0 / FM_PI;
+  r->settle_tol = o->settle_tol > 0.0 ? o->settle_tol : 0.02 * r->peak_free;
+  r->settle_time = NAN;
+  if (kf < n) {
+    long last = -1;
+    for (long k = n - 1; k >= kf; k--)
+      if (fabs(d[k]) > r->settle_tol) {
+        last = k;
+        break;
+      }
+    if (last < 0)
+      r->settle_time = 0.0;
+    else if (last < n - 1)
+      r->settle_time = t[last + 1] - r->t_move_end;
+  }
+  /* tensions and slack */
+  r->tmax[0] = r->tmax[1] = 0.0;
+  r->tmin[0] = r->tmin[1] = INFINITY;
+  r->both_taut = r->both_slack = r->alternations = 0;
+  int single = 0;
+  for (long k = 0; k < n; k++) {
+    double tt[2] = {t1[k], t2[k]};
+    for (int j = 0; j < 2; j++) {
+      r->tmax[j] = tt[j] > r->tmax[j] ? tt[j] : r->tmax[j];
+      r->tmin[j] = tt[j] < r->tmin[j] ? tt[j] : r->tmin[j];
+    }
+    if (k < kf || !m->has_cable)
+      continue;
+    int s = tt[0] > 0.0 && tt[1] == 0.0 ? 1 : tt[1] > 0.0 && tt[0] == 0.0 ? 2 : 0;
+    if (tt[0] > 0.0 && tt[1] > 0.0)
+      r->both_taut++;
+    if (tt[0] == 0.0 && tt[1] == 0.0)
+      r->both_slack++;
+    if (s && single && s != single)
+      r->alternations++;
+    if (s)
+      single = s;
+  }
+  if (!m->has_cable)
+    r->tmin[0] = r->tmin[1] = 0.0;
+  /* energy checks */
+  r->energy_drift = NAN;
+  if (kf < n && e[kf] > 0.0) {
+    double ref = e[kf] + ds[kf], worst = 0.0;
+    for (long k = kf; k < n; k++) {
+      double dev = fabs(e[k] + ds[k] - ref);
+      worst = dev > worst ? dev : worst;
+    }
+    r->energy_drift = worst / e[kf];
+  }
+  r->balance_err = NAN;
+  if (emax > 0.0) {
+    double worst = 0.0;
+    for (long k = 0; k < n; k++) {
+      double dev = fabs(e[k] - e[0] - w[k] + ds[k]);
+      worst = dev > worst ? dev : worst;
+    }
+    r->balance_err = worst / emax;
+  }
+  if (wmax > 0.05 * m->length)
+    fm_sim_warn(r, "the tip deflects %.3g m = %.1f %% of the link length: beyond the small "
+                   "deflections this linear beam model assumes",
+                wmax, 100.0 * wmax / m->length);
+  if (o->t0 > 0.0 && kf < n && r->both_taut < n - kf)
+    fm_sim_warn(r, "with pre-tension %g N a cable went slack after the move: the motion "
+                   "exceeds the range where both cables stay taut, and the linearised "
+                   "frequency does not apply",
+                o->t0);
+  if (o->t0 > 0.0) {
+    double l0 = hypot(m->length, m->d), p = 2.0 * o->t0 * m->length / l0;
+    double pcr = FM_PI * FM_PI * m->ei / (4.0 * m->length * m->length);
+    fm_sim_warn(r, "the pre-tension compresses the link axially by 2 T0 L/l0 = %.3g N (%.0f %% of "
+                   "its clamped-free buckling load pi^2 EI/(4 L^2) = %.3g N); this rigid-axial "
+                   "model leaves that compression out",
+                p, 100.0 * p / pcr, pcr);
+  }
+  /* identification of the free vibration */
+  r->f_ident = r->zeta_ident = r->f_rel = NAN;
+  long nfree = n - kf;
+  double tdt = r->dt * (double)o->every;
+  double need = r->nmodal ? 2.0 / r->modal_hz[0] : 0.0;
+  if (nfree < 64 || (double)(nfree - 1) * tdt < need) {
+    fm_sim_warn(r, "the record after the move (%.3g s, %ld samples) is too short to identify "
+                   "a frequency: run longer (t_end)",
+                nfree > 0 ? (double)(nfree - 1) * tdt : 0.0, nfree > 0 ? nfree : 0);
+    return FM_OK;
+  }
+  if (r->peak_free == 0.0) {
+    fm_sim_warn(r, "no vibration after the move: nothing to identify");
+    return FM_OK;
+  }
+  fm_identify_opts io = fm_identify_opts_default();
+  io.max_peaks = 5;
+  fm_error e2 = {0};
+  fm_status st = fm_identify(d + kf, nfree, tdt, &io, &r->id, &e2);
+  if (st == FM_ESYS)
+    return fm_fail(err, FM_ESYS, "%s", e2.msg);
+  if (st) {
+    fm_sim_warn(r, "identification of d_rtp failed: %s", e2.msg);
+    return FM_OK;
+  }
+  /* mode 1 in the signal: the component nearest the linearised f1, within 10 % */
+  double best = 0.1;
+  for (int i = 0; r->nmodal && i < r->id->ncomp; i++) {
+    double dev = fabs(r->id->comp[i].freq / r->modal_hz[0] - 1.0);
+    if (dev < best) {
+      best = dev;
+      r->fund = i;
+    }
+  }
+  if (r->fund < 0)
+    fm_sim_warn(r, "no component of d_rtp within 10 %% of the linearised f1 = %.6g Hz: mode 1 "
+                   "is not visible in this response",
+                r->nmodal ? r->modal_hz[0] : NAN);
+  if (r->fund >= 0) {
+    r->f_ident = r->id->comp[r->fund].freq;
+    r->zeta_ident = r->id->comp[r->fund].zeta;
+    if (r->nmodal)
+      r->f_rel = (r->f_ident - r->modal_hz[0]) / r->modal_hz[0];
+  }
+  if (!r->id->fit_converged)
+    fm_sim_warn(r, "the damped-sinusoid fit of d_rtp did not converge: the identified "
+                   "frequency is the spectral peak's only");
+  return FM_OK;
+}

@@ -1,0 +1,358 @@
+/* test_transient.c -- the hub-move simulation against independent references:
+ * the paper's kc (Eq. 6), closed-form beam statics and integrals, the modal
+ * frequencies of the linearised model, energy conservation and the
+ * integrator's order, and the slack/taut logic of the cables. */
+#include "fm_io.h"
+#include "fm_test.h"
+#include "fm_transient.h"
+#include "transient_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Paper Eq. 6: kc = k D^2/(D^2 + L^2) = 100.0 N/m for Table 1; the true-length
+ * cables' slope at w -> 0+ and 0- must be it (one cable taut each side). */
+START_TEST(cable_linearisation) {
+  fm_cables c = fm_cables_make(1, 3700.0, 0.1, 0.6, 0.0);
+  double kc = 3700.0 * 0.01 / (0.01 + 0.36), h = 1e-7, fp, fm, f0, t[2];
+  fm_cables_eval(&c, h, &fp, NULL, NULL, NULL);
+  fm_cables_eval(&c, -h, &fm, NULL, NULL, NULL);
+  fm_cables_eval(&c, 0.0, &f0, NULL, NULL, t);
+  ck_assert_msg(f0 == 0.0 && t[0] == 0.0 && t[1] == 0.0, "w = 0: force %g, tensions %g %g", f0,
+                t[0], t[1]);
+  ck_assert_msg(fabs(fp / h - kc) < 1e-5 * kc && fabs(fm / -h - kc) < 1e-5 * kc,
+                "slopes %.9g, %.9g N/m, kc = %.9g", fp / h, fm / -h, kc);
+  ck_assert_double_eq_tol(fm_cables_linear(&c), kc, 1e-12 * kc);
+  /* tension-only, one cable taut at a time without pre-tension */
+  for (int i = -500; i <= 500; i++) {
+    double w = 1e-4 * i;
+    fm_cables_eval(&c, w, NULL, NULL, NULL, t);
+    ck_assert(t[0] >= 0.0 && t[1] >= 0.0);
+    if (i)
+      ck_assert_msg((t[0] > 0.0) != (t[1] > 0.0), "w = %g: tensions %g %g", w, t[0], t[1]);
+  }
+  /* with pre-tension both are taut about w = 0: 2 (k D^2/l0^2 + T0 L^2/l0^3) */
+  fm_cables p = fm_cables_make(1, 3700.0, 0.1, 0.6, 2.0);
+  double l0 = sqrt(0.37), want = 2.0 * (kc + 2.0 * 0.36 / (l0 * l0 * l0)), kt;
+  fm_cables_eval(&p, h, &fp, NULL, NULL, NULL);
+  fm_cables_eval(&p, -h, &fm, NULL, NULL, NULL);
+  fm_cables_eval(&p, 0.0, &f0, &kt, NULL, t);
+  ck_assert_double_eq_tol(t[0], 2.0, 1e-12);
+  ck_assert_double_eq_tol(t[1], 2.0, 1e-12);
+  ck_assert_msg(fabs((fp - fm) / (2 * h) - want) < 1e-6 * want && fabs(kt - want) < 1e-12 * want,
+                "pre-tensioned slope %.9g / tangent %.9g, want %.9g", (fp - fm) / (2 * h), kt,
+                want);
+}
+END_TEST
+
+/* The geometric stiffness against closed-form integrals of w = x^2 (which
+ * Hermite elements represent exactly): int w'^2 = 4 L^3/3 and, for the spin
+ * tension P = rho (L^2 - x^2)/2 + mp L, int P w'^2 = 4 (rho L^5/15 + mp L^4/3). */
+START_TEST(geometric_integrals) {
+  fm_model m = fm_test_table1(0, 7);
+  fm_error e = {0};
+  fm_system *s = fm_system_new(&m, &e);
+  ck_assert_ptr_nonnull(s);
+  double *ab = calloc((size_t)(FM_KD + 1) * (size_t)s->n, sizeof(double));
+  double *q = calloc((size_t)s->n, sizeof(double)), *y = calloc((size_t)s->n, sizeof(double));
+  for (int i = 1; i <= s->nel; i++) {
+    double x = i * m.length / s->nel;
+    q[2 * i - 2] = x * x;
+    q[2 * i - 1] = 2 * x;
+  }
+  double L = m.length, want[2] = {4 * L * L * L / 3,
+                                  4 * (m.rho * pow(L, 5) / 15 + m.mp * pow(L, 4) / 3)};
+  for (int w = 0; w < 2; w++) {
+    fm_geometric_band(s, w ? FM_AXIAL_SPIN : FM_AXIAL_UNIT, ab);
+    fm_band b = {s->n, FM_KD, ab};
+    fm_band_mv(&b, q, y);
+    double got = 0;
+    for (int i = 0; i < s->n; i++)
+      got += q[i] * y[i];
+    ck_assert_msg(fabs(got - want[w]) < 1e-12 * want[w], "%s: %.15g, want %.15g",
+                  w ? "spin" : "unit", got, want[w]);
+  }
+  free(ab);
+  free(q);
+  free(y);
+  fm_system_free(s);
+}
+END_TEST
+
+/* The inertial load of the hub's angular acceleration: r^T M r is the rigid
+ * inertia rho L^3/3 + mp L^2 + Jp, and the quasi-static tip deflection per
+ * unit theta-double-dot is the cantilever's under q = rho x, a tip force mp L
+ * and a tip couple Jp: 11 rho L^5/(120 EI) + mp L^4/(3 EI) + Jp L^2/(2 EI). */
+START_TEST(rigid_inertial_load) {
+  fm_model m = fm_test_table1(0, 10);
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 1.0;
+  fm_sim_result r = {0};
+  fm_simsys *ss = NULL;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_simsys_build(&m, &o, &ss, &r, &e), FM_OK);
+  double L = m.length, irig = m.rho * L * L * L / 3 + m.mp * L * L + m.jp;
+  ck_assert_msg(fabs(ss->irig - irig) < 1e-13 * irig, "irig %.15g, want %.15g", ss->irig, irig);
+  fm_system *s = fm_system_new(&m, &e);
+  double *u = malloc((size_t)s->n * sizeof(double)), *wk = malloc((size_t)s->n * sizeof(double));
+  memcpy(u, ss->fth, (size_t)s->n * sizeof(double));
+  s->kc = 0;
+  fm_flex_solve(s, u, wk);
+  double want = (11 * m.rho * pow(L, 5) / 120 + m.mp * pow(L, 4) / 3 + m.jp * L * L / 2) / m.ei;
+  ck_assert_msg(fabs(u[s->n - 2] - want) < 1e-12 * want, "tip %.15g, want %.15g", u[s->n - 2],
+                want);
+  free(u);
+  free(wk);
+  fm_system_free(s);
+  fm_simsys_free(ss);
+}
+END_TEST
+
+/* Motion profiles: derivatives consistent (central differences), the end
+ * conditions, and the clamped spline reproducing 3 s^2 - 2 s^3 exactly (a
+ * cubic with zero end slopes). */
+START_TEST(motion_profiles) {
+  for (int p = 0; p < 2; p++) {
+    fm_motion mo = fm_motion_smooth(p ? FM_PROFILE_CYCLOIDAL : FM_PROFILE_QUINTIC, 1.3, 0.5, 2.0);
+    double th, thd, thdd, a, b, c, h = 1e-5;
+    fm_motion_eval(&mo, 0.5, &th, &thd, &thdd);
+    ck_assert(th == 0 && thd == 0 && fabs(thdd) < 1e-15);
+    fm_motion_eval(&mo, 2.5, &th, &thd, &thdd);
+    ck_assert_double_eq_tol(th, 1.3, 1e-15);
+    ck_assert(fabs(thd) < 1e-14 && fabs(thdd) < 1e-12);
+    for (double t = 0.6; t < 2.5; t += 0.1) {
+      fm_motion_eval(&mo, t - h, &a, &b, &c);
+      double th0 = a, thd0 = b;
+      fm_motion_eval(&mo, t + h, &a, &b, &c);
+      fm_motion_eval(&mo, t, &th, &thd, &thdd);
+      ck_assert_msg(fabs((a - th0) / (2 * h) - thd) < 1e-7, "profile %d t %g", p, t);
+      ck_assert_msg(fabs((b - thd0) / (2 * h) - thdd) < 1e-6, "profile %d t %g", p, t);
+    }
+  }
+  double t[9], y[9];
+  for (int i = 0; i < 9; i++) {
+    double s = i / 8.0;
+    t[i] = 2.0 * s * s + s; /* uneven spacing, t in [0, 3] */
+    y[i] = 0;
+  }
+  /* y = 3 u^2 - 2 u^3 with u = t/3 */
+  for (int i = 0; i < 9; i++) {
+    double u = t[i] / 3;
+    y[i] = 3 * u * u - 2 * u * u * u;
+  }
+  fm_motion mo;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_motion_table(&mo, t, y, 9, &e), FM_OK);
+  for (double x = 0.01; x < 3; x += 0.037) {
+    double th, thd, thdd, u = x / 3;
+    fm_motion_eval(&mo, x, &th, &thd, &thdd);
+    ck_assert_msg(fabs(th - (3 * u * u - 2 * u * u * u)) < 1e-13, "spline at %g", x);
+    ck_assert_msg(fabs(thd - (2 * u - 2 * u * u)) < 1e-12, "spline slope at %g", x);
+    ck_assert_msg(fabs(thdd - (2 - 4 * u) / 3) < 1e-11, "spline curvature at %g", x);
+  }
+  fm_motion_clear(&mo);
+  double bad[3] = {0, 1, 1};
+  ck_assert_int_eq(fm_motion_table(&mo, bad, y, 3, &e), FM_EINPUT);
+}
+END_TEST
+
+static fm_model deck_model(const char *name) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s.ini", FM_MESHES, name);
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "%s", e.msg);
+  return d.model;
+}
+
+static fm_sim_result *run(const fm_model *m, const fm_sim_opts *o) {
+  fm_sim_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_simulate(m, o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+  return r;
+}
+
+/* Acceptance: after the paper's move (quintic, 90 degrees in 1 s, 40
+ * elements, 10 s of free vibration), the fundamental identified from d_rtp is
+ * within 0.3 % of the linearised model's f1 for all six decks; with cables
+ * and no pre-tension one cable is slack whenever the other is taut, and they
+ * alternate. */
+START_TEST(free_vibration_frequency) {
+  static const char *const decks[6] = {"steel_cable",     "steel_nocable",
+                                       "copper_cable",    "copper_nocable",
+                                       "aluminium_cable", "aluminium_nocable"};
+  fm_model m = deck_model(decks[_i]);
+  m.elements = 40;
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 11.0;
+  fm_sim_result *r = run(&m, &o);
+  ck_assert_msg(fabs(r->f_rel) < 3e-3, "%s: identified %.6f Hz, modal %.6f Hz (%.2e)", decks[_i],
+                r->f_ident, r->modal_hz[0], r->f_rel);
+  ck_assert_msg(r->substeps == 0 && r->newton_max < 10, "%s: Newton %d max, %ld halvings",
+                decks[_i], r->newton_max, r->substeps);
+  if (m.has_cable) {
+    ck_assert_msg(r->both_taut == 0, "%s: both cables taut in %ld steps", decks[_i],
+                  r->both_taut);
+    ck_assert_msg(r->alternations >= 20, "%s: only %ld alternations", decks[_i], r->alternations);
+    ck_assert(r->tmin[0] == 0.0 && r->tmin[1] == 0.0 && r->tmax[0] > 0 && r->tmax[1] > 0);
+  }
+  fm_sim_result_free(r);
+}
+END_TEST
+
+/* Pre-tension: both cables stay taut for small motion (hub held, tip released
+ * from 0.3 mm, inside the 0.82 mm both-taut range of T0 = 0.5 N), and the
+ * identified frequency is the linearised two-cable model's, and moves from
+ * the one-cable one by what the linearised models predict (to 5 %). */
+START_TEST(pretension_both_taut) {
+  fm_model m = deck_model("steel_cable");
+  m.elements = 40;
+  fm_sim_opts o = fm_sim_opts_default();
+  o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+  o.t_end = 10.0;
+  o.w0 = 3e-4;
+  fm_sim_result *slack = run(&m, &o);
+  o.t0 = 0.5;
+  fm_sim_result *taut = run(&m, &o);
+  ck_assert_msg(taut->both_taut == taut->nout, "pre-tension: both taut in %ld of %ld steps",
+                taut->both_taut, taut->nout);
+  ck_assert_msg(slack->both_taut == 0 && slack->alternations > 20,
+                "no pre-tension: %ld both-taut steps, %ld alternations", slack->both_taut,
+                slack->alternations);
+  double l0 = sqrt(0.37), klin = 2 * (100.0 + 0.5 * 0.36 / (l0 * l0 * l0));
+  ck_assert_double_eq_tol(taut->k_lin, klin, 1e-9 * klin);
+  ck_assert_msg(fabs(taut->f_rel) < 3e-3 && fabs(slack->f_rel) < 3e-3,
+                "identified %.6f / %.6f Hz against modal %.6f / %.6f Hz", taut->f_ident,
+                slack->f_ident, taut->modal_hz[0], slack->modal_hz[0]);
+  /* the shift the pre-tension causes, identified against linearised (+0.95 %) */
+  double shift = taut->f_ident - slack->f_ident, want = taut->modal_hz[0] - slack->modal_hz[0];
+  ck_assert_msg(want > 0.009 * slack->modal_hz[0] && fabs(shift - want) < 0.05 * want,
+                "pre-tension moved f1 by %.6f Hz, the linearised model by %.6f Hz", shift, want);
+  fm_sim_result_free(slack);
+  fm_sim_result_free(taut);
+}
+END_TEST
+
+/* Acceptance: damping off, hub held, 10 s: without cables the energy stays
+ * constant to 1e-9 (average acceleration conserves a linear system's energy);
+ * with slack-capable cables the error is below 1e-4 at the default step and
+ * falls as dt^2 (observed order 1.8..2.2 over three halvings). */
+START_TEST(energy_conservation) {
+  fm_sim_opts o = fm_sim_opts_default();
+  o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+  o.t_end = 10.0;
+  o.w0 = 2e-3;
+  fm_model m = deck_model("steel_nocable");
+  m.elements = 40;
+  fm_sim_result *r = run(&m, &o);
+  ck_assert_msg(r->energy_drift < 1e-9, "no cables: energy drift %.3g", r->energy_drift);
+  fm_sim_result_free(r);
+  m = deck_model("steel_cable");
+  m.elements = 40;
+  r = run(&m, &o);
+  double dt = r->dt, prev = r->energy_drift;
+  ck_assert_msg(prev < 1e-4, "cables, default dt %.3g s: drift %.3g", dt, prev);
+  fm_sim_result_free(r);
+  for (int k = 1; k <= 3; k++) {
+    o.dt = dt / pow(2, k);
+    r = run(&m, &o);
+    double order = log2(prev / r->energy_drift);
+    ck_assert_msg(order > 1.8 && order < 2.2, "dt %.3g s: drift %.3g, observed order %.2f", o.dt,
+                  r->energy_drift, order);
+    prev = r->energy_drift;
+    fm_sim_result_free(r);
+  }
+}
+END_TEST
+
+/* Damping: a modal ratio in a modal basis, and Rayleigh mass damping with
+ * alpha_m = 2 zeta omega_1 in the full model, are identified back from d_rtp
+ * to 5 %; the energy lost equals the dissipation integral. */
+START_TEST(damping_identified) {
+  fm_model m = deck_model("steel_nocable");
+  m.elements = 40;
+  fm_sim_opts o = fm_sim_opts_default();
+  o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+  o.t_end = 10.0;
+  o.w0 = 2e-3;
+  o.basis = 8;
+  o.zeta = 0.01;
+  fm_sim_result *r = run(&m, &o);
+  ck_assert_msg(fabs(r->zeta_ident - 0.01) < 5e-4, "modal ratio 0.01 identified as %.5f",
+                r->zeta_ident);
+  ck_assert_msg(r->energy_drift < 1e-4, "energy + dissipation drifts by %.3g", r->energy_drift);
+  double w1 = 2 * FM_PI * r->modal_hz[0];
+  fm_sim_result_free(r);
+  o.basis = 0;
+  o.zeta = 0;
+  o.ray_a = 2 * 0.02 * w1;
+  r = run(&m, &o);
+  ck_assert_msg(fabs(r->zeta_ident - 0.02) < 1e-3, "Rayleigh zeta_1 0.02 identified as %.5f",
+                r->zeta_ident);
+  fm_sim_result_free(r);
+}
+END_TEST
+
+/* A modal basis of 10 modes reproduces the full model's response to the
+ * move: the same identified frequency (1e-4) and overshoot (1 %). */
+START_TEST(modal_basis_matches_full) {
+  fm_model m = deck_model("steel_cable");
+  m.elements = 40;
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 11.0;
+  fm_sim_result *full = run(&m, &o);
+  o.basis = 10;
+  o.resolve_modes = 5;
+  fm_sim_result *modal = run(&m, &o);
+  ck_assert_msg(fabs(modal->f_ident / full->f_ident - 1) < 1e-4, "f %.8f vs %.8f",
+                modal->f_ident, full->f_ident);
+  ck_assert_msg(fabs(modal->peak_free / full->peak_free - 1) < 1e-2 &&
+                    fabs(modal->peak_move / full->peak_move - 1) < 1e-2,
+                "peaks %.6g/%.6g vs %.6g/%.6g mm", 1e3 * modal->peak_move,
+                1e3 * modal->peak_free, 1e3 * full->peak_move, 1e3 * full->peak_free);
+  fm_sim_result_free(full);
+  fm_sim_result_free(modal);
+}
+END_TEST
+
+/* Options the model cannot take are refused with the key's name. */
+START_TEST(bad_options) {
+  fm_model m = deck_model("steel_nocable");
+  fm_sim_opts o = fm_sim_opts_default();
+  fm_sim_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_simulate(&m, &o, &r, &e), FM_EINPUT); /* t_end 0 */
+  ck_assert_ptr_null(r);
+  ck_assert_ptr_nonnull(strstr(e.msg, "t_end"));
+  o.t_end = 1;
+  o.t0 = 1;
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_simulate(&m, &o, &r, &e), FM_EINPUT);
+  ck_assert_ptr_nonnull(strstr(e.msg, "pretension"));
+  o.t0 = 0;
+  o.zeta = 0.01;
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_simulate(&m, &o, &r, &e), FM_EINPUT);
+  ck_assert_ptr_nonnull(strstr(e.msg, "basis"));
+}
+END_TEST
+
+static Suite *suite(void) {
+  Suite *s = suite_create("transient");
+  TCase *tc = tcase_create("core");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, cable_linearisation);
+  tcase_add_test(tc, geometric_integrals);
+  tcase_add_test(tc, rigid_inertial_load);
+  tcase_add_test(tc, motion_profiles);
+  tcase_add_loop_test(tc, free_vibration_frequency, 0, 6);
+  tcase_add_test(tc, pretension_both_taut);
+  tcase_add_test(tc, energy_conservation);
+  tcase_add_test(tc, damping_identified);
+  tcase_add_test(tc, modal_basis_matches_full);
+  tcase_add_test(tc, bad_options);
+  suite_add_tcase(s, tc);
+  return s;
+}
+
+FM_RUN_SUITE(suite)
