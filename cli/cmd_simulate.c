@@ -59,8 +59,6 @@ int fm_cmd_simulate(int argc, char **argv) {
   optind = 1;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
-    if (c == 'm')
-      return fm_cli_opt_tail("simulate", '?', argv, optind, help);
     int h = fm_cli_common_opt("simulate", c, optarg, &co);
     if (h < 0)
       return FM_EINPUT;

@@ -577,5 +577,118 @@ IN=$SIG
 expect_ok "control: identify --format json" identify - --format json --from 0.5 --to 3
 expect_ok "control: identify --help" identify --help
 
+# ------------------------------------------------------------- simulate
+# sdeck NAME TEXT: the good deck plus TEXT, as $WORK/sim_NAME.ini (the good
+# deck has 20 lines, so TEXT's first line is line 21).
+sdeck() {
+  { cat "$GOOD"; printf '%b' "$2"; } >"$WORK/sim_$1.ini"
+}
+# sbad DESC NAME LINE MESSAGE TEXT [ARGS...]: that deck refused by simulate.
+sbad() {
+  s_desc=$1 s_name=$2 s_line=$3 s_msg=$4 s_text=$5
+  shift 5
+  sdeck "$s_name" "$s_text"
+  expect "simulate: $s_desc" 2 "flexmodal: $WORK/sim_$s_name.ini:$s_line: $s_msg" \
+    simulate "$WORK/sim_$s_name.ini" "$@"
+}
+GL=$(wc -l <"$GOOD")
+L1=$((GL + 1)) L2=$((GL + 2)) L3=$((GL + 3))
+sbad "unknown profile" prof $L2 "'profile' must be quintic, cycloidal, table or hold, got 'wobble'" \
+  '[motion]\nprofile = wobble\n'
+sbad "zero duration" dur0 $L2 "'duration' must be > 0" '[motion]\nduration = 0\n'
+sbad "negative start" start $L2 "'start' must be >= 0" '[motion]\nstart = -1\n'
+sbad "table profile without a table" notab $L2 "profile = table needs 'table = FILE.csv'" \
+  '[motion]\nprofile = table\n'
+sbad "a table without profile = table" tabnoprof $L2 "'table' needs profile = table" \
+  '[motion]\ntable = hub.csv\n'
+sbad "angle with a table" tabangle $L3 "'angle' does not apply to profile = table" \
+  '[motion]\nprofile = table\nangle = 90\ntable = hub.csv\n'
+sbad "duration with hold" holddur $L3 "'duration' does not apply to profile = hold" \
+  '[motion]\nprofile = hold\nduration = 2\n'
+sbad "typo in [damping]" damptypo $L2 "unknown key 'alpha_n' in [damping]; did you mean 'alpha_m'?" \
+  '[damping]\nalpha_n = 1\n'
+sbad "modal ratio without a basis" ratiofull $L2 "modal damping 'ratio' needs a modal basis" \
+  '[damping]\nratio = 0.02\n'
+sbad "ratio >= 1" ratio1 $L2 "'ratio' is a damping ratio: it must be < 1" \
+  '[damping]\nratio = 1.5\n[simulate]\nbasis = 5\n'
+sbad "negative Rayleigh beta" betaneg $L2 "'beta_k' must be >= 0" '[damping]\nbeta_k = -1e-4\n'
+sbad "HHT alpha out of range" hht $L2 "'alpha' (HHT) must lie in [-1/3, 0], got 0.2" \
+  '[simulate]\nalpha = 0.2\n'
+sbad "basis beyond the DOFs" basis $L2 "'basis' = 1000 modes: at most 200" \
+  '[simulate]\nbasis = 1000\n'
+sbad "centrifugal not yes/no" centri $L2 "'centrifugal' must be yes or no, got 'maybe'" \
+  '[simulate]\ncentrifugal = maybe\n'
+sbad "initial tip beyond small deflections" w0 $L2 "'initial_tip' = 0.5 m is beyond 10 %" \
+  '[simulate]\ninitial_tip = 0.5\n'
+sbad "zero time step" dt0 $L2 "'dt' must be > 0" '[simulate]\ndt = 0\n'
+sbad "t_end not a number" tend $L2 "'t_end' expects a number in s, got 'ten'" \
+  '[simulate]\nt_end = ten\n'
+sed 's/^D = 0.1 .*/D = 0.1\npretension = 5000/' "$GOOD" >"$WORK/sim_pret.ini"
+PL=$(grep -n '^pretension' "$WORK/sim_pret.ini" | cut -d: -f1)
+expect "simulate: pre-tension beyond the cable's length" 2 \
+  "flexmodal: $WORK/sim_pret.ini:$PL: 'pretension' = 5000 N stretches each cable" \
+  simulate "$WORK/sim_pret.ini"
+grep -v '^\[cable\]\|^k =\|^D =' "$GOOD" >"$WORK/sim_nocab.ini"
+printf '[simulate]\nt_end = 2\n' >>"$WORK/sim_nocab.ini"
+expect "simulate: --pretension without cables" 2 "'pretension' needs cables" \
+  simulate "$WORK/sim_nocab.ini" --pretension 1
+
+# the motion table, relative to the deck's directory, errors at ITS lines
+TAB=$WORK/hub.csv
+sdeck tab '[motion]\nprofile = table\ntable = hub.csv\n[simulate]\nt_end = 2\n'
+tbad() {
+  t_desc=$1 t_line=$2 t_msg=$3 t_body=$4
+  printf '%b' "$t_body" >"$TAB"
+  expect "simulate: motion table, $t_desc" 2 "flexmodal: $TAB:$t_line: $t_msg" \
+    simulate "$WORK/sim_tab.ini"
+}
+rm -f "$TAB"
+expect "simulate: motion table missing" 2 "flexmodal: $TAB: cannot read table" \
+  simulate "$WORK/sim_tab.ini"
+tbad "times not increasing" 4 "times must increase strictly" 't,theta\n0,0\n0.5,45\n0.5,60\n1,90\n'
+tbad "no theta column" 1 "a motion table needs columns 't' (s) and 'theta' (degrees)" \
+  't,angle\n0,0\n1,90\n'
+tbad "one row" 2 "a motion table needs at least 2 rows" 't,theta\n0,0\n'
+tbad "a word for a number" 3 "field 2 ('theta') is not a number: 'half'" 't,theta\n0,0\n0.5,half\n1,90\n'
+tbad "a missing field" 3 "" 't,theta\n0,0\n0.5\n1,90\n'
+tbad "negative time" 2 "time -1 s is negative" 't,theta\n-1,0\n1,90\n'
+
+# command-line values
+expect "simulate: --dt negative" 2 "--dt expects" simulate "$GOOD" --dt -1
+expect "simulate: --t-end zero" 2 "--t-end expects" simulate "$GOOD" --t-end 0
+expect "simulate: --alpha out of range" 2 "--alpha expects a number in [-1/3, 0]" \
+  simulate "$GOOD" --alpha 0.5
+expect "simulate: --basis beyond 400" 2 "--basis expects" simulate "$GOOD" --basis 999
+expect "simulate: --pretension not a number" 2 "--pretension expects a force" \
+  simulate "$GOOD" --pretension x
+expect "simulate: --modes is not an option here" 2 "" simulate "$GOOD" --modes 3
+expect "simulate: too many steps" 2 "steps: at most" simulate "$GOOD" --dt 1e-9 --t-end 1
+OUTF=$WORK/sim-same.csv
+expect "simulate: --out equal to -o" 2 "--out names the same file as -o or --plot" \
+  simulate "$GOOD" --out "$OUTF" -o "$OUTF"
+OUTF=$WORK/sim-hist.csv
+expect "simulate: bad deck with --out leaves no history" 2 "'duration' must be > 0" \
+  simulate "$WORK/sim_dur0.ini" --out "$OUTF"
+OUTF=$WORK/sim-fig.png
+expect "simulate: bad deck with --plot leaves no figure" 2 "'duration' must be > 0" \
+  simulate "$WORK/sim_dur0.ini" --plot "$OUTF"
+expect "simulate: --out onto the deck" 2 "refusing to overwrite an input file" \
+  simulate "$GOOD" --t-end 2 --out "$GOOD"
+
+# controls: a good run, its history read back by identify
+printf 't,theta\n0,0\n0.25,10\n0.5,45\n0.75,80\n1,90\n' >"$TAB"
+run simulate "$WORK/sim_tab.ini" --elements 20 --t-end 4 --out "$WORK/hist.csv"
+why_rc 0
+grep -q '^motion   table of 5 points' "$WORK/out" || add_why "no table motion in the summary"
+[ -s "$WORK/hist.csv" ] || add_why "no history written"
+if [ -n "$WHY" ]; then fail "control: simulate with a motion table" "$WHY; stderr: $(said)"
+else pass "control: simulate with a motion table"; fi
+run identify "$WORK/hist.csv" --from 1
+why_rc 0
+grep -q '^status: ok$' "$WORK/out" || add_why "identify did not report status ok"
+if [ -n "$WHY" ]; then fail "control: identify reads simulate's history" "$WHY; stderr: $(said)"
+else pass "control: identify reads simulate's history"; fi
+expect_ok "control: simulate --help" simulate --help
+
 echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]
