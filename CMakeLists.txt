@@ -51,11 +51,13 @@ set(FM_HEADERS
   modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h modal/fm_study.h
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
-  fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h)
+  fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
+  fem/fm_link.h modal/fm_exact.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link.c
+  modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
   modal/identify.c modal/fit.c

@@ -12,7 +12,7 @@ static void help(void) {
   puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT] [--out FILE.csv]\n"
        "                          [--plot FILE.png|.svg] [--format text|json|csv] [-o FILE]\n"
        "                          [--elements N] [--basis M] [--pretension T0] [--alpha A]\n"
-       "                          [--every K] [--no-cable] [--relax]\n"
+       "                          [--every K] [--resolve-modes K] [--no-cable] [--relax]\n"
        "\n"
        "Transient response to the hub motion of the deck's [motion] section (default: the\n"
        "paper's move, 0 -> 90 degrees in 1 s, quintic profile), in the frame turning with\n"
@@ -32,6 +32,7 @@ static void help(void) {
        "  --pretension T cable pre-tension, N (overrides [cable] pretension)\n"
        "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
        "  --every K      keep every K-th step in the history\n"
+       "  --resolve-modes K  the default step resolves the period of mode K (20 steps)\n"
        "  --no-cable     drop the cables\n"
        "  --relax        exit 0 even when a check failed (the warnings still print)\n"
        "\n"
@@ -41,12 +42,13 @@ static void help(void) {
 
 int fm_cmd_simulate(int argc, char **argv) {
   enum { O_TEND = 256, O_DT, O_OUT, O_ELEMENTS, O_BASIS, O_PRETENSION, O_ALPHA, O_EVERY,
-         O_NOCABLE, O_RELAX };
+         O_NOCABLE, O_RELAX, O_RESOLVE };
   static const struct option opts[] = {
       {"t-end", required_argument, 0, O_TEND},        {"dt", required_argument, 0, O_DT},
       {"out", required_argument, 0, O_OUT},           {"elements", required_argument, 0, O_ELEMENTS},
       {"basis", required_argument, 0, O_BASIS},       {"pretension", required_argument, 0, O_PRETENSION},
       {"alpha", required_argument, 0, O_ALPHA},       {"every", required_argument, 0, O_EVERY},
+      {"resolve-modes", required_argument, 0, O_RESOLVE},
       {"no-cable", no_argument, 0, O_NOCABLE},        {"relax", no_argument, 0, O_RELAX},
       {"format", required_argument, 0, 'f'},          {"plot", required_argument, 0, 'p'},
       {"output", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
@@ -54,7 +56,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   fm_cli_common co = {0};
   const char *out = NULL;
   double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0;
-  long elements = 0, basis = -1, every = 0;
+  long elements = 0, basis = -1, every = 0, resolve = 0;
   int nocable = 0, relax = 0, c;
   optind = 1;
   opterr = 0;
@@ -105,6 +107,10 @@ int fm_cmd_simulate(int argc, char **argv) {
         return FM_EINPUT;
       }
       break;
+    case O_RESOLVE:
+      if (!fm_cli_long("simulate", "--resolve-modes", optarg, 1, 400, &resolve))
+        return FM_EINPUT;
+      break;
     case O_NOCABLE:
       nocable = 1;
       break;
@@ -145,6 +151,8 @@ int fm_cmd_simulate(int argc, char **argv) {
     o.hht_alpha = alpha;
   if (every)
     o.every = (int)every;
+  if (resolve)
+    o.resolve_modes = (int)resolve;
   if (dt > 0.0)
     o.dt = dt;
   if (t_end > 0.0)

@@ -64,9 +64,10 @@ static double amax(const double *x, int n) {
   return m;
 }
 
-/* out = C v + (K - thd^2 Mth) q + e f_c(e^T q); the cable's df/dw in *kt. */
+/* out = C v + (K - thd^2 Mth) q + e f_c(e^T q); the cable's df/dw in *kt
+ * and which cables are taut (bit 0: +D, bit 1: -D) in *taut (may be NULL). */
 static void internal_force(integ *it, const double *q, const double *v, double thd, double *out,
-                           double *kt) {
+                           double *kt, int *taut) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
   fm_band_mv(ss->C, v, out);
@@ -78,8 +79,10 @@ static void internal_force(integ *it, const double *q, const double *v, double t
     for (int i = 0; i < n; i++)
       out[i] -= thd * thd * it->tmp[i];
   }
-  double fc = 0.0;
-  fm_cables_eval(&ss->cables, dot(ss->e, q, n), &fc, kt, NULL, NULL);
+  double fc = 0.0, ten[2];
+  fm_cables_eval(&ss->cables, dot(ss->e, q, n), &fc, kt, NULL, ten);
+  if (taut)
+    *taut = (ten[0] > 0.0) | (ten[1] > 0.0) << 1;
   if (fc != 0.0)
     for (int i = 0; i < n; i++)
       out[i] += fc * ss->e[i];
@@ -119,22 +122,38 @@ static int step(integ *it, double t, double h) {
   double th, thd0, thdd0, thd1, thdd1, kt;
   fm_motion_eval(it->mo, t, &th, &thd0, &thdd0);
   fm_motion_eval(it->mo, t + h, &th, &thd1, &thdd1);
-  internal_force(it, it->q, it->v, thd0, it->fold, &kt);
+  internal_force(it, it->q, it->v, thd0, it->fold, &kt, NULL);
   for (int i = 0; i < n; i++) {
     it->fold[i] += thdd0 * ss->fth[i];
     it->q1[i] = it->q[i] + h * it->v[i] + 0.5 * h * h * it->a[i];
   }
   const double c0 = 1.0 / (be * h * h), c1 = ga / (be * h), ca = 1.0 / (2.0 * be) - 1.0;
   const size_t nb = (size_t)ld * (size_t)n;
+  double rprev = INFINITY;
+  int taut_prev = -1;
   for (int iter = 1; iter <= NEWTON_MAXIT; iter++) {
     for (int i = 0; i < n; i++) {
       it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
       it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
     }
-    internal_force(it, it->q1, it->v1, thd1, it->f, &kt);
+    int taut;
+    internal_force(it, it->q1, it->v1, thd1, it->f, &kt, &taut);
     fm_band_mv(ss->M, it->a1, it->r);
     for (int i = 0; i < n; i++)
       it->r[i] = -(it->r[i] + (1.0 + al) * (it->f[i] + thdd1 * ss->fth[i]) - al * it->fold[i]);
+    /* Round-off floor: the residual stopped falling while the cables kept
+     * their state, so the last (already applied) correction was the last one
+     * that meant anything.  Fine meshes reach it before NEWTON_TOL. */
+    double rn = amax(it->r, n);
+    if (rn == 0.0 || (iter > 2 && taut == taut_prev && rn > 0.25 * rprev)) {
+      it->iters += iter - 1;
+      it->taken++;
+      if (iter - 1 > it->newton_max)
+        it->newton_max = iter - 1;
+      return 0;
+    }
+    rprev = rn;
+    taut_prev = taut;
     double *J = ss->J->ab;
     const double s1 = 1.0 + al, sth = s1 * thd1 * thd1;
     for (size_t k = 0; k < nb; k++)
@@ -297,7 +316,7 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
     it.q[i] = o->w0 * ss->shape0[i];
   double th, thd, thdd, kt;
   fm_motion_eval(it.mo, 0.0, &th, &thd, &thdd);
-  internal_force(&it, it.q, it.v, thd, it.a, &kt);
+  internal_force(&it, it.q, it.v, thd, it.a, &kt, NULL);
   for (int i = 0; i < n; i++)
     it.a[i] = -(it.a[i] + thdd * ss->fth[i]);
   memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));

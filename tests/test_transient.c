@@ -3,6 +3,8 @@
  * frequencies of the linearised model, energy conservation and the
  * integrator's order, and the slack/taut logic of the cables. */
 #include "fm_io.h"
+#include "fm_simio.h"
+#include "fm_table.h"
 #include "fm_test.h"
 #include "fm_transient.h"
 #include "transient_internal.h"
@@ -315,6 +317,47 @@ START_TEST(modal_basis_matches_full) {
 }
 END_TEST
 
+/* Acceptance: identify on simulate's own history (rendered as CSV, read back
+ * by the table reader, d_rtp from the move's end) finds the frequency
+ * simulate reported, to the digits the CSV keeps (1e-7). */
+START_TEST(identify_reads_history) {
+  fm_model m = deck_model("copper_cable");
+  m.elements = 40;
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 8.0;
+  fm_sim_result *r = run(&m, &o);
+  char *csv = fm_render_history(r);
+  ck_assert_ptr_nonnull(csv);
+  fm_table *t = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_table_read_mem("hist.csv", csv, strlen(csv), &t, &e) == FM_OK, "%s", e.msg);
+  ck_assert_int_eq(t->nrows, r->nout);
+  int ct = fm_table_column(t, "t"), cd = fm_table_column(t, "d_rtp");
+  ck_assert(ct >= 0 && cd >= 0);
+  long k0 = 0;
+  while (fm_table_at(t, k0, ct) < 1.0 - 1e-9)
+    k0++;
+  long n = t->nrows - k0;
+  double *y = malloc((size_t)n * sizeof(double));
+  for (long k = 0; k < n; k++)
+    y[k] = fm_table_at(t, k0 + k, cd);
+  fm_identify_opts io = fm_identify_opts_default();
+  io.max_peaks = 5;
+  fm_identification *id = NULL;
+  ck_assert_msg(fm_identify(y, n, r->dt, &io, &id, &e) == FM_OK, "%s", e.msg);
+  double best = INFINITY;
+  for (int i = 0; i < id->ncomp; i++)
+    best = fmin(best, fabs(id->comp[i].freq / r->f_ident - 1));
+  ck_assert_msg(best < 1e-7, "identify on the CSV: nearest component %.2e from simulate's %.9f Hz",
+                best, r->f_ident);
+  fm_identification_free(id);
+  free(y);
+  fm_table_free(t);
+  free(csv);
+  fm_sim_result_free(r);
+}
+END_TEST
+
 /* Options the model cannot take are refused with the key's name. */
 START_TEST(bad_options) {
   fm_model m = deck_model("steel_nocable");
@@ -350,6 +393,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, energy_conservation);
   tcase_add_test(tc, damping_identified);
   tcase_add_test(tc, modal_basis_matches_full);
+  tcase_add_test(tc, identify_reads_history);
   tcase_add_test(tc, bad_options);
   suite_add_tcase(s, tc);
   return s;

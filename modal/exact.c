@@ -1,0 +1,370 @@
+/* exact.c -- the Wittrick-Williams count and the exact natural frequencies
+ * of an extended link (fm_exact.h): the link cut into pieces (segment ends,
+ * point positions), each piece subdivided for the frequency at hand so that
+ * every sub-member's clamped-clamped count J0 is zero, the global dynamic
+ * stiffness assembled densely and its inertia taken from a Bunch-Kaufman
+ * LDL^T.  Roots are bracketed and then bisected on the count alone: slower
+ * than Brent on a determinant, but it cannot skip or merge distinct roots. */
+#include "fm_exact.h"
+
+#include <float.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+
+#define CC1 4.7300407448627040 /* first root of cos x cosh x = 1 (clamped-clamped) */
+#define MAX_PIECES (FM_MAX_SEGMENTS + FM_MAX_POINTS)
+
+/* One piece of the link between two nodes, and what sits at its far node. */
+typedef struct {
+  double h;                /* length, m */
+  int seg;                 /* segment it belongs to */
+  double mass, inertia, k; /* lumped at the far node: kg, kg m^2, N/m */
+} piece;
+
+typedef struct {
+  const fm_link *l;
+  double n; /* axial compression, N */
+  int ax;   /* axial DOFs present */
+  int npc;  /* pieces */
+  piece pc[MAX_PIECES];
+  double mt[9]; /* payload on (u_L, w_L, theta_L) */
+  double kc[9]; /* cables on (u_L, w_L, theta_0) */
+} ctx;
+
+/* Cut the link at segment ends and at points; points within 1e-12 L of a
+ * node are lumped on it. */
+static void layout(const fm_link *l, double n, ctx *c) {
+  double len = fm_link_length(l), tol = 1e-12 * len, xa = 0.0;
+  c->l = l;
+  c->n = n;
+  c->ax = fm_link_axial(l);
+  c->npc = 0;
+  fm_link_tip_mass(l, c->mt);
+  fm_link_cable_stiffness(l, c->kc);
+  int ip = 0;
+  for (int i = 0; i < l->nseg; i++) {
+    double xb = xa + l->seg[i].length, pos = xa;
+    for (; ip < l->npts && l->pts[ip].x < xb - tol; ip++) {
+      const fm_point *p = &l->pts[ip];
+      if (!(c->npc > 0 && p->x - pos <= tol)) {
+        c->pc[c->npc++] = (piece){p->x - pos, i, 0.0, 0.0, 0.0};
+        pos = p->x;
+      }
+      piece *q = &c->pc[c->npc - 1];
+      q->mass += p->mass;
+      q->inertia += p->inertia;
+      q->k += p->k;
+    }
+    c->pc[c->npc++] = (piece){xb - pos, i, 0.0, 0.0, 0.0};
+    for (; ip < l->npts && (l->pts[ip].x <= xb + tol || i == l->nseg - 1); ip++) {
+      piece *q = &c->pc[c->npc - 1];
+      q->mass += l->pts[ip].mass;
+      q->inertia += l->pts[ip].inertia;
+      q->k += l->pts[ip].k;
+    }
+    xa = xb;
+  }
+}
+
+/* Sub-members of a piece at omega (fm_exact.h: J0 = 0, alpha h <= 4); 0 if
+ * beyond any reasonable count. */
+static long subdivide(const ctx *c, const piece *p, double omega) {
+  const fm_segment *s = &c->l->seg[p->seg];
+  double hmax = INFINITY, n = c->n;
+  if (omega > 0.0)
+    hmax = fmin(hmax, pow(0.4 * pow(CC1, 4) * s->ei / (s->rho * omega * omega), 0.25));
+  if (n > 0.0)
+    hmax = fmin(hmax, FM_PI * sqrt(2.0 * s->ei / n));
+  if (n < 0.0) {
+    double r = sqrt(n * n + 4.0 * s->ei * s->rho * omega * omega);
+    hmax = fmin(hmax, 4.0 / sqrt((r - n) / (2.0 * s->ei)));
+  }
+  if (c->ax && isfinite(s->ea) && omega > 0.0)
+    hmax = fmin(hmax, 0.8 * FM_PI / (omega * sqrt(s->rho / s->ea)));
+  double q = ceil(p->h / hmax);
+  if (!(q < 1e7))
+    return 0;
+  return q < 1.0 ? 1 : (long)q;
+}
+
+static void add(double *a, int ld, int i, int j, double v) {
+  if (i >= 0 && j >= 0)
+    a[(size_t)i + (size_t)j * (size_t)ld] += v;
+}
+
+/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
+static int negcount2(double a, double b, double d) {
+  double det = a * d - b * b;
+  if (det < 0.0)
+    return 1;
+  if (det > 0.0)
+    return a < 0.0 ? 2 : 0;
+  return (a + d) < 0.0 ? 1 : 0;
+}
+
+/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed). */
+static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a, int nd) {
+  const fm_link *l = c->l;
+  double w2 = omega * omega;
+  int dof = 0, th0 = -1, wl = -1, tl = -1, ul = -1;
+  if (isfinite(kt)) {
+    th0 = dof++;
+    add(a, nd, th0, th0, kt - w2 * l->jm);
+  }
+  int wp = -1, tp = th0, up = -1; /* DOFs of the near node (root: w, u fixed) */
+  for (int i = 0; i < c->npc; i++) {
+    const piece *p = &c->pc[i];
+    const fm_segment *s = &l->seg[p->seg];
+    double h = p->h / (double)nsub[i];
+    for (long j = 0; j < nsub[i]; j++) {
+      int w = dof++, t = dof++, u = up;
+      if (c->ax && isfinite(s->ea))
+        u = dof++;
+      double kb[16];
+      fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
+      const int id[4] = {wp, tp, w, t};
+      for (int r = 0; r < 4; r++)
+        for (int q = 0; q < 4; q++)
+          add(a, nd, id[r], id[q], kb[4 * r + q]);
+      if (c->ax && isfinite(s->ea)) {
+        double kr[4];
+        fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
+        const int iu[2] = {up, u};
+        for (int r = 0; r < 2; r++)
+          for (int q = 0; q < 2; q++)
+            add(a, nd, iu[r], iu[q], kr[2 * r + q]);
+      } else if (c->ax) { /* axially rigid: moves with its near end */
+        add(a, nd, u, u, -w2 * s->rho * h);
+      }
+      wp = w;
+      tp = t;
+      up = u;
+    }
+    add(a, nd, wp, wp, p->k - w2 * p->mass);
+    add(a, nd, up, up, -w2 * p->mass);
+    add(a, nd, tp, tp, -w2 * p->inertia);
+  }
+  wl = wp;
+  tl = tp;
+  ul = c->ax ? up : -1;
+  const int it[3] = {ul, wl, tl}, ic[3] = {ul, wl, th0};
+  for (int r = 0; r < 3; r++)
+    for (int q = 0; q < 3; q++) {
+      add(a, nd, it[r], it[q], -w2 * c->mt[3 * r + q]);
+      add(a, nd, ic[r], ic[q], c->kc[3 * r + q]);
+    }
+}
+
+/* Number of negative eigenvalues of K(omega) (= the W-W count, J0 = 0),
+ * with the hub spring kt (may differ from the link's for the static check). */
+static fm_status negcount(const ctx *c, double omega, double kt, long *neg, fm_error *err) {
+  long nsub[MAX_PIECES], members = 0, flex = 0;
+  for (int i = 0; i < c->npc; i++) {
+    nsub[i] = subdivide(c, &c->pc[i], omega);
+    if (nsub[i] == 0)
+      return fm_fail(err, FM_ENUM, "exact count: omega = %g rad/s needs too many sub-members",
+                     omega);
+    members += nsub[i];
+    if (c->ax && isfinite(c->l->seg[c->pc[i].seg].ea))
+      flex += nsub[i];
+  }
+  long nd = (isfinite(kt) ? 1 : 0) + 2 * members + flex;
+  if (nd > FM_EXACT_MAX_DOFS)
+    return fm_fail(err, FM_ENUM,
+                   "exact count: omega = %g rad/s needs %ld DOFs (> %d): frequency too high for "
+                   "the dense count",
+                   omega, nd, FM_EXACT_MAX_DOFS);
+  int n = (int)nd;
+  double *a = calloc((size_t)n * (size_t)n, sizeof *a);
+  lapack_int *ipiv = malloc((size_t)n * sizeof *ipiv);
+  fm_status st = FM_OK;
+  if (!a || !ipiv) {
+    st = fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
+    goto done;
+  }
+  assemble(c, nsub, omega, kt, a, n);
+  lapack_int info = LAPACKE_dsytrf(LAPACK_COL_MAJOR, 'L', n, a, n, ipiv);
+  if (info < 0) {
+    st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
+                 "exact count: dsytrf failed (info %d) at omega = %g rad/s", (int)info, omega);
+    goto done;
+  }
+  /* info > 0: an exactly zero pivot (omega is a root); it is not negative */
+  long cnt = 0;
+  for (int k = 0; k < n;) {
+    double d = a[(size_t)k + (size_t)k * (size_t)n];
+    if (ipiv[k] > 0 || k + 1 == n) {
+      cnt += d < 0.0;
+      k++;
+    } else {
+      double b = a[(size_t)(k + 1) + (size_t)k * (size_t)n];
+      double e = a[(size_t)(k + 1) + (size_t)(k + 1) * (size_t)n];
+      cnt += negcount2(d, b, e);
+      k += 2;
+    }
+  }
+  *neg = cnt;
+done:
+  free(a);
+  free(ipiv);
+  return st;
+}
+
+int fm_exact_nrigid(const fm_link *l) {
+  if (l->kt != 0.0)
+    return 0;
+  for (int i = 0; i < l->npts; i++)
+    if (l->pts[i].k > 0.0)
+      return 0;
+  return 1;
+}
+
+/* Smallest EI / (largest rho L^4): the link's frequency scale squared. */
+static double omega_ref(const fm_link *l) {
+  double ei = INFINITY, rho = 0.0, len = fm_link_length(l);
+  for (int i = 0; i < l->nseg; i++) {
+    ei = fmin(ei, l->seg[i].ei);
+    rho = fmax(rho, l->seg[i].rho);
+  }
+  return sqrt(ei / (rho * len * len * len * len));
+}
+
+/* Check the inputs, lay the link out and check K(0) is positive definite
+ * (a free hub replaced by a spring 1e-6 EI/L, which only the rigid mode
+ * feels). */
+static fm_status prepare(const fm_link *l, double n_comp, ctx *c, fm_error *err) {
+  fm_status st = fm_link_check(l, err);
+  if (st)
+    return st;
+  if (!isfinite(n_comp))
+    return fm_fail(err, FM_EINPUT, "exact: axial force must be finite (got %g N)", n_comp);
+  layout(l, n_comp, c);
+  double ei = INFINITY;
+  for (int i = 0; i < l->nseg; i++)
+    ei = fmin(ei, l->seg[i].ei);
+  double kt = l->kt == 0.0 ? 1e-6 * ei / fm_link_length(l) : l->kt;
+  long neg = 0;
+  st = negcount(c, 0.0, kt, &neg, err);
+  if (st)
+    return st;
+  if (neg > 0)
+    return fm_fail(err, FM_ENUM,
+                   "exact: the link is unstable under the axial compression N = %g N (the static "
+                   "stiffness has %ld negative eigenvalues)",
+                   n_comp, neg);
+  return FM_OK;
+}
+
+fm_status fm_exact_count_force(const fm_link *l, double n_comp, double w, long *count,
+                               fm_error *err) {
+  ctx *c = malloc(sizeof *c);
+  if (!c)
+    return fm_fail(err, FM_ESYS, "exact count: out of memory");
+  fm_status st = prepare(l, n_comp, c, err);
+  if (!st && !(w < INFINITY))
+    st = fm_fail(err, FM_EINPUT, "exact count: omega must be finite (got %g)", w);
+  if (!st) {
+    *count = 0;
+    if (w > 0.0)
+      st = negcount(c, w, l->kt, count, err);
+  }
+  free(c);
+  return st;
+}
+
+fm_status fm_exact_count(const fm_link *l, double w, long *count, fm_error *err) {
+  return fm_exact_count_force(l, fm_link_compression(l), w, count, err);
+}
+
+/* Roots numbered (clo, chi] lie in (lo, hi); store those numbered < nmodes.
+ * Split by the count until one root is left, then bisect on the count. */
+static fm_status isolate(const ctx *c, double lo, long clo, double hi, long chi, int nmodes,
+                         double *omega, fm_error *err, int depth) {
+  if (chi <= clo || clo >= nmodes)
+    return FM_OK;
+  if (chi - clo > 1) {
+    if (hi - lo <= 4.0 * DBL_EPSILON * hi) { /* a multiple root */
+      for (long i = clo; i < chi && i < nmodes; i++)
+        omega[i] = 0.5 * (lo + hi);
+      return FM_OK;
+    }
+    if (depth > 400)
+      return fm_fail(err, FM_ENUM, "exact: %ld roots in omega = [%.17g, %.17g] not separated",
+                     chi - clo, lo, hi);
+    double mid = 0.5 * (lo + hi);
+    long cm = 0;
+    fm_status st = negcount(c, mid, c->l->kt, &cm, err);
+    if (st)
+      return st;
+    if (cm < clo || cm > chi)
+      return fm_fail(err, FM_ENUM, "exact: root count not monotone near omega = %.17g rad/s", mid);
+    st = isolate(c, lo, clo, mid, cm, nmodes, omega, err, depth + 1);
+    return st ? st : isolate(c, mid, cm, hi, chi, nmodes, omega, err, depth + 1);
+  }
+  for (int it = 0; it < 1200 && hi - lo > 2.0 * DBL_EPSILON * hi; it++) {
+    double mid = 0.5 * (lo + hi);
+    long cm = 0;
+    fm_status st = negcount(c, mid, c->l->kt, &cm, err);
+    if (st)
+      return st;
+    if (cm < clo || cm > chi)
+      return fm_fail(err, FM_ENUM, "exact: root count not monotone near omega = %.17g rad/s", mid);
+    if (cm > clo)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  omega[clo] = 0.5 * (lo + hi);
+  return FM_OK;
+}
+
+fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, double *omega,
+                               int *nrigid, fm_error *err) {
+  if (nmodes < 1)
+    return fm_fail(err, FM_EINPUT, "exact: number of modes must be >= 1 (got %d)", nmodes);
+  ctx *c = malloc(sizeof *c);
+  if (!c)
+    return fm_fail(err, FM_ESYS, "exact: out of memory");
+  fm_status st = prepare(l, n_comp, c, err);
+  if (st)
+    goto done;
+  int nr = fm_exact_nrigid(l);
+  for (int i = 0; i < nr && i < nmodes; i++)
+    omega[i] = 0.0;
+  double lo = 0.0, hi = omega_ref(l) / 8.0;
+  long clo = nr;
+  for (int k = 0; clo < nmodes; k++) {
+    long chi = 0;
+    if (k > 2000 || !(hi < DBL_MAX / 4)) {
+      st = fm_fail(err, FM_ENUM, "exact: found only %ld of %d modes below %g rad/s", clo, nmodes,
+                   lo);
+      goto done;
+    }
+    st = negcount(c, hi, l->kt, &chi, err);
+    if (st)
+      goto done;
+    if (chi < clo) {
+      st = fm_fail(err, FM_ENUM,
+                   "exact: root count %ld below %ld (rigid modes or lower roots) at omega = %g "
+                   "rad/s",
+                   chi, clo, hi);
+      goto done;
+    }
+    st = isolate(c, lo, clo, hi, chi, nmodes, omega, err, 0);
+    if (st)
+      goto done;
+    lo = hi;
+    clo = chi;
+    hi *= 2.0;
+  }
+  if (nrigid)
+    *nrigid = nr;
+done:
+  free(c);
+  return st;
+}
+
+fm_status fm_exact_modes(const fm_link *l, int nmodes, double *omega, int *nrigid, fm_error *err) {
+  return fm_exact_modes_force(l, fm_link_compression(l), nmodes, omega, nrigid, err);
+}
