@@ -159,6 +159,11 @@ int fm_cmd_modal(int argc, char **argv) {
     so.solver = FM_SOLVER_SPARSE;
   if (fm_run_modal(&m, &so, &res, &err))
     goto fail;
+  if (deck->sim.t0 > 0.0 && m.has_cable && res->nwarn < FM_MAX_WARN)
+    snprintf(res->warn[res->nwarn++], sizeof res->warn[0],
+             "[cable] pretension = %g N is used by simulate only: these are the frequencies "
+             "of the paper's one-taut-cable model (kc)",
+             deck->sim.t0);
   text = fm_render_modal(res, deck, fmt);
   if (!text) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the result");

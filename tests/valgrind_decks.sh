@@ -32,5 +32,8 @@ done
 check "160 modes by slicing" 0 modal --elements 250 --modes 160 --tol 1
 check "dense solver" 0 modal --solver dense
 check "tolerance failure" 3 modal --elements 4
+check "simulate, full FE, cables" 0 simulate --elements 10 --t-end 2 --dt 2e-3
+check "simulate, modal basis" 0 simulate --elements 10 --basis 4 --t-end 2 --dt 2e-3 --format json
+check "simulate, no frequency (exit 3)" 3 simulate --elements 10 --t-end 1.05
 check "bad deck" 2 modal "$MESHES/../tests/cli/decks/nan_EI.ini"
 exit $fail
