@@ -56,12 +56,12 @@ set(FM_HEADERS
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
   modal/identify.c modal/fit.c
-  modal/transient.c modal/integrate.c modal/transient_post.c
+  modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c)
 set(FM_INCLUDES

@@ -1,0 +1,72 @@
+/*
+ * fm_linkmodes.h -- modes of the extended link's FE model (fm_linkfe.h),
+ * checked against the exact dynamic-stiffness solution (fm_exact.h).
+ *
+ * Solvers: up to FM_LINK_DENSE_MAX DOFs LAPACK's dsygvx on the assembled
+ * K, M (modes 1..p only); beyond, ARPACK shift-invert Lanczos about a
+ * negative shift on a CHOLMOD factorization of K - sigma M (any sparsity:
+ * the hub-cable coupling is not banded).  The Sturm count is the inertia of
+ * K - s M (CHOLMOD LDL^T, fill-reducing order) at a shift s between the last
+ * mode returned and the next; it is compared with nmodes and with the
+ * Wittrick-Williams count of the exact model at sqrt(s).
+ *
+ * Pre-tension: the cables' compression can buckle the link.  The critical
+ * pre-tension is the smallest T0 at which the static stiffness K(T0) stops
+ * being positive definite (bisection on its inertia; a free hub's rigid
+ * rotation is pinned by a tiny spring for this check only).
+ */
+#ifndef FM_LINKMODES_H
+#define FM_LINKMODES_H
+
+#include "fm_base.h"
+#include "fm_link.h"
+#include "fm_linkfe.h"
+
+#define FM_LINK_DENSE_MAX 1200
+#define FM_LINK_MAX_WARN 8
+
+typedef struct {
+  int nmodes;
+  int n;               /* FE DOFs */
+  int nel;             /* FE elements */
+  const char *method;  /* "dense-dsygvx" or "sparse-arpack-cholmod" */
+  double *fe_hz;       /* FE natural frequencies, Hz [nmodes] (rigid modes: 0) */
+  double *ex_hz;       /* exact (dynamic stiffness) frequencies, Hz [nmodes] */
+  double *rel_diff;    /* (fe - exact)/exact (NAN for rigid modes) [nmodes] */
+  double *resid;       /* scaled residual ||Kx - l Mx|| / ((||K|| + |l| ||M||) ||x|| n eps) */
+  int nrigid_fe;       /* FE modes with |lambda| below the rigid threshold */
+  int nrigid_ex;       /* rigid modes of the exact model */
+  double sturm_shift;  /* rad^2/s^2 */
+  long sturm_fe;       /* FE eigenvalues below the shift (-1: not computed) */
+  long ww_count;       /* exact natural frequencies below sqrt(shift) (-1: not computed) */
+  double compression;  /* N in the link from the pre-tension */
+  double t0_crit;      /* critical pre-tension, N (INFINITY: none below k l0; NAN: no cables) */
+  double max_rel_diff; /* over the elastic modes */
+  int checks_ok;       /* residuals, Sturm == W-W == nmodes, rigid counts agree */
+  int nwarn;
+  char warn[FM_LINK_MAX_WARN][256];
+} fm_link_result;
+
+/* FE modes of the link, the exact frequencies beside them, and the checks.
+ * FM_EINPUT when the pre-tension buckles the link (the message gives the
+ * critical value); FM_ENUM when a solver fails. */
+fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_error *err);
+void fm_link_result_free(fm_link_result *r);
+
+/* The lowest p eigenpairs of (K, M) of an assembled link: lambda [p]
+ * (rad^2/s^2, ascending) and, if x is not NULL, the M-orthonormal vectors
+ * (n x p).  method receives the solver's name. */
+fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
+                          const char **method, fm_error *err);
+
+/* Eigenvalues of (K, M) below s (inertia of K - s M). */
+fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err);
+
+/* Critical pre-tension of the link (N): INFINITY if K(T0) stays positive
+ * definite up to the cables' limit k l0.  Requires cables. */
+fm_status fm_link_t0_critical(const fm_link *l, double *t0, fm_error *err);
+
+/* Only the FE frequencies (Hz) of the lowest p modes, for studies and fits. */
+fm_status fm_link_frequencies(const fm_link *l, int p, double *hz, fm_error *err);
+
+#endif

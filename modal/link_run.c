@@ -1,0 +1,291 @@
+/*
+ * link_run.c -- one analysis of the extended link end to end (fm_run_link):
+ * the buckling check, the FE modes with their residuals, the exact
+ * frequencies, the Sturm and Wittrick-Williams counts.
+ */
+#include "fm_linkmodes.h"
+
+#include "fm_exact.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void fm_link_result_free(fm_link_result *r) {
+  if (!r)
+    return;
+  free(r->fe_hz);
+  free(r->ex_hz);
+  free(r->rel_diff);
+  free(r->resid);
+  free(r);
+}
+
+static void warn(fm_link_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void warn(fm_link_result *r, const char *fmt, ...) {
+  if (r->nwarn >= FM_LINK_MAX_WARN)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(r->warn[r->nwarn++], sizeof r->warn[0], fmt, ap);
+  va_end(ap);
+}
+
+/* 1 if the static stiffness at pre-tension t0 has no negative eigenvalue:
+ * the inertia of K - s M at a tiny negative s (so that a free hub's rigid
+ * rotation, a zero eigenvalue, counts as stable). */
+static fm_status stable_at(const fm_link *l, double t0, int *stable, fm_error *err) {
+  fm_link c = *l;
+  c.t0 = t0;
+  fm_linkfe *fe = fm_linkfe_new(&c, err);
+  if (!fe)
+    return err->status;
+  double len = fm_link_length(l), mass = 0.0;
+  for (long q = 0; q < fe->nz; q++)
+    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
+  double s = -1e-9 * fe->ei_min / (mass * len * len * len);
+  long neg = 0;
+  fm_error e2 = {0};
+  fm_status st = fm_linkfe_count(fe, s, &neg, &e2);
+  fm_linkfe_free(fe);
+  if (st == FM_ESYS)
+    return fm_fail(err, FM_ESYS, "%s", e2.msg);
+  *stable = st == FM_OK && neg == 0; /* a zero pivot is the limit itself: unstable */
+  return FM_OK;
+}
+
+fm_status fm_link_t0_critical(const fm_link *l, double *t0, fm_error *err) {
+  if (!l->has_cable)
+    return fm_fail(err, FM_EINPUT, "the buckling check needs cables");
+  double l0 = hypot(fm_link_length(l), l->d), hi = l->k * l0 * (1.0 - 1e-9), lo = 0.0;
+  int st_hi = 0, st_lo = 0;
+  fm_status st;
+  if ((st = stable_at(l, hi, &st_hi, err)))
+    return st;
+  if (st_hi) {
+    *t0 = INFINITY;
+    return FM_OK;
+  }
+  if ((st = stable_at(l, 0.0, &st_lo, err)))
+    return st;
+  if (!st_lo) {
+    *t0 = 0.0;
+    return FM_OK;
+  }
+  /* the compression grows linearly with t0: bisect on a geometric scale first */
+  double probe = 1e-6 * hi;
+  while (probe < hi) {
+    int s = 0;
+    if ((st = stable_at(l, probe, &s, err)))
+      return st;
+    if (!s) {
+      hi = probe;
+      break;
+    }
+    lo = probe;
+    probe *= 2.0;
+  }
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; it++) {
+    double mid = 0.5 * (lo + hi);
+    int s = 0;
+    if ((st = stable_at(l, mid, &s, err)))
+      return st;
+    if (s)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  *t0 = lo;
+  return FM_OK;
+}
+
+/* y = A x for the symmetric coordinate list (upper triangle) vals. */
+static void sym_mv(const fm_linkfe *fe, const double *vals, const double *x, double *y) {
+  memset(y, 0, (size_t)fe->n * sizeof(double));
+  for (long q = 0; q < fe->nz; q++) {
+    int i = fe->ri[q], j = fe->ci[q];
+    y[i] += vals[q] * x[j];
+    if (i != j)
+      y[j] += vals[q] * x[i];
+  }
+}
+
+static double sym_norm1(const fm_linkfe *fe, const double *vals) {
+  double *s = calloc((size_t)fe->n, sizeof(double)), best = 0.0;
+  if (!s)
+    return NAN;
+  for (long q = 0; q < fe->nz; q++) {
+    s[fe->ri[q]] += fabs(vals[q]);
+    if (fe->ri[q] != fe->ci[q])
+      s[fe->ci[q]] += fabs(vals[q]);
+  }
+  for (int i = 0; i < fe->n; i++)
+    best = fmax(best, s[i]);
+  free(s);
+  return best;
+}
+
+fm_status fm_link_frequencies(const fm_link *l, int p, double *hz, fm_error *err) {
+  fm_status st = fm_link_check(l, err);
+  if (st)
+    return st;
+  fm_linkfe *fe = fm_linkfe_new(l, err);
+  if (!fe)
+    return err->status;
+  double *lam = malloc((size_t)p * sizeof(double));
+  if (!lam) {
+    fm_linkfe_free(fe);
+    return fm_fail(err, FM_ESYS, "out of memory");
+  }
+  st = fm_linkfe_modes(fe, p, lam, NULL, NULL, err);
+  for (int i = 0; !st && i < p; i++)
+    hz[i] = sqrt(fmax(lam[i], 0.0)) / (2.0 * FM_PI);
+  if (!st && lam[0] < -1e-9 * fabs(lam[p - 1]))
+    st = fm_fail(err, FM_EINPUT, "the link is buckled (negative eigenvalue %.3g)", lam[0]);
+  free(lam);
+  fm_linkfe_free(fe);
+  return st;
+}
+
+fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_error *err) {
+  *out = NULL;
+  fm_status st = fm_link_check(l, err);
+  if (st)
+    return st;
+  fm_link_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  fm_linkfe *fe = NULL;
+  double *lam = NULL, *x = NULL, *kx = NULL, *mx = NULL, *om = NULL;
+  r->nmodes = nmodes;
+  r->compression = fm_link_compression(l);
+  r->t0_crit = NAN;
+  if (l->has_cable) {
+    if ((st = fm_link_t0_critical(l, &r->t0_crit, err)))
+      goto fail;
+    if (l->t0 > 0.0 && !(l->t0 < r->t0_crit)) {
+      double l0 = hypot(fm_link_length(l), l->d);
+      st = fm_fail(err, FM_EINPUT,
+                   "pre-tension T0 = %g N buckles the link: its compression 2 T0 L/l0 = %.4g N "
+                   "exceeds what it carries; the critical pre-tension is T0 = %.6g N "
+                   "(compression %.6g N)",
+                   l->t0, r->compression, r->t0_crit, 2.0 * r->t0_crit * fm_link_length(l) / l0);
+      goto fail;
+    }
+    if (l->t0 > 0.9 * r->t0_crit)
+      warn(r, "pre-tension %g N is %.1f %% of the critical %.6g N: mode 1 is close to buckling",
+           l->t0, 100.0 * l->t0 / r->t0_crit, r->t0_crit);
+  }
+  if (!(fe = fm_linkfe_new(l, err))) {
+    st = err->status;
+    goto fail;
+  }
+  r->n = fe->n;
+  r->nel = fe->nel;
+  if (nmodes > fe->n) {
+    st = fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", nmodes, fe->n);
+    goto fail;
+  }
+  int p = nmodes < fe->n ? nmodes + 1 : nmodes;
+  size_t un = (size_t)fe->n;
+  lam = malloc((size_t)p * sizeof(double));
+  x = malloc(un * (size_t)p * sizeof(double));
+  kx = malloc(un * sizeof(double));
+  mx = malloc(un * sizeof(double));
+  om = malloc((size_t)nmodes * sizeof(double));
+  r->fe_hz = malloc((size_t)nmodes * sizeof(double));
+  r->ex_hz = malloc((size_t)nmodes * sizeof(double));
+  r->rel_diff = malloc((size_t)nmodes * sizeof(double));
+  r->resid = malloc((size_t)nmodes * sizeof(double));
+  if (!lam || !x || !kx || !mx || !om || !r->fe_hz || !r->ex_hz || !r->rel_diff || !r->resid) {
+    st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", nmodes, fe->n);
+    goto fail;
+  }
+  if ((st = fm_linkfe_modes(fe, p, lam, x, &r->method, err)))
+    goto fail;
+  /* Rayleigh quotients in energy form: the solver's eigenvalue carries
+   * eps ||K|| of absolute error (1e-7 relative on 300 elements), the
+   * quotient only the square of its vector's error */
+  for (int j = 0; j < p; j++) {
+    const double *xj = x + (size_t)j * un;
+    double xm = fm_linkfe_mass_energy(fe, xj);
+    if (xm > 0.0)
+      lam[j] = fm_linkfe_energy(fe, xj) / xm;
+  }
+  /* residuals and rigid modes */
+  double nk = sym_norm1(fe, fe->kv), nm = sym_norm1(fe, fe->mv), top = fabs(lam[p - 1]);
+  r->nrigid_fe = 0;
+  for (int j = 0; j < nmodes; j++) {
+    const double *xj = x + (size_t)j * un;
+    sym_mv(fe, fe->kv, xj, kx);
+    sym_mv(fe, fe->mv, xj, mx);
+    double rn = 0.0, xn = 0.0;
+    for (size_t i = 0; i < un; i++) {
+      double d = kx[i] - lam[j] * mx[i];
+      rn = fmax(rn, fabs(d));
+      xn = fmax(xn, fabs(xj[i]));
+    }
+    r->resid[j] = rn / ((nk + fabs(lam[j]) * nm) * xn * (double)fe->n * DBL_EPSILON);
+    int rigid = fabs(lam[j]) <= 1e-8 * top;
+    r->nrigid_fe += rigid;
+    r->fe_hz[j] = rigid ? 0.0 : sqrt(fmax(lam[j], 0.0)) / (2.0 * FM_PI);
+    if (lam[j] < 0.0 && !rigid)
+      warn(r, "mode %d has a negative eigenvalue %.3g: the link is unstable", j + 1, lam[j]);
+  }
+  /* exact */
+  if ((st = fm_exact_modes(l, nmodes, om, &r->nrigid_ex, err)))
+    goto fail;
+  r->max_rel_diff = 0.0;
+  for (int j = 0; j < nmodes; j++) {
+    r->ex_hz[j] = om[j] / (2.0 * FM_PI);
+    r->rel_diff[j] = r->ex_hz[j] > 0.0 ? (r->fe_hz[j] - r->ex_hz[j]) / r->ex_hz[j] : NAN;
+    if (isfinite(r->rel_diff[j]))
+      r->max_rel_diff = fmax(r->max_rel_diff, fabs(r->rel_diff[j]));
+  }
+  /* Sturm (FE) and Wittrick-Williams (exact) counts between mode nmodes and the next */
+  r->sturm_fe = r->ww_count = -1;
+  r->sturm_shift = NAN;
+  if (p > nmodes && lam[nmodes] > lam[nmodes - 1] * (1.0 + 1e-8)) {
+    r->sturm_shift = 0.5 * (lam[nmodes - 1] + lam[nmodes]);
+    fm_error e2 = {0};
+    if (fm_linkfe_count(fe, r->sturm_shift, &r->sturm_fe, &e2))
+      warn(r, "Sturm count failed: %s", e2.msg);
+    memset(&e2, 0, sizeof e2);
+    if (fm_exact_count(l, sqrt(r->sturm_shift), &r->ww_count, &e2))
+      warn(r, "Wittrick-Williams count failed: %s", e2.msg);
+  } else
+    warn(r, "mode %d and the next are (nearly) equal: no Sturm count between them", nmodes);
+  r->checks_ok = r->sturm_fe == nmodes && r->ww_count == nmodes && r->nrigid_fe == r->nrigid_ex;
+  for (int j = 0; j < nmodes; j++)
+    if (!(r->resid[j] < 100.0))
+      r->checks_ok = 0;
+  if (r->sturm_fe >= 0 && r->sturm_fe != nmodes)
+    warn(r, "Sturm count %ld below the shift, expected %d: a mode was missed", r->sturm_fe,
+         nmodes);
+  if (r->ww_count >= 0 && r->ww_count != nmodes)
+    warn(r, "the exact model has %ld frequencies below the shift, the FE model %d: refine the "
+            "mesh",
+         r->ww_count, nmodes);
+  if (r->nrigid_fe != r->nrigid_ex)
+    warn(r, "FE rigid-body modes %d, exact %d", r->nrigid_fe, r->nrigid_ex);
+  fm_linkfe_free(fe);
+  free(lam);
+  free(x);
+  free(kx);
+  free(mx);
+  free(om);
+  *out = r;
+  return FM_OK;
+fail:
+  fm_linkfe_free(fe);
+  free(lam);
+  free(x);
+  free(kx);
+  free(mx);
+  free(om);
+  fm_link_result_free(r);
+  return st ? st : FM_ESYS;
+}
