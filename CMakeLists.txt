@@ -52,7 +52,7 @@ set(FM_HEADERS
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
   fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
-  fem/fm_link.h modal/fm_exact.h)
+  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h modal/fm_linkmodes.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
