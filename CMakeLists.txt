@@ -52,7 +52,7 @@ set(FM_HEADERS
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
   fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
-  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h modal/fm_linkmodes.h)
+  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h modal/fm_linkmodes.h io/fm_linkio.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
@@ -63,7 +63,7 @@ set(FM_SOURCES
   modal/identify.c modal/fit.c
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
-  io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c)
+  io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
