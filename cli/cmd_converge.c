@@ -73,7 +73,7 @@ int fm_cmd_converge(int argc, char **argv) {
   fm_converge_result *r = NULL;
   char *text = NULL;
   int rc = FM_OK;
-  if (fm_deck_read(co.deck, &deck, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "converge", 0, &err))
     goto fail;
   if (nocable)
     deck.model.has_cable = 0;

@@ -1,9 +1,12 @@
 /* cmd_modal.c -- `flexmodal modal [DECK] [options]`. */
 #include "fm_cli.h"
+#include "fm_exact.h"
 #include "fm_io.h"
+#include "fm_linkio.h"
 #include "fm_run.h"
 
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +34,80 @@ static void help(void) {
        "\n"
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check\n"
        "failed (FE and analytic differ beyond --tol, solver not converged, residual).");
+}
+
+/* A deck beyond the paper's model: the extended link's FE model beside the
+ * exact dynamic-stiffness frequencies (fm_run_link). */
+static int run_extended(fm_deck *deck, const char *path, const char *output, fm_format fmt,
+                        long modes, long elements, int nocable, double tol, int relax,
+                        int solver_given, fm_error *err) {
+  fm_link l = deck->link;
+  int nm = modes ? (int)modes : deck->model.modes;
+  if (elements)
+    for (int s = 0; s < l.nseg; s++)
+      l.seg[s].elements = elements;
+  if (nocable) {
+    l.has_cable = 0;
+    l.t0 = 0.0;
+  }
+  double tl = tol > 0.0 ? tol : deck->model.tol;
+  fm_link_result *r = NULL;
+  double *rigid_hz = NULL;
+  char *text = NULL;
+  int rc = FM_OK;
+  if (fm_run_link(&l, nm, &r, err))
+    goto fail;
+  if (solver_given && r->nwarn < FM_LINK_MAX_WARN)
+    snprintf(r->warn[r->nwarn++], sizeof r->warn[0],
+             "--solver/[analysis] solver applies to the paper's model only; this deck used %s",
+             r->method);
+  int axial = 0;
+  for (int s = 0; s < l.nseg; s++)
+    axial |= !isinf(l.seg[s].ea);
+  if (axial && fm_link_axial(&l)) { /* the difference the real EA makes */
+    fm_link rl = l;
+    for (int s = 0; s < rl.nseg; s++)
+      rl.seg[s].ea = INFINITY;
+    double *om = malloc((size_t)nm * sizeof(double));
+    rigid_hz = malloc((size_t)nm * sizeof(double));
+    int nr = 0;
+    if (!om || !rigid_hz) {
+      free(om);
+      fm_fail(err, FM_ESYS, "out of memory");
+      goto fail;
+    }
+    fm_error e2 = {0};
+    if (fm_exact_modes(&rl, nm, om, &nr, &e2)) {
+      free(rigid_hz);
+      rigid_hz = NULL;
+    } else
+      for (int j = 0; j < nm; j++)
+        rigid_hz[j] = om[j] / (2.0 * FM_PI);
+    free(om);
+  }
+  text = fm_render_link(r, &l, deck->path, rigid_hz, tl, fmt);
+  if (!text) {
+    fm_fail(err, FM_ESYS, "out of memory rendering the result");
+    goto fail;
+  }
+  const char *inputs[] = {path, NULL};
+  if (fm_write_atomic(output, text, inputs, err))
+    goto fail;
+  for (int i = 0; i < r->nwarn; i++)
+    fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
+  if (!(r->checks_ok && r->max_rel_diff <= tl)) {
+    fprintf(stderr, "flexmodal: %s\n",
+            relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
+    rc = relax ? FM_OK : FM_ENUM;
+  }
+  goto done;
+fail:
+  rc = fm_cli_report(err);
+done:
+  free(text);
+  free(rigid_hz);
+  fm_link_result_free(r);
+  return rc;
 }
 
 int fm_cmd_modal(int argc, char **argv) {
@@ -135,6 +212,11 @@ int fm_cmd_modal(int argc, char **argv) {
   }
   if (fm_deck_read(path, deck, &err))
     goto fail;
+  if (deck->extended) {
+    rc = run_extended(deck, path, output, fmt, modes, elements, nocable, tol, relax,
+                      solver != NULL, &err);
+    goto done;
+  }
   fm_model m = deck->model;
   if (modes)
     m.modes = (int)modes;
@@ -159,11 +241,6 @@ int fm_cmd_modal(int argc, char **argv) {
     so.solver = FM_SOLVER_SPARSE;
   if (fm_run_modal(&m, &so, &res, &err))
     goto fail;
-  if (deck->sim.t0 > 0.0 && m.has_cable && res->nwarn < FM_MAX_WARN)
-    snprintf(res->warn[res->nwarn++], sizeof res->warn[0],
-             "[cable] pretension = %g N is used by simulate only: these are the frequencies "
-             "of the paper's one-taut-cable model (kc)",
-             deck->sim.t0);
   text = fm_render_modal(res, deck, fmt);
   if (!text) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the result");

@@ -72,7 +72,7 @@ int fm_cmd_shapes(int argc, char **argv) {
       goto fail;
     }
   }
-  if (fm_deck_read(co.deck, &deck, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "shapes", 0, &err))
     goto fail;
   fm_model m = deck.model;
   if (co.modes)

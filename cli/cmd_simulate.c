@@ -133,7 +133,8 @@ int fm_cmd_simulate(int argc, char **argv) {
     fm_fail(&err, FM_EINPUT, "--out names the same file as -o or --plot");
     goto fail;
   }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_motion(&deck, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "simulate", 1, &err) ||
+      fm_deck_motion(&deck, &err))
     goto fail;
   fm_model m = deck.model;
   fm_sim_opts o = deck.sim;

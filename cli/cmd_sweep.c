@@ -126,7 +126,7 @@ int fm_cmd_sweep(int argc, char **argv) {
   memset(sw, 0, sizeof sw);
   char *text = NULL;
   int rc = FM_OK, k = co.modes ? (int)co.modes : 3;
-  if (fm_deck_read(co.deck, &deck, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "sweep", 0, &err))
     goto fail;
   fm_cli_progress pg;
   fm_cli_progress_init(&pg, "sweep");

@@ -58,5 +58,7 @@ int fm_cmd_shapes(int argc, char **argv);
 int fm_cmd_validate(int argc, char **argv);
 int fm_cmd_identify(int argc, char **argv);
 int fm_cmd_simulate(int argc, char **argv);
+int fm_cmd_fit(int argc, char **argv);
+int fm_cmd_gap(int argc, char **argv);
 
 #endif

@@ -22,6 +22,10 @@ static void usage(FILE *f) {
         "  simulate [DECK]  transient response to a hub move: overshoot, settling, cable\n"
         "                   tensions, the frequency identified from d_rtp\n"
         "  identify FILE    frequencies and damping ratios of a signal in a CSV table\n"
+        "  fit [DECK]       unknowns of the link (pre-tension, hub stiffness, payload\n"
+        "                   offset, ...) from measured natural frequencies\n"
+        "  gap              how far pre-tension, hub flexibility and payload offset move\n"
+        "                   modes 1-2 of the paper's links, beside the measured values\n"
         "\n"
         "  flexmodal COMMAND --help   options of a command\n"
         "  flexmodal --version        version\n"
@@ -56,7 +60,8 @@ int main(int argc, char **argv) {
   } CMDS[] = {{"modal", fm_cmd_modal},   {"converge", fm_cmd_converge},
               {"sweep", fm_cmd_sweep},   {"shapes", fm_cmd_shapes},
               {"validate", fm_cmd_validate}, {"identify", fm_cmd_identify},
-              {"simulate", fm_cmd_simulate}};
+              {"simulate", fm_cmd_simulate},
+              {"fit", fm_cmd_fit},           {"gap", fm_cmd_gap}};
   for (size_t i = 0; i < sizeof CMDS / sizeof CMDS[0]; i++)
     if (!strcmp(cmd, CMDS[i].name))
       return CMDS[i].run(argc - 1, argv + 1);

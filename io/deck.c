@@ -7,7 +7,10 @@
  * no continuation lines (leading blanks are dropped), refusal of NUL bytes and
  * over-long lines, and section headers as they appear (duplicate or unknown
  * sections, even empty ones).  Values are checked as they are read; what needs
- * the whole deck (required keys, the two property forms) is checked at the end.
+ * the whole deck (required keys, the two property forms, points against the
+ * length, the hub's type) is checked at the end.  [segment] and [point] repeat:
+ * each keeps its own keys (instance); every other section appears once.  The
+ * result is both the paper's fm_model and the extended fm_link (fm_link.h).
  */
 #include "fm_io.h"
 
@@ -24,19 +27,28 @@
 
 enum {
   SEC_LINK, SEC_PAYLOAD, SEC_CABLE, SEC_MESH, SEC_ANALYSIS, SEC_MOTION, SEC_DAMPING,
-  SEC_SIMULATE, NSEC
+  SEC_SIMULATE, SEC_SEGMENT, SEC_POINT, SEC_HUB, NSEC
 };
-static const char *const SECTIONS[NSEC] = {"link",   "payload", "cable",   "mesh",
-                                           "analysis", "motion", "damping", "simulate"};
+static const char *const SECTIONS[NSEC] = {"link",     "payload", "cable",   "mesh",
+                                           "analysis", "motion",  "damping", "simulate",
+                                           "segment",  "point",   "hub"};
+/* [segment] and [point] may repeat: each one is an instance (parser.seg, .pt). */
+static int repeatable(int sec) {
+  return sec == SEC_SEGMENT || sec == SEC_POINT;
+}
 
 /* POS: > 0; NONNEG: >= 0; ANY: any finite number; COUNT: whole >= 1; WORD:
  * one of the words listed in the key's unit field ("a|b|c"); PATH: a file name */
 typedef enum { POS, NONNEG, COUNT, WORD, ANY, PATH } rule;
+/* The beam keys of [link] (K_LENGTH ..) and of [segment] (K_SEG_LENGTH ..)
+ * are in the same order, so one routine reads either (beam_props). */
 enum {
-  K_LENGTH, K_EI, K_RHO, K_E, K_DENSITY, K_WIDTH, K_THICK, K_MASS, K_INERTIA, K_K, K_D,
-  K_ELEMENTS, K_MODES, K_TOL, K_SOLVER, K_PRETENSION, K_PROFILE, K_ANGLE, K_START,
-  K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT, K_BASIS,
-  K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, NKEYS
+  K_LENGTH, K_EI, K_RHO, K_E, K_DENSITY, K_WIDTH, K_THICK, K_EA, K_AXIAL, K_MASS, K_INERTIA,
+  K_OFFX, K_OFFY, K_K, K_D, K_ELEMENTS, K_MODES, K_TOL, K_SOLVER, K_PRETENSION, K_PROFILE,
+  K_ANGLE, K_START, K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT,
+  K_BASIS, K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE,
+  K_SEG_LENGTH, K_SEG_EI, K_SEG_RHO, K_SEG_E, K_SEG_DENSITY, K_SEG_WIDTH, K_SEG_THICK, K_SEG_EA,
+  K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM, NKEYS
 };
 static const struct {
   int sec;
@@ -44,27 +56,68 @@ static const struct {
   rule r;
   const char *unit;
 } KEYS[NKEYS] = {
-    {SEC_LINK, "length", POS, "m"},           {SEC_LINK, "EI", POS, "N m^2"},
-    {SEC_LINK, "rho", POS, "kg/m"},           {SEC_LINK, "E", POS, "Pa"},
-    {SEC_LINK, "density", POS, "kg/m^3"},     {SEC_LINK, "width", POS, "m"},
-    {SEC_LINK, "thickness", POS, "m"},        {SEC_PAYLOAD, "mass", NONNEG, "kg"},
-    {SEC_PAYLOAD, "inertia", NONNEG, "kg m^2"}, {SEC_CABLE, "k", POS, "N/m"},
-    {SEC_CABLE, "D", POS, "m"},               {SEC_MESH, "elements", COUNT, ""},
-    {SEC_ANALYSIS, "modes", COUNT, ""},       {SEC_ANALYSIS, "tolerance", POS, ""},
-    {SEC_ANALYSIS, "solver", WORD, "auto|dense|sparse"},
-    {SEC_CABLE, "pretension", NONNEG, "N"},
-    {SEC_MOTION, "profile", WORD, "quintic|cycloidal|table|hold"},
-    {SEC_MOTION, "angle", ANY, "degrees"},   {SEC_MOTION, "start", NONNEG, "s"},
-    {SEC_MOTION, "duration", POS, "s"},      {SEC_MOTION, "table", PATH, ""},
-    {SEC_DAMPING, "alpha_m", NONNEG, "1/s"}, {SEC_DAMPING, "beta_k", NONNEG, "s"},
-    {SEC_DAMPING, "ratio", NONNEG, ""},      {SEC_SIMULATE, "t_end", POS, "s"},
-    {SEC_SIMULATE, "dt", POS, "s"},          {SEC_SIMULATE, "alpha", ANY, ""},
-    {SEC_SIMULATE, "basis", COUNT, "modes"}, {SEC_SIMULATE, "resolve_modes", COUNT, "modes"},
-    {SEC_SIMULATE, "centrifugal", WORD, "yes|no"},
-    {SEC_SIMULATE, "initial_tip", ANY, "m"}, {SEC_SIMULATE, "every", COUNT, "steps"},
-    {SEC_SIMULATE, "settle_tol", POS, "m"},
+    [K_LENGTH] = {SEC_LINK, "length", POS, "m"},
+    [K_EI] = {SEC_LINK, "EI", POS, "N m^2"},
+    [K_RHO] = {SEC_LINK, "rho", POS, "kg/m"},
+    [K_E] = {SEC_LINK, "E", POS, "Pa"},
+    [K_DENSITY] = {SEC_LINK, "density", POS, "kg/m^3"},
+    [K_WIDTH] = {SEC_LINK, "width", POS, "m"},
+    [K_THICK] = {SEC_LINK, "thickness", POS, "m"},
+    [K_EA] = {SEC_LINK, "EA", POS, "N"},
+    [K_AXIAL] = {SEC_LINK, "axial", WORD, "rigid|flexible"},
+    [K_MASS] = {SEC_PAYLOAD, "mass", NONNEG, "kg"},
+    [K_INERTIA] = {SEC_PAYLOAD, "inertia", NONNEG, "kg m^2"},
+    [K_OFFX] = {SEC_PAYLOAD, "offset_x", ANY, "m"},
+    [K_OFFY] = {SEC_PAYLOAD, "offset_y", ANY, "m"},
+    [K_K] = {SEC_CABLE, "k", POS, "N/m"},
+    [K_D] = {SEC_CABLE, "D", POS, "m"},
+    [K_ELEMENTS] = {SEC_MESH, "elements", COUNT, ""},
+    [K_MODES] = {SEC_ANALYSIS, "modes", COUNT, ""},
+    [K_TOL] = {SEC_ANALYSIS, "tolerance", POS, ""},
+    [K_SOLVER] = {SEC_ANALYSIS, "solver", WORD, "auto|dense|sparse"},
+    [K_PRETENSION] = {SEC_CABLE, "pretension", NONNEG, "N"},
+    [K_PROFILE] = {SEC_MOTION, "profile", WORD, "quintic|cycloidal|table|hold"},
+    [K_ANGLE] = {SEC_MOTION, "angle", ANY, "degrees"},
+    [K_START] = {SEC_MOTION, "start", NONNEG, "s"},
+    [K_DURATION] = {SEC_MOTION, "duration", POS, "s"},
+    [K_TABLE] = {SEC_MOTION, "table", PATH, ""},
+    [K_ALPHA_M] = {SEC_DAMPING, "alpha_m", NONNEG, "1/s"},
+    [K_BETA_K] = {SEC_DAMPING, "beta_k", NONNEG, "s"},
+    [K_RATIO] = {SEC_DAMPING, "ratio", NONNEG, ""},
+    [K_T_END] = {SEC_SIMULATE, "t_end", POS, "s"},
+    [K_DT] = {SEC_SIMULATE, "dt", POS, "s"},
+    [K_HHT] = {SEC_SIMULATE, "alpha", ANY, ""},
+    [K_BASIS] = {SEC_SIMULATE, "basis", COUNT, "modes"},
+    [K_RESOLVE] = {SEC_SIMULATE, "resolve_modes", COUNT, "modes"},
+    [K_CENTRIFUGAL] = {SEC_SIMULATE, "centrifugal", WORD, "yes|no"},
+    [K_W0] = {SEC_SIMULATE, "initial_tip", ANY, "m"},
+    [K_EVERY] = {SEC_SIMULATE, "every", COUNT, "steps"},
+    [K_SETTLE] = {SEC_SIMULATE, "settle_tol", POS, "m"},
+    [K_SEG_LENGTH] = {SEC_SEGMENT, "length", POS, "m"},
+    [K_SEG_EI] = {SEC_SEGMENT, "EI", POS, "N m^2"},
+    [K_SEG_RHO] = {SEC_SEGMENT, "rho", POS, "kg/m"},
+    [K_SEG_E] = {SEC_SEGMENT, "E", POS, "Pa"},
+    [K_SEG_DENSITY] = {SEC_SEGMENT, "density", POS, "kg/m^3"},
+    [K_SEG_WIDTH] = {SEC_SEGMENT, "width", POS, "m"},
+    [K_SEG_THICK] = {SEC_SEGMENT, "thickness", POS, "m"},
+    [K_SEG_EA] = {SEC_SEGMENT, "EA", POS, "N"},
+    [K_SEG_ELEMENTS] = {SEC_SEGMENT, "elements", COUNT, ""},
+    [K_PT_X] = {SEC_POINT, "x", POS, "m"},
+    [K_PT_MASS] = {SEC_POINT, "mass", NONNEG, "kg"},
+    [K_PT_INERTIA] = {SEC_POINT, "inertia", NONNEG, "kg m^2"},
+    [K_PT_K] = {SEC_POINT, "k", NONNEG, "N/m"},
+    [K_HUB_TYPE] = {SEC_HUB, "type", WORD, "clamped|compliant|free"},
+    [K_HUB_KT] = {SEC_HUB, "kt", POS, "N m/rad"},
+    [K_HUB_JM] = {SEC_HUB, "jm", NONNEG, "kg m^2"},
 };
 #define MAX_MODES 100000L
+
+/* The keys of one [segment] or [point] (only that section's entries used). */
+typedef struct {
+  int line;            /* its header line */
+  int key_line[NKEYS]; /* line each key was set on, 0 if absent */
+  double val[NKEYS];
+} instance;
 
 typedef struct {
   FILE *f;
@@ -77,6 +130,8 @@ typedef struct {
   char word[NKEYS][16];     /* WORD keys' values */
   char table[4096];         /* [motion] table as written */
   int nonblank;            /* any non-comment content seen */
+  int nseg, npt;           /* [segment] and [point] sections so far */
+  instance seg[FM_MAX_SEGMENTS], pt[FM_MAX_POINTS];
 } parser;
 
 static fm_status perr(parser *p, int line, const char *fmt, ...)
@@ -139,7 +194,7 @@ static void known_sections(char *buf, size_t n) {
 }
 
 static void unknown_section(parser *p, const char *name) {
-  char list[128];
+  char list[256];
   known_sections(list, sizeof list);
   for (int i = 0; i < NSEC; i++)
     if (close_enough(name, SECTIONS[i])) {
@@ -170,7 +225,16 @@ static void header(parser *p, char *s) {
   int sec = find_section(name);
   if (sec < 0)
     unknown_section(p, name);
-  else if (p->sec_line[sec])
+  else if (repeatable(sec)) {
+    int *n = sec == SEC_SEGMENT ? &p->nseg : &p->npt;
+    int max = sec == SEC_SEGMENT ? FM_MAX_SEGMENTS : FM_MAX_POINTS;
+    if (*n == max)
+      perr(p, p->line, "more than %d [%s] sections", max, SECTIONS[sec]);
+    else
+      (sec == SEC_SEGMENT ? p->seg : p->pt)[(*n)++].line = p->line;
+    if (!p->sec_line[sec])
+      p->sec_line[sec] = p->line;
+  } else if (p->sec_line[sec])
     perr(p, p->line, "duplicate section [%s] (first at line %d)", SECTIONS[sec],
          p->sec_line[sec]);
   else
@@ -225,7 +289,8 @@ static char *reader(char *str, int num, void *stream) {
   return str;
 }
 
-static int parse_number(parser *p, int key, const char *v) {
+/* Parse v as the value of key into *out, by the key's rule. */
+static int parse_number(parser *p, int key, const char *v, double *out) {
   const char *name = KEYS[key].name;
   char *end;
   errno = 0;
@@ -263,13 +328,14 @@ static int parse_number(parser *p, int key, const char *v) {
     }
     break;
   case COUNT: {
-    long max = key == K_ELEMENTS ? FM_MAX_ELEMENTS : MAX_MODES;
+    int mesh = key == K_ELEMENTS || key == K_SEG_ELEMENTS;
+    long max = mesh ? FM_MAX_ELEMENTS : MAX_MODES;
     if (x != floor(x) || x < 1.0) {
       perr(p, p->line, "'%s' must be a whole number >= 1, got %s", name, v);
       return 0;
     }
     if (x > (double)max) {
-      if (key == K_ELEMENTS)
+      if (mesh)
         perr(p, p->line, "'elements' = %s is too large: at most %ld (that mesh would need %.3g GB)",
              v, max, fm_system_bytes(x) / 1e9);
       else
@@ -288,7 +354,7 @@ static int parse_number(parser *p, int key, const char *v) {
   case PATH:
     break;
   }
-  p->val[key] = x;
+  *out = x;
   return 1;
 }
 
@@ -308,12 +374,23 @@ static int handler(void *user, const char *section, const char *name, const char
     if (KEYS[i].sec == sec && strcasecmp(name, KEYS[i].name) == 0)
       key = i;
   if (key < 0) {
+    char where[128] = ""; /* "[a]", "[a] or [b]", "[a], [b] or [c]" */
+    int nwhere = 0, last = -1;
     for (int i = 0; i < NKEYS; i++)
       if (strcasecmp(name, KEYS[i].name) == 0) {
-        perr(p, p->line, "'%s' belongs in [%s], not [%s]", name, SECTIONS[KEYS[i].sec],
-             SECTIONS[sec]);
-        return 0;
+        if (last >= 0) {
+          size_t used = strlen(where);
+          snprintf(where + used, sizeof where - used, "%s[%s]", nwhere ? ", " : "",
+                   SECTIONS[KEYS[last].sec]);
+          nwhere++;
+        }
+        last = i;
       }
+    if (last >= 0) {
+      perr(p, p->line, "'%s' belongs in %s%s[%s], not [%s]", name, where, nwhere ? " or " : "",
+           SECTIONS[KEYS[last].sec], SECTIONS[sec]);
+      return 0;
+    }
     const char *best = NULL;
     size_t bd = 99;
     for (int i = 0; i < NKEYS; i++)
@@ -335,12 +412,22 @@ static int handler(void *user, const char *section, const char *name, const char
     }
     return 0;
   }
-  if (p->key_line[key]) {
+  int *key_line = p->key_line; /* where this section's keys go */
+  double *val = p->val;
+  if (repeatable(sec)) {
+    int n = sec == SEC_SEGMENT ? p->nseg : p->npt;
+    if (n < 1)
+      return 0; /* its header was refused */
+    instance *in = &(sec == SEC_SEGMENT ? p->seg : p->pt)[n - 1];
+    key_line = in->key_line;
+    val = in->val;
+  }
+  if (key_line[key]) {
     perr(p, p->line, "duplicate key '%s' in [%s] (first set at line %d)", KEYS[key].name,
-         SECTIONS[sec], p->key_line[key]);
+         SECTIONS[sec], key_line[key]);
     return 0;
   }
-  p->key_line[key] = p->line;
+  key_line[key] = p->line;
   if (!value[0]) {
     perr(p, p->line, "'%s' has no value", KEYS[key].name);
     return 0;
@@ -378,7 +465,7 @@ static int handler(void *user, const char *section, const char *name, const char
     snprintf(p->table, sizeof p->table, "%s", value);
     return 1;
   }
-  return parse_number(p, key, value);
+  return parse_number(p, key, value, &val[key]);
 }
 
 /* The transient sections: fill d->sim, check what one key alone cannot. */
@@ -390,7 +477,7 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     if (!p->sec_line[SEC_CABLE] || !p->key_line[K_K])
       return perr(p, p->key_line[K_PRETENSION], "'pretension' needs the cable's k and D");
     o->t0 = p->val[K_PRETENSION];
-    double l0 = hypot(p->val[K_LENGTH], p->val[K_D]);
+    double l0 = hypot(d->model.length, p->val[K_D]);
     if (p->key_line[K_D] && o->t0 >= p->val[K_K] * l0)
       return perr(p, p->key_line[K_PRETENSION],
                   "'pretension' = %g N stretches each cable by more than its own length "
@@ -454,7 +541,7 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   }
   if (p->key_line[K_BASIS]) {
     o->basis = (int)p->val[K_BASIS];
-    long nd = 2 * (p->key_line[K_ELEMENTS] ? (long)p->val[K_ELEMENTS] : d->model.elements);
+    long nd = 2 * d->model.elements;
     if (o->basis > 400 || o->basis > nd)
       return perr(p, p->key_line[K_BASIS], "'basis' = %d modes: at most %ld (and 400)",
                   o->basis, nd);
@@ -471,7 +558,7 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   o->centrifugal = !strcmp(p->word[K_CENTRIFUGAL], "yes");
   if (p->key_line[K_W0]) {
     o->w0 = p->val[K_W0];
-    if (fabs(o->w0) > 0.1 * p->val[K_LENGTH])
+    if (fabs(o->w0) > 0.1 * d->model.length)
       return perr(p, p->key_line[K_W0],
                   "'initial_tip' = %g m is beyond 10 %% of the link length: this is a small-"
                   "deflection model",
@@ -487,78 +574,297 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   return FM_OK;
 }
 
-/* Whole-deck rules: required keys and the two property forms. */
-static fm_status finish(parser *p, fm_deck *d, int last) {
-  if (!p->nonblank)
-    return perr(p, last > 0 ? last : 1, "empty deck: expected a [link] section with length, "
-                                        "EI and rho (see README, \"Deck reference\")");
-  if (!p->sec_line[SEC_LINK])
-    return perr(p, last, "missing required section [link]");
-  int ls = p->sec_line[SEC_LINK];
-  if (!p->key_line[K_LENGTH])
-    return perr(p, ls, "[link] needs 'length' (m)");
-  int direct = p->key_line[K_EI] || p->key_line[K_RHO];
-  int mat_keys[4] = {K_E, K_DENSITY, K_WIDTH, K_THICK}, mat = 0, mat_line = 0;
-  for (int i = 0; i < 4; i++)
-    if (p->key_line[mat_keys[i]]) {
-      mat = 1;
-      mat_line = mat_line ? mat_line : p->key_line[mat_keys[i]];
-    }
-  if (direct && mat)
+/* One beam's properties, from [link] (k0 = K_LENGTH, kl and val the
+ * parser's) or from one [segment] (k0 = K_SEG_LENGTH, its instance's): the
+ * length and one of the two property forms.  what names the section in
+ * messages, hl is its header line; *mat = 1 for the material form. */
+static fm_status beam_props(parser *p, const int *kl, const double *val, int k0, const char *what,
+                            int hl, fm_segment *s, int *mat) {
+  if (!kl[k0])
+    return perr(p, hl, "%s needs 'length' (m)", what);
+  int ei = k0 + (K_EI - K_LENGTH), rho = k0 + (K_RHO - K_LENGTH), mat_line = 0;
+  int direct = kl[ei] || kl[rho];
+  for (int i = K_E; i <= K_THICK && !mat_line; i++)
+    mat_line = kl[k0 + (i - K_LENGTH)];
+  if (direct && mat_line)
     return perr(p, mat_line,
                 "give either EI and rho, or E, density, width and thickness, not both");
-  if (!direct && !mat)
-    return perr(p, ls, "[link] needs EI and rho, or E, density, width and thickness");
+  if (!direct && !mat_line)
+    return perr(p, hl, "%s needs EI and rho, or E, density, width and thickness", what);
+  s->length = val[k0];
+  *mat = !direct;
   if (direct) {
-    if (!p->key_line[K_EI])
-      return perr(p, ls, "[link] has 'rho' but not 'EI' (N m^2)");
-    if (!p->key_line[K_RHO])
-      return perr(p, ls, "[link] has 'EI' but not 'rho' (kg/m)");
-    d->model.ei = p->val[K_EI];
-    d->model.rho = p->val[K_RHO];
-  } else {
-    for (int i = 0; i < 4; i++)
-      if (!p->key_line[mat_keys[i]])
-        return perr(p, ls, "[link] material form needs '%s' (%s) too", KEYS[mat_keys[i]].name,
-                    KEYS[mat_keys[i]].unit);
+    if (!kl[ei])
+      return perr(p, hl, "%s has 'rho' but not 'EI' (N m^2)", what);
+    if (!kl[rho])
+      return perr(p, hl, "%s has 'EI' but not 'rho' (kg/m)", what);
+    s->ei = val[ei];
+    s->rho = val[rho];
+    return FM_OK;
+  }
+  for (int i = K_E; i <= K_THICK; i++)
+    if (!kl[k0 + (i - K_LENGTH)])
+      return perr(p, hl, "%s material form needs '%s' (%s) too", what, KEYS[i].name, KEYS[i].unit);
+  double e = val[k0 + (K_E - K_LENGTH)], w = val[k0 + (K_WIDTH - K_LENGTH)];
+  double t = val[k0 + (K_THICK - K_LENGTH)];
+  s->ei = e * w * pow(t, 3) / 12.0;
+  s->rho = val[k0 + (K_DENSITY - K_LENGTH)] * w * t;
+  return FM_OK;
+}
+
+/* The beam's axial stiffness, N, into s->ea: ea given on line ea_line (its
+ * own 'EA', or the [link]'s for a single segment), else E width thickness
+ * under [link] axial = flexible (material form, val/k0 as for beam_props),
+ * else INFINITY (axially rigid, the paper). */
+static fm_status beam_axial(parser *p, int ea_line, double ea, const double *val, int k0, int mat,
+                            const char *what, int hl, fm_segment *s) {
+  const char *axial = p->word[K_AXIAL];
+  int al = p->key_line[K_AXIAL];
+  if (ea_line) {
+    if (!strcmp(axial, "rigid"))
+      return perr(p, ea_line,
+                  "'EA' makes the link axially flexible, but [link] has axial = rigid (line %d)",
+                  al);
+    s->ea = ea;
+    return FM_OK;
+  }
+  s->ea = INFINITY;
+  if (strcmp(axial, "flexible") != 0)
+    return FM_OK;
+  if (!mat) {
+    if (k0 == K_LENGTH)
+      return perr(p, al,
+                  "axial = flexible needs [link] 'EA' (N) or the material form (E, density, "
+                  "width, thickness)");
+    return perr(p, hl,
+                "%s needs 'EA' (N) or the material form (E, density, width, thickness): [link] "
+                "axial = flexible (line %d)",
+                what, al);
+  }
+  s->ea =
+      val[k0 + (K_E - K_LENGTH)] * val[k0 + (K_WIDTH - K_LENGTH)] * val[k0 + (K_THICK - K_LENGTH)];
+  if (!(isfinite(s->ea) && s->ea > 0.0))
+    return perr(p, hl,
+                "%s: EA = E width thickness = %g N is outside the range this tool "
+                "computes with",
+                what, s->ea);
+  return FM_OK;
+}
+
+/* The paper's form: the whole link in [link]. */
+static fm_status finish_link_beam(parser *p, fm_deck *d, int last) {
+  int ls = p->sec_line[SEC_LINK], mat;
+  if (!ls)
+    return perr(p, last, "missing required section [link] (or [segment] sections)");
+  fm_segment *s = &d->link.seg[0];
+  fm_status st = beam_props(p, p->key_line, p->val, K_LENGTH, "[link]", ls, s, &mat);
+  if (!st)
+    st = beam_axial(p, p->key_line[K_EA], p->val[K_EA], p->val, K_LENGTH, mat, "[link]", ls, s);
+  if (st)
+    return st;
+  if (mat) {
     d->from_material = 1;
     d->e = p->val[K_E];
     d->density = p->val[K_DENSITY];
     d->width = p->val[K_WIDTH];
     d->thickness = p->val[K_THICK];
-    d->model.ei = d->e * d->width * pow(d->thickness, 3) / 12.0;
-    d->model.rho = d->density * d->width * d->thickness;
   }
-  d->model.length = p->val[K_LENGTH];
-  if (p->key_line[K_MASS])
-    d->model.mp = p->val[K_MASS];
-  if (p->key_line[K_INERTIA])
-    d->model.jp = p->val[K_INERTIA];
+  s->elements = d->model.elements;
+  d->link.nseg = 1;
+  d->line_segment[0] = ls;
+  d->model.length = s->length;
+  d->model.ei = s->ei;
+  d->model.rho = s->rho;
+  return FM_OK;
+}
+
+/* The link as [segment]s from the root; [link] may then hold only axial
+ * (and EA for a single segment). */
+static fm_status finish_segments(parser *p, fm_deck *d) {
+  int bad = -1; /* the first beam key the [link] gives */
+  for (int i = K_LENGTH; i <= K_THICK; i++)
+    if (p->key_line[i] && (bad < 0 || p->key_line[i] < p->key_line[bad]))
+      bad = i;
+  if (bad >= 0)
+    return perr(p, p->key_line[bad],
+                "'%s' in [link] and [segment] sections: describe the link either in [link] or "
+                "in [segment]s (then [link] may hold only 'axial')",
+                KEYS[bad].name);
+  if (p->key_line[K_EA] && p->nseg > 1)
+    return perr(p, p->key_line[K_EA],
+                "[link] 'EA' applies to a link of one segment; with %d [segment]s give 'EA' in "
+                "each",
+                p->nseg);
+  long total = 0;
+  for (int i = 0; i < p->nseg; i++) {
+    const instance *in = &p->seg[i];
+    fm_segment *s = &d->link.seg[i];
+    char what[48];
+    snprintf(what, sizeof what, "[segment] at line %d", in->line);
+    int mat, eal = in->key_line[K_SEG_EA];
+    double ea = in->val[K_SEG_EA];
+    fm_status st = beam_props(p, in->key_line, in->val, K_SEG_LENGTH, what, in->line, s, &mat);
+    if (st)
+      return st;
+    if (p->key_line[K_EA]) {
+      if (eal)
+        return perr(p, eal, "'EA' is given both here and in [link] (line %d)", p->key_line[K_EA]);
+      eal = p->key_line[K_EA];
+      ea = p->val[K_EA];
+    }
+    if ((st = beam_axial(p, eal, ea, in->val, K_SEG_LENGTH, mat, what, in->line, s)))
+      return st;
+    int el = in->key_line[K_SEG_ELEMENTS];
+    s->elements = el ? (long)in->val[K_SEG_ELEMENTS] : d->model.elements;
+    total += s->elements;
+    if (total > FM_MAX_ELEMENTS)
+      return perr(p, el ? el : in->line,
+                  "the segments up to this one have %ld elements in all: at most %ld", total,
+                  FM_MAX_ELEMENTS);
+    d->line_segment[i] = in->line;
+  }
+  d->link.nseg = p->nseg;
+  d->model.length = fm_link_length(&d->link);
+  d->model.ei = d->link.seg[0].ei;
+  d->model.rho = d->link.seg[0].rho;
+  d->model.elements = total;
+  return FM_OK;
+}
+
+/* [point]s, after the segments (x is checked against the length), stored in
+ * order of x (stable: points at one place keep the deck's order). */
+static fm_status finish_points(parser *p, fm_deck *d) {
+  fm_link *l = &d->link;
+  double len = fm_link_length(l);
+  for (int i = 0; i < p->npt; i++) {
+    const instance *in = &p->pt[i];
+    const int *kl = in->key_line;
+    if (!kl[K_PT_X])
+      return perr(p, in->line, "[point] at line %d needs 'x' (m, from the root)", in->line);
+    fm_point q = {in->val[K_PT_X], in->val[K_PT_MASS], in->val[K_PT_INERTIA], in->val[K_PT_K]};
+    if (q.x > len * (1.0 + 1e-12))
+      return perr(p, kl[K_PT_X], "'x' = %g m lies beyond the tip: the link is %g m long", q.x, len);
+    if (!(q.mass > 0.0 || q.inertia > 0.0 || q.k > 0.0))
+      return perr(p, in->line,
+                  "[point] at line %d needs 'mass' (kg), 'inertia' (kg m^2) or 'k' (N/m) > 0",
+                  in->line);
+    int j = l->npts++;
+    for (; j > 0 && l->pts[j - 1].x > q.x; j--) {
+      l->pts[j] = l->pts[j - 1];
+      d->line_point[j] = d->line_point[j - 1];
+    }
+    l->pts[j] = q;
+    d->line_point[j] = in->line;
+  }
+  return FM_OK;
+}
+
+/* [hub]: clamped (no section, or type = clamped), compliant (kt) or free. */
+static fm_status finish_hub(parser *p, fm_deck *d) {
+  fm_link *l = &d->link;
+  l->kt = INFINITY;
+  int hl = p->sec_line[SEC_HUB], ktl = p->key_line[K_HUB_KT], jml = p->key_line[K_HUB_JM];
+  if (!hl)
+    return FM_OK;
+  d->line_hub = hl;
+  const char *type = p->word[K_HUB_TYPE];
+  if (!strcmp(type, "clamped")) {
+    if (ktl || jml)
+      return perr(p, ktl ? ktl : jml,
+                  "'%s' does not apply to type = clamped (the link's root does not turn)",
+                  ktl ? "kt" : "jm");
+    return FM_OK;
+  }
+  if (!strcmp(type, "free")) {
+    if (ktl)
+      return perr(p, ktl, "'kt' does not apply to type = free (a free hub has kt = 0)");
+    l->kt = 0.0;
+  } else if (ktl)
+    l->kt = p->val[K_HUB_KT];
+  else if (!strcmp(type, "compliant"))
+    return perr(p, hl, "[hub] type = compliant needs 'kt' (N m/rad)");
+  else if (jml)
+    return perr(p, jml, "'jm' needs a hub that turns: give 'kt' (N m/rad) or type = free");
+  l->jm = p->val[K_HUB_JM];
+  return FM_OK;
+}
+
+/* The deck line fm_link_check's message is about: it names "segment N",
+ * "point N", the hub, the payload or the cable (fm_link.h). */
+static int link_item_line(const parser *p, const fm_deck *d, const char *msg) {
+  int i, line = 0;
+  if (sscanf(msg, "segment %d", &i) == 1 && i >= 1 && i <= d->link.nseg)
+    line = d->line_segment[i - 1];
+  else if (sscanf(msg, "point %d", &i) == 1 && i >= 1 && i <= d->link.npts)
+    line = d->line_point[i - 1];
+  else if (!strncmp(msg, "hub", 3))
+    line = p->sec_line[SEC_HUB];
+  else if (!strncmp(msg, "payload", 7))
+    line = p->sec_line[SEC_PAYLOAD];
+  else if (!strncmp(msg, "cable", 5))
+    line = p->sec_line[SEC_CABLE];
+  return line ? line : d->line_segment[0];
+}
+
+/* Whole-deck rules: required keys, the property forms, the extended link. */
+static fm_status finish(parser *p, fm_deck *d, int last) {
+  if (!p->nonblank)
+    return perr(p, last > 0 ? last : 1,
+                "empty deck: expected a [link] section with length, "
+                "EI and rho (see README, \"Deck reference\")");
+  fm_model *m = &d->model;
+  fm_link *l = &d->link;
+  if (p->key_line[K_ELEMENTS])
+    m->elements = (long)p->val[K_ELEMENTS];
+  if (p->key_line[K_MODES])
+    m->modes = (int)p->val[K_MODES];
+  if (p->key_line[K_TOL])
+    m->tol = p->val[K_TOL];
+  fm_status st = p->nseg ? finish_segments(p, d) : finish_link_beam(p, d, last);
+  if (st)
+    return st;
+  int ls = d->line_segment[0];
+  m->mp = l->mp = p->val[K_MASS];
+  m->jp = l->jp = p->val[K_INERTIA];
+  l->ex = p->val[K_OFFX];
+  l->ey = p->val[K_OFFY];
   if (p->sec_line[SEC_CABLE]) {
     if (!p->key_line[K_K])
       return perr(p, p->sec_line[SEC_CABLE], "[cable] needs 'k' (N/m, each cable)");
     if (!p->key_line[K_D])
       return perr(p, p->sec_line[SEC_CABLE], "[cable] needs 'D' (m, half-length of the hub bar)");
-    d->model.has_cable = 1;
-    d->model.k = p->val[K_K];
-    d->model.d = p->val[K_D];
+    m->has_cable = l->has_cable = 1;
+    m->k = l->k = p->val[K_K];
+    m->d = l->d = p->val[K_D];
   }
-  if (p->key_line[K_ELEMENTS])
-    d->model.elements = (long)p->val[K_ELEMENTS];
-  if (p->key_line[K_MODES])
-    d->model.modes = (int)p->val[K_MODES];
-  if (p->key_line[K_TOL])
-    d->model.tol = p->val[K_TOL];
   snprintf(d->solver, sizeof d->solver, "%s", p->word[K_SOLVER]);
-  fm_status st = finish_sim(p, d);
-  if (st)
+  if ((st = finish_sim(p, d)))
     return st;
-  if (d->model.modes > 2 * d->model.elements)
-    return perr(p, p->key_line[K_MODES] ? p->key_line[K_MODES] : p->key_line[K_ELEMENTS],
-                "%d modes asked of %ld elements, which have only %ld DOFs", d->model.modes,
-                d->model.elements, 2 * d->model.elements);
+  l->t0 = d->sim.t0;
+  if ((st = finish_points(p, d)) || (st = finish_hub(p, d)))
+    return st;
+  int ol = p->key_line[K_OFFX], oyl = p->key_line[K_OFFY];
+  d->line_offset = ol && (!oyl || ol < oyl) ? ol : oyl;
+  d->line_axial = p->key_line[K_AXIAL] ? p->key_line[K_AXIAL] : p->key_line[K_EA];
+  for (int i = 0; i < p->nseg && !d->line_axial; i++)
+    d->line_axial = p->seg[i].key_line[K_SEG_EA];
+  int flexible = 0;
+  for (int i = 0; i < l->nseg; i++)
+    flexible |= isfinite(l->seg[i].ea);
+  d->extended =
+      p->nseg > 0 || p->npt > 0 || d->line_hub || d->line_offset || flexible || l->t0 > 0.0;
+  if (m->modes > 2 * m->elements) {
+    int ml = p->key_line[K_MODES] ? p->key_line[K_MODES] : p->key_line[K_ELEMENTS];
+    return perr(p, ml ? ml : ls, "%d modes asked of %ld elements, which have only %ld DOFs",
+                m->modes, m->elements, 2 * m->elements);
+  }
+  /* derived values, e.g. EI underflowing to 0: a paper deck in the paper's words */
   fm_error e2 = {0};
-  if (fm_model_check(&d->model, &e2)) /* derived values, e.g. EI underflowing to 0 */
+  if (!d->extended && fm_model_check(m, &e2))
+    return perr(p, ls, "%s", e2.msg);
+  if (fm_link_check(l, &e2))
+    return perr(p, link_item_line(p, d, e2.msg), "%s", e2.msg);
+  if (fm_model_check(m, &e2))
     return perr(p, ls, "%s", e2.msg);
   return FM_OK;
 }

@@ -14,6 +14,7 @@
 #define FM_IO_H
 
 #include "fm_base.h"
+#include "fm_link.h"
 #include "fm_model.h"
 #include "fm_run.h"
 #include "fm_transient.h"
@@ -30,6 +31,18 @@ typedef struct {
   char motion_table[4096]; /* [motion] table, relative to the deck's directory ("" none) */
   int line_table;       /* deck line of 'table' (0: none) */
   int line_pretension;  /* deck line of 'pretension' (0: none) */
+  fm_link link;         /* the full model (fm_link.h), always filled: for a paper deck it is
+                           fm_link_from_model(&model) */
+  int extended;         /* 1: the deck goes beyond the paper's model ([segment], [point],
+                           [hub], a payload offset, EA or axial = flexible, pretension > 0):
+                           model then holds only the total length, the first segment's EI
+                           and rho, payload, cables, total elements, modes and tolerance, so
+                           that old paths do not crash; use link */
+  int line_segment[FM_MAX_SEGMENTS]; /* header of each link.seg ([link] for a paper deck) */
+  int line_point[FM_MAX_POINTS];     /* header of each link.pts (sorted by x as there) */
+  int line_hub;         /* [hub] header (0: none) */
+  int line_offset;      /* first of offset_x / offset_y (0: none) */
+  int line_axial;       /* [link] axial, else the first EA (0: none) */
 } fm_deck;
 
 /* Read a deck.  path "-" reads standard input.  On failure FM_EINPUT (or
@@ -41,6 +54,13 @@ fm_status fm_deck_read(const char *path, fm_deck *deck, fm_error *err);
  * in messages in place of the file name. */
 fm_status fm_deck_read_mem(const char *name, const char *buf, size_t len, fm_deck *deck,
                            fm_error *err);
+
+/* FM_OK when the deck stays within the paper's model (one uniform segment,
+ * no points, clamped hub, no offset, axially rigid; a cable pre-tension only
+ * when allow_pretension), else FM_EINPUT with "FILE:LINE: `flexmodal CMD`
+ * handles the paper's model only ..." at the first feature beyond it. */
+fm_status fm_deck_paper_only(const fm_deck *d, const char *cmd, int allow_pretension,
+                             fm_error *err);
 
 /* Load the motion table of a table profile into deck->sim.motion (columns t
  * in s and theta in degrees, any order, other columns ignored); nothing to do

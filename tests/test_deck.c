@@ -76,6 +76,44 @@ static const struct {
     {"[mesh]\nelements = 3\n", 2, "missing required section [link]"},
     {"[link]\nlength = 0.6\nEI = 1\nrho = 1\n[link]\n", 5, "duplicate section"},
     {"[link]\nlength 0.6\n", 2, "expected 'key = value'"},
+    /* the extended link ([segment], [point], [hub], axial) */
+    {"[link]\naxial = flexible\nEI = 1\nrho = 1\nlength = 1\n", 2,
+     "axial = flexible needs [link] 'EA'"},
+    {"[link]\naxial = rigid\nEA = 5\nEI = 1\nrho = 1\nlength = 1\n", 3, "axial = rigid (line 2)"},
+    {"[link]\naxial = stiff\n", 2, "'axial' must be rigid or flexible, got 'stiff'"},
+    {"[link]\nEA = 5\n[segment]\nlength = 1\nEI = 1\nrho = 1\n[segment]\nlength = 1\nEI = 1\n"
+     "rho = 1\n",
+     2, "with 2 [segment]s give 'EA' in each"},
+    {"[link]\naxial = flexible\n[segment]\nlength = 1\nEI = 1\nrho = 1\n", 3,
+     "[segment] at line 3 needs 'EA' (N) or the material form"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[link]\nrho = 2\n", 6,
+     "describe the link either in [link] or in [segment]s"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[segment]\nEI = 1\nrho = 1\n", 5,
+     "[segment] at line 5 needs 'length' (m)"},
+    {"[segment]\nlength = 1\nrho = 1\n", 1, "[segment] at line 1 has 'rho' but not 'EI'"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\nlength = 2\n", 5,
+     "duplicate key 'length' in [segment]"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[point]\nmass = 1\n", 5,
+     "[point] at line 5 needs 'x' (m, from the root)"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[point]\nx = 1.5\nmass = 1\n", 6,
+     "'x' = 1.5 m lies beyond the tip: the link is 1 m long"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[point]\nx = 0.5\nk = 0\n", 5,
+     "needs 'mass' (kg), 'inertia' (kg m^2) or 'k' (N/m) > 0"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\ntype = free\nkt = 3\n", 7,
+     "'kt' does not apply to type = free"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\ntype = clamped\njm = 3\n", 7,
+     "'jm' does not apply to type = clamped"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\ntype = compliant\n", 5,
+     "[hub] type = compliant needs 'kt'"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\njm = 1\n", 6, "'jm' needs a hub that turns"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\nkt = 0\n", 6, "'kt' must be > 0"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\n[hub]\n", 6, "duplicate section [hub]"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[payload]\noffset_y = inf\n", 6, "finite"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[payload]\nx = 1\n", 6,
+     "'x' belongs in [point], not [payload]"},
+    {"[segment]\nlength = 1\nEI = 1\nrho = 1\n[segment]\nlength = 1\nE = 1e-90\ndensity = 1\n"
+     "width = 1e-90\nthickness = 1e-90\n",
+     5, "segment 2: length, EI and rho must be finite"},
 };
 
 START_TEST(bad_deck_line_numbers) {
@@ -135,6 +173,159 @@ START_TEST(render_formats) {
 }
 END_TEST
 
+static fm_status read_mem(const char *text, fm_deck *d, fm_error *e) {
+  return fm_deck_read_mem("mem.ini", text, strlen(text), d, e);
+}
+
+/* Field by field (the padding of the two need not agree). */
+static int links_equal(const fm_link *a, const fm_link *b) {
+  if (a->nseg != b->nseg || a->npts != b->npts)
+    return 0;
+  for (int i = 0; i < a->nseg; i++) {
+    const fm_segment *s = &a->seg[i], *t = &b->seg[i];
+    if (s->length != t->length || s->ei != t->ei || s->rho != t->rho || s->ea != t->ea ||
+        s->elements != t->elements)
+      return 0;
+  }
+  for (int i = 0; i < a->npts; i++) {
+    const fm_point *s = &a->pts[i], *t = &b->pts[i];
+    if (s->x != t->x || s->mass != t->mass || s->inertia != t->inertia || s->k != t->k)
+      return 0;
+  }
+  return a->kt == b->kt && a->jm == b->jm && a->mp == b->mp && a->jp == b->jp && a->ex == b->ex &&
+         a->ey == b->ey && a->has_cable == b->has_cable && a->k == b->k && a->d == b->d &&
+         a->t0 == b->t0;
+}
+
+/* The paper's decks are not extended, and their link is the model's. */
+START_TEST(paper_deck_link) {
+  static const char *const names[] = {"steel_cable", "steel_nocable", "copper_cable",
+                                      "aluminium_nocable"};
+  for (int i = 0; i < 4; i++) {
+    fm_deck d;
+    fm_error e = {0};
+    char p[256];
+    snprintf(p, sizeof p, "%s/%s.ini", FM_MESHES, names[i]);
+    ck_assert_msg(fm_deck_read(p, &d, &e) == FM_OK, "%s", e.msg);
+    fm_link want = fm_link_from_model(&d.model);
+    ck_assert_msg(!d.extended, "%s: extended = %d, want 0", names[i], d.extended);
+    ck_assert_msg(links_equal(&d.link, &want), "%s: link differs from fm_link_from_model",
+                  names[i]);
+  }
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(read_mem("[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\naxial = rigid\n[mesh]\n"
+                         "elements = 37\n[cable]\nk = 3700\nD = 0.1\npretension = 0\n",
+                         &d, &e) == FM_OK,
+                "%s", e.msg);
+  fm_link want = fm_link_from_model(&d.model);
+  ck_assert_msg(!d.extended && links_equal(&d.link, &want) && d.link.seg[0].elements == 37,
+                "axial = rigid, pretension = 0: extended %d, elements %ld (want 0, 37)", d.extended,
+                d.link.seg[0].elements);
+  ck_assert_msg(read_mem("[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n[cable]\nk = 3700\n"
+                         "D = 0.1\npretension = 0.5\n",
+                         &d, &e) == FM_OK,
+                "%s", e.msg);
+  ck_assert_msg(d.extended && d.link.t0 == 0.5 && d.sim.t0 == 0.5,
+                "pretension 0.5 N: extended %d, link.t0 %g (want 1, 0.5)", d.extended, d.link.t0);
+}
+END_TEST
+
+/* Three segments, a point, a compliant hub, an offset payload: exact values. */
+START_TEST(extended_deck_values) {
+  const char *text = "[link]\n"                                                           /* 1 */
+                     "axial = rigid\n"                                                    /* 2 */
+                     "[segment]\nlength = 0.2\nEI = 0.1775\nrho = 0.164\nelements = 10\n" /* 3 */
+                     "[segment]\nlength = 0.25\nEI = 0.3\nrho = 0.2\n"                    /* 8 */
+                     "[segment]\nlength = 0.15\nEI = 0.1\nrho = 0.12\nelements = 7\n"     /* 12 */
+                     "[point]\nx = 0.3\nmass = 0.005\nk = 50\n"                           /* 17 */
+                     "[hub]\nkt = 50\njm = 1e-4\n"                                        /* 21 */
+                     "[payload]\nmass = 0.01\ninertia = 3.537e-3\noffset_x = -0.002\n"    /* 24 */
+                     "offset_y = 0.005\n"
+                     "[cable]\nk = 3700\nD = 0.1\npretension = 0.3\n" /* 29 */
+                     "[mesh]\nelements = 30\n[analysis]\nmodes = 4\n";
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(read_mem(text, &d, &e) == FM_OK, "%s", e.msg);
+  const fm_link *l = &d.link;
+  ck_assert_int_eq(l->nseg, 3);
+  const fm_segment want[3] = {{0.2, 0.1775, 0.164, INFINITY, 10},
+                              {0.25, 0.3, 0.2, INFINITY, 30},
+                              {0.15, 0.1, 0.12, INFINITY, 7}};
+  const int seg_lines[3] = {3, 8, 12};
+  for (int i = 0; i < 3; i++) {
+    const fm_segment *s = &l->seg[i];
+    ck_assert_msg(s->length == want[i].length && s->ei == want[i].ei && s->rho == want[i].rho &&
+                      s->ea == INFINITY && s->elements == want[i].elements,
+                  "segment %d: %g m, %g N m^2, %g kg/m, EA %g, %ld elements (deck values)", i + 1,
+                  s->length, s->ei, s->rho, s->ea, s->elements);
+    ck_assert_msg(d.line_segment[i] == seg_lines[i], "segment %d at line %d, want %d", i + 1,
+                  d.line_segment[i], seg_lines[i]);
+  }
+  ck_assert(l->npts == 1 && l->pts[0].x == 0.3 && l->pts[0].mass == 0.005 &&
+            l->pts[0].inertia == 0.0 && l->pts[0].k == 50.0 && d.line_point[0] == 17);
+  ck_assert(l->kt == 50.0 && l->jm == 1e-4 && d.line_hub == 21);
+  ck_assert(l->mp == 0.01 && l->jp == 3.537e-3 && l->ex == -0.002 && l->ey == 0.005 &&
+            d.line_offset == 27);
+  ck_assert(l->has_cable && l->k == 3700 && l->d == 0.1 && l->t0 == 0.3 && d.sim.t0 == 0.3);
+  ck_assert_msg(d.extended == 1, "extended = %d, want 1", d.extended);
+  /* the model, for old paths: total length and elements, the first segment's beam */
+  ck_assert_msg(d.model.length == fm_link_length(l) && fabs(d.model.length - 0.6) < 1e-15 &&
+                    d.model.elements == 47 && d.model.ei == 0.1775 && d.model.rho == 0.164 &&
+                    d.model.modes == 4 && d.model.mp == 0.01 && d.model.has_cable,
+                "model: %.17g m, %ld elements (want 0.6, 47)", d.model.length, d.model.elements);
+  ck_assert_msg(fm_link_check(l, &e) == FM_OK, "%s", e.msg);
+}
+END_TEST
+
+/* axial = flexible: EA = E w t of a material-form segment, a given EA kept,
+ * points sorted by x; a free hub. */
+START_TEST(extended_axial) {
+  const char *text = "[link]\naxial = flexible\n"
+                     "[segment]\nlength = 0.3\nE = 207e9\ndensity = 7850\nwidth = 0.02\n"
+                     "thickness = 1e-3\n"
+                     "[segment]\nlength = 0.3\nEI = 0.3\nrho = 0.2\nEA = 4e6\nelements = 5\n"
+                     "[point]\nx = 0.6\ninertia = 1e-6\n[point]\nx = 0.1\nmass = 0.002\n"
+                     "[hub]\ntype = free\njm = 2e-4\n";
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(read_mem(text, &d, &e) == FM_OK, "%s", e.msg);
+  const fm_link *l = &d.link;
+  double ea = 207e9 * 0.02 * 1e-3, ei = 207e9 * 0.02 * 1e-9 / 12.0;
+  ck_assert_msg(fabs(l->seg[0].ea - ea) <= 1e-15 * ea && fabs(l->seg[0].ei - ei) <= 1e-15 * ei,
+                "segment 1: EA %.17g, want E w t = %.17g; EI %.17g, want %.17g", l->seg[0].ea, ea,
+                l->seg[0].ei, ei);
+  ck_assert_msg(l->seg[1].ea == 4e6 && l->seg[1].elements == 5 && l->seg[0].elements == 100,
+                "segment 2: EA %g (want 4e6), elements %ld, %ld (want 100, 5)", l->seg[1].ea,
+                l->seg[0].elements, l->seg[1].elements);
+  ck_assert_msg(l->npts == 2 && l->pts[0].x == 0.1 && l->pts[1].x == 0.6 && d.line_point[0] == 18 &&
+                    d.line_point[1] == 15,
+                "points sorted by x: %g (line %d), %g (line %d)", l->pts[0].x, d.line_point[0],
+                l->pts[1].x, d.line_point[1]);
+  ck_assert(l->kt == 0.0 && l->jm == 2e-4 && d.extended && d.line_axial == 2);
+  /* the [link] forms: EA alone makes the link flexible; axial = flexible takes E w t */
+  ck_assert_msg(read_mem("[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\nEA = 4.3e6\n", &d, &e) ==
+                    FM_OK,
+                "%s", e.msg);
+  ck_assert(d.link.seg[0].ea == 4.3e6 && d.extended && d.line_axial == 5);
+  ck_assert_msg(read_mem("[link]\nlength = 0.6\nE = 207e9\ndensity = 7850\nwidth = 0.02\n"
+                         "thickness = 1e-3\naxial = flexible\n",
+                         &d, &e) == FM_OK,
+                "%s", e.msg);
+  ck_assert_msg(fabs(d.link.seg[0].ea - ea) <= 1e-15 * ea && d.extended,
+                "[link] axial = flexible: EA %.17g, want E w t = %.17g", d.link.seg[0].ea, ea);
+  /* a single segment takes the [link]'s EA */
+  ck_assert_msg(read_mem("[link]\nEA = 2e6\n[segment]\nlength = 0.6\nEI = 1\nrho = 1\n", &d, &e) ==
+                    FM_OK,
+                "%s", e.msg);
+  ck_assert(d.link.nseg == 1 && d.link.seg[0].ea == 2e6);
+  /* a compliant hub from kt alone; a [hub] with nothing is clamped */
+  ck_assert_msg(read_mem("[link]\nlength = 0.6\nEI = 1\nrho = 1\n[hub]\n", &d, &e) == FM_OK, "%s",
+                e.msg);
+  ck_assert(d.link.kt == INFINITY && d.line_hub == 5 && d.extended);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("deck");
   TCase *t = tcase_create("core");
@@ -143,6 +334,9 @@ static Suite *suite(void) {
   tcase_add_loop_test(t, bad_deck_line_numbers, 0, (int)(sizeof BAD / sizeof BAD[0]));
   tcase_add_test(t, missing_file_and_directory);
   tcase_add_test(t, render_formats);
+  tcase_add_test(t, paper_deck_link);
+  tcase_add_test(t, extended_deck_values);
+  tcase_add_test(t, extended_axial);
   suite_add_tcase(s, t);
   return s;
 }

@@ -186,8 +186,8 @@ deck "unknown key lenght, did you mean" typo_lenght 2 \
   "unknown key 'lenght' in [link]; did you mean 'length'?"
 deck "unknown key colour, list" unknown_key_far 7 \
   "unknown key 'colour' in [payload]; known keys: mass, inertia"
-deck "k in [link]" wrong_section_k 4 "'k' belongs in [cable], not [link]"
-deck "EI in [analysis]" wrong_section_EI 19 "'EI' belongs in [link], not [analysis]"
+deck "k in [link]" wrong_section_k 4 "'k' belongs in [cable] or [point], not [link]"
+deck "EI in [analysis]" wrong_section_EI 19 "'EI' belongs in [link] or [segment], not [analysis]"
 deck "malformed header [link" header_unclosed 1 "section header without closing ']'"
 deck "text after a section header" header_trailing_text 6 \
   "unexpected text after section header [payload]"
@@ -260,6 +260,97 @@ deck "derived EI underflows to 0" derived_EI_zero 2 "EI must be finite and > 0"
 deck "derived EI overflows to inf" derived_EI_inf 2 "EI must be finite and > 0"
 deck "deck asks more modes than DOFs" modes_gt_dofs 11 ""
 deck "element scales out of range for LAPACK" scales_out_of_range 2 "the model's scales are out of range"
+
+# ----------------------------------------------------- the extended link
+# xbad DESC NAME LINE MESSAGE TEXT: the deck TEXT (printf %b), as
+# $WORK/x_NAME.ini, refused by modal with "PATH:LINE: MESSAGE".
+xbad() {
+  x_desc=$1 x_path=$WORK/x_$2.ini x_line=$3 x_msg=$4
+  printf '%b' "$5" >"$x_path"
+  expect "extended: $x_desc" 2 "flexmodal: $x_path:$x_line: $x_msg" modal "$x_path"
+}
+XL='[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n'      # lines 1-4
+XS='[segment]\nlength = 0.3\nEI = 0.1775\nrho = 0.164\n'   # 4 lines each
+xbad "axial = flexible without EA or material" axflex 5 \
+  "axial = flexible needs [link] 'EA' (N) or the material form" "${XL}axial = flexible\n"
+xbad "EA with axial = rigid" axrigid 6 \
+  "'EA' makes the link axially flexible, but [link] has axial = rigid (line 5)" \
+  "${XL}axial = rigid\nEA = 4e6\n"
+xbad "axial not rigid/flexible" axword 5 "'axial' must be rigid or flexible, got 'soft'" \
+  "${XL}axial = soft\n"
+xbad "EA negative" eaneg 5 "'EA' must be > 0, got -1" "${XL}EA = -1\n"
+xbad "[link] EA with two segments" eamulti 2 \
+  "[link] 'EA' applies to a link of one segment; with 2 [segment]s give 'EA' in each" \
+  "[link]\nEA = 4e6\n${XS}${XS}"
+xbad "EA in [link] and in its one segment" eaboth 7 "'EA' is given both here and in [link] (line 2)" \
+  "[link]\nEA = 4e6\n${XS}EA = 3e6\n"
+xbad "segment without EA under axial = flexible" segnoea 8 \
+  "[segment] at line 8 needs 'EA' (N) or the material form (E, density, width, thickness): [link] axial = flexible (line 2)" \
+  "[link]\naxial = flexible\n${XS}EA = 1e6\n${XS}"
+xbad "[link] EI and length beside segments (the first line)" linklen 6 \
+  "'EI' in [link] and [segment] sections: describe the link either in [link] or in [segment]s" \
+  "${XS}[link]\nEI = 1\nlength = 0.6\n"
+xbad "segment without length" seglen 12 "[segment] at line 12 needs 'length' (m)" \
+  "${XS}${XS}# the third\n[link]\naxial = rigid\n[segment]\nEI = 1\nrho = 1\n"
+xbad "segment with both forms" segboth 5 \
+  "give either EI and rho, or E, density, width and thickness, not both" \
+  "[segment]\nlength = 0.3\nEI = 0.1775\nrho = 0.164\nE = 207e9\n"
+xbad "segment material form without thickness" segmat 1 \
+  "[segment] at line 1 material form needs 'thickness' (m) too" \
+  "[segment]\nlength = 0.3\nE = 207e9\ndensity = 7850\nwidth = 0.02\n"
+xbad "segment with neither form" segnone 5 \
+  "[segment] at line 5 needs EI and rho, or E, density, width and thickness" \
+  "${XS}[segment]\nlength = 0.3\n"
+xbad "duplicate key in a segment" segdup 9 "duplicate key 'rho' in [segment] (first set at line 8)" \
+  "${XS}${XS}rho = 1\n"
+xbad "segment elements = 0" segel0 5 "'elements' must be a whole number >= 1, got 0" \
+  "${XS}elements = 0\n"
+xbad "segments over the element limit" segelmax 10 \
+  "the segments up to this one have 12000000 elements in all: at most 10000000" \
+  "${XS}elements = 6000000\n${XS}elements = 6000000\n"
+t=; i=0
+while [ $i -lt 33 ]; do t="$t$XS"; i=$((i + 1)); done
+xbad "33 segments" seg33 129 "more than 32 [segment] sections" "$t"
+xbad "a segment's derived EI underflows" segunder 5 "segment 2: length, EI and rho must be finite and > 0" \
+  "${XS}[segment]\nlength = 0.3\nE = 1e-90\ndensity = 1\nwidth = 1e-90\nthickness = 1e-90\n"
+xbad "point without x" ptx 5 "[point] at line 5 needs 'x' (m, from the root)" \
+  "${XL}[point]\nmass = 0.005\n"
+xbad "point beyond the tip" ptbeyond 6 "'x' = 0.7 m lies beyond the tip: the link is 0.6 m long" \
+  "${XL}[point]\nx = 0.7\nmass = 0.005\n"
+xbad "point with nothing on it" ptzero 5 \
+  "[point] at line 5 needs 'mass' (kg), 'inertia' (kg m^2) or 'k' (N/m) > 0" \
+  "${XL}[point]\nx = 0.3\nk = 0\n"
+xbad "point at x = 0" ptx0 6 "'x' must be > 0, got 0" "${XL}[point]\nx = 0\nmass = 1\n"
+xbad "point mass negative" ptneg 7 "'mass' must be >= 0, got -0.1" \
+  "${XL}[point]\nx = 0.3\nmass = -0.1\n"
+xbad "duplicate key in a point" ptdup 8 "duplicate key 'k' in [point] (first set at line 7)" \
+  "${XL}[point]\nx = 0.3\nk = 1\nk = 2\n"
+t=$XL; i=0
+while [ $i -lt 33 ]; do t="$t[point]\nx = 0.3\nk = 1\n"; i=$((i + 1)); done
+xbad "33 points" pt33 101 "more than 32 [point] sections" "$t"
+xbad "typo in [point]" pttypo 7 "unknown key 'mas' in [point]; did you mean 'mass'?" \
+  "${XL}[point]\nx = 0.3\nmas = 1\n"
+xbad "free hub with kt" hubfree 7 "'kt' does not apply to type = free (a free hub has kt = 0)" \
+  "${XL}[hub]\ntype = free\nkt = 50\n"
+xbad "clamped hub with jm" hubclamp 7 "'jm' does not apply to type = clamped" \
+  "${XL}[hub]\ntype = clamped\njm = 1e-4\n"
+xbad "compliant hub without kt" hubcompl 5 "[hub] type = compliant needs 'kt' (N m/rad)" \
+  "${XL}[hub]\ntype = compliant\njm = 1e-4\n"
+xbad "hub inertia alone" hubjm 6 "'jm' needs a hub that turns: give 'kt' (N m/rad) or type = free" \
+  "${XL}[hub]\njm = 1e-4\n"
+xbad "hub kt = 0" hubkt0 6 "'kt' must be > 0, got 0" "${XL}[hub]\nkt = 0\n"
+xbad "hub type not a known word" hubtype 6 "'type' must be clamped, compliant or free, got 'pinned'" \
+  "${XL}[hub]\ntype = pinned\n"
+xbad "duplicate [hub]" hubdup 7 "duplicate section [hub] (first at line 5)" \
+  "${XL}[hub]\nkt = 5\n[Hub]\n"
+xbad "jm in [link]" jmlink 5 "'jm' belongs in [hub], not [link]" "${XL}jm = 1e-4\n"
+xbad "payload offset not finite" offnan 6 "'offset_y' must be a finite number, got 'nan'" \
+  "${XL}[payload]\noffset_y = nan\n"
+xbad "payload offset with a unit" offunit 6 "'offset_x' expects a number in m, got '5 mm'" \
+  "${XL}[payload]\noffset_x = 5 mm\n"
+xbad "pretension beyond k l0 with segments" pretseg 12 \
+  "'pretension' = 3000 N stretches each cable by more than its own length" \
+  "${XS}${XS}[cable]\nk = 3700\nD = 0.1\npretension = 3000\n"
 
 # --------------------------------------------------------- command line
 expect "no command" 2 "usage: flexmodal COMMAND"
@@ -439,13 +530,15 @@ for m in "$MESHES"/*.ini; do
     add_why "no $o"
   else
     # complete: a row per mode up to the one the deck asks for, the verdict
-    # lines (tolerance, then Sturm check) last, and a final newline
+    # lines (tolerance, then Sturm check) last (an extended deck may add one
+    # note after them), and a final newline
     modes=$(sed -n 's/^[[:space:]]*modes[[:space:]]*=[[:space:]]*\([0-9][0-9]*\).*/\1/p' "$m")
     modes=${modes:-5}
     rows=$(grep -c '^ *[0-9][0-9]* ' "$o")
     [ "$rows" -eq "$modes" ] || add_why "$rows mode rows, expected $modes"
-    tail -n 2 "$o" | head -n 1 | grep -q '^FE and analytic agree .*: OK$' || add_why "the tolerance verdict is not OK"
-    tail -n 1 "$o" | grep -q '^Sturm check: .*: none missed$' || add_why "last line is not the Sturm verdict"
+    tail -n 3 "$o" | grep -A1 '^FE and \(analytic\|exact .*\) agree .*: OK$' |
+      tail -n 1 | grep -q '^Sturm check: .*: none missed$' ||
+      add_why "the tolerance verdict (OK), then the Sturm verdict, are not at the end"
     [ "$(tail -c 1 "$o" | od -An -c | tr -d ' ')" = '\n' ] || add_why "no final newline"
   fi
   for t in "$o".tmp.*; do
@@ -689,6 +782,49 @@ grep -q '^status: ok$' "$WORK/out" || add_why "identify did not report status ok
 if [ -n "$WHY" ]; then fail "control: identify reads simulate's history" "$WHY; stderr: $(said)"
 else pass "control: identify reads simulate's history"; fi
 expect_ok "control: simulate --help" simulate --help
+
+# fit and gap
+expect "fit: --measured missing" 2 "--measured is required" fit "$GOOD" --param t0
+expect "fit: --param missing" 2 "--param is required" fit "$GOOD" --measured 2.42
+expect "fit: unknown --param name" 2 "unknown parameter 'tension'" \
+  fit "$GOOD" --measured 2.42,8.6 --param tension
+expect "fit: bounds lo >= hi" 2 "bounds 100:10, need lo < hi" \
+  fit "$GOOD" --measured 2.42,8.6 --param kt:100:10
+expect "fit: bounds not numbers" 2 "expects NAME or NAME:LO:HI" \
+  fit "$GOOD" --measured 2.42,8.6 --param kt:1
+expect "fit: more --modes than --measured" 2 "more --modes (3) than --measured (2)" \
+  fit "$GOOD" --measured 2.42,8.6 --modes 1,2,3 --param t0
+expect "fit: negative frequency" 2 "--measured expects frequencies > 0 in Hz, got '-8.6'" \
+  fit "$GOOD" --measured 2.42,-8.6 --param t0
+expect "fit: mode number 0" 2 "--modes expects mode numbers 1..512, got '0'" \
+  fit "$GOOD" --measured 2.42 --modes 0 --param t0
+expect "fit: mode given twice" 2 "mode 1 given twice" \
+  fit "$GOOD" --measured 2.42,8.6 --modes 1,1 --param t0
+expect "fit: --param twice" 2 "--param t0 given twice" \
+  fit "$GOOD" --measured 2.42,8.6 --param t0 --param t0
+expect "fit: --sigma zero" 2 "--sigma expects" fit "$GOOD" --measured 2.42 --param t0 --sigma 0
+expect "fit: kt lower bound 0 in log space" 2 "its lower bound 0 must be > 0" \
+  fit "$GOOD" --measured 2.42 --param kt:0:100
+expect "fit: t0 on a link without cables" 2 "t0 needs a link with cables" \
+  fit "$MESHES/steel_nocable.ini" --measured 1.28 --param t0
+OUTF=$WORK/fit-out.txt
+expect "fit: bad deck with -o leaves no file" 2 "flexmodal: $DECKS/empty.ini:1: empty deck" \
+  fit "$DECKS/empty.ini" --measured 2.42 --param kt -o "$OUTF"
+OUTF=$WORK/fit-nid.txt
+run fit "$GOOD" --measured 2.42 --param t0 --param kt --restarts 1 -o "$OUTF"
+why_rc 3
+grep -q "not identifiable: fewer measurements (1) than unknowns (2)" "$WORK/err" ||
+  add_why "no not-identifiable message"
+grep -q "NOT IDENTIFIABLE" "$OUTF" 2>/dev/null || add_why "report does not flag it"
+if [ -n "$WHY" ]; then fail "fit: one measurement, two unknowns: exit 3, flagged" "$WHY; stderr: $(said)"
+else pass "fit: one measurement, two unknowns: exit 3, flagged"; fi
+expect "gap: takes no deck" 2 "takes no deck" gap "$GOOD"
+expect "gap: bad --format" 2 "--format expects text, json or csv" gap --format xml
+expect "gap: missing reference" 2 "$WORK/none.csv: cannot open the reference data" \
+  gap --reference "$WORK/none.csv"
+expect "gap: --plot not png/svg" 2 "--plot expects a .png or .svg file" gap --plot x.pdf
+expect_ok "control: fit --help" fit --help
+expect_ok "control: gap --help" gap --help
 
 echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]

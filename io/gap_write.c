@@ -1,0 +1,242 @@
+/* gap_write.c -- the gap study's inputs (the paper's decks and Sect. 6
+ * measurements), its report and its figure (fm_gapio.h). */
+#include "fm_gapio.h"
+#include "fm_plot.h"
+#include "io_internal.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The "experiment" rows of the reference data (kind,case,mode,value,...). */
+static fm_status read_measured(const char *path, double m[FM_GAP_CASES][2], fm_error *err) {
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return fm_fail(err, FM_EINPUT, "%s: cannot open the reference data", path);
+  char line[512];
+  int lineno = 0;
+  fm_status st = FM_OK;
+  while (!st && fgets(line, sizeof line, f)) {
+    lineno++;
+    line[strcspn(line, "\r\n")] = '\0';
+    char kind[32], cas[64], val[32];
+    int mode;
+    if (line[0] == '#' || !line[0] || !strncmp(line, "kind,", 5))
+      continue;
+    if (sscanf(line, "%31[^,],%63[^,],%d,%31[^,]", kind, cas, &mode, val) != 4) {
+      st = fm_fail(err, FM_EINPUT, "%s:%d: expected kind,case,mode,value,...", path, lineno);
+      break;
+    }
+    if (strcmp(kind, "experiment"))
+      continue;
+    char *end;
+    double x = strtod(val, &end);
+    if (end == val || *end || !(x > 0.0) || !isfinite(x)) {
+      st = fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a frequency > 0", path, lineno, val);
+      break;
+    }
+    for (int k = 0; k < FM_GAP_CASES; k++)
+      if (!strcmp(cas, FM_GAP_CASE[k]) && mode >= 1 && mode <= 2)
+        m[k][mode - 1] = x;
+  }
+  if (!st && ferror(f))
+    st = fm_fail(err, FM_EINPUT, "%s: read error", path);
+  fclose(f);
+  return st;
+}
+
+fm_status fm_gap_inputs(const char *meshes_dir, const char *ref_csv, fm_link links[FM_GAP_CASES],
+                        double measured[FM_GAP_CASES][2], fm_error *err) {
+  fm_deck *d = malloc(sizeof *d);
+  if (!d)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  fm_status st = FM_OK;
+  for (int k = 0; k < FM_GAP_CASES && !st; k++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s.ini", meshes_dir, FM_GAP_CASE[k]);
+    if (!(st = fm_deck_read(path, d, err)))
+      links[k] = d->link;
+    measured[k][0] = measured[k][1] = NAN;
+  }
+  free(d);
+  return st ? st : read_measured(ref_csv, measured, err);
+}
+
+/* ---- report ---------------------------------------------------------- */
+
+static const char *const EFFECT[] = {"paper", "t0", "kt", "ey", "ex", "fit"};
+
+static void num_or_null(cJSON *o, const char *k, double v) {
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, k, v);
+  else
+    cJSON_AddNullToObject(o, k);
+}
+
+static char *gap_json(const fm_gap_result *r) {
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
+  cJSON_AddStringToObject(root, "command", "gap");
+  cJSON_AddNumberToObject(root, "elements", FM_GAP_ELEMENTS);
+  cJSON_AddNumberToObject(root, "fe_exact_tol", FM_GAP_TOL);
+  cJSON_AddNumberToObject(root, "fe_exact_flags", r->nflag);
+  cJSON *cs = cJSON_AddArrayToObject(root, "cases");
+  for (int k = 0; k < FM_GAP_CASES; k++) {
+    const fm_gap_case *c = &r->c[k];
+    cJSON *o = cJSON_CreateObject(), *rows = NULL;
+    cJSON_AddStringToObject(o, "case", c->name);
+    cJSON_AddNumberToObject(o, "ei", c->ei);
+    num_or_null(o, "t0_crit", c->t0_crit);
+    num_or_null(o, "measured_f1", c->measured[0]);
+    num_or_null(o, "measured_f2", c->measured[1]);
+    rows = cJSON_AddArrayToObject(o, "rows");
+    for (int i = 0; i < c->nrows; i++) {
+      const fm_gap_row *w = &c->rows[i];
+      cJSON *x = cJSON_CreateObject();
+      cJSON_AddStringToObject(x, "effect", EFFECT[w->effect]);
+      num_or_null(x, "value", w->value);
+      cJSON_AddStringToObject(x, "label", w->label);
+      for (int j = 0; j < 2; j++) {
+        char key[16];
+        snprintf(key, sizeof key, "fe_f%d", j + 1);
+        cJSON_AddNumberToObject(x, key, w->fe[j]);
+        snprintf(key, sizeof key, "exact_f%d", j + 1);
+        cJSON_AddNumberToObject(x, key, w->ex[j]);
+        snprintf(key, sizeof key, "change_f%d_pct", j + 1);
+        cJSON_AddNumberToObject(x, key, w->change[j]);
+      }
+      cJSON_AddBoolToObject(x, "exact_ok", w->exact_ok);
+      cJSON_AddItemToArray(rows, x);
+    }
+    if (c->fit.npar) {
+      cJSON *fo = cJSON_AddObjectToObject(o, "fit");
+      cJSON_AddBoolToObject(fo, "identifiable", c->fit.identifiable);
+      for (int j = 0; j < c->fit.npar; j++) {
+        cJSON *p = cJSON_AddObjectToObject(fo, fm_fit_param_name(c->fit.par[j]));
+        cJSON_AddNumberToObject(p, "estimate", c->fit.est[j]);
+        num_or_null(p, "se", c->fit.se[j]);
+        num_or_null(p, "se_prior", c->fit.se_prior[j]);
+        cJSON_AddBoolToObject(p, "at_bound", c->fit.at_bound[j] != 0);
+      }
+      cJSON_AddNumberToObject(fo, "sum_r2", c->fit.cost);
+    }
+    cJSON_AddItemToArray(cs, o);
+  }
+  return fm_json_finish(root);
+}
+
+static void gap_text(FILE *f, const fm_gap_result *r) {
+  fprintf(f, "flexmodal %s experimental-gap study: modes 1-2 of the paper's links under each "
+             "effect alone\n",
+          FM_VERSION);
+  fprintf(f, "FE on %d elements beside the exact (dynamic stiffness) values; change against "
+             "the paper's model; measured: Sect. 6\n",
+          FM_GAP_ELEMENTS);
+  for (int k = 0; k < FM_GAP_CASES; k++) {
+    const fm_gap_case *c = &r->c[k];
+    fprintf(f, "\n%s (EI = %.6g N m^2", c->name, c->ei);
+    if (isfinite(c->t0_crit))
+      fprintf(f, ", critical pre-tension Tcr = %.6g N", c->t0_crit);
+    fprintf(f, ")\n%-40s %10s %10s %8s %10s %10s %8s %s\n", "model", "f1 FE", "f1 exact", "df1 %",
+            "f2 FE", "f2 exact", "df2 %", "");
+    for (int i = 0; i < c->nrows; i++) {
+      const fm_gap_row *w = &c->rows[i];
+      fprintf(f, "%-40s %10.5f %10.5f %+8.2f %10.5f %10.5f %+8.2f %s\n", w->label, w->fe[0],
+              w->ex[0], w->change[0], w->fe[1], w->ex[1], w->change[1],
+              w->exact_ok ? "" : "FE/EXACT DISAGREE");
+    }
+    fprintf(f, "%-40s", "measured (Sect. 6)");
+    for (int j = 0; j < 2; j++) {
+      if (isfinite(c->measured[j]))
+        fprintf(f, " %10.3f %10s %+8.2f", c->measured[j], "",
+                100.0 * (c->measured[j] - c->rows[0].fe[j]) / c->rows[0].fe[j]);
+      else
+        fprintf(f, " %10s %10s %8s", "-", "", "");
+    }
+    fprintf(f, "\n");
+    const fm_fit_result *q = &c->fit;
+    if (q->npar) {
+      fprintf(f, "fit to the measured modes:");
+      for (int j = 0; j < q->npar; j++)
+        fprintf(f, " %s = %.4g +- %.2g (a priori, sigma = %g) %s%s", fm_fit_param_name(q->par[j]),
+                q->est[j], q->se_prior[j], q->sigma, fm_fit_param_unit(q->par[j]),
+                q->at_bound[j] ? " AT BOUND" : "");
+      fprintf(f, "; sum r^2 = %.3g%s\n", q->cost, q->identifiable ? "" : "; NOT IDENTIFIABLE");
+    }
+  }
+  if (r->nflag)
+    fprintf(f, "\n%d row(s): FE and exact disagree beyond %.0e\n", r->nflag, FM_GAP_TOL);
+  else
+    fprintf(f, "\nall rows: FE and exact agree to %.0e\n", FM_GAP_TOL);
+}
+
+char *fm_render_gap(const fm_gap_result *r, fm_format fmt) {
+  if (fmt == FM_FMT_JSON)
+    return gap_json(r);
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f)
+    return NULL;
+  if (fmt == FM_FMT_CSV) {
+    fprintf(f, "case,effect,value,label,fe_f1,exact_f1,change_f1_pct,fe_f2,exact_f2,"
+               "change_f2_pct,exact_ok,measured_f1,measured_f2\n");
+    for (int k = 0; k < FM_GAP_CASES; k++)
+      for (int i = 0; i < r->c[k].nrows; i++) {
+        const fm_gap_row *w = &r->c[k].rows[i];
+        fprintf(f, "%s,%s,%.10g,\"%s\",%.10g,%.10g,%.6g,%.10g,%.10g,%.6g,%d,%.6g,%.6g\n",
+                r->c[k].name, EFFECT[w->effect], w->value, w->label, w->fe[0], w->ex[0],
+                w->change[0], w->fe[1], w->ex[1], w->change[1], w->exact_ok,
+                r->c[k].measured[0], r->c[k].measured[1]);
+      }
+  } else {
+    gap_text(f, r);
+  }
+  return fm_memstream_finish(f, &buf);
+}
+
+/* ---- figure ---------------------------------------------------------- */
+
+#define NSER 6 /* T0, kt, ey, ex, measured, fit */
+
+fm_status fm_plot_gap(const fm_gap_result *r, const char *path, fm_error *err) {
+  static const char *const LAB[NSER] = {"T0/Tcr .1 .3 .6 .9", "kt 1000 100 30 10 N m/rad",
+                                        "ey 5 10 20 mm",      "ex 10 20 mm",
+                                        "measured f1",        "fitted (T0, kt)"};
+  static const char *const TITLE[FM_GAP_CASES] = {"steel, no cable", "steel, cables",
+                                                  "copper, no cable", "copper, cables"};
+  static const fm_gap_effect EFF[4] = {FM_GAP_T0, FM_GAP_KT, FM_GAP_EY, FM_GAP_EX};
+  double x[FM_GAP_CASES][NSER][FM_GAP_MAX_ROWS], y[FM_GAP_CASES][NSER][FM_GAP_MAX_ROWS];
+  fm_series s[FM_GAP_CASES][NSER];
+  fm_panel pan[FM_GAP_CASES];
+  for (int k = 0; k < FM_GAP_CASES; k++) {
+    const fm_gap_case *c = &r->c[k];
+    int ns = 0;
+    for (int e = 0; e < 4; e++) {
+      int n = 0;
+      x[k][ns][n] = 0.0, y[k][ns][n++] = c->rows[0].fe[0];
+      for (int i = 0; i < c->nrows; i++)
+        if (c->rows[i].effect == EFF[e]) {
+          x[k][ns][n] = c->rows[i].level;
+          y[k][ns][n++] = c->rows[i].fe[0];
+        }
+      if (n > 1)
+        s[k][ns] = (fm_series){LAB[e], n, x[k][ns], y[k][ns], 0}, ns++;
+    }
+    if (isfinite(c->measured[0])) {
+      x[k][ns][0] = 0.0, x[k][ns][1] = 4.5;
+      y[k][ns][0] = y[k][ns][1] = c->measured[0];
+      s[k][ns] = (fm_series){LAB[4], 2, x[k][ns], y[k][ns], 1}, ns++;
+    }
+    const fm_gap_row *last = &c->rows[c->nrows - 1];
+    if (last->effect == FM_GAP_FIT) {
+      x[k][ns][0] = 4.5, y[k][ns][0] = last->fe[0];
+      s[k][ns] = (fm_series){c->cable ? LAB[5] : "fitted kt", 1, x[k][ns], y[k][ns], 0}, ns++;
+    }
+    pan[k] = (fm_panel){TITLE[k], "effect step (0: the paper's model; fit at 4.5)",
+                        "f#d1#u [Hz]", 0, 0, 0, NULL, ns, s[k]};
+  }
+  return fm_plot(path, pan, FM_GAP_CASES, 2, 1400, 1000, err);
+}
