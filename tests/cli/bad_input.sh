@@ -783,6 +783,18 @@ if [ -n "$WHY" ]; then fail "control: identify reads simulate's history" "$WHY; 
 else pass "control: identify reads simulate's history"; fi
 expect_ok "control: simulate --help" simulate --help
 
+# commands that handle the paper's model only refuse extended decks at the feature's line
+SL=$(grep -n '^\[segment\]' "$MESHES/stepped_link.ini" | sed -n 2p | cut -d: -f1)
+for c in converge sweep shapes simulate; do
+  expect "$c refuses a stepped link" 2 \
+    "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
+    $c "$MESHES/stepped_link.ini" $( [ $c = sweep ] && echo --param Mp )
+done
+HL=$(grep -n '^\[hub\]' "$MESHES/steel_cable_rig.ini" | cut -d: -f1)
+expect "simulate refuses a hub spring" 2 \
+  "flexmodal: $MESHES/steel_cable_rig.ini:$HL: \`flexmodal simulate\` handles the paper's model only, and this deck has a compliant or free [hub]" \
+  simulate "$MESHES/steel_cable_rig.ini"
+
 # fit and gap
 expect "fit: --measured missing" 2 "--measured is required" fit "$GOOD" --param t0
 expect "fit: --param missing" 2 "--param is required" fit "$GOOD" --measured 2.42
@@ -818,6 +830,7 @@ grep -q "not identifiable: fewer measurements (1) than unknowns (2)" "$WORK/err"
 grep -q "NOT IDENTIFIABLE" "$OUTF" 2>/dev/null || add_why "report does not flag it"
 if [ -n "$WHY" ]; then fail "fit: one measurement, two unknowns: exit 3, flagged" "$WHY; stderr: $(said)"
 else pass "fit: one measurement, two unknowns: exit 3, flagged"; fi
+OUTF=
 expect "gap: takes no deck" 2 "takes no deck" gap "$GOOD"
 expect "gap: bad --format" 2 "--format expects text, json or csv" gap --format xml
 expect "gap: missing reference" 2 "$WORK/none.csv: cannot open the reference data" \
