@@ -11,37 +11,38 @@
 #include <string.h>
 
 static void help(void) {
-  puts("usage: flexmodal fit [DECK] --measured F1[,F2...] [--modes I1[,I2...]]\n"
-       "                     --param NAME[:LO:HI] [--param ...] [--sigma REL]\n"
-       "                     [--restarts N] [--search-elements N]\n"
-       "                     [--format text|json|csv] [-o FILE]\n"
-       "\n"
-       "Estimate unknowns of the deck's link from measured natural frequencies (Hz) by\n"
-       "bounded least squares (Levenberg-Marquardt, several starts).  Residuals are\n"
-       "(f_model - f_meas) / (sigma f_meas).  The report gives the estimates, their\n"
-       "standard errors (a posteriori, scaled by the residual, and a priori from sigma),\n"
-       "correlations, the residual per mode, active bounds, and flags a problem that is\n"
-       "not identifiable (fewer measurements than unknowns, or cond(J^T J) > 1e12).\n"
-       "\n"
-       "  --measured F,...  measured frequencies, Hz (> 0)\n"
-       "  --modes I,...     their mode numbers (default 1, 2, ...; as many as --measured)\n"
-       "  --param NAME[:LO:HI]  an unknown and its bounds (default bounds in brackets):\n"
-       "                    t0 cable pre-tension, N [0, 0.999 of the critical one]\n"
-       "                    kt hub stiffness, N m/rad [0.1, 1e5] (log)\n"
-       "                    jm hub inertia, kg m^2 [1e-6, 1e-2] (log)\n"
-       "                    ex, ey payload offset, m [-0.05, 0.05], [0, 0.05]\n"
-       "                    mp payload mass, kg [0, 10 mp]   jp payload inertia, kg m^2 [0, 10 Jp]\n"
-       "                    k cable stiffness, N/m [k/100, 100 k] (log)\n"
-       "                    ei_scale factor on every segment's EI [0.25, 4]\n"
-       "                    The deck's values are the first start (a clamped hub's kt\n"
-       "                    starts at its upper bound).\n"
-       "  --sigma REL       relative measurement error (default 0.01)\n"
-       "  --restarts N      starts besides the deck's values (default 8)\n"
-       "  --search-elements N  mesh of the search (default 24; the final values always\n"
-       "                    use the deck's mesh)\n"
-       "\n"
-       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 not identifiable or a\n"
-       "numerical failure.");
+  puts(
+      "usage: flexmodal fit [DECK] --measured F1[,F2...] [--modes I1[,I2...]]\n"
+      "                     --param NAME[:LO:HI] [--param ...] [--sigma REL]\n"
+      "                     [--restarts N] [--search-elements N]\n"
+      "                     [--format text|json|csv] [-o FILE]\n"
+      "\n"
+      "Estimate unknowns of the deck's link from measured natural frequencies (Hz) by\n"
+      "bounded least squares (Levenberg-Marquardt, several starts).  Residuals are\n"
+      "(f_model - f_meas) / (sigma f_meas).  The report gives the estimates, their\n"
+      "standard errors (a posteriori, scaled by the residual, and a priori from sigma),\n"
+      "correlations, the residual per mode, active bounds, and flags a problem that is\n"
+      "not identifiable (fewer measurements than unknowns, or cond(J^T J) > 1e12).\n"
+      "\n"
+      "  --measured F,...  measured frequencies, Hz (> 0)\n"
+      "  --modes I,...     their mode numbers (default 1, 2, ...; as many as --measured)\n"
+      "  --param NAME[:LO:HI]  an unknown and its bounds (default bounds in brackets):\n"
+      "                    t0 cable pre-tension, N [0, 0.999 of the critical one]\n"
+      "                    kt hub stiffness, N m/rad [0.1, 1e5] (log)\n"
+      "                    jm hub inertia, kg m^2 [1e-6, 1e-2] (log)\n"
+      "                    ex, ey payload offset, m [-0.05, 0.05], [0, 0.05]\n"
+      "                    mp payload mass, kg [0, 10 mp]   jp payload inertia, kg m^2 [0, 10 Jp]\n"
+      "                    k cable stiffness, N/m [k/100, 100 k] (log)\n"
+      "                    ei_scale factor on every segment's EI [0.25, 4]\n"
+      "                    The deck's values are the first start (a clamped hub's kt\n"
+      "                    starts at its upper bound).\n"
+      "  --sigma REL       relative measurement error (default 0.01)\n"
+      "  --restarts N      starts besides the deck's values (default 8)\n"
+      "  --search-elements N  mesh of the search (default 24; the final values always\n"
+      "                    use the deck's mesh)\n"
+      "\n"
+      "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 not identifiable or a\n"
+      "numerical failure.");
 }
 
 /* Comma-separated numbers into v (at most max); 0 with a message on error. */
@@ -113,13 +114,16 @@ static int parse_param(const char *arg, fm_fit_problem *p) {
 
 int fm_cmd_fit(int argc, char **argv) {
   enum { O_MEAS = 256, O_MODES, O_PARAM, O_SIGMA, O_RESTARTS, O_SEARCH };
-  static const struct option opts[] = {
-      {"measured", required_argument, 0, O_MEAS},  {"modes", required_argument, 0, O_MODES},
-      {"param", required_argument, 0, O_PARAM},    {"sigma", required_argument, 0, O_SIGMA},
-      {"restarts", required_argument, 0, O_RESTARTS},
-      {"search-elements", required_argument, 0, O_SEARCH},
-      {"format", required_argument, 0, 'f'},       {"output", required_argument, 0, 'o'},
-      {"help", no_argument, 0, 'h'},               {0, 0, 0, 0}};
+  static const struct option opts[] = {{"measured", required_argument, 0, O_MEAS},
+                                       {"modes", required_argument, 0, O_MODES},
+                                       {"param", required_argument, 0, O_PARAM},
+                                       {"sigma", required_argument, 0, O_SIGMA},
+                                       {"restarts", required_argument, 0, O_RESTARTS},
+                                       {"search-elements", required_argument, 0, O_SEARCH},
+                                       {"format", required_argument, 0, 'f'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
   fm_cli_common co = {0};
   fm_fit_problem p = fm_fit_problem_default();
   double meas[FM_FIT_MAX_MEAS], modes[FM_FIT_MAX_MEAS];
@@ -173,13 +177,13 @@ int fm_cmd_fit(int argc, char **argv) {
     return FM_EINPUT;
   }
   if (!p.npar) {
-    fputs("flexmodal fit: --param is required (t0, kt, jm, ex, ey, mp, jp, k, ei_scale)\n",
-          stderr);
+    fputs("flexmodal fit: --param is required (t0, kt, jm, ex, ey, mp, jp, k, ei_scale)\n", stderr);
     return FM_EINPUT;
   }
   if (nmodes && nmodes != nmeas) {
-    fprintf(stderr, "flexmodal fit: %s --modes (%d) than --measured (%d): give one mode "
-                    "number per measured frequency\n",
+    fprintf(stderr,
+            "flexmodal fit: %s --modes (%d) than --measured (%d): give one mode "
+            "number per measured frequency\n",
             nmodes > nmeas ? "more" : "fewer", nmodes, nmeas);
     return FM_EINPUT;
   }

@@ -31,11 +31,13 @@ static void help(void) {
 
 int fm_cmd_gap(int argc, char **argv) {
   enum { O_MESHES = 256, O_REF };
-  static const struct option opts[] = {
-      {"meshes", required_argument, 0, O_MESHES}, {"reference", required_argument, 0, O_REF},
-      {"format", required_argument, 0, 'f'},      {"plot", required_argument, 0, 'p'},
-      {"output", required_argument, 0, 'o'},      {"help", no_argument, 0, 'h'},
-      {0, 0, 0, 0}};
+  static const struct option opts[] = {{"meshes", required_argument, 0, O_MESHES},
+                                       {"reference", required_argument, 0, O_REF},
+                                       {"format", required_argument, 0, 'f'},
+                                       {"plot", required_argument, 0, 'p'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
   fm_cli_common co = {0};
   const char *meshes = NULL, *ref = NULL;
   int c;
@@ -91,8 +93,7 @@ int fm_cmd_gap(int argc, char **argv) {
   }
   rc = fm_cli_emit(&co, text);
   if (!rc && r->nflag) {
-    fprintf(stderr, "flexmodal gap: %d row(s) where FE and exact disagree beyond 1e-6\n",
-            r->nflag);
+    fprintf(stderr, "flexmodal gap: %d row(s) where FE and exact disagree beyond 1e-6\n", r->nflag);
     rc = FM_ENUM;
   }
   goto done;

@@ -90,8 +90,8 @@ static void fit_csv(FILE *f, const fm_fit_result *r) {
              "exact_hz,residual_sigma\n");
   for (int j = 0; j < r->npar; j++)
     fprintf(f, "param,%s,%s,%.10g,%.6g,%.6g,%.10g,%.10g,%s,,,,,\n", fm_fit_param_name(r->par[j]),
-            fm_fit_param_unit(r->par[j]), r->est[j], r->se[j], r->se_prior[j], r->lo[j],
-            r->hi[j], bound_word(r->at_bound[j]));
+            fm_fit_param_unit(r->par[j]), r->est[j], r->se[j], r->se_prior[j], r->lo[j], r->hi[j],
+            bound_word(r->at_bound[j]));
   for (int i = 0; i < r->nmeas; i++)
     fprintf(f, "mode,,,,,,,,,%d,%.10g,%.10g,%.10g,%.6g\n", r->mode[i], r->meas_hz[i],
             r->model_hz[i], r->exact_hz[i], r->resid[i]);
@@ -100,31 +100,36 @@ static void fit_csv(FILE *f, const fm_fit_result *r) {
 static void fit_text(FILE *f, const fm_fit_result *r, const char *deck) {
   const int n = r->npar;
   fprintf(f, "flexmodal %s fit%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "");
-  fprintf(f, "bounded Levenberg-Marquardt, residuals (f_model - f_meas) / (sigma f_meas), "
-             "sigma = %g\n",
+  fprintf(f,
+          "bounded Levenberg-Marquardt, residuals (f_model - f_meas) / (sigma f_meas), "
+          "sigma = %g\n",
           r->sigma);
-  fprintf(f, "search: %d starts on %ld elements (%d distinct minima); final values on the "
-             "deck's %ld elements%s\n\n",
+  fprintf(f,
+          "search: %d starts on %ld elements (%d distinct minima); final values on the "
+          "deck's %ld elements%s\n\n",
           r->nstarts, r->search_elements, r->nminima, r->final_elements,
           r->converged ? "" : " (NOT converged)");
   if (!r->identifiable)
-    fprintf(f, "NOT IDENTIFIABLE: %s\nthe estimates below are one point of a set that fits "
-               "equally well; no standard errors\n\n",
+    fprintf(f,
+            "NOT IDENTIFIABLE: %s\nthe estimates below are one point of a set that fits "
+            "equally well; no standard errors\n\n",
             r->why);
-  fprintf(f, "%-10s %-8s %14s %12s %12s %12s  %-27s %s\n", "parameter", "unit", "estimate",
-          "se", "se(prior)", "start", "bounds", "");
+  fprintf(f, "%-10s %-8s %14s %12s %12s %12s  %-27s %s\n", "parameter", "unit", "estimate", "se",
+          "se(prior)", "start", "bounds", "");
   for (int j = 0; j < n; j++) {
     char b[64];
     snprintf(b, sizeof b, "[%.4g, %.4g]%s", r->lo[j], r->hi[j],
              fm_fit_param_log(r->par[j]) ? " log" : "");
-    fprintf(f, "%-10s %-8s %14.7g %12.4g %12.4g %12.4g  %-27s %s\n",
-            fm_fit_param_name(r->par[j]), fm_fit_param_unit(r->par[j]), r->est[j], r->se[j],
-            r->se_prior[j], r->start[j], b,
-            r->at_bound[j] < 0 ? "AT LOWER BOUND" : r->at_bound[j] > 0 ? "AT UPPER BOUND" : "");
+    fprintf(f, "%-10s %-8s %14.7g %12.4g %12.4g %12.4g  %-27s %s\n", fm_fit_param_name(r->par[j]),
+            fm_fit_param_unit(r->par[j]), r->est[j], r->se[j], r->se_prior[j], r->start[j], b,
+            r->at_bound[j] < 0   ? "AT LOWER BOUND"
+            : r->at_bound[j] > 0 ? "AT UPPER BOUND"
+                                 : "");
   }
   if (r->identifiable && r->nmeas <= n)
-    fprintf(f, "(se: no residual degrees of freedom with %d measurements and %d unknowns; "
-               "se(prior) is from sigma)\n",
+    fprintf(f,
+            "(se: no residual degrees of freedom with %d measurements and %d unknowns; "
+            "se(prior) is from sigma)\n",
             r->nmeas, n);
   if (n > 1 && r->identifiable) {
     fprintf(f, "\ncorrelation\n%-10s", "");

@@ -128,11 +128,13 @@ static char *gap_json(const fm_gap_result *r) {
 }
 
 static void gap_text(FILE *f, const fm_gap_result *r) {
-  fprintf(f, "flexmodal %s experimental-gap study: modes 1-2 of the paper's links under each "
-             "effect alone\n",
+  fprintf(f,
+          "flexmodal %s experimental-gap study: modes 1-2 of the paper's links under each "
+          "effect alone\n",
           FM_VERSION);
-  fprintf(f, "FE on %d elements beside the exact (dynamic stiffness) values; change against "
-             "the paper's model; measured: Sect. 6\n",
+  fprintf(f,
+          "FE on %d elements beside the exact (dynamic stiffness) values; change against "
+          "the paper's model; measured: Sect. 6\n",
           FM_GAP_ELEMENTS);
   for (int k = 0; k < FM_GAP_CASES; k++) {
     const fm_gap_case *c = &r->c[k];
@@ -188,8 +190,8 @@ char *fm_render_gap(const fm_gap_result *r, fm_format fmt) {
         const fm_gap_row *w = &r->c[k].rows[i];
         fprintf(f, "%s,%s,%.10g,\"%s\",%.10g,%.10g,%.6g,%.10g,%.10g,%.6g,%d,%.6g,%.6g\n",
                 r->c[k].name, EFFECT[w->effect], w->value, w->label, w->fe[0], w->ex[0],
-                w->change[0], w->fe[1], w->ex[1], w->change[1], w->exact_ok,
-                r->c[k].measured[0], r->c[k].measured[1]);
+                w->change[0], w->fe[1], w->ex[1], w->change[1], w->exact_ok, r->c[k].measured[0],
+                r->c[k].measured[1]);
       }
   } else {
     gap_text(f, r);
@@ -199,44 +201,50 @@ char *fm_render_gap(const fm_gap_result *r, fm_format fmt) {
 
 /* ---- figure ---------------------------------------------------------- */
 
-#define NSER 6 /* T0, kt, ey, ex, measured, fit */
+#define NSER 6 /* kt, ey, ex, measured, fit, T0 */
+
+/* f1 of the paper's model (step 0) and of effect e's steps into x, y. */
+static int effect_points(const fm_gap_case *c, fm_gap_effect e, double *x, double *y) {
+  int n = 0;
+  x[n] = 0.0, y[n++] = c->rows[0].fe[0];
+  for (int i = 0; i < c->nrows; i++)
+    if (c->rows[i].effect == e)
+      x[n] = c->rows[i].level, y[n++] = c->rows[i].fe[0];
+  return n;
+}
 
 fm_status fm_plot_gap(const fm_gap_result *r, const char *path, fm_error *err) {
-  static const char *const LAB[NSER] = {"T0/Tcr .1 .3 .6 .9", "kt 1000 100 30 10 N m/rad",
-                                        "ey 5 10 20 mm",      "ex 10 20 mm",
-                                        "measured f1",        "fitted (T0, kt)"};
-  static const char *const TITLE[FM_GAP_CASES] = {"steel, no cable", "steel, cables",
-                                                  "copper, no cable", "copper, cables"};
-  static const fm_gap_effect EFF[4] = {FM_GAP_T0, FM_GAP_KT, FM_GAP_EY, FM_GAP_EX};
+  /* the same colour for each in every panel: T0 (cables only) comes last */
+  static const char *const LAB[NSER] = {"kt 1e3..10", "ey 5-20 mm", "ex 10, 20 mm",
+                                        "measured",   "fit",        "T0 .1-.9 Tcr"};
+  static const fm_gap_effect EFF[3] = {FM_GAP_KT, FM_GAP_EY, FM_GAP_EX};
+  static const char *const TITLE[FM_GAP_CASES] = {
+      "steel, no cable: f#d1#u [Hz]", "steel, cables: f#d1#u [Hz]", "copper, no cable: f#d1#u [Hz]",
+      "copper, cables: f#d1#u [Hz]"};
   double x[FM_GAP_CASES][NSER][FM_GAP_MAX_ROWS], y[FM_GAP_CASES][NSER][FM_GAP_MAX_ROWS];
   fm_series s[FM_GAP_CASES][NSER];
   fm_panel pan[FM_GAP_CASES];
   for (int k = 0; k < FM_GAP_CASES; k++) {
     const fm_gap_case *c = &r->c[k];
     int ns = 0;
-    for (int e = 0; e < 4; e++) {
-      int n = 0;
-      x[k][ns][n] = 0.0, y[k][ns][n++] = c->rows[0].fe[0];
-      for (int i = 0; i < c->nrows; i++)
-        if (c->rows[i].effect == EFF[e]) {
-          x[k][ns][n] = c->rows[i].level;
-          y[k][ns][n++] = c->rows[i].fe[0];
-        }
-      if (n > 1)
-        s[k][ns] = (fm_series){LAB[e], n, x[k][ns], y[k][ns], 0}, ns++;
-    }
-    if (isfinite(c->measured[0])) {
-      x[k][ns][0] = 0.0, x[k][ns][1] = 4.5;
-      y[k][ns][0] = y[k][ns][1] = c->measured[0];
-      s[k][ns] = (fm_series){LAB[4], 2, x[k][ns], y[k][ns], 1}, ns++;
-    }
+    for (int e = 0; e < 3; e++, ns++)
+      s[k][ns] =
+          (fm_series){LAB[ns], effect_points(c, EFF[e], x[k][ns], y[k][ns]), x[k][ns], y[k][ns], 0};
+    x[k][ns][0] = -0.3, x[k][ns][1] = 5.3;
+    y[k][ns][0] = y[k][ns][1] = c->measured[0];
+    s[k][ns] = (fm_series){LAB[ns], isfinite(c->measured[0]) ? 2 : 0, x[k][ns], y[k][ns], 1};
+    ns++;
     const fm_gap_row *last = &c->rows[c->nrows - 1];
-    if (last->effect == FM_GAP_FIT) {
-      x[k][ns][0] = 4.5, y[k][ns][0] = last->fe[0];
-      s[k][ns] = (fm_series){c->cable ? LAB[5] : "fitted kt", 1, x[k][ns], y[k][ns], 0}, ns++;
+    x[k][ns][0] = 5.0, y[k][ns][0] = last->fe[0];
+    s[k][ns] = (fm_series){LAB[ns], last->effect == FM_GAP_FIT, x[k][ns], y[k][ns], 0};
+    ns++;
+    if (c->cable) {
+      s[k][ns] = (fm_series){LAB[ns], effect_points(c, FM_GAP_T0, x[k][ns], y[k][ns]), x[k][ns],
+                             y[k][ns], 0};
+      ns++;
     }
-    pan[k] = (fm_panel){TITLE[k], "effect step (0: the paper's model; fit at 4.5)",
-                        "f#d1#u [Hz]", 0, 0, 0, NULL, ns, s[k]};
+    pan[k] = (fm_panel){
+        TITLE[k], "effect step (0: the paper's model; the fit at 5)", "", 0, 0, 0, NULL, ns, s[k]};
   }
   return fm_plot(path, pan, FM_GAP_CASES, 2, 1400, 1000, err);
 }

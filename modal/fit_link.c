@@ -16,10 +16,10 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *const NAME[FM_FIT_NPARAM] = {"t0", "kt", "jm", "ex", "ey",
+static const char *const NAME[FM_FIT_NPARAM] = {"t0", "kt", "jm", "ex",      "ey",
                                                 "mp", "jp", "k",  "ei_scale"};
-static const char *const UNIT[FM_FIT_NPARAM] = {"N",     "N m/rad", "kg m^2", "m", "m",
-                                                "kg",    "kg m^2",  "N/m",    "-"};
+static const char *const UNIT[FM_FIT_NPARAM] = {"N",  "N m/rad", "kg m^2", "m", "m",
+                                                "kg", "kg m^2",  "N/m",    "-"};
 
 const char *fm_fit_param_name(fm_fit_param p) {
   return (unsigned)p < FM_FIT_NPARAM ? NAME[p] : "?";
@@ -35,8 +35,8 @@ fm_status fm_fit_param_parse(const char *name, fm_fit_param *p, fm_error *err) {
       *p = (fm_fit_param)i;
       return FM_OK;
     }
-  return fm_fail(err, FM_EINPUT,
-                 "unknown parameter '%s' (t0, kt, jm, ex, ey, mp, jp, k, ei_scale)", name);
+  return fm_fail(err, FM_EINPUT, "unknown parameter '%s' (t0, kt, jm, ex, ey, mp, jp, k, ei_scale)",
+                 name);
 }
 
 int fm_fit_param_log(fm_fit_param p) {
@@ -46,28 +46,53 @@ int fm_fit_param_log(fm_fit_param p) {
 /* ei_scale is relative to the link it is applied to: the start is 1. */
 double fm_fit_param_get(const fm_link *l, fm_fit_param p) {
   switch (p) {
-  case FM_FIT_T0: return l->t0;
-  case FM_FIT_KT: return l->kt;
-  case FM_FIT_JM: return l->jm;
-  case FM_FIT_EX: return l->ex;
-  case FM_FIT_EY: return l->ey;
-  case FM_FIT_MP: return l->mp;
-  case FM_FIT_JP: return l->jp;
-  case FM_FIT_K: return l->k;
-  default: return 1.0;
+  case FM_FIT_T0:
+    return l->t0;
+  case FM_FIT_KT:
+    return l->kt;
+  case FM_FIT_JM:
+    return l->jm;
+  case FM_FIT_EX:
+    return l->ex;
+  case FM_FIT_EY:
+    return l->ey;
+  case FM_FIT_MP:
+    return l->mp;
+  case FM_FIT_JP:
+    return l->jp;
+  case FM_FIT_K:
+    return l->k;
+  default:
+    return 1.0;
   }
 }
 
 void fm_fit_param_set(fm_link *l, fm_fit_param p, double v) {
   switch (p) {
-  case FM_FIT_T0: l->t0 = v; break;
-  case FM_FIT_KT: l->kt = v; break;
-  case FM_FIT_JM: l->jm = v; break;
-  case FM_FIT_EX: l->ex = v; break;
-  case FM_FIT_EY: l->ey = v; break;
-  case FM_FIT_MP: l->mp = v; break;
-  case FM_FIT_JP: l->jp = v; break;
-  case FM_FIT_K: l->k = v; break;
+  case FM_FIT_T0:
+    l->t0 = v;
+    break;
+  case FM_FIT_KT:
+    l->kt = v;
+    break;
+  case FM_FIT_JM:
+    l->jm = v;
+    break;
+  case FM_FIT_EX:
+    l->ex = v;
+    break;
+  case FM_FIT_EY:
+    l->ey = v;
+    break;
+  case FM_FIT_MP:
+    l->mp = v;
+    break;
+  case FM_FIT_JP:
+    l->jp = v;
+    break;
+  case FM_FIT_K:
+    l->k = v;
+    break;
   default:
     for (int i = 0; i < l->nseg; i++)
       l->seg[i].ei *= v;
@@ -87,12 +112,12 @@ fm_fit_problem fm_fit_problem_default(void) {
 /* ---- the problem in scaled coordinates ---------------------------------- */
 
 typedef struct {
-  const fm_link *base;   /* the starting link (ei_scale multiplies its EI) */
-  fm_link coarse;        /* base on the search mesh */
+  const fm_link *base; /* the starting link (ei_scale multiplies its EI) */
+  fm_link coarse;      /* base on the search mesh */
   const fm_fit_problem *p;
   fm_fit_result *r;
-  int pmax;              /* highest mode measured */
-  int full;              /* 1: evaluate on the link's mesh */
+  int pmax; /* highest mode measured */
+  int full; /* 1: evaluate on the link's mesh */
 } ctx;
 
 static void warn(fm_fit_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -199,8 +224,7 @@ static fm_status lm(ctx *c, double *z, int maxit, double *cost, int *iters, int 
                     fm_error *err) {
   const int m = c->p->nmeas, n = c->r->npar;
   double r0[FM_FIT_MAX_MEAS], rt[FM_FIT_MAX_MEAS], jac[FM_FIT_MAX_MEAS * FM_FIT_NPARAM];
-  double zt[FM_FIT_NPARAM], g[FM_FIT_NPARAM], a[FM_FIT_NPARAM * FM_FIT_NPARAM],
-      dz[FM_FIT_NPARAM];
+  double zt[FM_FIT_NPARAM], g[FM_FIT_NPARAM], a[FM_FIT_NPARAM * FM_FIT_NPARAM], dz[FM_FIT_NPARAM];
   int fr[FM_FIT_NPARAM];
   double lambda = 1e-3, ct;
   fm_status st;
@@ -299,20 +323,34 @@ static fm_status default_bounds(const fm_link *l, fm_fit_param p, double *lo, do
     *lo = 0.0, *hi = 0.999 * tc;
     return FM_OK;
   }
-  case FM_FIT_KT: *lo = 0.1, *hi = 1e5; break;
-  case FM_FIT_JM: *lo = 1e-6, *hi = 1e-2; break;
-  case FM_FIT_EX: *lo = -0.05, *hi = 0.05; break;
-  case FM_FIT_EY: *lo = 0.0, *hi = 0.05; break;
-  case FM_FIT_MP: *lo = 0.0, *hi = fmax(10.0 * l->mp, 0.1); break;
-  case FM_FIT_JP: *lo = 0.0, *hi = fmax(10.0 * l->jp, 0.01); break;
-  case FM_FIT_K: *lo = l->k > 0 ? l->k / 100.0 : 1.0, *hi = l->k > 0 ? 100.0 * l->k : 1e6; break;
-  default: *lo = 0.25, *hi = 4.0;
+  case FM_FIT_KT:
+    *lo = 0.1, *hi = 1e5;
+    break;
+  case FM_FIT_JM:
+    *lo = 1e-6, *hi = 1e-2;
+    break;
+  case FM_FIT_EX:
+    *lo = -0.05, *hi = 0.05;
+    break;
+  case FM_FIT_EY:
+    *lo = 0.0, *hi = 0.05;
+    break;
+  case FM_FIT_MP:
+    *lo = 0.0, *hi = fmax(10.0 * l->mp, 0.1);
+    break;
+  case FM_FIT_JP:
+    *lo = 0.0, *hi = fmax(10.0 * l->jp, 0.01);
+    break;
+  case FM_FIT_K:
+    *lo = l->k > 0 ? l->k / 100.0 : 1.0, *hi = l->k > 0 ? 100.0 * l->k : 1e6;
+    break;
+  default:
+    *lo = 0.25, *hi = 4.0;
   }
   return FM_OK;
 }
 
-static fm_status setup(const fm_link *l, const fm_fit_problem *p, fm_fit_result *r,
-                       fm_error *err) {
+static fm_status setup(const fm_link *l, const fm_fit_problem *p, fm_fit_result *r, fm_error *err) {
   if (p->nmeas < 1 || p->nmeas > FM_FIT_MAX_MEAS)
     return fm_fail(err, FM_EINPUT, "%d measured frequencies: give 1 to %d", p->nmeas,
                    FM_FIT_MAX_MEAS);
@@ -358,8 +396,7 @@ static fm_status setup(const fm_link *l, const fm_fit_problem *p, fm_fit_result 
     if (fm_fit_param_log(q) && !(lo > 0.0))
       return fm_fail(err, FM_EINPUT, "%s is fitted in log space: its lower bound %g must be > 0",
                      NAME[q], lo);
-    if ((q == FM_FIT_T0 || q == FM_FIT_MP || q == FM_FIT_JP || q == FM_FIT_EI_SCALE) &&
-        lo < 0.0)
+    if ((q == FM_FIT_T0 || q == FM_FIT_MP || q == FM_FIT_JP || q == FM_FIT_EI_SCALE) && lo < 0.0)
       return fm_fail(err, FM_EINPUT, "%s: lower bound %g must be >= 0", NAME[q], lo);
     if (q == FM_FIT_EI_SCALE && !(lo > 0.0))
       return fm_fail(err, FM_EINPUT, "ei_scale: lower bound must be > 0");
@@ -536,8 +573,7 @@ static void add_minimum(fm_fit_result *r, const double *z, double cost) {
     }
   }
   int k = r->nminima < FM_FIT_MAX_MINIMA ? r->nminima++ : FM_FIT_MAX_MINIMA - 1;
-  if (k == FM_FIT_MAX_MINIMA - 1 && r->nminima == FM_FIT_MAX_MINIMA &&
-      !(cost < r->minima[k].cost))
+  if (k == FM_FIT_MAX_MINIMA - 1 && r->nminima == FM_FIT_MAX_MINIMA && !(cost < r->minima[k].cost))
     return;
   memcpy(r->minima[k].v, z, (size_t)r->npar * sizeof *z);
   r->minima[k].cost = cost;
@@ -583,8 +619,9 @@ fm_status fm_fit_link(const fm_link *l, const fm_fit_problem *p, fm_fit_result *
     add_minimum(r, z, cost);
   }
   if (r->nminima == 0)
-    return fm_fail(err, FM_ENUM, "no starting point of the fit could be evaluated (the link "
-                                 "buckles or leaves the model's range everywhere tried)");
+    return fm_fail(err, FM_ENUM,
+                   "no starting point of the fit could be evaluated (the link "
+                   "buckles or leaves the model's range everywhere tried)");
   /* the polish on the link's mesh */
   memcpy(z, r->minima[0].v, (size_t)n * sizeof *z);
   c.full = 1;
@@ -598,8 +635,8 @@ fm_status fm_fit_link(const fm_link *l, const fm_fit_problem *p, fm_fit_result *
     r->est[j] = z_to_v(r, j, z[j]);
     r->at_bound[j] = z[j] <= 1e-9 ? -1 : z[j] >= 1.0 - 1e-9 ? 1 : 0;
     if (r->at_bound[j])
-      warn(r, "%s is at its %s bound %g %s: its standard error is not meaningful",
-           NAME[r->par[j]], r->at_bound[j] < 0 ? "lower" : "upper", r->est[j], UNIT[r->par[j]]);
+      warn(r, "%s is at its %s bound %g %s: its standard error is not meaningful", NAME[r->par[j]],
+           r->at_bound[j] < 0 ? "lower" : "upper", r->est[j], UNIT[r->par[j]]);
   }
   r->fitted = link_at(&c, z, 1);
   for (int i = 0; i < r->nmeas; i++) {
@@ -607,11 +644,11 @@ fm_status fm_fit_link(const fm_link *l, const fm_fit_problem *p, fm_fit_result *
     r->model_hz[i] = r->meas_hz[i] * (1.0 + r->sigma * res[i]);
   }
   if (!r->converged)
-    warn(r, "the polish stopped after %d iterations without meeting its tolerance",
-         r->iterations);
+    warn(r, "the polish stopped after %d iterations without meeting its tolerance", r->iterations);
   if (r->nminima > 1 && r->minima[1].cost < 1.0 + 4.0 * r->minima[0].cost)
-    warn(r, "the search found %d local minima; the second best fits nearly as well "
-            "(sum r^2 %.3g against %.3g): the estimate may not be unique",
+    warn(r,
+         "the search found %d local minima; the second best fits nearly as well "
+         "(sum r^2 %.3g against %.3g): the estimate may not be unique",
          r->nminima, r->minima[1].cost, r->minima[0].cost);
   for (int k = 0; k < r->nminima; k++)
     for (int j = 0; j < n; j++)

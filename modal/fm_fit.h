@@ -71,51 +71,51 @@ typedef struct {
   double meas_hz[FM_FIT_MAX_MEAS]; /* measured natural frequencies, Hz, > 0 */
   int mode[FM_FIT_MAX_MEAS];       /* their mode numbers, 1-based */
   int npar;
-  fm_fit_param par[FM_FIT_NPARAM]; /* the unknowns, each at most once */
+  fm_fit_param par[FM_FIT_NPARAM];             /* the unknowns, each at most once */
   double lo[FM_FIT_NPARAM], hi[FM_FIT_NPARAM]; /* bounds (physical units); NAN: default */
-  double sigma;          /* relative measurement error, > 0 (0: 0.01) */
-  long search_elements;  /* total elements of the coarse search mesh (0: 24; never more
-                            than the link's own) */
-  int restarts;          /* starting points of the search besides the link's own (-1: 8) */
+  double sigma;                                /* relative measurement error, > 0 (0: 0.01) */
+  long search_elements; /* total elements of the coarse search mesh (0: 24; never more
+                           than the link's own) */
+  int restarts;         /* starting points of the search besides the link's own (-1: 8) */
 } fm_fit_problem;
 
 /* A problem with no measurements and no unknowns yet, defaults elsewhere. */
 fm_fit_problem fm_fit_problem_default(void);
 
 typedef struct {
-  double v[FM_FIT_NPARAM];  /* the local minimum (physical units) */
-  double cost;              /* sum r^2 there (coarse mesh) */
+  double v[FM_FIT_NPARAM]; /* the local minimum (physical units) */
+  double cost;             /* sum r^2 there (coarse mesh) */
 } fm_fit_minimum;
 
 typedef struct {
   int nmeas, npar;
   fm_fit_param par[FM_FIT_NPARAM];
   double lo[FM_FIT_NPARAM], hi[FM_FIT_NPARAM]; /* the bounds used */
-  double start[FM_FIT_NPARAM];    /* the link's values (projected into the bounds) */
-  double est[FM_FIT_NPARAM];      /* estimates */
+  double start[FM_FIT_NPARAM];                 /* the link's values (projected into the bounds) */
+  double est[FM_FIT_NPARAM];                   /* estimates */
   double se[FM_FIT_NPARAM];       /* a-posteriori standard errors (NAN when m <= n or not
                                      identifiable) */
   double se_prior[FM_FIT_NPARAM]; /* a-priori standard errors from sigma (NAN: not
                                      identifiable) */
   double corr[FM_FIT_NPARAM * FM_FIT_NPARAM]; /* correlations (NAN: not identifiable) */
-  int at_bound[FM_FIT_NPARAM];    /* -1 at lo, +1 at hi, 0 inside */
+  int at_bound[FM_FIT_NPARAM];                /* -1 at lo, +1 at hi, 0 inside */
   int mode[FM_FIT_MAX_MEAS];
   double meas_hz[FM_FIT_MAX_MEAS];
   double model_hz[FM_FIT_MAX_MEAS]; /* FE at the estimates (link's mesh) */
   double exact_hz[FM_FIT_MAX_MEAS]; /* exact (fm_exact_modes) at the estimates */
   double resid[FM_FIT_MAX_MEAS];    /* r_i (units of sigma) */
   double sigma;
-  double cost;           /* sum r^2 */
-  double start_cost;     /* sum r^2 at the link's own values */
-  double cond;           /* condition number of J^T J, columns scaled (INFINITY: rank 0) */
+  double cost;       /* sum r^2 */
+  double start_cost; /* sum r^2 at the link's own values */
+  double cond;       /* condition number of J^T J, columns scaled (INFINITY: rank 0) */
   int identifiable;
-  char why[256];         /* why not identifiable ("" when it is) */
-  int converged;         /* the final polish met its tolerance */
-  int iterations;        /* LM iterations of the polish */
-  long evaluations;      /* frequency evaluations in all */
+  char why[256];    /* why not identifiable ("" when it is) */
+  int converged;    /* the final polish met its tolerance */
+  int iterations;   /* LM iterations of the polish */
+  long evaluations; /* frequency evaluations in all */
   long search_elements, final_elements;
-  int nstarts;           /* search starts run (restarts + 1) */
-  int nminima;           /* distinct local minima found by the search */
+  int nstarts;                              /* search starts run (restarts + 1) */
+  int nminima;                              /* distinct local minima found by the search */
   fm_fit_minimum minima[FM_FIT_MAX_MINIMA]; /* best first */
   double t0_crit;        /* critical pre-tension at the estimates, N (NAN: no cables) */
   double max_exact_diff; /* max |FE - exact| / exact over the measured modes */
@@ -130,7 +130,6 @@ typedef struct {
  * model); FM_ENUM when no start could be evaluated; FM_ESYS out of memory.
  * A non-identifiable problem is not a failure: it returns FM_OK with
  * out->identifiable = 0. */
-fm_status fm_fit_link(const fm_link *l, const fm_fit_problem *p, fm_fit_result *out,
-                      fm_error *err);
+fm_status fm_fit_link(const fm_link *l, const fm_fit_problem *p, fm_fit_result *out, fm_error *err);
 
 #endif

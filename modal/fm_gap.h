@@ -39,14 +39,14 @@ typedef struct {
 } fm_gap_row;
 
 typedef struct {
-  char name[32];       /* "steel_cable", ... (the names of paper_reference.csv) */
+  char name[32]; /* "steel_cable", ... (the names of paper_reference.csv) */
   int cable;
-  double ei;           /* N m^2 */
-  double measured[2];  /* Sect. 6, Hz (NAN: not measured) */
-  double t0_crit;      /* critical pre-tension of the paper's link, N (NAN: no cables) */
+  double ei;          /* N m^2 */
+  double measured[2]; /* Sect. 6, Hz (NAN: not measured) */
+  double t0_crit;     /* critical pre-tension of the paper's link, N (NAN: no cables) */
   int nrows;
   fm_gap_row rows[FM_GAP_MAX_ROWS];
-  fm_fit_result fit;   /* the fit behind the last row */
+  fm_fit_result fit; /* the fit behind the last row */
 } fm_gap_case;
 
 typedef struct {

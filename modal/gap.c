@@ -73,8 +73,7 @@ static fm_status fit_row(fm_gap_case *c, const fm_link *paper, fm_error *err) {
     return st;
   char lab[96];
   if (c->cable)
-    snprintf(lab, sizeof lab, "fit: T0 = %.4g N, kt = %.4g N m/rad", c->fit.est[0],
-             c->fit.est[1]);
+    snprintf(lab, sizeof lab, "fit: T0 = %.4g N, kt = %.4g N m/rad", c->fit.est[0], c->fit.est[1]);
   else
     snprintf(lab, sizeof lab, "fit: kt = %.4g N m/rad%s", c->fit.est[0],
              c->fit.at_bound[0] ? " (at its bound)" : "");
@@ -87,9 +86,10 @@ static fm_status run_case(fm_gap_case *c, const fm_link *base, fm_error *err) {
   for (int i = 0; i < paper.nseg; i++)
     have += paper.seg[i].elements;
   for (int i = 0; i < paper.nseg; i++) /* FM_GAP_ELEMENTS in all, by length share */
-    paper.seg[i].elements = have == FM_GAP_ELEMENTS ? paper.seg[i].elements
-                            : (long)fmax(1.0, round(FM_GAP_ELEMENTS * paper.seg[i].length /
-                                                    fm_link_length(&paper)));
+    paper.seg[i].elements = have == FM_GAP_ELEMENTS
+                                ? paper.seg[i].elements
+                                : (long)fmax(1.0, round(FM_GAP_ELEMENTS * paper.seg[i].length /
+                                                        fm_link_length(&paper)));
   c->ei = paper.seg[0].ei;
   c->t0_crit = NAN;
   fm_status st;
@@ -142,8 +142,7 @@ fm_status fm_gap_study(const fm_link base[FM_GAP_CASES], const double measured[F
     snprintf(c->name, sizeof c->name, "%s", FM_GAP_CASE[k]);
     c->cable = strstr(c->name, "_cable") != NULL;
     if (base[k].has_cable != c->cable) {
-      st = fm_fail(err, FM_EINPUT, "the %s link %s cables", c->name,
-                   c->cable ? "has no" : "has");
+      st = fm_fail(err, FM_EINPUT, "the %s link %s cables", c->name, c->cable ? "has no" : "has");
       break;
     }
     c->measured[0] = measured[k][0];

@@ -90,37 +90,63 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
 
 /* ---- eigen solvers ---------------------------------------------------- */
 
+/* A scale of the lowest eigenvalues: EI / (m L^3) with the weakest EI and all
+ * the mass (rad^2/s^2). */
+static double lambda_scale(const fm_linkfe *fe) {
+  double len = fe->x[fe->nnodes - 1], mass = 0.0;
+  for (long q = 0; q < fe->nz; q++)
+    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
+  double s = fe->ei_min / (mass * len * len * len);
+  return isfinite(s) && s > 0.0 ? s : 1.0;
+}
+
+/* The lowest p modes as the largest of the inverted pencil
+ *   M x = mu (K + sigma M) x,  lambda = 1/mu - sigma,
+ * sigma = 1e-3 of the scale (it makes a free hub's K + sigma M definite).
+ * Asking dsygvx for the dominant mu rather than the smallest lambda keeps the
+ * lowest modes clear of K's conditioning: (K, M) directly gave errors growing
+ * like eps ||K|| / lambda_1 (2e-4 on 400 elements), this pencil 2e-9. */
 static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                              fm_error *err) {
   const int n = fe->n;
   size_t nn = (size_t)n * (size_t)n;
-  double *k = calloc(nn, sizeof(double)), *m = calloc(nn, sizeof(double));
+  double sigma = 1e-3 * lambda_scale(fe);
+  double *a = calloc(nn, sizeof(double)), *b = calloc(nn, sizeof(double));
   double *w = malloc((size_t)n * sizeof(double)), *z = malloc((size_t)n * (size_t)p * sizeof(double));
   lapack_int *ifail = malloc((size_t)n * sizeof(lapack_int)), found = 0;
   fm_status st = FM_OK;
-  if (!k || !m || !w || !z || !ifail) {
+  if (!a || !b || !w || !z || !ifail) {
     st = fm_fail(err, FM_ESYS, "out of memory for the dense solver (%d DOFs)", n);
     goto done;
   }
   for (long q = 0; q < fe->nz; q++) { /* upper triangle, column-major */
     size_t o = (size_t)fe->ri[q] + (size_t)fe->ci[q] * (size_t)n;
-    k[o] += fe->kv[q];
-    m[o] += fe->mv[q];
+    a[o] += fe->mv[q];
+    b[o] += fe->kv[q] + sigma * fe->mv[q];
   }
-  lapack_int info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', 'I', 'U', n, k, n, m, n, 0.0, 0.0, 1,
-                                   p, 2.0 * LAPACKE_dlamch('S'), &found, w, z, n, ifail);
+  lapack_int info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', 'I', 'U', n, a, n, b, n, 0.0, 0.0,
+                                   n - p + 1, n, 2.0 * LAPACKE_dlamch('S'), &found, w, z, n, ifail);
   if (info != 0 || found != p) {
     st = fm_fail(err, FM_ENUM, "dense eigensolver dsygvx failed (info %d, %d of %d modes)%s",
                  (int)info, (int)found, p,
-                 info > n ? ": the mass matrix is not positive definite" : "");
+                 info > n ? ": K + sigma M is not positive definite (the link is buckled)" : "");
     goto done;
   }
-  memcpy(lambda, w, (size_t)p * sizeof(double));
-  if (x)
-    memcpy(x, z, (size_t)n * (size_t)p * sizeof(double));
+  for (int j = 0; j < p; j++) { /* mu descending = lambda ascending */
+    int src = p - 1 - j;
+    lambda[j] = 1.0 / w[src] - sigma;
+    if (x) {
+      const double *zs = z + (size_t)src * (size_t)n;
+      double *xj = x + (size_t)j * (size_t)n;
+      memcpy(xj, zs, (size_t)n * sizeof(double));
+      double m = fm_linkfe_mass_energy(fe, xj);
+      for (int i = 0; i < n; i++)
+        xj[i] /= sqrt(m);
+    }
+  }
 done:
-  free(k);
-  free(m);
+  free(a);
+  free(b);
   free(w);
   free(z);
   free(ifail);
@@ -138,13 +164,8 @@ static fm_status sparse_modes(const fm_linkfe *fe, int p, double *lambda, double
   cholmod_common c;
   start(&c, 0);
   fm_status st = FM_OK;
-  /* a shift below the spectrum (all eigenvalues are >= 0), small against
-   * the first: 1 % of EI / (m L^3) with the link's weakest EI and all its mass */
-  double len = fe->x[fe->nnodes - 1], mass = 0.0;
-  for (long q = 0; q < fe->nz; q++)
-    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
-  double scale = fe->ei_min / (mass * len * len * len);
-  double sigma = -1e-2 * (isfinite(scale) && scale > 0.0 ? scale : 1.0);
+  /* a shift below the spectrum (all eigenvalues are >= 0), small against the first */
+  double sigma = -1e-2 * lambda_scale(fe);
   cholmod_sparse *a = shifted(fe, sigma, -1, 0.0, &c), *mm = NULL;
   cholmod_factor *l = a ? cholmod_analyze(a, &c) : NULL;
   const size_t un = (size_t)n, uncv = (size_t)ncv;
@@ -261,12 +282,22 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                           const char **method, fm_error *err) {
   if (p < 1 || p > fe->n)
     return fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", p, fe->n);
-  if (fe->n <= FM_LINK_DENSE_MAX || p >= fe->n - 1) {
-    if (method)
-      *method = "dense-dsygvx";
-    return dense_modes(fe, p, lambda, x, err);
-  }
+  int dense = fe->n <= FM_LINK_DENSE_MAX || p >= fe->n - 1;
   if (method)
-    *method = "sparse-arpack-cholmod";
-  return sparse_modes(fe, p, lambda, x, err);
+    *method = dense ? "dense-dsygvx" : "sparse-arpack-cholmod";
+  double *v = x ? x : malloc((size_t)fe->n * (size_t)p * sizeof(double));
+  if (!v)
+    return fm_fail(err, FM_ESYS, "out of memory for %d modes", p);
+  fm_status st = dense ? dense_modes(fe, p, lambda, v, err) : sparse_modes(fe, p, lambda, v, err);
+  /* Rayleigh quotients in energy form: what is left of the solver's error is
+   * the square of its vectors' */
+  for (int j = 0; !st && j < p; j++) {
+    const double *xj = v + (size_t)j * (size_t)fe->n;
+    double xm = fm_linkfe_mass_energy(fe, xj);
+    if (xm > 0.0)
+      lambda[j] = fm_linkfe_energy(fe, xj) / xm;
+  }
+  if (!x)
+    free(v);
+  return st;
 }

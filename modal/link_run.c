@@ -206,15 +206,7 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
   }
   if ((st = fm_linkfe_modes(fe, p, lam, x, &r->method, err)))
     goto fail;
-  /* Rayleigh quotients in energy form: the solver's eigenvalue carries
-   * eps ||K|| of absolute error (1e-7 relative on 300 elements), the
-   * quotient only the square of its vector's error */
-  for (int j = 0; j < p; j++) {
-    const double *xj = x + (size_t)j * un;
-    double xm = fm_linkfe_mass_energy(fe, xj);
-    if (xm > 0.0)
-      lam[j] = fm_linkfe_energy(fe, xj) / xm;
-  }
+
   /* residuals and rigid modes */
   double nk = sym_norm1(fe, fe->kv), nm = sym_norm1(fe, fe->mv), top = fabs(lam[p - 1]);
   r->nrigid_fe = 0;

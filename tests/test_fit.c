@@ -53,8 +53,8 @@ START_TEST(recovers_t0_kt) {
                 "correlation matrix symmetric with unit diagonal");
   ck_assert_msg(r.max_exact_diff < 1e-6, "FE vs exact at the estimates %.2e > 1e-6",
                 r.max_exact_diff);
-  ck_assert_msg(r.final_elements == 100 && r.search_elements < 100,
-                "meshes: search %ld, final %ld", r.search_elements, r.final_elements);
+  ck_assert_msg(r.final_elements == 100 && r.search_elements < 100, "meshes: search %ld, final %ld",
+                r.search_elements, r.final_elements);
 }
 END_TEST
 
@@ -108,8 +108,7 @@ START_TEST(bounds_respected) {
   fm_error err = {0};
   ck_assert_msg(fm_fit_link(&t, &p, &r, &err) == FM_OK, "%s", err.msg);
   ck_assert_msg(r.est[0] >= 0.0 && r.est[0] <= 0.2, "t0 = %g outside [0, 0.2]", r.est[0]);
-  ck_assert_msg(r.est[1] >= 100.0 && r.est[1] <= 1000.0, "kt = %g outside [100, 1000]",
-                r.est[1]);
+  ck_assert_msg(r.est[1] >= 100.0 && r.est[1] <= 1000.0, "kt = %g outside [100, 1000]", r.est[1]);
   ck_assert_msg(r.at_bound[0] != 0 || r.at_bound[1] != 0, "no bound active (t0 %g, kt %g)",
                 r.est[0], r.est[1]);
   for (int k = 0; k < r.nminima; k++)
