@@ -12,8 +12,10 @@
  *
  * Pre-tension: the cables' compression can buckle the link.  The critical
  * pre-tension is the smallest T0 at which the static stiffness K(T0) stops
- * being positive definite (bisection on its inertia; a free hub's rigid
- * rotation is pinned by a tiny spring for this check only).
+ * being positive definite (bisection on the inertia of K - s M at a tiny
+ * negative s, so a free hub's rigid rotation counts as stable), on a mesh of
+ * at most 200 elements per segment (converged; finer meshes make the
+ * inertia of a nearly singular K unreliable in double precision).
  */
 #ifndef FM_LINKMODES_H
 #define FM_LINKMODES_H
@@ -23,6 +25,11 @@
 #include "fm_linkfe.h"
 
 #define FM_LINK_DENSE_MAX 1200
+/* Largest mesh fm_run_link accepts, and the one beyond which it warns that
+ * round-off (K's conditioning, ~N^4) exceeds the discretization error.  The
+ * paper's model has its own solver without this limit (fm_run.h). */
+#define FM_LINK_MAX_ELEMENTS 20000
+#define FM_LINK_ROUNDOFF_ELEMENTS 4000
 #define FM_LINK_MAX_WARN 8
 
 typedef struct {

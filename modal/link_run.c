@@ -40,6 +40,12 @@ static void warn(fm_link_result *r, const char *fmt, ...) {
 static fm_status stable_at(const fm_link *l, double t0, int *stable, fm_error *err) {
   fm_link c = *l;
   c.t0 = t0;
+  /* At most 200 elements per segment: the critical load has converged to
+   * ~1e-10 there, and on much finer meshes the inertia of the nearly singular
+   * K (condition ~N^4) is no longer reliable in double precision. */
+  for (int s = 0; s < c.nseg; s++)
+    if (c.seg[s].elements > 200)
+      c.seg[s].elements = 200;
   fm_linkfe *fe = fm_linkfe_new(&c, err);
   if (!fe)
     return err->status;
@@ -183,6 +189,19 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
     st = err->status;
     goto fail;
   }
+  if (fe->nel > FM_LINK_MAX_ELEMENTS) {
+    st = fm_fail(err, FM_EINPUT,
+                 "%d elements: the extended model's solver takes at most %d (beyond, round-off "
+                 "from K's condition number, ~N^4, swamps the lowest modes; 100-1000 elements "
+                 "per segment already agree with the exact solution to 1e-9)",
+                 fe->nel, FM_LINK_MAX_ELEMENTS);
+    goto fail;
+  }
+  if (fe->nel > FM_LINK_ROUNDOFF_ELEMENTS)
+    warn(r, "%d elements: beyond about %d the round-off of this solver (measured 1e-7 .. 1e-5 "
+            "at 5,000 .. 12,000 elements) exceeds the discretization error; fewer elements are "
+            "more accurate",
+         fe->nel, FM_LINK_ROUNDOFF_ELEMENTS);
   r->n = fe->n;
   r->nel = fe->nel;
   if (nmodes > fe->n) {

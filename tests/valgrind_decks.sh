@@ -35,5 +35,7 @@ check "tolerance failure" 3 modal --elements 4
 check "simulate, full FE, cables" 0 simulate --elements 10 --t-end 2 --dt 2e-3
 check "simulate, modal basis" 0 simulate --elements 10 --basis 4 --t-end 2 --dt 2e-3 --format json
 check "simulate, no frequency (exit 3)" 3 simulate --elements 10 --t-end 1.05
+check "fit (two unknowns)" 0 fit "$MESHES/steel_cable.ini" --measured 2.6,8.0 --param t0 --param kt --restarts 2
+check "gap study" 0 gap --meshes "$MESHES"
 check "bad deck" 2 modal "$MESHES/../tests/cli/decks/nan_EI.ini"
 exit $fail

@@ -790,6 +790,9 @@ for c in converge sweep shapes simulate; do
     "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
     $c "$MESHES/stepped_link.ini" $( [ $c = sweep ] && echo --param Mp )
 done
+expect "extended model beyond its element limit" 2 \
+  "flexmodal: 30000 elements: the extended model's solver takes at most 20000" \
+  modal "$MESHES/steel_cable_rig.ini" --elements 30000
 HL=$(grep -n '^\[hub\]' "$MESHES/steel_cable_rig.ini" | cut -d: -f1)
 expect "simulate refuses a hub spring" 2 \
   "flexmodal: $MESHES/steel_cable_rig.ini:$HL: \`flexmodal simulate\` handles the paper's model only, and this deck has a compliant or free [hub]" \
