@@ -181,7 +181,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   rc = fm_cli_emit(&co, text);
   for (int i = 0; i < r->nwarn; i++)
     fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
-  if (!rc && isnan(r->f_ident) && r->peak_free > 0.0) {
+  if (!rc && isnan(r->f_ident)) {
     fputs("flexmodal: no frequency could be identified from d_rtp after the move\n", stderr);
     if (!relax)
       rc = FM_ENUM;

@@ -30,8 +30,8 @@ void fm_cables_eval(const fm_cables *c, double w, double *f, double *dfdw, doubl
     *f = ft;
   if (dfdw)
     *dfdw = kt;
-  if (energy)
-    *energy = en;
+  if (energy) /* relative to the pre-tensioned equilibrium w = 0 (both taut, T0 each) */
+    *energy = en - (c->on && c->t0 > 0.0 ? c->t0 * c->t0 / c->k : 0.0);
   if (tension) {
     tension[0] = tt[0];
     tension[1] = tt[1];

@@ -31,7 +31,8 @@ fm_cables fm_cables_make(int on, double k, double d, double length, double t0);
 
 /* At tip deflection w (m): the internal force f = sum_j T_j (w - y_j)/l_j (N,
  * what the cables resist with; the tip load is -f), its derivative df/dw
- * (N/m, 0 where both are slack), the stored energy (J) and the tensions T[2]
+ * (N/m, 0 where both are slack), the stored energy (J; relative to the
+ * equilibrium w = 0, so 0 there also with pre-tension) and the tensions T[2]
  * (N, cable at +D first).  Any output pointer may be NULL. */
 void fm_cables_eval(const fm_cables *c, double w, double *f, double *dfdw, double *energy,
                     double tension[2]);

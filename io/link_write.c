@@ -81,10 +81,15 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
   }
   fprintf(f, "\nFE and exact (dynamic stiffness) agree to %.2e (tolerance %.2e): %s\n",
           r->max_rel_diff, tol, r->max_rel_diff <= tol ? "OK" : "FAILED");
-  fprintf(f, "Sturm check: FE %ld and Wittrick-Williams %ld frequencies below %.6g Hz (between "
-             "modes %d and %d): %s\n",
-          r->sturm_fe, r->ww_count, sqrt(r->sturm_shift) / (2 * FM_PI), r->nmodes, r->nmodes + 1,
-          r->sturm_fe == r->nmodes && r->ww_count == r->nmodes ? "none missed" : "MISMATCH");
+  if (isnan(r->sturm_shift))
+    fprintf(f, "Sturm check: not computed (no gap above mode %d to place the shift in)\n",
+            r->nmodes);
+  else
+    fprintf(f, "Sturm check: FE %ld and Wittrick-Williams %ld frequencies below %.6g Hz (between "
+               "modes %d and %d): %s\n",
+            r->sturm_fe, r->ww_count, sqrt(r->sturm_shift) / (2 * FM_PI), r->nmodes,
+            r->nmodes + 1,
+            r->sturm_fe == r->nmodes && r->ww_count == r->nmodes ? "none missed" : "MISMATCH");
   if (rigid_hz)
     fprintf(f, "axial flexibility: the same link axially rigid differs by at most %.3e (exact)\n",
             rigid_diff(r, rigid_hz));

@@ -75,9 +75,11 @@ enum {
                     m (sign of w(L); includes the foreshortening -1/2 int w'^2) */
   FM_H_T1,       /* tension of the cable anchored at (0, +D), N */
   FM_H_T2,       /* tension of the cable anchored at (0, -D), N */
-  FM_H_KIN,      /* kinetic energy of link and payload (inertial), J */
+  FM_H_KIN,      /* kinetic energy of link and payload (inertial), J; with the
+                    centrifugal option it includes -1/2 thd^2 q^T G q, the kinetic energy
+                    of the spin's foreshortening (the T of the file comment) */
   FM_H_STRAIN,   /* bending strain energy, J */
-  FM_H_CABLE,    /* energy stored in the cables, J */
+  FM_H_CABLE,    /* energy stored in the cables relative to w = 0, J */
   FM_H_TOTAL,    /* kinetic + strain + cable, J */
   FM_H_WORK,     /* work done by the hub torque since t = 0, J */
   FM_H_DISS,     /* energy dissipated by damping since t = 0, J */

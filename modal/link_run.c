@@ -228,6 +228,10 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
 
   /* residuals and rigid modes */
   double nk = sym_norm1(fe, fe->kv), nm = sym_norm1(fe, fe->mv), top = fabs(lam[p - 1]);
+  if (isnan(nk) || isnan(nm)) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the residual norms");
+    goto fail;
+  }
   r->nrigid_fe = 0;
   for (int j = 0; j < nmodes; j++) {
     const double *xj = x + (size_t)j * un;

@@ -46,7 +46,7 @@ fm_status fm_sim_opts_check(const fm_model *m, const fm_sim_opts *o, fm_error *e
                    o->basis);
   if (o->resolve_modes < 0 || o->resolve_modes > 2 * m->elements ||
       o->resolve_modes > FM_SIM_MAX_BASIS)
-    return fm_fail(err, FM_EINPUT, "'resolve_modes' must be 1..%ld, got %d",
+    return fm_fail(err, FM_EINPUT, "'resolve_modes' must be 0 (the default) or 1..%ld, got %d",
                    2 * m->elements < FM_SIM_MAX_BASIS ? 2 * m->elements : FM_SIM_MAX_BASIS,
                    o->resolve_modes);
   if (!(o->ray_a >= 0.0) || !(o->ray_b >= 0.0) || !isfinite(o->ray_a) || !isfinite(o->ray_b))

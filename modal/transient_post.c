@@ -108,6 +108,8 @@ fm_status fm_sim_summarize(const fm_model *m, const fm_sim_opts *o, fm_sim_resul
   /* identification of the free vibration */
   r->f_ident = r->zeta_ident = r->f_rel = NAN;
   long nfree = n - kf;
+  if (r->nsteps % o->every)
+    nfree--; /* the final step is kept too, closer than every * dt to the one before */
   double tdt = r->dt * (double)o->every;
   double need = r->nmodal ? 2.0 / r->modal_hz[0] : 0.0;
   if (nfree < 64 || (double)(nfree - 1) * tdt < need) {
