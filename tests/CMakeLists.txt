@@ -1,7 +1,7 @@
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
 foreach(t element analytic fe deck solver failures study render identify transient exact link
-          fit)
+          fit outputs)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
   target_compile_definitions(test_${t} PRIVATE
@@ -26,3 +26,6 @@ target_link_options(test_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--w
                     -Wl,--wrap=posix_memalign)
 add_test(NAME oom COMMAND test_oom)
 set_tests_properties(oom PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300;CK_FORK=no")
+
+# the renderings are checked by parsing their JSON back
+target_link_libraries(test_outputs PRIVATE PkgConfig::CJSON)
