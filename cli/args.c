@@ -4,6 +4,7 @@
 #include "fm_io.h"
 
 #include <errno.h>
+#include <libgen.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,6 +37,26 @@ int fm_cli_pos(const char *cmd, const char *opt, const char *v, double *out) {
   }
   *out = x;
   return 1;
+}
+
+int fm_cli_number(const char *cmd, const char *opt, const char *v, double lo, double hi,
+                  const char *expects, double *out) {
+  char *end;
+  double x = v ? strtod(v, &end) : 0.0;
+  if (!v || end == v || *end || !isfinite(x) || !(x >= lo && x <= hi)) {
+    fprintf(stderr, "flexmodal %s: %s expects %s, got '%s'\n", cmd, opt, expects, v ? v : "");
+    return 0;
+  }
+  *out = x;
+  return 1;
+}
+
+void fm_cli_data_paths(char *buf, size_t len, const char **meshes, const char **ref) {
+  snprintf(buf, len, "%s", fm_cli_default_deck());
+  if (!*meshes)
+    *meshes = dirname(buf);
+  if (!*ref)
+    *ref = access(FM_DEFAULT_DATA, R_OK) == 0 ? FM_DEFAULT_DATA : FM_SOURCE_DATA;
 }
 
 const char *fm_cli_default_deck(void) {

@@ -4,11 +4,9 @@
 #include "fm_gapio.h"
 
 #include <getopt.h>
-#include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static void help(void) {
   puts("usage: flexmodal gap [--format text|json|csv] [--plot FILE] [-o FILE]\n"
@@ -65,11 +63,7 @@ int fm_cmd_gap(int argc, char **argv) {
     return FM_EINPUT;
   }
   char deckdir[4096];
-  snprintf(deckdir, sizeof deckdir, "%s", fm_cli_default_deck());
-  if (!meshes)
-    meshes = dirname(deckdir);
-  if (!ref)
-    ref = access(FM_DEFAULT_DATA, R_OK) == 0 ? FM_DEFAULT_DATA : FM_SOURCE_DATA;
+  fm_cli_data_paths(deckdir, sizeof deckdir, &meshes, &ref);
   co.deck = ref;
   fm_error err = {0};
   fm_link *links = malloc(FM_GAP_CASES * sizeof *links);

@@ -37,18 +37,6 @@ static void help(void) {
        "command line), 3 a numerical check failed (no peak, the fit did not converge).");
 }
 
-/* A finite number, any sign. */
-static int finite_arg(const char *opt, const char *v, double *out) {
-  char *end;
-  double x = strtod(v, &end);
-  if (end == v || *end || !isfinite(x)) {
-    fprintf(stderr, "flexmodal identify: %s expects a finite number, got '%s'\n", opt, v);
-    return 0;
-  }
-  *out = x;
-  return 1;
-}
-
 /* Column index by --NAME, or the default; -1 (message in err) if unknown. */
 static int pick_column(const fm_table *t, const char *want, const char *what, fm_error *err) {
   int c = fm_table_column(t, want);
@@ -143,11 +131,13 @@ int fm_cmd_identify(int argc, char **argv) {
       tname = optarg;
       break;
     case O_FROM:
-      if (!finite_arg("--from", optarg, &from))
+      if (!fm_cli_number("identify", "--from", optarg, -INFINITY, INFINITY, "a finite number",
+                         &from))
         return FM_EINPUT;
       break;
     case O_TO:
-      if (!finite_arg("--to", optarg, &to))
+      if (!fm_cli_number("identify", "--to", optarg, -INFINITY, INFINITY, "a finite number",
+                         &to))
         return FM_EINPUT;
       break;
     case O_PEAKS:
@@ -156,7 +146,8 @@ int fm_cmd_identify(int argc, char **argv) {
       io.max_peaks = (int)peaks;
       break;
     case O_FMIN:
-      if (!finite_arg("--fmin", optarg, &io.fmin))
+      if (!fm_cli_number("identify", "--fmin", optarg, -INFINITY, INFINITY, "a finite number",
+                         &io.fmin))
         return FM_EINPUT;
       if (io.fmin < 0.0) {
         fprintf(stderr, "flexmodal identify: --fmin expects a number >= 0, got '%s'\n", optarg);

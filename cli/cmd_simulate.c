@@ -66,7 +66,6 @@ int fm_cmd_simulate(int argc, char **argv) {
       return FM_EINPUT;
     if (h)
       continue;
-    char *end;
     switch (c) {
     case O_TEND:
       if (!fm_cli_pos("simulate", "--t-end", optarg, &t_end))
@@ -92,20 +91,14 @@ int fm_cmd_simulate(int argc, char **argv) {
         return FM_EINPUT;
       break;
     case O_PRETENSION:
-      t0 = strtod(optarg, &end);
-      if (end == optarg || *end || !isfinite(t0) || t0 < 0.0) {
-        fprintf(stderr, "flexmodal simulate: --pretension expects a force >= 0 N, got '%s'\n",
-                optarg);
+      if (!fm_cli_number("simulate", "--pretension", optarg, 0.0, INFINITY, "a force >= 0 N",
+                         &t0))
         return FM_EINPUT;
-      }
       break;
     case O_ALPHA:
-      alpha = strtod(optarg, &end);
-      if (end == optarg || *end || !(alpha >= -1.0 / 3.0 && alpha <= 0.0)) {
-        fprintf(stderr, "flexmodal simulate: --alpha expects a number in [-1/3, 0], got '%s'\n",
-                optarg);
+      if (!fm_cli_number("simulate", "--alpha", optarg, -1.0 / 3.0, 0.0, "a number in [-1/3, 0]",
+                         &alpha))
         return FM_EINPUT;
-      }
       break;
     case O_RESOLVE:
       if (!fm_cli_long("simulate", "--resolve-modes", optarg, 1, 400, &resolve))

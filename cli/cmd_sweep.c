@@ -65,19 +65,16 @@ int fm_cmd_sweep(int argc, char **argv) {
       return FM_EINPUT;
     if (h)
       continue;
-    char *end;
     switch (c) {
     case O_PARAM:
       params = optarg;
       break;
     case O_FROM:
     case O_TO: {
-      double v = strtod(optarg, &end);
-      if (end == optarg || *end || !isfinite(v)) {
-        fprintf(stderr, "flexmodal sweep: %s expects a number, got '%s'\n",
-                c == O_FROM ? "--from" : "--to", optarg);
+      double v;
+      if (!fm_cli_number("sweep", c == O_FROM ? "--from" : "--to", optarg, -INFINITY, INFINITY,
+                         "a number", &v))
         return FM_EINPUT;
-      }
       *(c == O_FROM ? &from : &to) = v;
       break;
     }

@@ -3,11 +3,9 @@
 #include "fm_studyio.h"
 
 #include <getopt.h>
-#include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static void help(void) {
   puts("usage: flexmodal validate [--format text|json|csv] [--plot FILE] [--plot-materials FILE]\n"
@@ -66,11 +64,7 @@ int fm_cmd_validate(int argc, char **argv) {
     return FM_EINPUT;
   }
   char deckdir[4096];
-  snprintf(deckdir, sizeof deckdir, "%s", fm_cli_default_deck());
-  if (!meshes)
-    meshes = dirname(deckdir);
-  if (!ref)
-    ref = access(FM_DEFAULT_DATA, R_OK) == 0 ? FM_DEFAULT_DATA : FM_SOURCE_DATA;
+  fm_cli_data_paths(deckdir, sizeof deckdir, &meshes, &ref);
   co.deck = ref;
   fm_error err = {0};
   fm_validation *v = NULL;

@@ -13,6 +13,13 @@
 int fm_cli_long(const char *cmd, const char *opt, const char *v, long lo, long hi, long *out);
 /* Parse a finite number > 0. */
 int fm_cli_pos(const char *cmd, const char *opt, const char *v, double *out);
+/* Parse a finite number in [lo, hi] (use +-INFINITY for no bound); on
+ * failure print "flexmodal CMD: OPT expects EXPECTS, got '...'" and return 0. */
+int fm_cli_number(const char *cmd, const char *opt, const char *v, double lo, double hi,
+                  const char *expects, double *out);
+/* Defaults for validate and gap: the bundled decks' directory (in buf, len
+ * bytes) and the paper's reference data, where *meshes / *ref are NULL. */
+void fm_cli_data_paths(char *buf, size_t len, const char **meshes, const char **ref);
 /* The bundled default deck (installed copy, else the source tree's). */
 const char *fm_cli_default_deck(void);
 /* Print "flexmodal: MSG" for a library error; return its status as exit code. */

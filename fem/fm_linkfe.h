@@ -40,6 +40,7 @@ typedef struct {
   double *el_ei;  /* per element EI, N m^2 [nel] */
   double *el_ea;  /* per element EA, N (INFINITY: rigid) [nel] */
   fm_link link;   /* the link as meshed (lumped terms for fm_linkfe_energy) */
+  int pt_node[FM_MAX_POINTS]; /* the node each of link.pts sits on */
 } fm_linkfe;
 
 /* Mesh and assemble a checked link (fm_link_check).  NULL with err on
@@ -54,6 +55,9 @@ void fm_linkfe_free(fm_linkfe *fe);
  * it loses nothing to K's conditioning (~N^4), which is what makes the
  * Rayleigh quotient of a dense solver's vector accurate on fine meshes. */
 double fm_linkfe_energy(const fm_linkfe *fe, const double *x);
+/* A scale of the lowest eigenvalues, EI / (m L^3) with the weakest EI and
+ * all the mass, rad^2/s^2 (for shifts and thresholds). */
+double fm_linkfe_lambda_scale(const fm_linkfe *fe);
 /* x^T M x. */
 double fm_linkfe_mass_energy(const fm_linkfe *fe, const double *x);
 

@@ -216,6 +216,7 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
     for (int q = 1; q < nn; q++)
       if (fabs(fe->x[q] - l->pts[p].x) < fabs(fe->x[j] - l->pts[p].x))
         j = q;
+    fe->pt_node[p] = j;
     add(&b, fe->dof_w[j], fe->dof_w[j], l->pts[p].k, l->pts[p].mass, 0.0);
     add(&b, fe->dof_u[j], fe->dof_u[j], 0.0, l->pts[p].mass, 0.0);
     add(&b, fe->dof_t[j], fe->dof_t[j], 0.0, l->pts[p].inertia, 0.0);
@@ -259,11 +260,7 @@ double fm_linkfe_energy(const fm_linkfe *fe, const double *x) {
     }
   }
   for (int p = 0; p < l->npts; p++) {
-    int j = 1;
-    for (int q = 1; q < fe->nnodes; q++)
-      if (fabs(fe->x[q] - l->pts[p].x) < fabs(fe->x[j] - l->pts[p].x))
-        j = q;
-    double w = at(x, fe->dof_w[j]);
+    double w = at(x, fe->dof_w[fe->pt_node[p]]);
     sum += l->pts[p].k * w * w;
   }
   if (!isinf(l->kt)) {
@@ -287,4 +284,12 @@ double fm_linkfe_mass_energy(const fm_linkfe *fe, const double *x) {
     sum += fe->ri[q] == fe->ci[q] ? a : 2.0 * a;
   }
   return sum;
+}
+
+double fm_linkfe_lambda_scale(const fm_linkfe *fe) {
+  double len = fe->x[fe->nnodes - 1], mass = 0.0;
+  for (long q = 0; q < fe->nz; q++)
+    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
+  double s = fe->ei_min / (mass * len * len * len);
+  return isfinite(s) && s > 0.0 ? s : 1.0;
 }

@@ -499,7 +499,6 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     mo->start = p->val[K_START];
   if (p->key_line[K_DURATION])
     mo->duration = p->val[K_DURATION];
-  int ms = p->sec_line[SEC_MOTION];
   if (mo->profile == FM_PROFILE_TABLE) {
     if (!p->key_line[K_TABLE])
       return perr(p, p->key_line[K_PROFILE], "profile = table needs 'table = FILE.csv' "
@@ -522,7 +521,6 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     for (int k = K_ANGLE; k <= K_DURATION; k++)
       if (p->key_line[k])
         return perr(p, p->key_line[k], "'%s' does not apply to profile = hold", KEYS[k].name);
-  (void)ms;
   o->ray_a = p->val[K_ALPHA_M];
   o->ray_b = p->val[K_BETA_K];
   if (p->key_line[K_RATIO]) {

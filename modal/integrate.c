@@ -46,7 +46,7 @@ typedef struct {
   double *r, *f, *fold, *tmp;
   double power, cvv;       /* torque x theta-dot and v^T C v at the current time */
   double work, diss;       /* their integrals since t = 0, J */
-  long substeps, iters, solves, taken;
+  long substeps, iters, taken;
   int newton_max;
 } integ;
 
@@ -166,7 +166,6 @@ static int step(integ *it, double t, double h) {
           for (int i = j - ss->kd < 0 ? 0 : j - ss->kd; i <= j; i++)
             J[(size_t)(ss->kd + i - j) + (size_t)j * (size_t)ld] += s1 * kt * ss->e[i] * ss->e[j];
     }
-    it->solves++;
     if (band_solve(ss->J, it->r))
       return -1;
     for (int i = 0; i < n; i++)

@@ -14,11 +14,9 @@
 
 /* ---- CHOLMOD helpers -------------------------------------------------- */
 
-/* A = K - s M + reg e_reg e_reg^T as a CHOLMOD symmetric (upper) matrix. */
-static cholmod_sparse *shifted(const fm_linkfe *fe, double s, int reg_dof, double reg,
-                               cholmod_common *c) {
-  long nz = fe->nz + 1;
-  cholmod_triplet *t = cholmod_allocate_triplet((size_t)fe->n, (size_t)fe->n, (size_t)nz, 1,
+/* a K + b M as a CHOLMOD symmetric (upper) matrix; NULL when out of memory. */
+static cholmod_sparse *pencil(const fm_linkfe *fe, double a, double b, cholmod_common *c) {
+  cholmod_triplet *t = cholmod_allocate_triplet((size_t)fe->n, (size_t)fe->n, (size_t)fe->nz, 1,
                                                 CHOLMOD_REAL, c);
   if (!t)
     return NULL;
@@ -27,17 +25,12 @@ static cholmod_sparse *shifted(const fm_linkfe *fe, double s, int reg_dof, doubl
   for (long k = 0; k < fe->nz; k++) {
     ti[k] = fe->ri[k];
     tj[k] = fe->ci[k];
-    tx[k] = fe->kv[k] - s * fe->mv[k];
+    tx[k] = a * fe->kv[k] + b * fe->mv[k];
   }
-  long q = fe->nz;
-  if (reg_dof >= 0) {
-    ti[q] = tj[q] = reg_dof;
-    tx[q++] = reg;
-  }
-  t->nnz = (size_t)q;
-  cholmod_sparse *a = cholmod_triplet_to_sparse(t, (size_t)q, c);
+  t->nnz = (size_t)fe->nz;
+  cholmod_sparse *m = cholmod_triplet_to_sparse(t, (size_t)fe->nz, c);
   cholmod_free_triplet(&t, c);
-  return a;
+  return m;
 }
 
 static void start(cholmod_common *c, int ldl) {
@@ -49,13 +42,12 @@ static void start(cholmod_common *c, int ldl) {
   }
 }
 
-/* Negative pivots of the LDL^T of K - s M (+ reg): eigenvalues below s. */
-static fm_status inertia(const fm_linkfe *fe, double s, int reg_dof, double reg, long *count,
-                         fm_error *err) {
+/* Negative pivots of the LDL^T of K - s M: eigenvalues below s. */
+fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err) {
   cholmod_common c;
   start(&c, 1);
   fm_status st = FM_OK;
-  cholmod_sparse *a = shifted(fe, s, reg_dof, reg, &c);
+  cholmod_sparse *a = pencil(fe, 1.0, -s, &c);
   cholmod_factor *l = a ? cholmod_analyze(a, &c) : NULL;
   if (!a || !l) {
     st = fm_fail(err, FM_ESYS, "out of memory factoring K - s M (%d DOFs)", fe->n);
@@ -84,21 +76,7 @@ done:
   return st;
 }
 
-fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err) {
-  return inertia(fe, s, -1, 0.0, count, err);
-}
-
 /* ---- eigen solvers ---------------------------------------------------- */
-
-/* A scale of the lowest eigenvalues: EI / (m L^3) with the weakest EI and all
- * the mass (rad^2/s^2). */
-static double lambda_scale(const fm_linkfe *fe) {
-  double len = fe->x[fe->nnodes - 1], mass = 0.0;
-  for (long q = 0; q < fe->nz; q++)
-    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
-  double s = fe->ei_min / (mass * len * len * len);
-  return isfinite(s) && s > 0.0 ? s : 1.0;
-}
 
 /* The lowest p modes as the largest of the inverted pencil
  *   M x = mu (K + sigma M) x,  lambda = 1/mu - sigma,
@@ -110,7 +88,7 @@ static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double 
                              fm_error *err) {
   const int n = fe->n;
   size_t nn = (size_t)n * (size_t)n;
-  double sigma = 1e-3 * lambda_scale(fe);
+  double sigma = 1e-3 * fm_linkfe_lambda_scale(fe);
   double *a = calloc(nn, sizeof(double)), *b = calloc(nn, sizeof(double));
   double *w = malloc((size_t)n * sizeof(double)), *z = malloc((size_t)n * (size_t)p * sizeof(double));
   lapack_int *ifail = malloc((size_t)n * sizeof(lapack_int)), found = 0;
@@ -165,8 +143,8 @@ static fm_status sparse_modes(const fm_linkfe *fe, int p, double *lambda, double
   start(&c, 0);
   fm_status st = FM_OK;
   /* a shift below the spectrum (all eigenvalues are >= 0), small against the first */
-  double sigma = -1e-2 * lambda_scale(fe);
-  cholmod_sparse *a = shifted(fe, sigma, -1, 0.0, &c), *mm = NULL;
+  double sigma = -1e-2 * fm_linkfe_lambda_scale(fe);
+  cholmod_sparse *a = pencil(fe, 1.0, -sigma, &c), *mm = pencil(fe, 0.0, 1.0, &c);
   cholmod_factor *l = a ? cholmod_analyze(a, &c) : NULL;
   const size_t un = (size_t)n, uncv = (size_t)ncv;
   a_int lworkl = ncv * (ncv + 8), iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 0;
@@ -175,31 +153,9 @@ static fm_status sparse_modes(const fm_linkfe *fe, int p, double *lambda, double
   double *d = malloc(uncv * sizeof(double));
   a_int *select = calloc(uncv, sizeof(a_int));
   cholmod_dense *b = cholmod_allocate_dense(un, 1, un, CHOLMOD_REAL, &c), *sol = NULL;
-  if (!a || !l || !resid || !v || !workd || !workl || !d || !select || !b) {
+  if (!a || !mm || !l || !resid || !v || !workd || !workl || !d || !select || !b) {
     st = fm_fail(err, FM_ESYS, "out of memory for the sparse solver (%d DOFs)", (int)n);
     goto done;
-  }
-  /* M alone: rebuild mm from the mass values */
-  {
-    cholmod_triplet *t = cholmod_allocate_triplet(un, un, (size_t)fe->nz, 1, CHOLMOD_REAL, &c);
-    if (!t) {
-      st = fm_fail(err, FM_ESYS, "out of memory for the mass matrix");
-      goto done;
-    }
-    int *ti = t->i, *tj = t->j;
-    double *tx = t->x;
-    for (long q = 0; q < fe->nz; q++) {
-      ti[q] = fe->ri[q];
-      tj[q] = fe->ci[q];
-      tx[q] = fe->mv[q];
-    }
-    t->nnz = (size_t)fe->nz;
-    mm = cholmod_triplet_to_sparse(t, (size_t)fe->nz, &c);
-    cholmod_free_triplet(&t, &c);
-    if (!mm) {
-      st = fm_fail(err, FM_ESYS, "out of memory for the mass matrix");
-      goto done;
-    }
   }
   if (!cholmod_factorize(a, l, &c) || c.status != CHOLMOD_OK) {
     st = fm_fail(err, FM_ENUM, "factorization of K - sigma M failed (sigma = %.3g, status %d)",

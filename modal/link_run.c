@@ -49,10 +49,7 @@ static fm_status stable_at(const fm_link *l, double t0, int *stable, fm_error *e
   fm_linkfe *fe = fm_linkfe_new(&c, err);
   if (!fe)
     return err->status;
-  double len = fm_link_length(l), mass = 0.0;
-  for (long q = 0; q < fe->nz; q++)
-    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
-  double s = -1e-9 * fe->ei_min / (mass * len * len * len);
+  double s = -1e-9 * fm_linkfe_lambda_scale(fe);
   long neg = 0;
   fm_error e2 = {0};
   fm_status st = fm_linkfe_count(fe, s, &neg, &e2);
