@@ -37,7 +37,22 @@ find_package(Threads REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
-pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+# BLAS and LAPACK by their generic sonames only (libblas.so.3, liblapack.so.3),
+# as liblapacke, libarpack and libcholmod link them: every library in a process
+# then takes the one implementation the loader finds for those names (Debian's
+# alternatives, or LD_LIBRARY_PATH).  Never -lopenblas, never a pkg-config
+# openblas target: its -L to one variant's directory becomes a RUNPATH, and a
+# binary with one variant's libopenblas.so.0 under another's libblas.so.3 dies
+# with "undefined symbol" (fm_blas.h).
+find_library(FM_LAPACK_LIBRARY NAMES lapack REQUIRED)
+find_library(FM_BLAS_LIBRARY NAMES blas REQUIRED)
+foreach(lib FM_LAPACK_LIBRARY FM_BLAS_LIBRARY)
+  get_filename_component(dir "${${lib}}" DIRECTORY)
+  if(NOT dir IN_LIST CMAKE_C_IMPLICIT_LINK_DIRECTORIES)
+    message(FATAL_ERROR "${${lib}} is not in a system library directory: linking it would "
+      "put a RUNPATH into one BLAS build's directory (see io/fm_blas.h)")
+  endif()
+endforeach()
 pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
@@ -53,7 +68,7 @@ set(FM_HEADERS
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
   fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
   fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h modal/fm_linkmodes.h io/fm_linkio.h
-  modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h)
+  modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h io/fm_blas.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
@@ -65,7 +80,7 @@ set(FM_SOURCES
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
-  io/gap_write.c io/fit_write.c)
+  io/gap_write.c io/fit_write.c io/blas.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
@@ -76,7 +91,7 @@ set(FM_INCLUDES
 add_library(flexmodal_obj OBJECT ${FM_SOURCES})
 target_include_directories(flexmodal_obj PUBLIC ${FM_INCLUDES}
   PRIVATE ${CHOLMOD_INCLUDE_DIR} ${INIH_INCLUDE_DIRS} ${CJSON_INCLUDE_DIRS} ${ARPACK_INCLUDE_DIRS}
-          ${LAPACKE_INCLUDE_DIRS} ${OPENBLAS_INCLUDE_DIRS} ${FFTW3_INCLUDE_DIRS})
+          ${LAPACKE_INCLUDE_DIRS} ${FFTW3_INCLUDE_DIRS})
 target_compile_definitions(flexmodal_obj PRIVATE
   FM_PLOT_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/flexmodal/libflexmodal-plot.so"
   FM_PLOT_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/libflexmodal-plot.so")
@@ -85,7 +100,7 @@ add_library(flexmodal STATIC $<TARGET_OBJECTS:flexmodal_obj>)
 target_include_directories(flexmodal PUBLIC ${FM_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexmodal>)
 target_link_libraries(flexmodal
-  PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m ${CMAKE_DL_LIBS}
+  PUBLIC PkgConfig::LAPACKE ${FM_LAPACK_LIBRARY} ${FM_BLAS_LIBRARY} m ${CMAKE_DL_LIBS}
   PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::ARPACK PkgConfig::FFTW3 ${CHOLMOD_LIBRARY})
 set_target_properties(flexmodal PROPERTIES PUBLIC_HEADER "${FM_HEADERS}")
 
@@ -145,6 +160,8 @@ if(FM_STATIC_OK)
   # not position-independent: the loader would otherwise relocate OpenBLAS's
   # dispatch tables at every start (about a millisecond here)
   target_link_options(flexmodal-cli PRIVATE -no-pie)
+  target_compile_definitions(flexmodal-cli PRIVATE
+    FM_LINKED_BLAS="OpenBLAS static ${FM_OPENBLAS_A}")
   add_dependencies(flexmodal-cli flexmodal-plot)
 else()
   message(STATUS "flexmodal command: shared libraries")

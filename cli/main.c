@@ -1,7 +1,8 @@
 /* main.c -- `flexmodal COMMAND ...`: dispatch, --help, --version. */
 #include "fm_cli.h"
 
-#include <cblas.h>
+#include "fm_blas.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,11 +36,19 @@ static void usage(FILE *f) {
         f);
 }
 
+/* OpenBLAS's thread control, when the BLAS in the process is OpenBLAS (the
+ * static command's always is; a shared build may run on any BLAS). */
+extern void openblas_set_num_threads(int) __attribute__((weak));
+
+#ifndef FM_LINKED_BLAS
+#define FM_LINKED_BLAS NULL /* BLAS and LAPACK come from the shared libraries */
+#endif
+
 int main(int argc, char **argv) {
   /* The solver's BLAS work is tall-skinny and memory-bound: threads only
    * spin (measured: 10^6 elements, 10 modes, 2.2 s with two threads, 1.8 s
    * with one).  OPENBLAS_NUM_THREADS, when set, wins. */
-  if (!getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS"))
+  if (!getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS") && openblas_set_num_threads)
     openblas_set_num_threads(1);
   if (argc < 2) {
     usage(stderr);
@@ -51,7 +60,14 @@ int main(int argc, char **argv) {
     return FM_OK;
   }
   if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
-    printf("flexmodal %s\n", FM_VERSION);
+    char blas[4096];
+    int builds = fm_blas_builds(FM_LINKED_BLAS, blas, sizeof blas);
+    printf("flexmodal %s\nBLAS/LAPACK: %s\n", FM_VERSION, blas);
+    if (builds > 1) {
+      fprintf(stderr, "flexmodal: error: %d BLAS/LAPACK builds in one process (%s)\n", builds,
+              blas);
+      return FM_ESYS;
+    }
     return FM_OK;
   }
   static const struct {

@@ -73,11 +73,29 @@ static void test_column(const fm_system *s, const double *xj, double *zj, const 
   ang[j] = fmin(1.0, rn / gap); /* sin of the angle to the eigenvector (Davis-Kahan) */
 }
 
+/* sum x_i y_i as if in twice the working precision (Ogita, Rump & Oishi,
+ * "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005, Dot2:
+ * TwoProduct by fma, TwoSum, the errors summed apart).  The quotient rho is
+ * the returned eigenvalue, so its accuracy must not depend on which BLAS the
+ * process runs on: the netlib reference ddot sums in order, and its error on
+ * 8x10^4 DOFs (1.9e-14 in a frequency) was four times the floor below, which
+ * OpenBLAS's blocked ddot stays under. */
+static double dot2(size_t n, const double *x, const double *y) {
+  double p = 0.0, c = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    double h = x[i] * y[i], e = fma(x[i], y[i], -h);
+    double q = p + h, t = q - p;
+    c += ((p - (q - t)) + (h - t)) + e;
+    p = q;
+  }
+  return p + c;
+}
+
 double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
                       double *r, double *mr, double *rho, double *xmx) {
   const size_t n = (size_t)s->n;
-  *xmx = cblas_ddot((int)n, y, 1, x, 1);
-  *rho = cblas_ddot((int)n, y, 1, z, 1) / *xmx;
+  *xmx = dot2(n, y, x);
+  *rho = dot2(n, y, z) / *xmx;
   for (size_t i = 0; i < n; i++)
     r[i] = z[i] - *rho * x[i];
   fm_matrix_mv(s, FM_MASS, r, mr);

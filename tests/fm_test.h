@@ -4,8 +4,10 @@
 
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
+#include "fm_blas.h"
 #include "fm_model.h"
 
 /* The paper's Table 1 link (REFERENCE.md), with or without cables. */
@@ -23,8 +25,19 @@ static inline fm_model fm_test_table1(int cable, long elements) {
   return m;
 }
 
+/* Every suite first reports the BLAS/LAPACK it runs on and fails, before any
+ * test, when the process holds two builds (fm_blas.h): numbers computed on a
+ * mixed BLAS mean nothing. */
 #define FM_RUN_SUITE(make)                                                                   \
   int main(void) {                                                                           \
+    char blas_[4096];                                                                        \
+    int builds_ = fm_blas_builds(NULL, blas_, sizeof blas_);                                 \
+    printf("BLAS/LAPACK builds in this process: %d (%s)\n", builds_, blas_);                 \
+    if (builds_ > 1) {                                                                       \
+      fprintf(stderr, "FAIL: %d BLAS/LAPACK builds in one process, expected 1: %s\n",        \
+              builds_, blas_);                                                               \
+      return EXIT_FAILURE;                                                                   \
+    }                                                                                        \
     SRunner *sr = srunner_create(make());                                                    \
     srunner_run_all(sr, CK_NORMAL);                                                          \
     int failed = srunner_ntests_failed(sr);                                                  \

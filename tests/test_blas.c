@@ -1,0 +1,86 @@
+/* test_blas.c -- one BLAS/LAPACK build per process (fm_blas.h): the classifier
+ * on the layouts Debian installs, and this test process itself computing a
+ * LAPACK result against its closed form. */
+#include "fm_blas.h"
+#include "fm_test.h"
+
+#include <lapacke.h>
+#include <string.h>
+
+static void expect_build(const char *path, int impl, const char *build) {
+  char got[4096] = "";
+  int r = fm_blas_build_of(path, got, sizeof got);
+  ck_assert_msg(r == impl, "%s: implementation %d, expected %d", path, r, impl);
+  if (impl)
+    ck_assert_msg(!strcmp(got, build), "%s: build '%s', expected '%s'", path, got, build);
+}
+
+START_TEST(classifier) {
+  const char *d = "/usr/lib/x86_64-linux-gnu";
+  char p[512], b[512];
+  /* one OpenBLAS variant: its three objects are one build */
+  snprintf(b, sizeof b, "%s/openblas-pthread", d);
+  snprintf(p, sizeof p, "%s/openblas-pthread/libblas.so.3", d);
+  expect_build(p, 1, b);
+  snprintf(p, sizeof p, "%s/openblas-pthread/liblapack.so.3", d);
+  expect_build(p, 1, b);
+  snprintf(p, sizeof p, "%s/openblas-pthread/libopenblasp-r0.3.21.so", d);
+  expect_build(p, 1, b);
+  /* another variant is another build */
+  snprintf(b, sizeof b, "%s/openblas-serial", d);
+  snprintf(p, sizeof p, "%s/openblas-serial/libopenblas-r0.3.21.so", d);
+  expect_build(p, 1, b);
+  /* the netlib reference: blas/ and lapack/ are one build */
+  snprintf(b, sizeof b, "%s/{blas,lapack}", d);
+  snprintf(p, sizeof p, "%s/blas/libblas.so.3.11.0", d);
+  expect_build(p, 1, b);
+  snprintf(p, sizeof p, "%s/lapack/liblapack.so.3.11.0", d);
+  expect_build(p, 1, b);
+  /* interfaces and unrelated libraries are no implementation */
+  snprintf(p, sizeof p, "%s/liblapacke.so.3.11.0", d);
+  expect_build(p, 0, "");
+  snprintf(p, sizeof p, "%s/libcholmod.so.3.0.14", d);
+  expect_build(p, 0, "");
+  snprintf(p, sizeof p, "%s/libarpack.so.2.1.0", d);
+  expect_build(p, 0, "");
+}
+END_TEST
+
+START_TEST(static_blas_is_a_build_of_its_own) {
+  /* a BLAS linked into the executable plus the shared one of this process:
+   * two builds */
+  char desc[4096];
+  int shared = fm_blas_builds(NULL, desc, sizeof desc);
+  int with_static = fm_blas_builds("OpenBLAS (static)", desc, sizeof desc);
+  ck_assert_msg(with_static == shared + 1, "static + %d shared gave %d builds (%s)", shared,
+                with_static, desc);
+}
+END_TEST
+
+START_TEST(this_process_computes_on_one_build) {
+  /* eigenvalues of the 3x3 second-difference matrix tridiag(-1, 2, -1):
+   * 2 - 2 cos(k pi / 4), k = 1..3 (closed form) */
+  double a[9] = {2, -1, 0, -1, 2, -1, 0, -1, 2}, w[3];
+  ck_assert_int_eq(LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', 3, a, 3, w), 0);
+  for (int k = 1; k <= 3; k++) {
+    double exact = 2.0 - 2.0 * cos(k * FM_PI / 4.0);
+    ck_assert_msg(fabs(w[k - 1] - exact) < 1e-14, "dsyev eigenvalue %d: %.17g vs closed form %.17g",
+                  k, w[k - 1], exact);
+  }
+  char desc[4096];
+  int builds = fm_blas_builds(NULL, desc, sizeof desc);
+  ck_assert_msg(builds == 1, "%d BLAS/LAPACK builds loaded, expected exactly 1: %s", builds, desc);
+}
+END_TEST
+
+static Suite *make(void) {
+  Suite *s = suite_create("blas");
+  TCase *tc = tcase_create("one build");
+  tcase_add_test(tc, classifier);
+  tcase_add_test(tc, static_blas_is_a_build_of_its_own);
+  tcase_add_test(tc, this_process_computes_on_one_build);
+  suite_add_tcase(s, tc);
+  return s;
+}
+
+FM_RUN_SUITE(make)
