@@ -177,6 +177,15 @@ install(TARGETS flexmodal flexmodal-cli
 install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmodal/meshes
   FILES_MATCHING PATTERN "*.ini")
 install(FILES tests/data/paper_reference.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmodal)
+# The pkg-config file finds its prefix from where it is installed (${pcfiledir}),
+# so `cmake --install build --prefix DIR` gives a working DIR/.../pkgconfig.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(FM_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH FM_PC_UP "/root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/root")
+  string(REGEX REPLACE "/$" "" FM_PC_UP "${FM_PC_UP}")
+  set(FM_PC_PREFIX "\${pcfiledir}/${FM_PC_UP}")
+endif()
 configure_file(flexmodal.pc.in flexmodal.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmodal.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

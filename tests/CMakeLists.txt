@@ -40,3 +40,7 @@ endforeach()
 add_test(NAME blas_once
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blas_once.sh --plugin $<TARGET_FILE:flexmodal-plot>
           ${FM_ALL_BINARIES})
+
+# The README's library example against an install of this build (pkg-config).
+add_test(NAME pkgconfig_user
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pkgconfig_user.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
