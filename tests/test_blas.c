@@ -16,33 +16,30 @@ static void expect_build(const char *path, int impl, const char *build) {
 }
 
 START_TEST(classifier) {
-  const char *d = "/usr/lib/x86_64-linux-gnu";
-  char p[512], b[512];
-  /* one OpenBLAS variant: its three objects are one build */
-  snprintf(b, sizeof b, "%s/openblas-pthread", d);
-  snprintf(p, sizeof p, "%s/openblas-pthread/libblas.so.3", d);
-  expect_build(p, 1, b);
-  snprintf(p, sizeof p, "%s/openblas-pthread/liblapack.so.3", d);
-  expect_build(p, 1, b);
-  snprintf(p, sizeof p, "%s/openblas-pthread/libopenblasp-r0.3.21.so", d);
-  expect_build(p, 1, b);
-  /* another variant is another build */
-  snprintf(b, sizeof b, "%s/openblas-serial", d);
-  snprintf(p, sizeof p, "%s/openblas-serial/libopenblas-r0.3.21.so", d);
-  expect_build(p, 1, b);
-  /* the netlib reference: blas/ and lapack/ are one build */
-  snprintf(b, sizeof b, "%s/{blas,lapack}", d);
-  snprintf(p, sizeof p, "%s/blas/libblas.so.3.11.0", d);
-  expect_build(p, 1, b);
-  snprintf(p, sizeof p, "%s/lapack/liblapack.so.3.11.0", d);
-  expect_build(p, 1, b);
-  /* interfaces and unrelated libraries are no implementation */
-  snprintf(p, sizeof p, "%s/liblapacke.so.3.11.0", d);
-  expect_build(p, 0, "");
-  snprintf(p, sizeof p, "%s/libcholmod.so.3.0.14", d);
-  expect_build(p, 0, "");
-  snprintf(p, sizeof p, "%s/libarpack.so.2.1.0", d);
-  expect_build(p, 0, "");
+  /* Debian's layouts under /usr/lib/x86_64-linux-gnu: an OpenBLAS variant's
+   * three objects are one build, another variant is another, the netlib
+   * reference's blas/ and lapack/ are one; interfaces and other libraries are
+   * no implementation ("" build) */
+  static const struct {
+    const char *object, *build;
+  } cases[] = {
+      {"openblas-pthread/libblas.so.3", "openblas-pthread"},
+      {"openblas-pthread/liblapack.so.3", "openblas-pthread"},
+      {"openblas-pthread/libopenblasp-r0.3.21.so", "openblas-pthread"},
+      {"openblas-serial/libopenblas-r0.3.21.so", "openblas-serial"},
+      {"blas/libblas.so.3.11.0", "{blas,lapack}"},
+      {"lapack/liblapack.so.3.11.0", "{blas,lapack}"},
+      {"liblapacke.so.3.11.0", ""},
+      {"libcholmod.so.3.0.14", ""},
+      {"libarpack.so.2.1.0", ""},
+  };
+  const char *d = "/usr/lib/x86_64-linux-gnu/";
+  for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+    char path[512], build[512];
+    snprintf(path, sizeof path, "%s%s", d, cases[i].object);
+    snprintf(build, sizeof build, "%s%s", d, cases[i].build);
+    expect_build(path, *cases[i].build != '\0', build);
+  }
 }
 END_TEST
 
