@@ -65,6 +65,13 @@ const char *fm_cli_default_deck(void) {
   return FM_SOURCE_DECK;
 }
 
+void fm_cli_deck_label(fm_deck *deck, int bundled) {
+  if (!bundled)
+    return;
+  const char *d = fm_cli_default_deck(), *slash = strrchr(d, '/');
+  snprintf(deck->path, sizeof deck->path, "%s (bundled)", slash ? slash + 1 : d);
+}
+
 int fm_cli_report(const fm_error *err) {
   fprintf(stderr, "flexmodal: %s\n", err->msg[0] ? err->msg : "unknown error");
   return err->status ? (int)err->status : FM_ESYS;
@@ -113,7 +120,8 @@ int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_
             argv[optind_ + 1]);
     return 0;
   }
-  co->deck = optind_ < argc ? argv[optind_] : fm_cli_default_deck();
+  co->bundled = optind_ >= argc;
+  co->deck = co->bundled ? fm_cli_default_deck() : argv[optind_];
   return 1;
 }
 

@@ -75,6 +75,7 @@ int fm_cmd_converge(int argc, char **argv) {
   int rc = FM_OK;
   if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "converge", 0, &err))
     goto fail;
+  fm_cli_deck_label(&deck, co.bundled);
   if (nocable)
     deck.model.has_cable = 0;
   int k = co.modes ? (int)co.modes : 5;

@@ -208,7 +208,10 @@ int fm_cmd_fit(int argc, char **argv) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_fit_link(&deck.link, &p, r, &err))
+  if (fm_deck_read(co.deck, &deck, &err))
+    goto fail;
+  fm_cli_deck_label(&deck, co.bundled);
+  if (fm_fit_link(&deck.link, &p, r, &err))
     goto fail;
   text = fm_render_fit(r, deck.path, (fm_format)co.format);
   if (!text) {

@@ -212,6 +212,7 @@ int fm_cmd_modal(int argc, char **argv) {
   }
   if (fm_deck_read(path, deck, &err))
     goto fail;
+  fm_cli_deck_label(deck, optind >= argc);
   if (deck->extended) {
     rc = run_extended(deck, path, output, fmt, modes, elements, nocable, tol, relax,
                       solver != NULL, &err);

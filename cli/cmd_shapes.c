@@ -74,6 +74,7 @@ int fm_cmd_shapes(int argc, char **argv) {
   }
   if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "shapes", 0, &err))
     goto fail;
+  fm_cli_deck_label(&deck, co.bundled);
   fm_model m = deck.model;
   if (co.modes)
     m.modes = (int)co.modes;

@@ -129,6 +129,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "simulate", 1, &err) ||
       fm_deck_motion(&deck, &err))
     goto fail;
+  fm_cli_deck_label(&deck, co.bundled);
   fm_model m = deck.model;
   fm_sim_opts o = deck.sim;
   if (elements)

@@ -125,6 +125,7 @@ int fm_cmd_sweep(int argc, char **argv) {
   int rc = FM_OK, k = co.modes ? (int)co.modes : 3;
   if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "sweep", 0, &err))
     goto fail;
+  fm_cli_deck_label(&deck, co.bundled);
   fm_cli_progress pg;
   fm_cli_progress_init(&pg, "sweep");
   for (int q = 0; q < np; q++) {

@@ -7,6 +7,7 @@
 #define FM_CLI_H
 
 #include "fm_base.h"
+#include "fm_io.h"
 
 /* Parse a whole number in [lo, hi] from an option value; on failure print
  * "flexmodal CMD: OPT expects ..." to stderr and return 0. */
@@ -22,6 +23,11 @@ int fm_cli_number(const char *cmd, const char *opt, const char *v, double lo, do
 void fm_cli_data_paths(char *buf, size_t len, const char **meshes, const char **ref);
 /* The bundled default deck (installed copy, else the source tree's). */
 const char *fm_cli_default_deck(void);
+/* After fm_deck_read of the bundled default (bundled != 0), name the deck in
+ * deck->path as the user sees it, "steel_cable.ini (bundled)", instead of the
+ * machine's absolute path; a deck named on the command line keeps its name as
+ * given ("<stdin>" for "-").  Call it once the deck's own errors are past. */
+void fm_cli_deck_label(fm_deck *deck, int bundled);
 /* Print "flexmodal: MSG" for a library error; return its status as exit code. */
 int fm_cli_report(const fm_error *err);
 
@@ -32,6 +38,7 @@ typedef struct {
   const char *output; /* -o FILE or NULL (stdout) */
   const char *plot;   /* --plot FILE.png|FILE.svg or NULL */
   long modes;         /* --modes, 0 if not given */
+  int bundled;        /* 1: no DECK given, deck is the bundled default */
 } fm_cli_common;
 
 /* Handle one of the shared options (c from getopt_long: 'f' --format, 'p'

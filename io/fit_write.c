@@ -162,8 +162,6 @@ static void fit_text(FILE *f, const fm_fit_result *r, const char *deck) {
       fprintf(f, "\n");
     }
   }
-  for (int i = 0; i < r->nwarn; i++)
-    fprintf(f, "%swarning: %s\n", i ? "" : "\n", r->warn[i]);
   fprintf(f, "identifiable: %s\n", r->identifiable ? "yes" : "NO");
 }
 

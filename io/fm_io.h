@@ -71,7 +71,10 @@ fm_status fm_deck_motion(fm_deck *deck, fm_error *err);
 typedef enum { FM_FMT_TEXT = 0, FM_FMT_JSON, FM_FMT_CSV } fm_format;
 
 /* Render a modal result; returns a malloc'd NUL-terminated string (caller
- * frees) or NULL when out of memory. deck may be NULL (library use). */
+ * frees) or NULL when out of memory. deck may be NULL (library use).  The
+ * deck is named by deck->path as it stands.  The result's warnings are in the
+ * JSON's "warnings" only, not in the text or CSV: the command prints each once
+ * on stderr.  The other renderers (link, sim, fit) do the same. */
 char *fm_render_modal(const fm_modal_result *r, const fm_deck *deck, fm_format fmt);
 
 /* Write text to path atomically ("-" or NULL: standard output).  Refuses a

@@ -93,8 +93,6 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
   if (rigid_hz)
     fprintf(f, "axial flexibility: the same link axially rigid differs by at most %.3e (exact)\n",
             rigid_diff(r, rigid_hz));
-  for (int i = 0; i < r->nwarn; i++)
-    fprintf(f, "warning: %s\n", r->warn[i]);
   return fm_memstream_finish(f, &buf);
 }
 

@@ -97,8 +97,6 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   if (!isnan(r->f_ident))
     fprintf(f, "  mode 1 (component nearest the linearised f1) %.9g Hz, zeta %.3g;\n  linearised modal f1 %.9g Hz: rel. diff %.2e\n",
             r->f_ident, r->zeta_ident, r->modal_hz[0], r->f_rel);
-  for (int i = 0; i < r->nwarn; i++)
-    fprintf(f, "warning: %s\n", r->warn[i]);
   return fm_memstream_finish(f, &buf);
 }
 

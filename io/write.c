@@ -45,8 +45,6 @@ static char *render_text(const fm_modal_result *r, const fm_deck *d) {
   fprintf(f, "Sturm check: %ld eigenvalues below %.6g rad^2/s^2 (just above mode %d): %s\n",
           md->sturm_count, md->sturm_shift, md->nmodes,
           md->sturm_ok == 1 ? "none missed" : md->sturm_ok == 0 ? "MODES MISSED" : "inconclusive");
-  for (int i = 0; i < r->nwarn; i++)
-    fprintf(f, "warning: %s\n", r->warn[i]);
   return fm_memstream_finish(f, &buf);
 }
 
