@@ -842,5 +842,63 @@ expect "gap: --plot not png/svg" 2 "--plot expects a .png or .svg file" gap --pl
 expect_ok "control: fit --help" fit --help
 expect_ok "control: gap --help" gap --help
 
+# The deck is named as the user named it: the bundled default as
+# "steel_cable.ini (bundled)", never by the machine's absolute path (issue 11),
+# in text and JSON, for every command that names its deck.
+names_ok() { # DESC ARGS...: exit 0 or 3, the bundled name, no absolute deck path
+  d=$1
+  shift
+  run "$@"
+  WHY=
+  [ "$RC" -eq 0 ] || [ "$RC" -eq 3 ] || add_why "exit $RC"
+  grep -q 'steel_cable\.ini (bundled)' "$WORK/out" || add_why "no 'steel_cable.ini (bundled)'"
+  if grep -q '/[^ "]*meshes/steel_cable\.ini' "$WORK/out" "$WORK/err"; then
+    add_why "absolute path: $(grep -o '/[^ "]*meshes/steel_cable\.ini' "$WORK/out" "$WORK/err" | head -1)"
+  fi
+  if [ -n "$WHY" ]; then fail "$d" "$WHY; stderr: $(said)"; else pass "$d"; fi
+}
+for fmt in text json; do
+  names_ok "default deck named as bundled: modal ($fmt)" modal --format $fmt
+  names_ok "default deck named as bundled: converge ($fmt)" converge --to 64 --format $fmt
+  names_ok "default deck named as bundled: sweep ($fmt)" sweep --param K --steps 3 --format $fmt
+  names_ok "default deck named as bundled: shapes ($fmt)" shapes --format $fmt
+  names_ok "default deck named as bundled: simulate ($fmt)" \
+    simulate --elements 20 --t-end 2 --format $fmt
+  names_ok "default deck named as bundled: fit ($fmt)" \
+    fit --measured 2.7,7 --param kt --restarts 0 --search-elements 8 --format $fmt
+done
+( cd "$MESHES/.." && "$BIN" modal meshes/steel_cable.ini --format json ) >"$WORK/out" 2>"$WORK/err"
+if grep -q '"deck":[[:space:]]*"meshes/steel_cable.ini"' "$WORK/out"; then
+  pass "a relative deck stays relative in the JSON"
+else fail "a relative deck stays relative in the JSON" "$(grep '"deck"' "$WORK/out")"; fi
+"$BIN" modal - <"$MESHES/steel_cable.ini" >"$WORK/out" 2>"$WORK/err"
+if head -1 "$WORK/out" | grep -q 'modal analysis of <stdin>$'; then
+  pass "deck '-' is named <stdin>"
+else fail "deck '-' is named <stdin>" "$(head -1 "$WORK/out")"; fi
+
+# Every warning once, in one format: "flexmodal: warning: ..." on stderr only.
+warn_once() { # DESC PATTERN ARGS...
+  d=$1 pat=$2
+  shift 2
+  run "$@"
+  WHY=
+  c=$(grep -c "$pat" "$WORK/err")
+  [ "$c" -eq 1 ] || add_why "$c lines on stderr match '$pat'"
+  grep -q "^flexmodal: warning: .*$pat" "$WORK/err" || add_why "not 'flexmodal: warning: ...'"
+  ! grep -q "$pat" "$WORK/out" || add_why "the warning is also on stdout"
+  ! grep -qi "warning" "$WORK/out" || add_why "a warning on stdout"
+  if [ -n "$WHY" ]; then fail "$d" "$WHY; stderr: $(said)"; else pass "$d"; fi
+}
+warn_once "modal: mesh finer than helps, warned once" "finer than helps" \
+  modal --elements 200000 --modes 3
+warn_once "modal: extended deck beyond 4000 elements, warned once" "4,000\|4000" \
+  modal "$MESHES/stepped_link.ini" --elements 4500 --modes 3
+warn_once "simulate: no cables, deflection beyond 5 % of L, warned once" "of the link length" \
+  simulate "$MESHES/steel_nocable.ini" --elements 20 --t-end 2
+warn_once "simulate: pre-tension compression neglected, warned once" "compression" \
+  simulate --elements 20 --t-end 1.5 --pretension 0.5
+warn_once "fit: kt at its bound, warned once" "is at its upper bound" \
+  fit "$MESHES/steel_nocable.ini" --measured 1.28 --param kt --restarts 0 --search-elements 8
+
 echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]
