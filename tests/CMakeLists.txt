@@ -29,3 +29,13 @@ set_tests_properties(oom PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300;CK_FORK=
 
 # the renderings are checked by parsing their JSON back
 target_link_libraries(test_outputs PRIVATE PkgConfig::CJSON)
+
+# Every README figure regenerated from the built command and compared with README.md
+# (docs/readme_figures.py --check; python3 standard library only)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME readme_figures
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/readme_figures.py --check
+            --bin $<TARGET_FILE:flexmodal-cli> --src ${CMAKE_SOURCE_DIR})
+  set_tests_properties(readme_figures PROPERTIES TIMEOUT 300)
+endif()
