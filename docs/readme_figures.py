@@ -25,9 +25,11 @@ against those files.
 usage: docs/readme_figures.py [--bin build/flexmodal] [--src DIR] [--readme FILE]
                               (--write | --check | --list) [--all] [--only NAME,...]
 
-  --write   regenerate README.md in place
+  --write   regenerate README.md in place (every figure, the slow ones included)
   --check   regenerate into memory; exit 1 with a unified diff when anything differs
-  --all     also the figures marked slow (excluded from ctest's readme_figures)
+  --all     with --check: also the figures marked slow (excluded from ctest's
+            readme_figures; at present only bad-input-count, which reruns
+            tests/cli/bad_input.sh)
   --list    the registry: each figure, its kind and the commands it runs
 
 Python standard library only.
@@ -815,9 +817,10 @@ def _(c):
                               "`bash .ci/coverage`")
 
 
-@fig("bad-input-count")
+@fig("bad-input-count", slow=True)
 def _(c):
-    """`sh tests/cli/bad_input.sh build/flexmodal meshes`: the number of cases it runs."""
+    """`sh tests/cli/bad_input.sh build/flexmodal meshes`: the number of cases it runs (slow:
+    it reruns the whole suite, 20-40 s, which ctest runs anyway as cli_bad_input)."""
     if "bad" not in c.cache:
         p = subprocess.run(["sh", os.path.join(c.src, "tests/cli/bad_input.sh"), c.bin,
                             os.path.join(c.src, "meshes")], capture_output=True, text=True)
@@ -889,7 +892,7 @@ def main():
         old = f.read()
     names = set(filter(None, a.only.split(",")))
     t0 = time.time()
-    new, skipped, errors, times = regenerate(old, ctx, names, a.all)
+    new, skipped, errors, times = regenerate(old, ctx, names, a.all or a.write)
     for e in errors:
         print("readme_figures: " + e, file=sys.stderr)
     if errors:
