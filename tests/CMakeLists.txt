@@ -44,3 +44,11 @@ add_test(NAME blas_once
 # The README's library example against an install of this build (pkg-config).
 add_test(NAME pkgconfig_user
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pkgconfig_user.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+
+# Every README figure regenerated from the built command and compared with README.md
+# (docs/readme_figures.py --check; python3 standard library only)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME readme_figures
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/readme_figures.py --check
+          --bin $<TARGET_FILE:flexmodal-cli> --src ${CMAKE_SOURCE_DIR})
+set_tests_properties(readme_figures PROPERTIES TIMEOUT 300)
