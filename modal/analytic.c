@@ -13,10 +13,39 @@ fm_det_params fm_det_params_of(const fm_model *m) {
   return p;
 }
 
-double fm_det_eval(const fm_det_params *p, double x) {
+/* The two combinations that cancel for small x, to full precision:
+ * sm = sin x - cos x tanh x = (sin x cosh x - cos x sinh x) / cosh x
+ *    = sum_j (-1)^j 4^(j+1) x^(4j+3) / (4j+3)!  / cosh x       (~ 2x^3/3),
+ * dl = 1/cosh x - cos x = (1 - cos x cosh x) / cosh x
+ *    = -sum_(j>=1) (-4)^j x^(4j) / (4j)!  / cosh x              (~ x^4/6),
+ * from sin((1+i)x) and cos((1+i)x).  Evaluated directly, both lose all digits
+ * below x ~ 1e-4 and half of them at x ~ 0.04, where the first root of a
+ * payload of Mp ~ 10^6 lies. */
+static void cancelling(double x, double *sm, double *dl) {
   double c = cos(x), s = sin(x), t = tanh(x), ich = 1.0 / cosh(x); /* ich -> 0, no overflow */
+  if (x >= 1.0) {
+    *sm = s - c * t;
+    *dl = ich - c;
+    return;
+  }
+  double x4 = x * x * x * x, a = 4.0 * x * x * x / 6.0, b = 4.0 * x4 / 24.0, ssum = 0.0,
+         dsum = 0.0;
+  for (int j = 0; j < 12; j++) { /* x < 1: the terms fall by > 800 each */
+    ssum += a;
+    dsum += b;
+    double k = 4.0 * j;
+    a *= -4.0 * x4 / ((k + 4) * (k + 5) * (k + 6) * (k + 7));
+    b *= -4.0 * x4 / ((k + 5) * (k + 6) * (k + 7) * (k + 8));
+  }
+  *sm = ssum * ich;
+  *dl = dsum * ich;
+}
+
+double fm_det_eval(const fm_det_params *p, double x) {
+  double c = cos(x), s = sin(x), t = tanh(x), ich = 1.0 / cosh(x), sm, dl;
+  cancelling(x, &sm, &dl);
   double q = p->kc_nd / (x * x * x) - p->mp_nd * x, g = p->gamma_p * x * x * x;
-  return (ich + c) + q * (s - c * t) - g * (c * t + s) - g * q * (ich - c);
+  return (ich + c) + q * sm - g * (c * t + s) - g * q * dl;
 }
 
 /* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
@@ -30,15 +59,15 @@ static int negcount2(double a, double b, double d) {
 }
 
 long fm_det_count(const fm_det_params *p, double x) {
-  double c = cos(x), s = sin(x), t = tanh(x), ich = 1.0 / cosh(x);
-  double dl = ich - c; /* (1 - cos cosh)/cosh: the clamped-clamped determinant */
+  double c = cos(x), s = sin(x), t = tanh(x), sm, dl; /* dl = (1 - cos cosh)/cosh: */
+  cancelling(x, &sm, &dl);                            /* the clamped-clamped determinant */
   long i = (long)floor(x / FM_PI);
   int sg = dl > 0.0 ? 1 : -1;
   long j0 = i - (1 - ((i % 2) ? -sg : sg)) / 2;
   /* Tip dynamic stiffness times dl, non-dimensional (rows scaled by EI b^3 and
    * EI b): P + dl * Q, P from the member, Q the payload and cable terms. */
   double qw = p->kc_nd / (x * x * x) - p->mp_nd * x, qt = -p->gamma_p * x * x * x;
-  double a = (c * t + s) + dl * qw, b = s * t, d = (s - c * t) + dl * qt;
+  double a = (c * t + s) + dl * qw, b = s * t, d = sm + dl * qt;
   int neg = negcount2(a, b, d);
   if (dl < 0.0) /* the matrix was multiplied by a negative number */
     neg = 2 - neg - (a * d - b * b == 0.0 ? 1 : 0);
@@ -115,17 +144,25 @@ static fm_status isolate(const fm_det_params *p, double lo, long clo, double hi,
     fm_status st = isolate(p, lo, clo, mid, cm, nroots, x, err, depth + 1);
     return st ? st : isolate(p, mid, cm, hi, chi, nroots, x, err, depth + 1);
   }
-  double flo = fm_det_eval(p, lo), fhi = fm_det_eval(p, hi);
-  if (flo * fhi > 0.0) {
-    /* One root by the count but no sign change: shrink by the count alone. */
-    for (int it = 0; it < 200 && hi - lo > 2.0 * DBL_EPSILON * hi; it++) {
-      double mid = 0.5 * (lo + hi);
-      if (fm_det_count(p, mid) > clo)
-        hi = mid;
-      else
-        lo = mid;
+  /* One root by the count.  F is finite for every x > 0 but is 0 * inf at
+   * x = 0 (the first interval's lower end), and near a double-counted pair
+   * may not change sign: shrink by the count alone until F brackets the root
+   * with finite values, then polish by Brent. */
+  double flo = lo > 0.0 ? fm_det_eval(p, lo) : NAN, fhi = fm_det_eval(p, hi);
+  for (int it = 0; it < 2100 && !(isfinite(flo) && isfinite(fhi) && flo * fhi <= 0.0) &&
+                   hi - lo > 2.0 * DBL_EPSILON * hi;
+       it++) {
+    double mid = 0.5 * (lo + hi);
+    if (fm_det_count(p, mid) > clo) {
+      hi = mid;
+      fhi = fm_det_eval(p, hi);
+    } else {
+      lo = mid;
+      flo = fm_det_eval(p, lo);
     }
-    x[clo] = 0.5 * (lo + hi);
+  }
+  if (!(isfinite(flo) && isfinite(fhi) && flo * fhi <= 0.0)) {
+    x[clo] = 0.5 * (lo + hi); /* the count's own resolution */
     return FM_OK;
   }
   x[clo] = brent(p, lo, hi, flo, fhi);
