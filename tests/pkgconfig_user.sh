@@ -3,10 +3,11 @@
 # against an install of this build: it compiles with `pkg-config --static flexmodal`,
 # holds one BLAS/LAPACK build (tests/blas_once.sh), and prints the Table 1
 # frequencies within the deck's tolerance (1e-6) of the exact ones it prints beside.
-#   bash tests/pkgconfig_user.sh BUILD_DIR SOURCE_DIR
+#   bash tests/pkgconfig_user.sh BUILD_DIR SOURCE_DIR [EXTRA_CFLAGS]
 set -euo pipefail
 build=$1
 src=$2
+extra=${3:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
@@ -16,7 +17,7 @@ awk '/^## Library use/{lib=1} lib && /^```c$/{on=1; next} on && /^```$/{exit} on
 [ -s "$tmp/my.c" ] || { echo "FAIL: no C example under '## Library use' in README.md"; exit 1; }
 libdir=$(find "$tmp/prefix" -name flexmodal.pc -printf '%h\n' | head -n 1)
 # shellcheck disable=SC2046
-cc "$tmp/my.c" $(PKG_CONFIG_PATH=$libdir pkg-config --cflags --libs --static flexmodal) \
+cc $extra "$tmp/my.c" $(PKG_CONFIG_PATH=$libdir pkg-config --cflags --libs --static flexmodal) \
   -o "$tmp/my"
 if readelf -d "$tmp/my" | grep -E 'RPATH|RUNPATH'; then
   echo "FAIL: the user's program carries a run path"
