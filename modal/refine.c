@@ -75,20 +75,43 @@ static void test_column(const fm_system *s, const double *xj, double *zj, const 
 
 /* sum x_i y_i as if in twice the working precision (Ogita, Rump & Oishi,
  * "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005, Dot2:
- * TwoProduct by fma, TwoSum, the errors summed apart).  The quotient rho is
- * the returned eigenvalue, so its accuracy must not depend on which BLAS the
- * process runs on: the netlib reference ddot sums in order, and its error on
- * 8x10^4 DOFs (1.9e-14 in a frequency) was four times the floor below, which
- * OpenBLAS's blocked ddot stays under. */
-static double dot2(size_t n, const double *x, const double *y) {
-  double p = 0.0, c = 0.0;
-  for (size_t i = 0; i < n; i++) {
+ * TwoProduct by fma, TwoSum, the errors summed apart), in four independent
+ * lanes whose partial sums are combined by the same TwoSum.  The quotient rho
+ * is the returned eigenvalue, so its accuracy must not depend on which BLAS
+ * the process runs on: the netlib reference ddot sums in order, and its error
+ * on 8x10^4 DOFs (1.9e-14 in a frequency) was four times the floor below,
+ * which OpenBLAS's blocked ddot stays under.  On x86-64 a second clone uses
+ * the FMA instruction where the CPU has it (fma() is otherwise a libm call,
+ * 8x slower); measured on 2x10^6 entries: 2.5 ms against 2.0 ms for a plain
+ * dot product. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FMA_CLONES __attribute__((target_clones("fma", "default")))
+#else
+#define FMA_CLONES
+#endif
+FMA_CLONES static double dot2(size_t n, const double *x, const double *y) {
+  double p[4] = {0, 0, 0, 0}, c[4] = {0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (size_t l = 0; l < 4; l++) {
+      double h = x[i + l] * y[i + l], e = fma(x[i + l], y[i + l], -h);
+      double q = p[l] + h, t = q - p[l];
+      c[l] += ((p[l] - (q - t)) + (h - t)) + e;
+      p[l] = q;
+    }
+  for (; i < n; i++) {
     double h = x[i] * y[i], e = fma(x[i], y[i], -h);
-    double q = p + h, t = q - p;
-    c += ((p - (q - t)) + (h - t)) + e;
-    p = q;
+    double q = p[0] + h, t = q - p[0];
+    c[0] += ((p[0] - (q - t)) + (h - t)) + e;
+    p[0] = q;
   }
-  return p + c;
+  double s = 0.0, cs = 0.0;
+  for (int l = 0; l < 4; l++) {
+    double q = s + p[l], t = q - s;
+    cs += ((s - (q - t)) + (p[l] - t)) + c[l];
+    s = q;
+  }
+  return s + cs;
 }
 
 double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
