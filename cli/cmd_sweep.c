@@ -100,8 +100,24 @@ int fm_cmd_sweep(int argc, char **argv) {
   fm_param list[FM_NPARAM];
   int np = 0;
   char buf[256];
+  if (strlen(params) >= sizeof buf) {
+    fprintf(stderr, "flexmodal sweep: --param is longer than %zu characters\n", sizeof buf - 1);
+    return FM_EINPUT;
+  }
   snprintf(buf, sizeof buf, "%s", params);
-  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+  /* every comma-separated name must be there: "Mp,", ",K", "Mp,,K" and "," are
+   * refused rather than read as fewer parameters (or none, an empty sweep) */
+  for (char *tok = buf, *next; tok; tok = next) {
+    next = strchr(tok, ',');
+    if (next)
+      *next++ = '\0';
+    if (!*tok) {
+      fprintf(stderr,
+              "flexmodal sweep: --param '%s' has an empty name; expected P[,P...] with P one "
+              "of Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L\n",
+              params);
+      return FM_EINPUT;
+    }
     if (np == FM_NPARAM || fm_param_parse(tok, &list[np], &err)) {
       if (!err.status)
         fm_fail(&err, FM_EINPUT, "too many parameters");
