@@ -44,7 +44,8 @@ extern const char *const FM_CASES[6];    /* "steel_nocable", "steel_cable", ... 
 extern const char *const FM_MATERIALS[3]; /* "steel", "copper", "aluminium" */
 
 /* Run the comparisons: decks from meshes_dir, the paper's numbers from
- * ref_csv.  FM_EINPUT if a file is missing or malformed (FILE:LINE). */
+ * ref_csv.  FM_EINPUT if a file is missing or malformed (FILE:LINE), or the
+ * reference data has no rows. */
 fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation **out,
                       fm_error *err);
 void fm_validation_free(fm_validation *v);

@@ -129,6 +129,12 @@ static fm_status ref_parse(FILE *f, const char *name, refrow **rows, int *nrows,
   }
   if (ferror(f))
     return fm_fail(err, FM_EINPUT, "%s: read error", name);
+  /* nothing to compare is not a comparison that passed */
+  if (!*nrows)
+    return fm_fail(err, FM_EINPUT,
+                   "%s:%d: no reference data (%s): expected lines "
+                   "kind,case,mode,value,source,note",
+                   name, lineno ? lineno : 1, lineno ? "only comments and headers" : "empty file");
   return FM_OK;
 }
 
@@ -157,6 +163,15 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto fail;
   }
+  /* the reference first: a file that cannot be used is refused before 30 solves */
+  f = fopen(ref_csv, "r");
+  if (!f) {
+    st = fm_fail(err, FM_EINPUT, "%s: cannot read the paper's reference data: %s", ref_csv,
+                 strerror(errno));
+    goto fail;
+  }
+  if ((st = ref_parse(f, ref_csv, &rows, &nrows, err)))
+    goto fail;
   fm_model models[6];
   for (int c = 0; c < 6; c++) {
     char path[4200];
@@ -177,14 +192,6 @@ fm_status fm_validate(const char *meshes_dir, const char *ref_csv, fm_validation
     for (int j = 0; j < 5; j++)
       v->chi[m][j] = (v->fe[2 * m + 1][j] - v->fe[2 * m][j]) / v->fe[2 * m][j];
 
-  f = fopen(ref_csv, "r");
-  if (!f) {
-    st = fm_fail(err, FM_EINPUT, "%s: cannot read the paper's reference data: %s", ref_csv,
-                 strerror(errno));
-    goto fail;
-  }
-  if ((st = ref_parse(f, ref_csv, &rows, &nrows, err)))
-    goto fail;
   /* Eq. 36 for the steel link without cables */
   const fm_model *s0 = &models[0];
   double l = s0->length;
