@@ -11,7 +11,7 @@
 
 static void help(void) {
   puts("usage: flexmodal shapes [DECK] [--modes K] [--out DIR] [--elements N]\n"
-       "                        [--format text|json|csv] [--plot FILE] [-o FILE]\n"
+       "                        [--format text|json|csv] [--plot FILE] [-o FILE] [--relax]\n"
        "\n"
        "Mass-normalised mode shapes (w and w' at the nodes), modal mass and stiffness, and\n"
        "each mode's participation in a rigid rotation of the hub (what the motor excites):\n"
@@ -22,21 +22,25 @@ static void help(void) {
        "              (ParaView: one point-data vector per mode, to warp and animate)\n"
        "  --format    of the summary on stdout (or -o FILE): text, json (with the shapes)\n"
        "              or csv (the shapes)\n"
+       "  --relax     report failed numerical checks but exit 0\n"
        "\n"
-       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed.");
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed\n"
+       "(FE and analytic differ beyond [analysis] tolerance, solver, residual, Sturm), as\n"
+       "for modal: the result is still written.");
 }
 
 int fm_cmd_shapes(int argc, char **argv) {
-  enum { O_OUTDIR = 256, O_ELEMENTS };
+  enum { O_OUTDIR = 256, O_ELEMENTS, O_RELAX };
   static const struct option opts[] = {
       {"out", required_argument, 0, O_OUTDIR},  {"elements", required_argument, 0, O_ELEMENTS},
       {"modes", required_argument, 0, 'm'},     {"format", required_argument, 0, 'f'},
       {"plot", required_argument, 0, 'p'},      {"output", required_argument, 0, 'o'},
-      {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+      {"relax", no_argument, 0, O_RELAX},       {"help", no_argument, 0, 'h'},
+      {0, 0, 0, 0}};
   fm_cli_common co = {0};
   const char *outdir = NULL;
   long elements = 0;
-  int c;
+  int relax = 0, c;
   optind = 1;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
@@ -52,6 +56,9 @@ int fm_cmd_shapes(int argc, char **argv) {
     case O_ELEMENTS:
       if (!fm_cli_long("shapes", "--elements", optarg, 1, FM_MAX_ELEMENTS, &elements))
         return FM_EINPUT;
+      break;
+    case O_RELAX:
+      relax = 1;
       break;
     default:
       return fm_cli_opt_tail("shapes", c, argv, optind, help);
@@ -124,9 +131,12 @@ int fm_cmd_shapes(int argc, char **argv) {
   rc = fm_cli_emit(&co, text);
   for (int i = 0; i < r->nwarn; i++)
     fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
-  if (!rc && !r->checks_ok) {
-    fputs("flexmodal: numerical checks failed\n", stderr);
-    rc = FM_ENUM;
+  /* the exit policy of modal: every check the result reports, the FE-analytic
+   * tolerance included, decides the exit status */
+  if (!rc && !(r->tol_ok && r->checks_ok)) {
+    fprintf(stderr, "flexmodal: %s\n",
+            relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
+    rc = relax ? FM_OK : FM_ENUM;
   }
   goto done;
 fail:
