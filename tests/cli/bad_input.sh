@@ -876,6 +876,26 @@ if head -1 "$WORK/out" | grep -q 'modal analysis of <stdin>$'; then
   pass "deck '-' is named <stdin>"
 else fail "deck '-' is named <stdin>" "$(head -1 "$WORK/out")"; fi
 
+# ------------------------------------ silent or misleading results (issue 13, 7-14)
+# 10: one exit policy: shapes fails its FE-analytic tolerance as modal does
+expect_num "shapes: FE vs analytic beyond the tolerance (4 elements) is exit 3" \
+  "> tolerance 1e-06" shapes --elements 4
+run shapes --elements 4 --relax
+if [ "$RC" -eq 0 ] && grep -qF "(--relax: exit 0)" "$WORK/err"; then pass "shapes --relax turns exit 3 into 0"
+else fail "shapes --relax turns exit 3 into 0" "exit $RC; stderr: $(said)"; fi
+# 11: reference data without rows (a regular empty file, never a device)
+: >"$WORK/ref-empty.csv"
+expect "validate, empty reference file" 2 "$WORK/ref-empty.csv:1: no reference data (empty file)" \
+  validate --reference "$WORK/ref-empty.csv"
+printf '# comments\nkind,case,mode,value,source,note\n\n' >"$WORK/ref-rowless.csv"
+expect "validate, reference file without data rows" 2 \
+  "$WORK/ref-rowless.csv:3: no reference data (only comments and headers)" \
+  validate --reference "$WORK/ref-rowless.csv"
+# 12: no parameter is not an empty sweep
+expect "sweep --param , (no name)" 2 "--param ',' has an empty name" sweep --param ,
+expect "sweep --param Mp, (trailing comma)" 2 "--param 'Mp,' has an empty name" sweep --param Mp,
+expect "sweep --param Mp,,K (empty name)" 2 "--param 'Mp,,K' has an empty name" sweep --param Mp,,K
+
 # Every warning once, in one format: "flexmodal: warning: ..." on stderr only.
 warn_once() { # DESC PATTERN ARGS...
   d=$1 pat=$2
