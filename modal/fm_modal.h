@@ -45,7 +45,9 @@ typedef struct {
   double *err_est;  /* estimated |lambda - lambda_exact(FE)| / lambda from the
                        solve (iteration and round-off, not discretization) */
   double *vec_est;  /* bound on sin(angle to the exact FE eigenvector), M-norm */
-  double *resid;    /* LAPACK scaled residual ||Kx - l Mx|| / ((||K|| + |l| ||M||) ||x|| n eps) */
+  double *resid;    /* LAPACK scaled residual of the statics operator A = K^{-1} M:
+                       ||A x - x/l||_M / (||A||_M ||x||_M n eps), ||A||_M = 1/lambda_1
+                       (modal/checks.c says why not the form in K and M) */
   double *orth;     /* max_j |(X^T M X - I)_ij| per mode i */
   int iterations;   /* refinement sweeps on the finest mesh */
   int converged;    /* 1 if every mode met opts.tol (or its round-off floor) */
