@@ -18,6 +18,7 @@
 #include "identify_internal.h"
 
 #include <fftw3.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,9 +55,13 @@ static int by_mag(const void *pa, const void *pb) {
   return (a->mag < b->mag) - (a->mag > b->mag);
 }
 
-/* Check the arguments and the signal; fills mean and rms. */
-static fm_status check(const double *y, long n, double dt, const fm_identify_opts *o, double *mean,
-                       double *rms, fm_error *err) {
+/* Check the arguments and the signal; fills *scale, a power of two that
+ * brings max |y| into [0.5, 1), and the mean and rms of y * scale.  Every
+ * later stage works on the scaled signal, so that no sum of squares under-
+ * or overflows (a record of amplitude 1e-200 or 1e200 is a record like any
+ * other), and the scaling by a power of two is exact. */
+static fm_status check(const double *y, long n, double dt, const fm_identify_opts *o, double *scale,
+                       double *mean, double *rms, fm_error *err) {
   if (!y || n < 16)
     return fm_fail(err, FM_EINPUT, "%ld samples, identify needs at least 16", y ? n : 0L);
   if (!(dt > 0.0) || !isfinite(dt))
@@ -67,19 +72,31 @@ static fm_status check(const double *y, long n, double dt, const fm_identify_opt
     return fm_fail(err, FM_EINPUT, "min_rel = %g, expected 0 <= min_rel < 1", o->min_rel);
   if (!(o->fmin >= 0.0) || !isfinite(o->fmin) || !(o->fmax > o->fmin))
     return fm_fail(err, FM_EINPUT, "band %g .. %g Hz, expected 0 <= fmin < fmax", o->fmin, o->fmax);
-  double s = 0.0;
+  double amax = 0.0;
   for (long i = 0; i < n; i++) {
     if (!isfinite(y[i]))
       return fm_fail(err, FM_EINPUT, "sample %ld is not finite (%g)", i + 1, y[i]);
-    s += y[i];
+    amax = fmax(amax, fabs(y[i]));
   }
+  if (amax == 0.0)
+    return fm_fail(err, FM_EINPUT, "the signal is constant (0): nothing to identify");
+  int ex;
+  frexp(amax, &ex);
+  *scale = ldexp(1.0, -ex);
+  double s = 0.0;
+  for (long i = 0; i < n; i++)
+    s += y[i] * *scale;
   *mean = s / (double)n;
   double ss = 0.0;
-  for (long i = 0; i < n; i++)
-    ss += (y[i] - *mean) * (y[i] - *mean);
+  for (long i = 0; i < n; i++) {
+    double d = y[i] * *scale - *mean;
+    ss += d * d;
+  }
   *rms = sqrt(ss / (double)n);
-  if (!(*rms > 1e-14 * fmax(fabs(*mean), 1e-300)))
-    return fm_fail(err, FM_EINPUT, "the signal is constant (%g): nothing to identify", *mean);
+  /* constant up to round-off, relative to the signal's own size */
+  if (!(*rms > 1e-14 * fmax(fabs(*mean), DBL_MIN)))
+    return fm_fail(err, FM_EINPUT, "the signal is constant (%g): nothing to identify",
+                   *mean / *scale);
   return FM_OK;
 }
 
@@ -237,24 +254,44 @@ fm_status fm_identify(const double *y, long n, double dt, const fm_identify_opts
                       fm_identification **out, fm_error *err) {
   *out = NULL;
   fm_identify_opts o = opts ? *opts : fm_identify_opts_default();
-  double mean = 0.0, rms = 0.0;
-  fm_status st = check(y, n, dt, &o, &mean, &rms, err);
+  double scale = 1.0, mean = 0.0, rms = 0.0;
+  fm_status st = check(y, n, dt, &o, &scale, &mean, &rms, err);
   if (st)
     return st;
   fm_identification *id = calloc(1, sizeof *id);
-  if (!id)
+  double *ys = malloc((size_t)n * sizeof *ys);
+  if (!id || !ys) {
+    free(id);
+    free(ys);
     return fm_fail(err, FM_ESYS, "out of memory");
+  }
+  for (long i = 0; i < n; i++)
+    ys[i] = y[i] * scale;
   id->fs = 1.0 / dt;
   id->nsamples = n;
   id->resolution = 1.0 / ((double)n * dt);
   id->rms_signal = rms;
   id->rms_resid = NAN;
-  if (!(st = spectrum(y, n, mean, id, err)) && !(st = peaks(id, &o, err)))
-    st = fit(y, id, err);
+  if (!(st = spectrum(ys, n, mean, id, err)) && !(st = peaks(id, &o, err)))
+    st = fit(ys, id, err);
+  free(ys);
   if (st) {
     fm_identification_free(id);
     return st;
   }
+  /* back to signal units: everything proportional to the signal */
+  id->rms_signal /= scale;
+  id->rms_resid /= scale;
+  id->offset /= scale;
+  for (int k = 0; k < id->ncomp; k++) {
+    fm_component *c = &id->comp[k];
+    c->amp_fft /= scale;
+    c->amplitude /= scale;
+    c->a /= scale;
+    c->b /= scale;
+  }
+  for (int k = 0; k < id->nspec; k++)
+    id->spec_mag[k] /= scale;
   *out = id;
   return FM_OK;
 }
