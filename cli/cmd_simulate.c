@@ -31,13 +31,16 @@ static void help(void) {
        "  --basis M      integrate in the M lowest modes (cables stay nonlinear); 0: full FE\n"
        "  --pretension T cable pre-tension, N (overrides [cable] pretension)\n"
        "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
-       "  --every K      keep every K-th step in the history\n"
+       "  --every K      keep every K-th step in the --out history (the summary and the\n"
+       "                 identification use every step)\n"
        "  --resolve-modes K  the default step resolves the period of mode K (20 steps)\n"
        "  --no-cable     drop the cables\n"
        "  --relax        exit 0 even when a check failed (the warnings still print)\n"
        "\n"
-       "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed\n"
-       "(Newton did not converge, no frequency could be identified).");
+       "exit status: 0 ok, 1 internal/I/O error, 2 bad input (a move shorter than the\n"
+       "step included), 3 a numerical check failed (Newton did not converge, the state\n"
+       "diverged, the energy balance is off by more than 1 % of the largest energy, no\n"
+       "frequency could be identified).");
 }
 
 int fm_cmd_simulate(int argc, char **argv) {
@@ -154,8 +157,18 @@ int fm_cmd_simulate(int argc, char **argv) {
     o.t_end = t_end;
   if (!(o.t_end > 0.0))
     o.t_end = fm_motion_end(&o.motion) + 10.0;
-  if (fm_simulate(&m, &o, &r, &err))
+  if (fm_simulate(&m, &o, &r, &err)) {
+    /* a move shorter than the step: point at the deck's duration */
+    if (err.status == FM_EINPUT && deck.line_duration &&
+        !strncmp(err.msg, "motion 'duration'", 17)) {
+      char msg[sizeof err.msg];
+      snprintf(msg, sizeof msg, "%s", err.msg);
+      if (snprintf(err.msg, sizeof err.msg, "%s:%d: %s", deck.path, deck.line_duration, msg) >=
+          (int)sizeof err.msg)
+        err.msg[sizeof err.msg - 1] = '\0'; /* cut at the buffer's end (a very long path) */
+    }
     goto fail;
+  }
   if (out) {
     const char *inputs[] = {co.deck, deck.motion_table[0] ? deck.motion_table : NULL, NULL};
     if (!(hist = fm_render_history(r))) {
@@ -180,6 +193,11 @@ int fm_cmd_simulate(int argc, char **argv) {
     if (!relax)
       rc = FM_ENUM;
   }
+  if (!rc && !r->balance_ok) /* the warning above says by how much */
+    rc = relax ? FM_OK : FM_ENUM;
+  if (rc == FM_ENUM || (relax && (!r->balance_ok || isnan(r->f_ident))))
+    fprintf(stderr, "flexmodal: %s\n",
+            relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
   goto done;
 fail:
   rc = fm_cli_report(&err);

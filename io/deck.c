@@ -499,6 +499,7 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     mo->start = p->val[K_START];
   if (p->key_line[K_DURATION])
     mo->duration = p->val[K_DURATION];
+  d->line_duration = p->key_line[K_DURATION];
   if (mo->profile == FM_PROFILE_TABLE) {
     if (!p->key_line[K_TABLE])
       return perr(p, p->key_line[K_PROFILE], "profile = table needs 'table = FILE.csv' "

@@ -31,6 +31,7 @@ typedef struct {
   char motion_table[4096]; /* [motion] table, relative to the deck's directory ("" none) */
   int line_table;       /* deck line of 'table' (0: none) */
   int line_pretension;  /* deck line of 'pretension' (0: none) */
+  int line_duration;    /* deck line of [motion] 'duration' (0: none) */
   fm_link link;         /* the full model (fm_link.h), always filled: for a paper deck it is
                            fm_link_from_model(&model) */
   int extended;         /* 1: the deck goes beyond the paper's model ([segment], [point],

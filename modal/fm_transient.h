@@ -53,7 +53,9 @@ typedef struct {
   int centrifugal;     /* 1: centrifugal stiffening of the link's axial force */
   double t0;           /* cable pre-tension at w = 0, N */
   double w0;           /* initial tip deflection, m (cantilever tip-load shape), at rest */
-  int every;           /* keep every `every`-th step in the history (>= 1) */
+  int every;           /* keep every `every`-th step (and the last) in the returned
+                          history (>= 1); the summary and the identification use every
+                          step regardless */
   double settle_tol;   /* |d_rtp| band for the settling time, m; 0: 2 % of the peak
                           |d_rtp| after the move */
   fm_motion motion;    /* hub rotation (borrowed) */
@@ -118,12 +120,13 @@ typedef struct {
                            settle_tol, s (NAN: not settled by t_end) */
   double tmax[2];       /* peak tensions, N */
   double tmin[2];       /* least tensions, N (>= 0: tension-only) */
-  long both_taut;       /* kept steps after the move with both cables taut */
+  long both_taut;       /* steps after the move with both cables taut */
   long both_slack;      /* ... with both slack (w = 0 exactly, or T0 < 0 gaps) */
   long alternations;    /* changes of which single cable is taut, after the move */
   double energy_drift;  /* max |(E + D) - (E + D)_ref| / E_ref after the move
                            (energy conservation check; ref: the move's end) */
   double balance_err;   /* max |E - E(0) - W + D| / max E over the run */
+  int balance_ok;       /* balance_err <= FM_SIM_BALANCE_TOL (a check: callers fail on 0) */
   fm_identification *id; /* d_rtp after the move, or NULL (too short, no signal) */
   int fund;             /* index in id of mode 1: the component nearest the linearised
                            f1, within 10 % (-1: none) */
@@ -134,9 +137,23 @@ typedef struct {
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
 
+/* Largest accepted energy-balance error, relative to the largest energy of
+ * the run.  The work and dissipation integrals are trapezoidal (second order,
+ * like the integrator), and HHT's numerical dissipation is not in D: resolved
+ * runs of the bundled decks stay below 5e-4 (alpha = -1/3; 2e-6 at alpha = 0),
+ * 7 steps per period of mode 1 (dt = 0.05 s, steel with cables) 8e-3.
+ * Beyond 1 % the history does not follow its equations to the accuracy its
+ * overshoot and tensions are printed with: a move too short for the step
+ * (0.002 s: 1.2), spin softening beyond the model. */
+#define FM_SIM_BALANCE_TOL 1e-2
+
 /* Simulate a checked model (fm_model_check).  FM_OK with *out set when the
- * run completed (read warn); FM_EINPUT for bad options, FM_ENUM when Newton
- * fails even on the smallest step, FM_ESYS for memory. */
+ * run completed (read warn and balance_ok); FM_EINPUT for bad options or a
+ * smooth move shorter than the step (the message starts "motion 'duration'"),
+ * FM_ENUM when Newton fails even on the smallest step or the state stops being
+ * finite ("diverged at t = ... s": nothing non-finite is returned), FM_ESYS for
+ * memory.  The history holds every step until the summary is made, then every
+ * o->every-th. */
 fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **out,
                       fm_error *err);
 void fm_sim_result_free(fm_sim_result *r);

@@ -251,6 +251,62 @@ static void record(integ *it, fm_sim_result *r, long k, double t) {
   h[FM_H_TORQUE][k] = torque(it, it->q, it->v, it->a, thd, thdd);
 }
 
+/* 1 when the state (q, v, a) is finite. */
+static int finite_state(const integ *it) {
+  for (int i = 0; i < it->ss->n; i++)
+    if (!isfinite(it->q[i]) || !isfinite(it->v[i]) || !isfinite(it->a[i]))
+      return 0;
+  return 1;
+}
+
+/* 1 when the trial state of the last step tried is finite. */
+static int finite_trial(const integ *it) {
+  for (int i = 0; i < it->ss->n; i++)
+    if (!isfinite(it->q1[i]) || !isfinite(it->v1[i]))
+      return 0;
+  return 1;
+}
+
+/* 1 when every column of history row k is finite (energies and torque
+ * overflow before the state does). */
+static int finite_row(const fm_sim_result *r, long k) {
+  for (int c = 0; c < FM_H_NCOL; c++)
+    if (!isfinite(r->h[c][k]))
+      return 0;
+  return 1;
+}
+
+/* The run stops where a number stops being one: no inf or nan reaches the
+ * summary or the history. */
+static fm_status diverged(fm_error *err, double t, const integ *it) {
+  double th, thd, thdd;
+  fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+  return fm_fail(err, FM_ENUM,
+                 "diverged at t = %.6g s: the state is no longer finite (hub angle %.3g rad, "
+                 "rate %.3g rad/s, acceleration %.3g rad/s^2); the motion is beyond what "
+                 "this model integrates",
+                 t, th, thd, thdd);
+}
+
+/* Keep every `every`-th recorded step and the last one. */
+static void thin_history(fm_sim_result *r, int every) {
+  if (every <= 1)
+    return;
+  long j = 0;
+  for (long k = 0; k < r->nout; k++)
+    if (k % every == 0 || k == r->nout - 1) {
+      for (int c = 0; c < FM_H_NCOL; c++)
+        r->h[c][j] = r->h[c][k];
+      j++;
+    }
+  r->nout = j;
+  for (int c = 0; c < FM_H_NCOL; c++) {
+    double *shrunk = realloc(r->h[c], (size_t)j * sizeof(double));
+    if (shrunk) /* else the longer block stays: correct, only bigger */
+      r->h[c] = shrunk;
+  }
+}
+
 static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -284,7 +340,18 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
   dt = o->t_end / (double)nsteps;
   r->dt = dt;
   r->nsteps = nsteps;
-  r->nout = nsteps / o->every + 1 + (nsteps % o->every ? 1 : 0);
+  /* A move that falls between two steps is not simulated: the hub would jump. */
+  const fm_motion *mo = &o->motion;
+  if (mo->profile != FM_PROFILE_HOLD && mo->profile != FM_PROFILE_TABLE && mo->duration < dt) {
+    st = fm_fail(err, FM_EINPUT,
+                 "motion 'duration' = %.3g s is shorter than the time step dt = %.3g s: the "
+                 "move would fall between two steps; give a longer duration or a smaller dt",
+                 mo->duration, dt);
+    goto fail;
+  }
+  /* Every step is recorded: the summary and the identification read them all,
+   * and `every` thins the history only afterwards (thin_history). */
+  r->nout = nsteps + 1;
   for (int c = 0; c < FM_H_NCOL; c++)
     if (!(r->h[c] = malloc((size_t)r->nout * sizeof(double)))) {
       st = fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", r->nout);
@@ -330,7 +397,17 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
   record(&it, r, k++, 0.0);
   for (long i = 1; i <= nsteps; i++) {
     double t = (double)(i - 1) * dt;
+    if (!finite_state(&it)) {
+      st = diverged(err, t, &it);
+      goto fail;
+    }
     if (advance(&it, t, dt, 0)) {
+      double th1, thd1, thdd1;
+      fm_motion_eval(it.mo, t + dt, &th1, &thd1, &thdd1);
+      if (!isfinite(th1) || !isfinite(thd1) || !isfinite(thdd1) || !finite_trial(&it)) {
+        st = diverged(err, t + dt, &it);
+        goto fail;
+      }
       st = fm_fail(err, FM_ENUM,
                    "Newton iterations did not converge at t = %.6g s even with the step "
                    "halved %d times (dt = %.3g s): the cable nonlinearity or the spin "
@@ -338,8 +415,12 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
                    t, MAX_HALVINGS, dt / pow(2.0, MAX_HALVINGS));
       goto fail;
     }
-    if (i % o->every == 0 || i == nsteps)
-      record(&it, r, k++, (double)i * dt);
+    record(&it, r, k, (double)i * dt);
+    if (!finite_state(&it) || !finite_row(r, k)) {
+      st = diverged(err, (double)i * dt, &it);
+      goto fail;
+    }
+    k++;
   }
   r->wall = now() - t0;
   r->nout = k;
@@ -352,6 +433,7 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
   ss = NULL;
   if ((st = fm_sim_summarize(m, o, r, err)))
     goto fail;
+  thin_history(r, o->every);
   *out = r;
   return FM_OK;
 

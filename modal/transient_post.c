@@ -88,8 +88,15 @@ fm_status fm_sim_summarize(const fm_model *m, const fm_sim_opts *o, fm_sim_resul
     }
     r->balance_err = worst / emax;
   }
-  if (wmax > 0.05 * m->length)
-    fm_sim_warn(r, "the tip deflects %.3g m = %.1f %% of the link length: beyond the small "
+  /* the balance check: see FM_SIM_BALANCE_TOL */
+  r->balance_ok = !(r->balance_err > FM_SIM_BALANCE_TOL);
+  if (!r->balance_ok)
+    fm_sim_warn(r, "energy balance |E - E0 - W + D| = %.3g of the largest energy > %g: the "
+                   "history does not follow its equations of motion (a move or a step too "
+                   "short to resolve, or motion beyond the model); refine dt",
+                r->balance_err, FM_SIM_BALANCE_TOL);
+  if (wmax > 0.05 * m->length) /* %.3g: a huge deflection must not overflow the buffer */
+    fm_sim_warn(r, "the tip deflects %.3g m = %.3g %% of the link length: beyond the small "
                    "deflections this linear beam model assumes",
                 wmax, 100.0 * wmax / m->length);
   if (o->t0 > 0.0 && kf < n && r->both_taut < n - kf)
@@ -107,10 +114,8 @@ fm_status fm_sim_summarize(const fm_model *m, const fm_sim_opts *o, fm_sim_resul
   }
   /* identification of the free vibration */
   r->f_ident = r->zeta_ident = r->f_rel = NAN;
-  long nfree = n - kf;
-  if (r->nsteps % o->every)
-    nfree--; /* the final step is kept too, closer than every * dt to the one before */
-  double tdt = r->dt * (double)o->every;
+  long nfree = n - kf; /* every step is in the record here (thinned after) */
+  double tdt = r->dt;
   double need = r->nmodal ? 2.0 / r->modal_hz[0] : 0.0;
   if (nfree < 64 || (double)(nfree - 1) * tdt < need) {
     fm_sim_warn(r, "the record after the move (%.3g s, %ld samples) is too short to identify "
