@@ -45,9 +45,9 @@ typedef struct {
   double *err_est;  /* estimated |lambda - lambda_exact(FE)| / lambda from the
                        solve (iteration and round-off, not discretization) */
   double *vec_est;  /* bound on sin(angle to the exact FE eigenvector), M-norm */
-  double *resid;    /* LAPACK scaled residual of the statics operator A = K^{-1} M:
-                       ||A x - x/l||_M / (||A||_M ||x||_M n eps), ||A||_M = 1/lambda_1
-                       (modal/checks.c says why not the form in K and M) */
+  double *resid;    /* scaled residual of the statics operator A = K^{-1} M:
+                       ||A x - x/l||_M l / (||x||_M max(n eps, fm_vector_tol))
+                       (modal/checks.c says why) */
   double *orth;     /* max_j |(X^T M X - I)_ij| per mode i */
   int iterations;   /* refinement sweeps on the finest mesh */
   int converged;    /* 1 if every mode met opts.tol (or its round-off floor) */
@@ -61,6 +61,7 @@ typedef struct {
   int sturm_ok;     /* 1: count == nmodes; 0: a mode was missed; -1: inconclusive */
   double sturm_next; /* an upper bound of lambda[nmodes] when known, else INFINITY */
   int windows;      /* spectrum-slicing windows above the cascade's modes (0: none) */
+  int sliced_from;  /* first mode (0-based) from a slicing window (windows > 0 only) */
 } fm_modes;
 
 /* Modes per spectrum-slicing window; more modes than FM_SLICE_MIN are
@@ -103,6 +104,9 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
  * min(1e-8, max(FM_VECTOR_TOL, 64 eps lambda_j / lambda_1)), the statics
  * solve's floor. */
 #define FM_VECTOR_TOL 1e-11
+/* That accepted bound for the mode of eigenvalue lambdaj (rad^2/s^2), lambda1
+ * the lowest. */
+double fm_vector_tol(double lambda1, double lambdaj);
 /* Fill modes b..nmodes-1 of md (md->x holds n x nmodes) by spectrum slicing
  * above lo, given modes 0..b-1 are those below lo (verified by a count). */
 fm_status fm_slice_extend(const fm_system *s, const fm_solve_opts *opts, fm_modes *md, int b,

@@ -327,6 +327,7 @@ static fm_status modes_solve(const fm_system *s, const fm_solve_opts *opts, int 
       goto done;
     }
     md->sturm_next = INFINITY;
+    md->sliced_from = k0;
     st = fm_slice_extend(s, opts, md, k0, lo, err);
     if (st)
       goto done;

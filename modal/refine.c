@@ -102,6 +102,10 @@ double fm_op_residual(const fm_system *s, const double *x, const double *y, cons
   return sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / *xmx);
 }
 
+double fm_vector_tol(double lambda1, double lambdaj) {
+  return fmin(1e-8, fmax(FM_VECTOR_TOL, 64.0 * DBL_EPSILON * lambdaj / lambda1));
+}
+
 double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) / 32.0); }
 
 fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
@@ -136,7 +140,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       worst = fmax(worst, est[j]);
       /* the angle bound's floor grows like eps lambda_j / lambda_1 (~ (bL)^4:
        * the statics solve's cancellation for oscillating loads) */
-      double vtol = fmin(1e-8, fmax(FM_VECTOR_TOL, 64.0 * DBL_EPSILON * nu[0] / nu[j]));
+      double vtol = fm_vector_tol(1.0 / nu[0], 1.0 / nu[j]);
       worst_ang = fmax(worst_ang, ang[j] / vtol);
     }
     *iters = it;
