@@ -896,6 +896,58 @@ expect "sweep --param , (no name)" 2 "--param ',' has an empty name" sweep --par
 expect "sweep --param Mp, (trailing comma)" 2 "--param 'Mp,' has an empty name" sweep --param Mp,
 expect "sweep --param Mp,,K (empty name)" 2 "--param 'Mp,,K' has an empty name" sweep --param Mp,,K
 
+# 7: --every thins the history only: the summary is the one of every step
+run simulate --elements 20 --t-end 6
+grep -v '^steps' "$WORK/out" >"$WORK/every1.txt"
+run simulate --elements 20 --t-end 6 --every 150
+grep -v '^steps' "$WORK/out" >"$WORK/every150.txt"
+if [ "$RC" -eq 0 ] && [ -s "$WORK/every1.txt" ] && cmp -s "$WORK/every1.txt" "$WORK/every150.txt"; then
+  pass "simulate --every 150: the summary of every step"
+else fail "simulate --every 150: the summary of every step" "exit $RC; $(diff "$WORK/every1.txt" "$WORK/every150.txt" | head -4 | tr '\n' '|')"; fi
+run simulate --elements 20 --t-end 6 --every 200
+if [ "$RC" -eq 0 ]; then pass "simulate --every 200: still identified (exit 0)"
+else fail "simulate --every 200: still identified (exit 0)" "exit $RC; stderr: $(said)"; fi
+# 8: a failed energy balance is exit 3; a move shorter than the step is refused
+motion_deck() { # NAME BASE LINES...: BASE deck + a [motion] section; sets MD, MLINE
+  MD=$WORK/$1.ini
+  cp "$MESHES/$2.ini" "$MD"
+  shift 2
+  printf '\n[motion]\n' >>"$MD"
+  MLINE=$(($(wc -l <"$MD") + 1))
+  for l in "$@"; do printf '%s\n' "$l" >>"$MD"; done
+}
+motion_deck short steel_cable "duration = 0.002"
+expect_num "simulate: 0.002 s move, energy balance off by 1.2 is exit 3" \
+  "energy balance |E - E0 - W + D| = " simulate "$MD" --elements 20 --t-end 4
+motion_deck shorter steel_cable "duration = 1e-9"
+expect "simulate: a move shorter than the step (1e-9 s)" 2 \
+  "flexmodal: $MD:$MLINE: motion 'duration' = 1e-09 s is shorter than the time step" \
+  simulate "$MD" --elements 20
+# 9: a state that stops being finite stops the run
+motion_deck huge steel_nocable "angle = 1e6"
+OUTF=$WORK/huge-hist.csv
+expect "simulate: angle = 1e6 diverges (exit 3, nothing written)" 3 "diverged at t = " \
+  simulate "$MD" --elements 20 --out "$WORK/huge-hist.csv"
+printf 't,theta\n0,0\n1,1e300\n2,1e300\n' >"$WORK/tab1e300.csv"
+motion_deck tab steel_cable "profile = table" "table = tab1e300.csv"
+expect "simulate: a table row 1,1e300 diverges (exit 3)" 3 "diverged at t = " \
+  simulate "$MD" --elements 20
+motion_deck big steel_nocable "angle = 1.9e4"
+run simulate "$MD" --elements 20 --t-end 1.5
+if grep -q "^flexmodal: warning: the tip deflects .* of the link length: beyond the small deflections this linear beam model assumes$" "$WORK/err" &&
+  ! grep -q "inf\|nan" "$WORK/out"; then
+  pass "simulate: a 1e145 m deflection warned in full, no inf/nan"
+else fail "simulate: a 1e145 m deflection warned in full, no inf/nan" "exit $RC; stderr: $(said)"; fi
+# 14: identification does not depend on the signal's scale
+for sc in 1e-200 1e200; do
+  awk -v s="$sc" 'BEGIN { print "t,y"; for (i = 0; i < 2000; i++) { t = i / 100;
+    printf "%.6f,%.17g\n", t, s * exp(-0.2 * t) * cos(2 * 3.141592653589793 * 2.7 * t) } }' \
+    >"$WORK/scaled.csv"
+  run identify "$WORK/scaled.csv" --format csv
+  if [ "$RC" -eq 0 ] && grep -q ",2\.7000" "$WORK/out"; then pass "identify: a damped sine of amplitude $sc (2.7 Hz)"
+  else fail "identify: a damped sine of amplitude $sc (2.7 Hz)" "exit $RC; stderr: $(said); out: $(head -3 "$WORK/out" | tr '\n' '|')"; fi
+done
+
 # Every warning once, in one format: "flexmodal: warning: ..." on stderr only.
 warn_once() { # DESC PATTERN ARGS...
   d=$1 pat=$2
