@@ -117,14 +117,27 @@ int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_
   return 1;
 }
 
-int fm_cli_emit(const fm_cli_common *co, const char *text) {
+fm_outset *fm_cli_outset(fm_cli_common *co) {
+  co->os = fm_outset_new();
+  co->id_out = co->id_plot = -1;
+  fm_outset_input(co->os, co->deck, "deck");
+  return co->os;
+}
+
+fm_status fm_cli_outputs_check(fm_cli_common *co, fm_error *err) {
+  if (co->plot)
+    co->id_plot = fm_outset_output(co->os, co->plot, "--plot");
+  co->id_out = fm_outset_output(co->os, co->output, "-o");
+  return fm_outset_check(co->os, err);
+}
+
+const char *fm_cli_plot_file(fm_cli_common *co, fm_error *err) {
+  return fm_outset_file(co->os, co->id_plot, err);
+}
+
+int fm_cli_emit(fm_cli_common *co, const char *text) {
   fm_error err = {0};
-  const char *inputs[] = {co->deck, co->plot, NULL};
-  if (co->plot && co->output && !strcmp(co->plot, co->output)) {
-    fprintf(stderr, "flexmodal: --plot and --output name the same file\n");
-    return FM_EINPUT;
-  }
-  if (fm_write_atomic(co->output, text, inputs, &err))
+  if (fm_outset_text(co->os, co->id_out, text, &err) || fm_outset_commit(co->os, &err))
     return fm_cli_report(&err);
   return FM_OK;
 }

@@ -73,7 +73,9 @@ int fm_cmd_converge(int argc, char **argv) {
   fm_converge_result *r = NULL;
   char *text = NULL;
   int rc = FM_OK;
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "converge", 0, &err))
+  fm_cli_outset(&co);
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "converge", 0, &err) ||
+      fm_cli_outputs_check(&co, &err))
     goto fail;
   if (nocable)
     deck.model.has_cable = 0;
@@ -85,7 +87,8 @@ int fm_cmd_converge(int argc, char **argv) {
   fm_cli_progress_end(&pg);
   if (st)
     goto fail;
-  if (co.plot && fm_plot_converge(r, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_converge(r, fig, &err)))
     goto fail;
   text = fm_render_converge(r, deck.path, (fm_format)co.format);
   if (!text) {
@@ -99,5 +102,6 @@ fail:
 done:
   free(text);
   fm_converge_result_free(r);
+  fm_outset_free(co.os);
   return rc;
 }

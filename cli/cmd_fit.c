@@ -208,7 +208,9 @@ int fm_cmd_fit(int argc, char **argv) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_fit_link(&deck.link, &p, r, &err))
+  fm_cli_outset(&co);
+  if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err) ||
+      fm_fit_link(&deck.link, &p, r, &err))
     goto fail;
   text = fm_render_fit(r, deck.path, (fm_format)co.format);
   if (!text) {
@@ -228,5 +230,6 @@ fail:
 done:
   free(text);
   free(r);
+  fm_outset_free(co.os);
   return rc;
 }

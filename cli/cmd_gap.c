@@ -64,21 +64,30 @@ int fm_cmd_gap(int argc, char **argv) {
   }
   char deckdir[4096];
   fm_cli_data_paths(deckdir, sizeof deckdir, &meshes, &ref);
-  co.deck = ref;
   fm_error err = {0};
   fm_link *links = malloc(FM_GAP_CASES * sizeof *links);
   double measured[FM_GAP_CASES][2];
   fm_gap_result *r = NULL;
   char *text = NULL;
   int rc = FM_OK;
+  fm_cli_outset(&co); /* no deck: the reference data and the decks of --meshes */
+  fm_outset_input(co.os, ref, "--reference");
+  char decks[FM_GAP_CASES][4200];
+  for (int k = 0; k < FM_GAP_CASES; k++) {
+    snprintf(decks[k], sizeof decks[k], "%s/%s.ini", meshes, FM_GAP_CASE[k]);
+    fm_outset_input(co.os, decks[k], "--meshes deck");
+  }
   if (!links) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
+  if (fm_cli_outputs_check(&co, &err))
+    goto fail;
   if (fm_gap_inputs(meshes, ref, links, measured, &err) ||
       fm_gap_study(links, (const double(*)[2])measured, &r, &err))
     goto fail;
-  if (co.plot && fm_plot_gap(r, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_gap(r, fig, &err)))
     goto fail;
   text = fm_render_gap(r, (fm_format)co.format);
   if (!text) {
@@ -97,5 +106,6 @@ done:
   free(text);
   free(links);
   fm_gap_result_free(r);
+  fm_outset_free(co.os);
   return rc;
 }

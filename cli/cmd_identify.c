@@ -189,7 +189,8 @@ int fm_cmd_identify(int argc, char **argv) {
   double *tv = NULL, *yv = NULL;
   char *text = NULL;
   int rc = FM_OK;
-  if (fm_table_read(co.deck, &t, &err))
+  fm_cli_outset(&co);
+  if (fm_table_read(co.deck, &t, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   int ct = 0, cy = -1;
   if (tname)
@@ -234,11 +235,8 @@ int fm_cmd_identify(int argc, char **argv) {
     goto fail;
   }
   fm_ident_report rep = {t->path, t->names[cy], t->names[ct], tv[0], tv[n - 1], tv, yv, id};
-  if (co.plot && co.output && !strcmp(co.plot, co.output)) {
-    fm_fail(&err, FM_EINPUT, "--plot and --output name the same file");
-    goto fail;
-  }
-  if (co.plot && fm_plot_identify(&rep, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_identify(&rep, fig, &err)))
     goto fail;
   text = fm_render_identify(&rep, (fm_format)co.format);
   if (!text) {
@@ -268,5 +266,6 @@ done:
   free(yv);
   fm_identification_free(id);
   fm_table_free(t);
+  fm_outset_free(co.os);
   return rc;
 }

@@ -38,7 +38,7 @@ static void help(void) {
 
 /* A deck beyond the paper's model: the extended link's FE model beside the
  * exact dynamic-stiffness frequencies (fm_run_link). */
-static int run_extended(fm_deck *deck, const char *path, const char *output, fm_format fmt,
+static int run_extended(fm_deck *deck, fm_outset *os, int id, fm_format fmt,
                         long modes, long elements, int nocable, double tol, int relax,
                         int solver_given, fm_error *err) {
   fm_link l = deck->link;
@@ -90,8 +90,7 @@ static int run_extended(fm_deck *deck, const char *path, const char *output, fm_
     fm_fail(err, FM_ESYS, "out of memory rendering the result");
     goto fail;
   }
-  const char *inputs[] = {path, NULL};
-  if (fm_write_atomic(output, text, inputs, err))
+  if (fm_outset_text(os, id, text, err) || fm_outset_commit(os, err))
     goto fail;
   for (int i = 0; i < r->nwarn; i++)
     fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
@@ -206,14 +205,17 @@ int fm_cmd_modal(int argc, char **argv) {
   fm_modal_result *res = NULL;
   char *text = NULL;
   int rc = FM_OK;
+  fm_outset *os = fm_outset_new();
+  fm_outset_input(os, path, "deck");
+  int id = fm_outset_output(os, output, "-o");
   if (!deck) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
-  if (fm_deck_read(path, deck, &err))
+  if (fm_deck_read(path, deck, &err) || fm_outset_check(os, &err))
     goto fail;
   if (deck->extended) {
-    rc = run_extended(deck, path, output, fmt, modes, elements, nocable, tol, relax,
+    rc = run_extended(deck, os, id, fmt, modes, elements, nocable, tol, relax,
                       solver != NULL, &err);
     goto done;
   }
@@ -246,8 +248,7 @@ int fm_cmd_modal(int argc, char **argv) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the result");
     goto fail;
   }
-  const char *inputs[] = {path, NULL};
-  if (fm_write_atomic(output, text, inputs, &err))
+  if (fm_outset_text(os, id, text, &err) || fm_outset_commit(os, &err))
     goto fail;
   for (int i = 0; i < res->nwarn; i++)
     fprintf(stderr, "flexmodal: warning: %s\n", res->warn[i]);
@@ -263,5 +264,6 @@ done:
   free(text);
   fm_modal_result_free(res);
   free(deck);
+  fm_outset_free(os);
   return rc;
 }

@@ -64,15 +64,27 @@ int fm_cmd_shapes(int argc, char **argv) {
   fm_modal_result *r = NULL;
   double *pos = NULL, *gamma = NULL, *meff = NULL;
   char *text = NULL, *files[3] = {NULL, NULL, NULL};
-  int rc = FM_OK;
+  int rc = FM_OK, id_file[3] = {-1, -1, -1};
+  static const char *const NAME[3] = {"shapes.csv", "shapes.json", "shapes.vtk"};
+  fm_cli_outset(&co);
   if (outdir) {
     struct stat sb;
     if (stat(outdir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
       fm_fail(&err, FM_EINPUT, "%s: --out needs an existing directory", outdir);
       goto fail;
     }
+    for (int i = 0; i < 3; i++) {
+      size_t len = strlen(outdir) + 16;
+      if (!(files[i] = malloc(len))) {
+        fm_fail(&err, FM_ESYS, "out of memory");
+        goto fail;
+      }
+      snprintf(files[i], len, "%s/%s", outdir, NAME[i]);
+      id_file[i] = fm_outset_output(co.os, files[i], "--out");
+    }
   }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "shapes", 0, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "shapes", 0, &err) ||
+      fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_model m = deck.model;
   if (co.modes)
@@ -92,24 +104,17 @@ int fm_cmd_shapes(int argc, char **argv) {
   fm_node_positions(r->sys, pos);
   fm_shapes sh = {r, pos, gamma, meff, 0.0};
   fm_hub_participation(r->sys, r->modes, gamma, meff, &sh.total);
-  if (co.plot && fm_plot_shapes(&sh, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_shapes(&sh, fig, &err)))
     goto fail;
   if (outdir) {
-    static const char *const NAME[3] = {"shapes.csv", "shapes.json", "shapes.vtk"};
     char *body[3] = {fm_render_shapes(&sh, deck.path, FM_FMT_CSV),
                      fm_render_shapes(&sh, deck.path, FM_FMT_JSON), fm_render_vtk(&sh)};
-    for (int i = 0; i < 3; i++) {
-      size_t len = strlen(outdir) + 16;
-      files[i] = malloc(len);
-      if (files[i])
-        snprintf(files[i], len, "%s/%s", outdir, NAME[i]);
-    }
-    const char *inputs[] = {co.deck, NULL};
     for (int i = 0; i < 3 && !err.status; i++)
-      if (!body[i] || !files[i])
+      if (!body[i])
         fm_fail(&err, FM_ESYS, "out of memory");
       else
-        fm_write_atomic(files[i], body[i], inputs, &err);
+        fm_outset_text(co.os, id_file[i], body[i], &err);
     for (int i = 0; i < 3; i++)
       free(body[i]);
     if (err.status)
@@ -138,5 +143,6 @@ done:
   free(gamma);
   free(meff);
   fm_modal_result_free(r);
+  fm_outset_free(co.os);
   return rc;
 }

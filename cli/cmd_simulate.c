@@ -122,11 +122,14 @@ int fm_cmd_simulate(int argc, char **argv) {
   char *text = NULL, *hist = NULL;
   int rc = FM_OK;
   memset(&deck, 0, sizeof deck);
-  if (out && ((co.output && !strcmp(out, co.output)) || (co.plot && !strcmp(out, co.plot)))) {
-    fm_fail(&err, FM_EINPUT, "--out names the same file as -o or --plot");
+  int id_hist = -1;
+  fm_cli_outset(&co);
+  if (fm_deck_read(co.deck, &deck, &err))
     goto fail;
-  }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "simulate", 1, &err) ||
+  fm_outset_input(co.os, deck.motion_table, "[motion] table");
+  if (out)
+    id_hist = fm_outset_output(co.os, out, "--out");
+  if (fm_deck_paper_only(&deck, "simulate", 1, &err) || fm_cli_outputs_check(&co, &err) ||
       fm_deck_motion(&deck, &err))
     goto fail;
   fm_model m = deck.model;
@@ -156,15 +159,15 @@ int fm_cmd_simulate(int argc, char **argv) {
   if (fm_simulate(&m, &o, &r, &err))
     goto fail;
   if (out) {
-    const char *inputs[] = {co.deck, deck.motion_table[0] ? deck.motion_table : NULL, NULL};
     if (!(hist = fm_render_history(r))) {
       fm_fail(&err, FM_ESYS, "out of memory rendering the history");
       goto fail;
     }
-    if (fm_write_atomic(out, hist, inputs, &err))
+    if (fm_outset_text(co.os, id_hist, hist, &err))
       goto fail;
   }
-  if (co.plot && fm_plot_sim(r, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_sim(r, fig, &err)))
     goto fail;
   text = fm_render_sim(r, &deck, &m, &o, (fm_format)co.format);
   if (!text) {
@@ -187,5 +190,6 @@ done:
   free(hist);
   fm_sim_result_free(r);
   fm_motion_clear(&deck.sim.motion);
+  fm_outset_free(co.os);
   return rc;
 }

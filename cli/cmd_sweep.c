@@ -123,7 +123,9 @@ int fm_cmd_sweep(int argc, char **argv) {
   memset(sw, 0, sizeof sw);
   char *text = NULL;
   int rc = FM_OK, k = co.modes ? (int)co.modes : 3;
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "sweep", 0, &err))
+  fm_cli_outset(&co);
+  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "sweep", 0, &err) ||
+      fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_progress pg;
   fm_cli_progress_init(&pg, "sweep");
@@ -156,7 +158,8 @@ int fm_cmd_sweep(int argc, char **argv) {
       goto fail;
   }
   fm_cli_progress_end(&pg);
-  if (co.plot && fm_plot_sweep(sw, np, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_sweep(sw, np, fig, &err)))
     goto fail;
   text = fm_render_sweep(sw, np, deck.path, (fm_format)co.format);
   if (!text) {
@@ -174,5 +177,6 @@ done:
     free(sw[q].fe_hz);
     free(sw[q].an_hz);
   }
+  fm_outset_free(co.os);
   return rc;
 }

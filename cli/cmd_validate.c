@@ -65,18 +65,30 @@ int fm_cmd_validate(int argc, char **argv) {
   }
   char deckdir[4096];
   fm_cli_data_paths(deckdir, sizeof deckdir, &meshes, &ref);
-  co.deck = ref;
   fm_error err = {0};
   fm_validation *v = NULL;
   char *text = NULL;
-  int rc = FM_OK;
+  int rc = FM_OK, id_mat = -1;
+  fm_cli_outset(&co); /* no deck: the reference data and the decks of --meshes */
+  fm_outset_input(co.os, ref, "--reference");
+  char decks[6][4200];
+  for (int k = 0; k < 6; k++) {
+    snprintf(decks[k], sizeof decks[k], "%s/%s.ini", meshes, FM_CASES[k]);
+    fm_outset_input(co.os, decks[k], "--meshes deck");
+  }
+  if (plot_mat)
+    id_mat = fm_outset_output(co.os, plot_mat, "--plot-materials");
+  if (fm_cli_outputs_check(&co, &err))
+    goto fail;
   fm_cli_progress pg;
   fm_cli_progress_init(&pg, "validate");
   if (fm_validate(meshes, ref, &v, &err))
     goto fail;
-  if (co.plot && fm_plot_chi(v, co.plot, &err))
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_chi(v, fig, &err)))
     goto fail;
-  if (plot_mat && fm_plot_materials(v, plot_mat, &err))
+  const char *figm = plot_mat ? fm_outset_file(co.os, id_mat, &err) : NULL;
+  if (plot_mat && (!figm || fm_plot_materials(v, figm, &err)))
     goto fail;
   text = fm_render_validation(v, (fm_format)co.format);
   if (!text) {
@@ -95,5 +107,6 @@ fail:
 done:
   free(text);
   fm_validation_free(v);
+  fm_outset_free(co.os);
   return rc;
 }

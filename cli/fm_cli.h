@@ -7,6 +7,7 @@
 #define FM_CLI_H
 
 #include "fm_base.h"
+#include "fm_io.h"
 
 /* Parse a whole number in [lo, hi] from an option value; on failure print
  * "flexmodal CMD: OPT expects ..." to stderr and return 0. */
@@ -32,6 +33,8 @@ typedef struct {
   const char *output; /* -o FILE or NULL (stdout) */
   const char *plot;   /* --plot FILE.png|FILE.svg or NULL */
   long modes;         /* --modes, 0 if not given */
+  fm_outset *os;      /* the command's outputs (fm_cli_outset), freed by the command */
+  int id_out, id_plot; /* -o (or stdout) and --plot in os */
 } fm_cli_common;
 
 /* Handle one of the shared options (c from getopt_long: 'f' --format, 'p'
@@ -44,8 +47,19 @@ int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co
 int fm_cli_opt_tail(const char *cmd, int c, char **argv, int optind_, void (*help)(void));
 /* The DECK operand (at most one). 0 on a bad command line (message printed). */
 int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_common *co);
-/* Write text (stdout or -o, atomically); 0 or the exit status. */
-int fm_cli_emit(const fm_cli_common *co, const char *text);
+/* The command's output set, in co->os: co->deck registered as an input.
+ * The command adds its other inputs and outputs, then calls
+ * fm_cli_outputs_check before any work, and fm_outset_free(co->os) at the
+ * end.  NULL when out of memory (fm_cli_outputs_check then says so). */
+fm_outset *fm_cli_outset(fm_cli_common *co);
+/* Register --plot (if given) and -o (stdout when absent) and check the whole
+ * set for collisions (fm_outset_check). */
+fm_status fm_cli_outputs_check(fm_cli_common *co, fm_error *err);
+/* Where the --plot figure is to be drawn (a temporary of the set). */
+const char *fm_cli_plot_file(fm_cli_common *co, fm_error *err);
+/* Stage text for -o (or stdout) and commit every output of the set; 0 or
+ * the exit status (message printed). */
+int fm_cli_emit(fm_cli_common *co, const char *text);
 
 /* A progress line on stderr for a long study, only when stderr is a terminal
  * and the work has run for more than a second (fm_progress_fn). */

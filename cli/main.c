@@ -2,6 +2,7 @@
 #include "fm_cli.h"
 
 #include "fm_blas.h"
+#include "fm_io.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,6 +51,7 @@ int main(int argc, char **argv) {
    * with one).  OPENBLAS_NUM_THREADS, when set, wins. */
   if (!getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS") && openblas_set_num_threads)
     openblas_set_num_threads(1);
+  fm_outset_signals(); /* no temporary outlives a signal */
   if (argc < 2) {
     usage(stderr);
     return FM_EINPUT;

@@ -8,7 +8,8 @@
  *
  * Results: text table, JSON (cJSON) or CSV, rendered to a string first and
  * written in one piece, to stdout or atomically to a file (temporary name in
- * the same directory, then rename), so a failure never leaves a partial file.
+ * the same directory, then rename), so a failure never leaves a partial file;
+ * a command's outputs form one output set (fm_outset) that lands together.
  */
 #ifndef FM_IO_H
 #define FM_IO_H
@@ -74,9 +75,61 @@ typedef enum { FM_FMT_TEXT = 0, FM_FMT_JSON, FM_FMT_CSV } fm_format;
  * frees) or NULL when out of memory. deck may be NULL (library use). */
 char *fm_render_modal(const fm_modal_result *r, const fm_deck *deck, fm_format fmt);
 
-/* Write text to path atomically ("-" or NULL: standard output).  Refuses a
- * path that names the same file as any of the inputs (NULL-terminated). */
+/* Write text to path ("-" or NULL: standard output) as a one-output set
+ * (fm_outset below) whose inputs are the NULL-terminated list: refused with
+ * FM_EINPUT when path names an input; a regular file is replaced
+ * atomically (mode and owner kept, a symlink written through), a device or
+ * FIFO written into. */
 fm_status fm_write_atomic(const char *path, const char *text, const char *const *inputs,
                           fm_error *err);
+
+/* Output sets: the outputs of one command, landed together or not at all.
+ *
+ *   fm_outset *s = fm_outset_new();
+ *   fm_outset_input(s, deck, "deck");          every file the command reads
+ *   int o = fm_outset_output(s, path, "-o");    every file it writes (NULL: stdout)
+ *   fm_outset_check(s, err);                    before any work: collisions
+ *   fm_outset_text(s, o, text, err);            or fm_outset_file for a figure
+ *   fm_outset_commit(s, err);                   all land, or none (see outset.c)
+ *   fm_outset_free(s);                          removes whatever was not committed
+ *
+ * Identity is by file, not by spelling: symlinks are followed, an existing
+ * file is compared by st_dev/st_ino (so hard links collide), a new one by
+ * its canonical directory and name.  role ("-o", "--plot", "deck", ...) and
+ * the paths appear in messages; role must outlive the set. */
+typedef struct fm_outset fm_outset;
+
+/* A new, empty set; NULL when out of memory.  Reads the umask (by setting it
+ * back at once, which is not thread-safe). */
+fm_outset *fm_outset_new(void);
+/* Remove every temporary not committed, and free; NULL is accepted. */
+void fm_outset_free(fm_outset *s);
+/* Register a file the command reads (NULL, "" and "-" are ignored).  Out of
+ * memory is reported by fm_outset_check. */
+void fm_outset_input(fm_outset *s, const char *path, const char *role);
+/* Register a file the command writes (NULL or "-": standard output); its id
+ * for staging, -1 when out of memory (reported by fm_outset_check). */
+int fm_outset_output(fm_outset *s, const char *path, const char *role);
+/* Before the work: FM_EINPUT when an output names an input or another
+ * output (standard output counts when redirected to a regular file), or is a
+ * block device or socket; FM_ESYS when an output's directory is missing or
+ * not writable, or the output is a directory.  Nothing is created. */
+fm_status fm_outset_check(fm_outset *s, fm_error *err);
+/* Stage text as output id's result (a temporary beside a regular target,
+ * memory for standard output, a device or a FIFO). */
+fm_status fm_outset_text(fm_outset *s, int id, const char *text, fm_error *err);
+/* A temporary file name, with the output's extension, for a renderer that
+ * writes a file itself (a figure); NULL with err filled on failure.  Valid
+ * until the set is committed or freed. */
+const char *fm_outset_file(fm_outset *s, int id, fm_error *err);
+/* Land every staged output: devices, FIFOs and standard output written
+ * first, then the regular files renamed, with a roll-back of the renames if
+ * one fails (the guarantees are stated in outset.c).  Every output must
+ * have been staged. */
+fm_status fm_outset_commit(fm_outset *s, fm_error *err);
+/* Install handlers for SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGPIPE and SIGXFSZ
+ * (those not ignored or handled already) that remove the live temporaries
+ * and re-raise the signal, and an atexit cleanup.  For a program's main. */
+void fm_outset_signals(void);
 
 #endif

@@ -12,4 +12,10 @@ char *fm_json_finish(cJSON *root);
  * the buffer freed): the buffer is final only after fclose. */
 char *fm_memstream_finish(FILE *f, char **buf);
 
+/* The registry of live temporaries (outset.c) that a signal or exit removes:
+ * track a name (0, or -1 when full or out of memory), untrack it once it is
+ * renamed or removed. */
+int fm_tmp_track(const char *path);
+void fm_tmp_untrack(const char *path);
+
 #endif

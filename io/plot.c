@@ -6,6 +6,8 @@
 #define _DEFAULT_SOURCE
 #include "fm_plot.h"
 
+#include "io_internal.h"
+
 #include <dlfcn.h>
 #include <stdint.h>
 #include <errno.h>
@@ -60,10 +62,15 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   if (!tmp)
     return fm_fail(err, FM_ESYS, "out of memory");
   snprintf(tmp, len, "%s.tmp%s", path, dot); /* keep the extension for the driver */
+  if (fm_tmp_track(tmp) != 0) { /* a signal or exit while drawing removes it */
+    free(tmp);
+    return fm_fail(err, FM_ESYS, "out of memory");
+  }
   /* PLplot exits the process when it cannot open its file: make sure it can */
   int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) {
     fm_status st = fm_fail(err, FM_ESYS, "%s: cannot write the plot: %s", path, strerror(errno));
+    fm_tmp_untrack(tmp);
     free(tmp);
     return st;
   }
@@ -72,9 +79,11 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   if (access(tmp, F_OK) != 0 || rename(tmp, path) != 0) {
     fm_status st = fm_fail(err, FM_ESYS, "%s: cannot write the plot: %s", path, strerror(errno));
     unlink(tmp);
+    fm_tmp_untrack(tmp);
     free(tmp);
     return st;
   }
+  fm_tmp_untrack(tmp);
   free(tmp);
   return FM_OK;
 }

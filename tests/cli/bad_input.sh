@@ -414,7 +414,7 @@ expect "sweep, --log from 0" 2 "--log needs 0 < from < to" sweep --param Mp --fr
 expect "sweep, negative payload mass" 2 "mp = -1" sweep --param mp --from -1 --to 1
 expect "converge, --to below --from" 2 "is below --from" converge --from 64 --to 8
 expect "converge, more modes than the first mesh has" 2 "modes must be in 1..2" converge --from 1 --modes 5
-expect "--plot into a missing directory" 1 "cannot write the plot" converge --to 16 --plot /nonexistent/x.png
+expect "--plot into a missing directory" 1 "/nonexistent/x.png: cannot create output" converge --to 16 --plot /nonexistent/x.png
 expect "--plot with a bad extension" 2 "--plot expects a .png or .svg file" converge --plot out.jpg
 expect "shapes, --out not a directory" 2 "--out needs an existing directory" shapes --out /nonexistent
 expect "validate, missing reference file" 2 "cannot read the paper's reference data" validate --reference /nonexistent.csv
@@ -757,7 +757,7 @@ expect "simulate: --pretension not a number" 2 "--pretension expects a force" \
 expect "simulate: --modes is not an option here" 2 "" simulate "$GOOD" --modes 3
 expect "simulate: too many steps" 2 "steps: at most" simulate "$GOOD" --dt 1e-9 --t-end 1
 OUTF=$WORK/sim-same.csv
-expect "simulate: --out equal to -o" 2 "--out names the same file as -o or --plot" \
+expect "simulate: --out equal to -o" 2 "(--out) and $OUTF (-o) name the same file" \
   simulate "$GOOD" --out "$OUTF" -o "$OUTF"
 OUTF=$WORK/sim-hist.csv
 expect "simulate: bad deck with --out leaves no history" 2 "'duration' must be > 0" \
