@@ -494,7 +494,7 @@ const char *fm_outset_file(fm_outset *s, int id, fm_error *err) {
     r = asprintf(&prefix, "%s.tmp", x->canon);
   else {
     const char *td = getenv("TMPDIR");
-    r = asprintf(&prefix, "%s/flexmodal-out", td && td[0] == '/' ? td : "/tmp");
+    r = asprintf(&prefix, "%s/flexmodal-fig", td && td[0] == '/' ? td : "/tmp");
   }
   if (r < 0) {
     fm_fail(err, FM_ESYS, "out of memory");

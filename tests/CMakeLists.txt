@@ -14,6 +14,12 @@ add_test(NAME cli_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
 
+# What outputs do to what they land on: devices, FIFOs, modes, symlinks, signals,
+# collisions, all-or-nothing (issue 13, items 1-6)
+add_test(NAME cli_outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
+
 add_test(NAME valgrind_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
