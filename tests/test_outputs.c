@@ -10,8 +10,11 @@
 #include "fm_test.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static double jnum(const cJSON *o, const char *path) {
   /* "a.b.c" or "a.2.b": objects by key, arrays by index */
@@ -148,6 +151,99 @@ START_TEST(link_sparse_and_rendering) {
 }
 END_TEST
 
+/* Names in directory d besides . and .., joined by spaces into buf. */
+static int listing(const char *d, char *buf, size_t len) {
+  DIR *dp = opendir(d);
+  int n = 0;
+  buf[0] = '\0';
+  for (struct dirent *e; dp && (e = readdir(dp));)
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+      n++;
+      strncat(buf, e->d_name, len - strlen(buf) - 2);
+      strcat(buf, " ");
+    }
+  if (dp)
+    closedir(dp);
+  return n;
+}
+
+static void put(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  ck_assert_ptr_nonnull(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static void get(const char *path, char *buf, size_t len) {
+  FILE *f = fopen(path, "r");
+  ck_assert_msg(f != NULL, "%s cannot be read back", path);
+  size_t k = fread(buf, 1, len - 1, f);
+  buf[k] = '\0';
+  fclose(f);
+}
+
+/* An output set lands together or not at all (io/outset.c, fm_outset_commit):
+ * when the last rename fails (its target became a non-empty directory after
+ * the check), the target already replaced gets its old content back and the
+ * new one is removed, with no temporary left; a set freed without commit
+ * leaves nothing either. */
+START_TEST(outset_all_or_nothing) {
+  char dir[] = "/tmp/fm-outset-XXXXXX", a[64], b[64], c[64], cx[80], buf[256];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(a, sizeof a, "%s/a.txt", dir);
+  snprintf(b, sizeof b, "%s/b.txt", dir);
+  snprintf(c, sizeof c, "%s/c.txt", dir);
+  snprintf(cx, sizeof cx, "%s/x", c);
+  put(a, "old a\n");
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  int ia = fm_outset_output(s, a, "a"), ib = fm_outset_output(s, b, "b"),
+      ic = fm_outset_output(s, c, "c");
+  ck_assert_msg(fm_outset_check(s, &e) == FM_OK, "%s", e.msg);
+  ck_assert_int_eq(fm_outset_text(s, ia, "new a\n", &e), FM_OK);
+  ck_assert_int_eq(fm_outset_text(s, ib, "new b\n", &e), FM_OK);
+  ck_assert_int_eq(fm_outset_text(s, ic, "new c\n", &e), FM_OK);
+  ck_assert_int_eq(listing(dir, buf, sizeof buf), 4); /* a.txt and three temporaries */
+  ck_assert_int_eq(mkdir(c, 0755), 0);
+  put(cx, "x");
+  ck_assert_int_eq(fm_outset_commit(s, &e), FM_ESYS);
+  ck_assert_msg(strstr(e.msg, "c.txt: cannot write output") && strstr(e.msg, "no output was changed"),
+                "commit error: %s", e.msg);
+  fm_outset_free(s);
+  get(a, buf, sizeof buf);
+  ck_assert_msg(!strcmp(buf, "old a\n"), "a.txt after the failed commit: '%s', want 'old a'", buf);
+  ck_assert_msg(access(b, F_OK) != 0, "b.txt landed although c.txt failed");
+  ck_assert_msg(listing(dir, buf, sizeof buf) == 2, "left in the directory: %s (want a.txt c.txt)",
+                buf);
+  /* staged, never committed: freeing the set removes the temporaries */
+  s = fm_outset_new();
+  ib = fm_outset_output(s, b, "b");
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_OK);
+  ck_assert_int_eq(fm_outset_text(s, ib, "new b\n", &e), FM_OK);
+  fm_outset_free(s);
+  ck_assert_msg(listing(dir, buf, sizeof buf) == 2, "left after free: %s (want a.txt c.txt)", buf);
+  /* and a successful commit replaces a, creates b */
+  s = fm_outset_new();
+  ia = fm_outset_output(s, a, "a");
+  ib = fm_outset_output(s, b, "b");
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_OK);
+  ck_assert_int_eq(fm_outset_text(s, ia, "new a\n", &e), FM_OK);
+  ck_assert_int_eq(fm_outset_text(s, ib, "new b\n", &e), FM_OK);
+  ck_assert_msg(fm_outset_commit(s, &e) == FM_OK, "%s", e.msg);
+  fm_outset_free(s);
+  get(a, buf, sizeof buf);
+  ck_assert_str_eq(buf, "new a\n");
+  get(b, buf, sizeof buf);
+  ck_assert_str_eq(buf, "new b\n");
+  ck_assert_msg(listing(dir, buf, sizeof buf) == 3, "left after commit: %s", buf);
+  unlink(cx);
+  rmdir(c);
+  unlink(a);
+  unlink(b);
+  rmdir(dir);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("outputs");
   TCase *tc = tcase_create("core");
@@ -155,6 +251,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, gap_study);
   tcase_add_test(tc, simulate_renderings);
   tcase_add_test(tc, link_sparse_and_rendering);
+  tcase_add_test(tc, outset_all_or_nothing);
   suite_add_tcase(s, tc);
   return s;
 }
