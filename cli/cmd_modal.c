@@ -38,9 +38,9 @@ static void help(void) {
 
 /* A deck beyond the paper's model: the extended link's FE model beside the
  * exact dynamic-stiffness frequencies (fm_run_link). */
-static int run_extended(fm_deck *deck, fm_outset *os, int id, fm_format fmt,
-                        long modes, long elements, int nocable, double tol, int relax,
-                        int solver_given, fm_error *err) {
+static int run_extended(fm_deck *deck, fm_outset *os, int id, fm_format fmt, long modes,
+                        long elements, int nocable, double tol, int relax, int solver_given,
+                        fm_error *err) {
   fm_link l = deck->link;
   int nm = modes ? (int)modes : deck->model.modes;
   if (elements)

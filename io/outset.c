@@ -50,7 +50,9 @@ static void block_sigs(sigset_t *old) {
   sigprocmask(SIG_BLOCK, &s, old);
 }
 
-static void restore_sigs(const sigset_t *old) { sigprocmask(SIG_SETMASK, old, NULL); }
+static void restore_sigs(const sigset_t *old) {
+  sigprocmask(SIG_SETMASK, old, NULL);
+}
 
 int fm_tmp_track(const char *path) {
   char *p = strdup(path);
@@ -138,19 +140,19 @@ typedef struct {
   const char *role; /* "-o", "--plot", "deck", ... */
   int output;
   /* filled by fm_outset_check */
-  char *canon;  /* the final name (symlinks followed, directory made absolute) */
-  int exists;   /* canon exists */
+  char *canon; /* the final name (symlinks followed, directory made absolute) */
+  int exists;  /* canon exists */
   struct stat st;
-  int kind;     /* K_*, outputs only */
-  char *tmp;    /* temporary holding the result (registered), or NULL */
-  char *text;   /* a direct output's text, or NULL */
-  int staged;   /* a result is in tmp or text */
+  int kind;   /* K_*, outputs only */
+  char *tmp;  /* temporary holding the result (registered), or NULL */
+  char *text; /* a direct output's text, or NULL */
+  int staged; /* a result is in tmp or text */
 } entry;
 
 struct fm_outset {
   entry *e;
   int n, cap;
-  int oom;     /* a registration ran out of memory: fm_outset_check reports it */
+  int oom; /* a registration ran out of memory: fm_outset_check reports it */
   int checked;
   mode_t umask_; /* for new files: 0666 & ~umask */
 };
@@ -229,6 +231,13 @@ static int resolve(const char *path, char **canon, int *exists, struct stat *st)
   *canon = NULL;
   if (!cur)
     return ENOMEM;
+  /* a device, FIFO or socket, possibly behind a link only the kernel can
+   * follow (/dev/stdout -> /proc/self/fd/1 -> "pipe:[N]"): opened by its name */
+  if (stat(path, st) == 0 && !S_ISREG(st->st_mode) && !S_ISDIR(st->st_mode)) {
+    *exists = 1;
+    *canon = cur;
+    return 0;
+  }
   for (;;) {
     if (lstat(cur, st) != 0) {
       if (errno != ENOENT) {
@@ -323,7 +332,9 @@ static int collide(const entry *a, const entry *b, const entry *out) {
   return same(a, b);
 }
 
-static const char *shown(const entry *x) { return x->path ? x->path : "standard output"; }
+static const char *shown(const entry *x) {
+  return x->path ? x->path : "standard output";
+}
 
 fm_status fm_outset_check(fm_outset *s, fm_error *err) {
   if (!s || s->oom)
@@ -386,11 +397,11 @@ fm_status fm_outset_check(fm_outset *s, fm_error *err) {
       if (!a->output || !collide(a, b, so_file))
         continue;
       if (b->output)
-        return fm_fail(err, FM_EINPUT, "%s (%s) and %s (%s) name the same file", shown(a),
-                       a->role, shown(b), b->role);
+        return fm_fail(err, FM_EINPUT, "%s (%s) and %s (%s) name the same file", shown(a), a->role,
+                       shown(b), b->role);
       return fm_fail(err, FM_EINPUT,
-                     "%s (%s): refusing to overwrite an input file with output (%s %s)",
-                     shown(a), a->role, b->role, b->path);
+                     "%s (%s): refusing to overwrite an input file with output (%s %s)", shown(a),
+                     a->role, b->role, b->path);
     }
   s->checked = 1;
   return FM_OK;

@@ -62,7 +62,7 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   if (!tmp)
     return fm_fail(err, FM_ESYS, "out of memory");
   snprintf(tmp, len, "%s.tmp%s", path, dot); /* keep the extension for the driver */
-  if (fm_tmp_track(tmp) != 0) { /* a signal or exit while drawing removes it */
+  if (fm_tmp_track(tmp) != 0) {              /* a signal or exit while drawing removes it */
     free(tmp);
     return fm_fail(err, FM_ESYS, "out of memory");
   }

@@ -207,7 +207,8 @@ START_TEST(outset_all_or_nothing) {
   ck_assert_int_eq(mkdir(c, 0755), 0);
   put(cx, "x");
   ck_assert_int_eq(fm_outset_commit(s, &e), FM_ESYS);
-  ck_assert_msg(strstr(e.msg, "c.txt: cannot write output") && strstr(e.msg, "no output was changed"),
+  ck_assert_msg(strstr(e.msg, "c.txt: cannot write output") &&
+                    strstr(e.msg, "no output was changed"),
                 "commit error: %s", e.msg);
   fm_outset_free(s);
   get(a, buf, sizeof buf);

@@ -121,6 +121,14 @@ sleep 0.2
 head -c 4 "$W/got2" | od -An -c | grep -q 'P   N   G' || why "the FIFO's reader got no PNG"
 verdict "1: converge --plot a FIFO: the reader gets the PNG"
 
+ln -s /proc/self/fd/1 "$W/self-stdout"
+timeout 120 "$BIN" modal "$GOOD" -o "$W/self-stdout" <"$W/empty" 2>"$W/err" | cat >"$W/got3"
+RC=${PIPESTATUS[0]}
+want_rc 0
+[ -L "$W/self-stdout" ] || why "the link to /proc/self/fd/1 was replaced"
+cmp -s "$W/got3" "$W/modal.txt" || why "the pipe got $(wc -c <"$W/got3") bytes, not modal's $(wc -c <"$W/modal.txt")"
+verdict "1: -o a link to /proc/self/fd/1 (a pipe) writes into the pipe"
+
 # ------------------------------------------------- 2. mode, owner, symlinks
 echo old >"$W/m600.txt" && chmod 600 "$W/m600.txt"
 run modal "$GOOD" -o "$W/m600.txt"
