@@ -208,10 +208,11 @@ int fm_cmd_fit(int argc, char **argv) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
+  fm_cli_outset(&co);
   if (fm_deck_read(co.deck, &deck, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  if (fm_fit_link(&deck.link, &p, r, &err))
+  if (fm_cli_outputs_check(&co, &err) || fm_fit_link(&deck.link, &p, r, &err))
     goto fail;
   text = fm_render_fit(r, deck.path, (fm_format)co.format);
   if (!text) {
@@ -231,5 +232,6 @@ fail:
 done:
   free(text);
   free(r);
+  fm_outset_free(co.os);
   return rc;
 }
