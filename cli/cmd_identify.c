@@ -28,7 +28,7 @@ static void help(void) {
        "  --peaks N          most components fitted, 1..16 (default 3)\n"
        "  --fmin F, --fmax F band searched for peaks, Hz (default 0 .. Nyquist)\n"
        "  --format FMT       text (default), json or csv\n"
-       "  -o, --output FILE  write there (atomically) instead of stdout\n"
+       "  -o, --output FILE  write there instead of stdout (all outputs land together or none)\n"
        "  --plot FILE        the signal with the model, and the spectrum (.png or .svg)\n"
        "  --relax            report a failed fit but exit 0\n"
        "  -h, --help         this help\n"

@@ -25,7 +25,7 @@ static void help(void) {
        "  --tol REL          accepted |FE - analytic|/analytic  [analysis] tolerance\n"
        "  --solver KIND      auto, dense or sparse            [analysis] solver\n"
        "  --format FMT       text (default), json or csv\n"
-       "  -o, --output FILE  write there (atomically) instead of stdout\n"
+       "  -o, --output FILE  write there instead of stdout (all outputs land together or none)\n"
        "  --relax            report failed numerical checks but exit 0\n"
        "  --max-iter N       cap on refinement sweeps per mesh (default 50)\n"
        "  --lanczos-restarts N  cap on ARPACK restarts (default 300)\n"
