@@ -72,7 +72,7 @@ set(FM_HEADERS
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c fem/text.c
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c

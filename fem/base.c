@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...) {
   if (err && err->status == FM_OK) {
@@ -101,4 +103,21 @@ double fm_band_norm1(const fm_band *b) {
     best = s[j] > best ? s[j] : best;
   free(s);
   return best;
+}
+
+fm_status fm_memory_check(double need, const char *what, fm_error *err) {
+  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+  double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
+  const int limits[] = {RLIMIT_AS, RLIMIT_DATA};
+  for (int i = 0; i < 2; i++) {
+    struct rlimit rl;
+    if (getrlimit(limits[i], &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+        (double)rl.rlim_cur < have)
+      have = (double)rl.rlim_cur;
+  }
+  if (need > 0.8 * have)
+    return fm_fail(err, FM_EINPUT, "%s need about %.3g GB; this %s %.3g GB", what, need / 1e9,
+                   have == (double)pages * (double)psize ? "machine has" : "process may use",
+                   have / 1e9);
+  return FM_OK;
 }

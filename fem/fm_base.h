@@ -33,6 +33,38 @@ typedef struct {
 fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* The one number grammar of every reader (decks, tables, the reference
+ * data, command-line options): optional sign, decimal digits with an optional
+ * point, an optional exponent (1, -2.5, .5, 3., 1e-3, 2E+6); nothing before
+ * or after (callers trim blanks).  No hex floats, inf, nan, thousands
+ * separators or units.  FM_NUM_OK and *out set; FM_NUM_SYNTAX when s is not
+ * such a number; FM_NUM_RANGE when it overflows a double (a value below the
+ * smallest subnormal reads as 0). */
+typedef enum { FM_NUM_OK = 0, FM_NUM_SYNTAX, FM_NUM_RANGE } fm_numstatus;
+fm_numstatus fm_parse_number(const char *s, double *out);
+
+/* A user's text as it may be echoed in a message or a JSON warning: printable
+ * ASCII and valid UTF-8 as they are, every other byte (control characters
+ * such as ESC, invalid UTF-8, C1 controls) as \xNN; cut after FM_QUOTE_MAX
+ * characters with "...".  Writes at most min(size, FM_QUOTE_SIZE) bytes to
+ * buf (size >= 8), always NUL-terminated; returns buf, for use as a printf
+ * argument: char q[FM_QUOTE_SIZE]; ... "got '%s'", fm_quote(q, sizeof q, v). */
+#define FM_QUOTE_MAX 80
+#define FM_QUOTE_SIZE 88
+char *fm_quote(char *buf, size_t size, const char *s);
+
+/* x in the fewest significant digits that read back as x (%.17g at most),
+ * so that a message telling a value from its limit shows the difference:
+ * 0.6000000001, not 0.6.  buf of 32 bytes is enough; returns buf. */
+char *fm_shortest(char *buf, size_t size, double x);
+
+/* Refuse, before allocating, a task that needs about need bytes when this
+ * process cannot have that much: FM_EINPUT with "WHAT need about X GB; this
+ * machine has Y GB" when need is over 80 % of the smaller of the physical
+ * memory and the process's address-space and data limits (ulimit -v, -d).
+ * what names the task ("2000000 elements and 5 modes"). */
+fm_status fm_memory_check(double need, const char *what, fm_error *err);
+
 /* Allocation for large arrays (vectors over all DOFs, bases): aligned to
  * 2 MB and marked for transparent huge pages, which cuts the page faults of a
  * 10^6-element solve by ~500x.  Uninitialised; NULL on failure; release with

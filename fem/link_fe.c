@@ -4,6 +4,7 @@
 #include "fm_fem.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -133,6 +134,13 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
   if (nel > FM_MAX_ELEMENTS)
     return fm_fail(err, FM_EINPUT, "%ld elements in all: at most %ld", nel, FM_MAX_ELEMENTS),
            NULL;
+  /* before allocating (as fm_run_modal does): up to 3 DOFs a node, the bands
+   * of K, M and G (at most 6 entries a DOF each) and the solvers' work, about
+   * 40 doubles a DOF */
+  char what[64];
+  snprintf(what, sizeof what, "%ld elements", nel);
+  if (fm_memory_check(3.0 * (double)nel * 8.0 * (3.0 * 6.0 + 40.0), what, err))
+    return NULL;
   fm_linkfe *fe = calloc(1, sizeof *fe);
   builder b = {fe, 0, 0};
   if (!fe)

@@ -53,12 +53,10 @@ fm_status fm_run_modal(const fm_model *m, const fm_solve_opts *opts, fm_modal_re
    * the cascade) and the modes kept. */
   double ndof = 2.0 * (double)m->elements, nk = opts->nmodes;
   double need = fm_system_bytes((double)m->elements) + 8.0 * ndof * (3.0 * (nk + 4.0) + nk);
-  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
-  double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
-  if (need > 0.8 * have)
-    return fm_fail(err, FM_EINPUT,
-                   "%ld elements and %d modes need about %.3g GB; this machine has %.3g GB",
-                   m->elements, opts->nmodes, need / 1e9, have / 1e9);
+  char what[64];
+  snprintf(what, sizeof what, "%ld elements and %d modes", m->elements, opts->nmodes);
+  if ((st = fm_memory_check(need, what, err)))
+    return st;
   fm_modal_result *r = calloc(1, sizeof *r);
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");

@@ -12,6 +12,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -155,6 +156,21 @@ fm_status fm_simsys_build(const fm_model *m, const fm_sim_opts *o, fm_simsys **o
   fm_modes *md = NULL;
   double *y = NULL, *tmp = NULL;
   fm_band *fM = NULL, *fK = NULL, *fMth = NULL, *fG1 = NULL;
+  /* Refuse, before allocating, a run the machine cannot hold (as fm_run_modal
+   * does): the modal core's system and its modes, the four FE bands of the
+   * turning frame, the six of the integrated model with the factor of its
+   * step matrix (full FE model), and about 16 vectors over the FE DOFs. */
+  double nfe_d = 2.0 * (double)m->elements, band = 8.0 * (FM_KD + 1) * nfe_d;
+  int nm_d = o->resolve_modes > o->basis ? o->resolve_modes : o->basis;
+  if (nm_d < m->modes && !o->resolve_modes && !o->basis)
+    nm_d = m->modes;
+  double need = fm_system_bytes((double)m->elements) +
+                8.0 * nfe_d * (3.0 * (nm_d + 4.0) + nm_d) + 4.0 * band +
+                (o->basis ? 0.0 : 8.0 * band) + 16.0 * 8.0 * nfe_d;
+  char what[64];
+  snprintf(what, sizeof what, "%ld elements in a simulation", m->elements);
+  if ((st = fm_memory_check(need, what, err)))
+    return st;
   fm_simsys *ss = calloc(1, sizeof *ss);
   if (!ss)
     return fm_fail(err, FM_ESYS, "out of memory setting up the simulation");
