@@ -80,7 +80,7 @@ set(FM_SOURCES
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
-  io/gap_write.c io/fit_write.c io/blas.c)
+  io/gap_write.c io/fit_write.c io/blas.c io/textline.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>

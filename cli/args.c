@@ -12,14 +12,15 @@
 #include <time.h>
 #include <unistd.h>
 
+/* Option values are read by the readers' number grammar (fm_parse_number:
+ * decimal only) and echoed through fm_quote. */
+#define Q(s) fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, (s) ? (s) : "")
+
 int fm_cli_long(const char *cmd, const char *opt, const char *v, long lo, long hi, long *out) {
-  char *end;
-  errno = 0;
-  double x = v ? strtod(v, &end) : 0.0;
-  if (!v || end == v || *end || errno == ERANGE || x != floor(x) || x < (double)lo ||
-      x > (double)hi) {
+  double x = 0.0;
+  if (!v || fm_parse_number(v, &x) || x != floor(x) || x < (double)lo || x > (double)hi) {
     fprintf(stderr, "flexmodal %s: %s expects a whole number in %ld..%ld, got '%s'\n", cmd, opt,
-            lo, hi, v ? v : "");
+            lo, hi, Q(v));
     return 0;
   }
   *out = (long)x;
@@ -27,12 +28,9 @@ int fm_cli_long(const char *cmd, const char *opt, const char *v, long lo, long h
 }
 
 int fm_cli_pos(const char *cmd, const char *opt, const char *v, double *out) {
-  char *end;
-  errno = 0;
-  double x = v ? strtod(v, &end) : 0.0;
-  if (!v || end == v || *end || !isfinite(x) || !(x > 0.0)) {
-    fprintf(stderr, "flexmodal %s: %s expects a finite number > 0, got '%s'\n", cmd, opt,
-            v ? v : "");
+  double x = 0.0;
+  if (!v || fm_parse_number(v, &x) || !(x > 0.0)) {
+    fprintf(stderr, "flexmodal %s: %s expects a finite number > 0, got '%s'\n", cmd, opt, Q(v));
     return 0;
   }
   *out = x;
@@ -41,10 +39,9 @@ int fm_cli_pos(const char *cmd, const char *opt, const char *v, double *out) {
 
 int fm_cli_number(const char *cmd, const char *opt, const char *v, double lo, double hi,
                   const char *expects, double *out) {
-  char *end;
-  double x = v ? strtod(v, &end) : 0.0;
-  if (!v || end == v || *end || !isfinite(x) || !(x >= lo && x <= hi)) {
-    fprintf(stderr, "flexmodal %s: %s expects %s, got '%s'\n", cmd, opt, expects, v ? v : "");
+  double x = 0.0;
+  if (!v || fm_parse_number(v, &x) || !(x >= lo && x <= hi)) {
+    fprintf(stderr, "flexmodal %s: %s expects %s, got '%s'\n", cmd, opt, expects, Q(v));
     return 0;
   }
   *out = x;
@@ -87,14 +84,15 @@ int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co
     else if (!strcmp(arg, "csv"))
       co->format = FM_FMT_CSV;
     else {
-      fprintf(stderr, "flexmodal %s: --format expects text, json or csv, got '%s'\n", cmd, arg);
+      fprintf(stderr, "flexmodal %s: --format expects text, json or csv, got '%s'\n", cmd, Q(arg));
       return -1;
     }
     return 1;
   case 'p': {
     const char *dot = strrchr(arg, '.');
     if (!dot || (strcmp(dot, ".png") && strcmp(dot, ".svg"))) {
-      fprintf(stderr, "flexmodal %s: --plot expects a .png or .svg file, got '%s'\n", cmd, arg);
+      fprintf(stderr, "flexmodal %s: --plot expects a .png or .svg file, got '%s'\n", cmd,
+              Q(arg));
       return -1;
     }
     co->plot = arg;
@@ -116,8 +114,8 @@ int fm_cli_common_opt(const char *cmd, int c, const char *arg, fm_cli_common *co
 
 int fm_cli_deck_arg(const char *cmd, int argc, char **argv, int optind_, fm_cli_common *co) {
   if (argc - optind_ > 1) {
-    fprintf(stderr, "flexmodal %s: one deck at most, got '%s' and '%s'\n", cmd, argv[optind_],
-            argv[optind_ + 1]);
+    fprintf(stderr, "flexmodal %s: one deck at most, got '%s' and '%s'\n", cmd, Q(argv[optind_]),
+            Q(argv[optind_ + 1]));
     return 0;
   }
   co->bundled = optind_ >= argc;
@@ -172,6 +170,6 @@ int fm_cli_opt_tail(const char *cmd, int c, char **argv, int optind_, void (*hel
     fprintf(stderr, "flexmodal %s: %s needs a value\n", cmd, argv[optind_ - 1]);
   else
     fprintf(stderr, "flexmodal %s: unknown option '%s' (try 'flexmodal %s --help')\n", cmd,
-            argv[optind_ - 1], cmd);
+            Q(argv[optind_ - 1]), cmd);
   return FM_EINPUT;
 }

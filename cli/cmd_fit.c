@@ -52,15 +52,14 @@ static int parse_list(const char *opt, const char *arg, int whole, double *v, in
   *n = 0;
   char *save = NULL;
   for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-    char *end;
-    errno = 0;
-    double x = strtod(tok, &end);
-    int ok = end != tok && !*end && errno != ERANGE && isfinite(x) && x > 0.0;
+    double x = 0.0;
+    int ok = !fm_parse_number(tok, &x) && x > 0.0;
     if (whole)
       ok = ok && x == floor(x) && x <= 512;
     if (!ok) {
+      char q[FM_QUOTE_SIZE];
       fprintf(stderr, "flexmodal fit: %s expects %s, got '%s'\n", opt,
-              whole ? "mode numbers 1..512" : "frequencies > 0 in Hz", tok);
+              whole ? "mode numbers 1..512" : "frequencies > 0 in Hz", fm_quote(q, sizeof q, tok));
       return 0;
     }
     if (*n == max) {
@@ -90,15 +89,21 @@ static int parse_param(const char *arg, fm_fit_problem *p) {
   }
   for (int j = 0; j < p->npar; j++)
     if (p->par[j] == q) {
-      fprintf(stderr, "flexmodal fit: --param %s given twice\n", name);
+      char qn[FM_QUOTE_SIZE];
+      fprintf(stderr, "flexmodal fit: --param %s given twice\n", fm_quote(qn, sizeof qn, name));
       return 0;
     }
   if (colon) {
-    char *end, *end2 = NULL;
-    double lo = strtod(colon + 1, &end), hi = *end == ':' ? strtod(end + 1, &end2) : NAN;
-    if (end == colon + 1 || *end != ':' || end2 == end + 1 || *end2 || !isfinite(lo) ||
-        !isfinite(hi)) {
-      fprintf(stderr, "flexmodal fit: --param expects NAME or NAME:LO:HI, got '%s'\n", arg);
+    char lo_s[64] = "", hi_s[64] = "", qa[FM_QUOTE_SIZE];
+    const char *c2 = strchr(colon + 1, ':');
+    double lo = 0.0, hi = 0.0;
+    if (c2 && (size_t)(c2 - colon) <= sizeof lo_s && strlen(c2 + 1) < sizeof hi_s) {
+      snprintf(lo_s, sizeof lo_s, "%.*s", (int)(c2 - colon - 1), colon + 1);
+      snprintf(hi_s, sizeof hi_s, "%s", c2 + 1);
+    }
+    if (!c2 || fm_parse_number(lo_s, &lo) || fm_parse_number(hi_s, &hi)) {
+      fprintf(stderr, "flexmodal fit: --param expects NAME or NAME:LO:HI, got '%s'\n",
+              fm_quote(qa, sizeof qa, arg));
       return 0;
     }
     if (!(lo < hi)) {

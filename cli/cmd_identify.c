@@ -47,7 +47,8 @@ static int pick_column(const fm_table *t, const char *want, const char *what, fm
     size_t u = strlen(list);
     snprintf(list + u, sizeof list - u, "%s%s", i ? ", " : "", t->names[i]);
   }
-  fm_fail(err, FM_EINPUT, "%s: no %s column '%s'; the columns are: %s", t->path, what, want, list);
+  fm_fail(err, FM_EINPUT, "%s: no %s column '%s'; the columns are: %s", t->path, what,
+          fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, want), list);
   return -1;
 }
 
@@ -150,7 +151,8 @@ int fm_cmd_identify(int argc, char **argv) {
                          &io.fmin))
         return FM_EINPUT;
       if (io.fmin < 0.0) {
-        fprintf(stderr, "flexmodal identify: --fmin expects a number >= 0, got '%s'\n", optarg);
+        fprintf(stderr, "flexmodal identify: --fmin expects a number >= 0, got '%s'\n",
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
         return FM_EINPUT;
       }
       break;
@@ -167,8 +169,9 @@ int fm_cmd_identify(int argc, char **argv) {
   }
   if (argc - optind != 1) {
     if (argc - optind > 1)
-      fprintf(stderr, "flexmodal identify: one FILE.csv, got '%s' and '%s'\n", argv[optind],
-              argv[optind + 1]);
+      fprintf(stderr, "flexmodal identify: one FILE.csv, got '%s' and '%s'\n",
+              fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind]),
+              fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind + 1]));
     else
       fputs("flexmodal identify: which FILE.csv? (try 'flexmodal identify --help')\n", stderr);
     return FM_EINPUT;

@@ -151,7 +151,7 @@ int fm_cmd_modal(int argc, char **argv) {
       solver = optarg;
       if (strcmp(solver, "auto") && strcmp(solver, "dense") && strcmp(solver, "sparse")) {
         fprintf(stderr, "flexmodal modal: --solver expects auto, dense or sparse, got '%s'\n",
-                solver);
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, solver));
         return FM_EINPUT;
       }
       break;
@@ -164,7 +164,7 @@ int fm_cmd_modal(int argc, char **argv) {
         fmt = FM_FMT_CSV;
       else {
         fprintf(stderr, "flexmodal modal: --format expects text, json or csv, got '%s'\n",
-                optarg);
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
         return FM_EINPUT;
       }
       break;
@@ -195,8 +195,9 @@ int fm_cmd_modal(int argc, char **argv) {
     }
   }
   if (argc - optind > 1) {
-    fprintf(stderr, "flexmodal modal: one deck at most, got '%s' and '%s'\n", argv[optind],
-            argv[optind + 1]);
+    fprintf(stderr, "flexmodal modal: one deck at most, got '%s' and '%s'\n",
+            fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind]),
+            fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind + 1]));
     return FM_EINPUT;
   }
   const char *path = optind < argc ? argv[optind] : fm_cli_default_deck();

@@ -60,7 +60,8 @@ int fm_cmd_validate(int argc, char **argv) {
     }
   }
   if (optind < argc) {
-    fprintf(stderr, "flexmodal validate: takes no deck (got '%s')\n", argv[optind]);
+    fprintf(stderr, "flexmodal validate: takes no deck (got '%s')\n",
+            fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind]));
     return FM_EINPUT;
   }
   char deckdir[4096];

@@ -81,6 +81,8 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < sizeof CMDS / sizeof CMDS[0]; i++)
     if (!strcmp(cmd, CMDS[i].name))
       return CMDS[i].run(argc - 1, argv + 1);
-  fprintf(stderr, "flexmodal: unknown command '%s' (try 'flexmodal --help')\n", cmd);
+  char q[FM_QUOTE_SIZE];
+  fprintf(stderr, "flexmodal: unknown command '%s' (try 'flexmodal --help')\n",
+          fm_quote(q, sizeof q, cmd));
   return FM_EINPUT;
 }

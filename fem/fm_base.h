@@ -38,8 +38,9 @@ fm_status fm_fail(fm_error *err, fm_status code, const char *fmt, ...)
  * point, an optional exponent (1, -2.5, .5, 3., 1e-3, 2E+6); nothing before
  * or after (callers trim blanks).  No hex floats, inf, nan, thousands
  * separators or units.  FM_NUM_OK and *out set; FM_NUM_SYNTAX when s is not
- * such a number; FM_NUM_RANGE when it overflows a double (a value below the
- * smallest subnormal reads as 0). */
+ * such a number; FM_NUM_RANGE when it is not finite: it overflows a double,
+ * or is inf, infinity or nan (a value below the smallest subnormal reads as
+ * 0). */
 typedef enum { FM_NUM_OK = 0, FM_NUM_SYNTAX, FM_NUM_RANGE } fm_numstatus;
 fm_numstatus fm_parse_number(const char *s, double *out);
 
@@ -52,10 +53,14 @@ fm_numstatus fm_parse_number(const char *s, double *out);
 #define FM_QUOTE_MAX 80
 #define FM_QUOTE_SIZE 88
 char *fm_quote(char *buf, size_t size, const char *s);
+/* 1 when fm_quote leaves s as it is (short of cutting it): no control bytes,
+ * valid UTF-8 only. */
+int fm_printable(const char *s);
 
-/* x in the fewest significant digits that read back as x (%.17g at most),
- * so that a message telling a value from its limit shows the difference:
- * 0.6000000001, not 0.6.  buf of 32 bytes is enough; returns buf. */
+/* x as %g, with more digits (%.17g at most) until it reads back as x, so
+ * that a message telling a value from its limit shows the difference:
+ * 0.6000000001, not 0.6; 3000 stays 3000.  buf of 32 bytes is enough;
+ * returns buf. */
 char *fm_shortest(char *buf, size_t size, double x);
 
 /* Refuse, before allocating, a task that needs about need bytes when this

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 static int digit(char c) {
   return c >= '0' && c <= '9';
@@ -28,8 +29,14 @@ fm_numstatus fm_parse_number(const char *s, double *out) {
   if (*q == '.')
     for (q++; digit(*q); q++)
       mant++;
-  if (!mant)
+  if (!mant) {
+    /* inf, infinity, nan (any case, signed): a number, but not a finite one */
+    static const char *const WORDS[] = {"inf", "infinity", "nan"};
+    for (int i = 0; i < 3; i++)
+      if (!strcasecmp(q, WORDS[i]))
+        return FM_NUM_RANGE;
     return FM_NUM_SYNTAX;
+  }
   if (*q == 'e' || *q == 'E') {
     q++;
     if (*q == '+' || *q == '-')
@@ -100,8 +107,18 @@ char *fm_quote(char *buf, size_t size, const char *s) {
   return buf;
 }
 
+int fm_printable(const char *s) {
+  for (const unsigned char *p = (const unsigned char *)s; *p;) {
+    size_t u = *p >= 0x80 ? utf8_len(p) : 0;
+    if (!u && (*p < 0x20 || *p >= 0x7F))
+      return 0;
+    p += u ? u : 1;
+  }
+  return 1;
+}
+
 char *fm_shortest(char *buf, size_t size, double x) {
-  for (int prec = 1; prec <= 17; prec++) {
+  for (int prec = 6; prec <= 17; prec++) {
     snprintf(buf, size, "%.*g", prec, x);
     if (strtod(buf, NULL) == x)
       break;

@@ -129,6 +129,7 @@ typedef struct {
   double val[NKEYS];
   char word[NKEYS][16];     /* WORD keys' values */
   char table[4096];         /* [motion] table as written */
+  long bytes;              /* bytes read so far */
   int nonblank;            /* any non-comment content seen */
   int nseg, npt;           /* [segment] and [point] sections so far */
   instance seg[FM_MAX_SEGMENTS], pt[FM_MAX_POINTS];
@@ -146,6 +147,13 @@ static fm_status perr(parser *p, int line, const char *fmt, ...) {
     return fm_fail(p->err, FM_EINPUT, "%s:%d: %s", p->path, line, msg);
   return fm_fail(p->err, FM_EINPUT, "%s: %s", p->path, msg);
 }
+
+/* A user's text in a message (fm_quote): control bytes and invalid UTF-8
+ * escaped, long text cut.  A compound literal: valid to the end of the
+ * enclosing block, so use it as a perr argument. */
+#define Q(s) fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, (s))
+/* A number in the fewest digits that tell it apart (fm_shortest), likewise. */
+#define G(x) fm_shortest((char[32]){0}, 32, (x))
 
 /* Case-insensitive edit distance, for "did you mean". */
 static size_t distance(const char *a, const char *b) {
@@ -198,10 +206,10 @@ static void unknown_section(parser *p, const char *name) {
   known_sections(list, sizeof list);
   for (int i = 0; i < NSEC; i++)
     if (close_enough(name, SECTIONS[i])) {
-      perr(p, p->line, "unknown section [%s]; did you mean [%s]?", name, SECTIONS[i]);
+      perr(p, p->line, "unknown section [%s]; did you mean [%s]?", Q(name), SECTIONS[i]);
       return;
     }
-  perr(p, p->line, "unknown section [%s]; expected one of %s", name, list);
+  perr(p, p->line, "unknown section [%s]; expected one of %s", Q(name), list);
 }
 
 /* A section header line, already stripped: record it, refuse repeats. */
@@ -214,7 +222,7 @@ static void header(parser *p, char *s) {
   *end = '\0';
   for (char *t = end + 1; *t; t++)
     if (!isspace((unsigned char)*t)) {
-      perr(p, p->line, "unexpected text after section header [%s]", s + 1);
+      perr(p, p->line, "unexpected text after section header [%s]", Q(s + 1));
       return;
     }
   char *name = s + 1;
@@ -239,35 +247,44 @@ static void header(parser *p, char *s) {
          p->sec_line[sec]);
   else
     p->sec_line[sec] = p->line;
-  *end = ']';
+  /* libinih sees the name trimmed: [ link ] is [link] (the INI convention) */
+  size_t ln = strlen(name);
+  memmove(s + 1, name, ln);
+  s[ln + 1] = ']';
+  s[ln + 2] = '\0';
 }
 
-/* ini_reader: one line per call, comments and leading blanks removed. */
+/* ini_reader: one line per call, comments and leading blanks removed.  The
+ * first error ends the read (NULL, as at the end of the file): nothing after
+ * it is read, so a NUL byte, an over-long line or a deck over
+ * FM_DECK_MAX_BYTES is refused at once, however much follows (/dev/zero). */
 static char *reader(char *str, int num, void *stream) {
   parser *p = stream;
-  int c, n = 0, overflow = 0, nul = 0;
-  while ((c = getc(p->f)) != EOF && c != '\n') {
-    if (c == '\0')
-      nul = 1;
-    else if (n < num - 1)
-      str[n++] = (char)c;
-    else
-      overflow = 1;
+  if (p->err->status)
+    return NULL;
+  int c, n = 0;
+  while ((c = getc(p->f)) != EOF) {
+    if (++p->bytes > FM_DECK_MAX_BYTES) {
+      perr(p, p->line + 1, "the deck is larger than %d bytes: this is not a deck",
+           FM_DECK_MAX_BYTES);
+      return NULL;
+    }
+    if (c == '\n')
+      break;
+    if (c == '\0') {
+      perr(p, p->line + 1, "binary data (NUL byte): this is not a text deck");
+      return NULL;
+    }
+    if (n == num - 1) {
+      perr(p, p->line + 1, "line longer than %d characters", num - 1);
+      return NULL;
+    }
+    str[n++] = (char)c;
   }
-  if (c == EOF && n == 0 && !overflow && !nul)
+  if (c == EOF && n == 0)
     return NULL;
   p->line++;
   str[n] = '\0';
-  if (nul) {
-    perr(p, p->line, "binary data (NUL byte): this is not a text deck");
-    str[0] = '\0';
-    return str;
-  }
-  if (overflow) {
-    perr(p, p->line, "line longer than %d characters", num - 1);
-    str[0] = '\0';
-    return str;
-  }
   char *s = str;
   if (p->line == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
       (unsigned char)s[2] == 0xBF)
@@ -284,7 +301,7 @@ static char *reader(char *str, int num, void *stream) {
   if (*s == '[')
     header(p, s);
   else if (*s && !strchr(s, '='))
-    perr(p, p->line, "expected 'key = value', a [section] header or a comment, got '%.40s'", s);
+    perr(p, p->line, "expected 'key = value', a [section] header or a comment, got '%s'", Q(s));
   memmove(str, s, strlen(s) + 1);
   return str;
 }
@@ -292,16 +309,15 @@ static char *reader(char *str, int num, void *stream) {
 /* Parse v as the value of key into *out, by the key's rule. */
 static int parse_number(parser *p, int key, const char *v, double *out) {
   const char *name = KEYS[key].name;
-  char *end;
-  errno = 0;
-  double x = strtod(v, &end);
-  if (end == v || *end != '\0') {
+  double x = 0.0;
+  fm_numstatus ns = fm_parse_number(v, &x);
+  if (ns == FM_NUM_SYNTAX) {
     perr(p, p->line, "'%s' expects a number%s%s, got '%s'", name,
-         KEYS[key].unit[0] ? " in " : "", KEYS[key].unit, v);
+         KEYS[key].unit[0] ? " in " : "", KEYS[key].unit, Q(v));
     return 0;
   }
-  if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0)) {
-    perr(p, p->line, "'%s' must be a finite number, got '%s'", name, v);
+  if (ns == FM_NUM_RANGE) {
+    perr(p, p->line, "'%s' must be a finite number, got '%s'", name, Q(v));
     return 0;
   }
   switch (KEYS[key].r) {
@@ -363,7 +379,7 @@ static int handler(void *user, const char *section, const char *name, const char
   if (p->err->status)
     return 0;
   if (!section[0]) {
-    perr(p, p->line, "'%s' appears before any [section] header", name);
+    perr(p, p->line, "'%s' appears before any [section] header", Q(name));
     return 0;
   }
   int sec = find_section(section);
@@ -387,7 +403,7 @@ static int handler(void *user, const char *section, const char *name, const char
         last = i;
       }
     if (last >= 0) {
-      perr(p, p->line, "'%s' belongs in %s%s[%s], not [%s]", name, where, nwhere ? " or " : "",
+      perr(p, p->line, "'%s' belongs in %s%s[%s], not [%s]", Q(name), where, nwhere ? " or " : "",
            SECTIONS[KEYS[last].sec], SECTIONS[sec]);
       return 0;
     }
@@ -400,7 +416,8 @@ static int handler(void *user, const char *section, const char *name, const char
         best = KEYS[i].name;
       }
     if (best)
-      perr(p, p->line, "unknown key '%s' in [%s]; did you mean '%s'?", name, SECTIONS[sec], best);
+      perr(p, p->line, "unknown key '%s' in [%s]; did you mean '%s'?", Q(name), SECTIONS[sec],
+           best);
     else {
       char list[256] = "";
       for (int i = 0; i < NKEYS; i++)
@@ -408,7 +425,7 @@ static int handler(void *user, const char *section, const char *name, const char
           strncat(list, list[0] ? ", " : "", sizeof list - strlen(list) - 1);
           strncat(list, KEYS[i].name, sizeof list - strlen(list) - 1);
         }
-      perr(p, p->line, "unknown key '%s' in [%s]; known keys: %s", name, SECTIONS[sec], list);
+      perr(p, p->line, "unknown key '%s' in [%s]; known keys: %s", Q(name), SECTIONS[sec], list);
     }
     return 0;
   }
@@ -453,10 +470,15 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(list + used, sizeof list - used, "%s%.*s", sep, (int)l, q);
       q += l + (q[l] == '|');
     }
-    perr(p, p->line, "'%s' must be %s, got '%s'", KEYS[key].name, list, value);
+    perr(p, p->line, "'%s' must be %s, got '%s'", KEYS[key].name, list, Q(value));
     return 0;
   }
   if (KEYS[key].r == PATH) {
+    if (!fm_printable(value)) { /* it is named in the table's messages */
+      perr(p, p->line, "'%s' = '%s' has control characters or invalid UTF-8: not a file name "
+           "this tool accepts", KEYS[key].name, Q(value));
+      return 0;
+    }
     if (strlen(value) >= sizeof p->table) {
       perr(p, p->line, "'%s' is longer than %zu characters", KEYS[key].name,
            sizeof p->table - 1);
@@ -480,9 +502,9 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     double l0 = hypot(d->model.length, p->val[K_D]);
     if (p->key_line[K_D] && o->t0 >= p->val[K_K] * l0)
       return perr(p, p->key_line[K_PRETENSION],
-                  "'pretension' = %g N stretches each cable by more than its own length "
-                  "(k l0 = %g N)",
-                  o->t0, p->val[K_K] * l0);
+                  "'pretension' = %s N stretches each cable by more than its own length "
+                  "(k l0 = %s N)",
+                  G(o->t0), G(p->val[K_K] * l0));
   }
   d->line_pretension = p->key_line[K_PRETENSION];
   const char *prof = p->word[K_PROFILE];
@@ -525,8 +547,8 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   o->ray_b = p->val[K_BETA_K];
   if (p->key_line[K_RATIO]) {
     if (p->val[K_RATIO] >= 1.0)
-      return perr(p, p->key_line[K_RATIO], "'ratio' is a damping ratio: it must be < 1, got %g",
-                  p->val[K_RATIO]);
+      return perr(p, p->key_line[K_RATIO], "'ratio' is a damping ratio: it must be < 1, got %s",
+                  G(p->val[K_RATIO]));
     o->zeta = p->val[K_RATIO];
   }
   if (p->key_line[K_DT])
@@ -534,7 +556,7 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   if (p->key_line[K_HHT]) {
     double a = p->val[K_HHT];
     if (!(a >= -1.0 / 3.0 && a <= 0.0))
-      return perr(p, p->key_line[K_HHT], "'alpha' (HHT) must lie in [-1/3, 0], got %g", a);
+      return perr(p, p->key_line[K_HHT], "'alpha' (HHT) must lie in [-1/3, 0], got %s", G(a));
     o->hht_alpha = a;
   }
   if (p->key_line[K_BASIS]) {
@@ -558,9 +580,9 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
     o->w0 = p->val[K_W0];
     if (fabs(o->w0) > 0.1 * d->model.length)
       return perr(p, p->key_line[K_W0],
-                  "'initial_tip' = %g m is beyond 10 %% of the link length: this is a small-"
-                  "deflection model",
-                  o->w0);
+                  "'initial_tip' = %s m is beyond 10 %% of the link length (%s m): this is a "
+                  "small-deflection model",
+                  G(o->w0), G(0.1 * d->model.length));
   }
   if (p->key_line[K_EVERY]) {
     if (p->val[K_EVERY] > 1e9)
@@ -643,9 +665,9 @@ static fm_status beam_axial(parser *p, int ea_line, double ea, const double *val
       val[k0 + (K_E - K_LENGTH)] * val[k0 + (K_WIDTH - K_LENGTH)] * val[k0 + (K_THICK - K_LENGTH)];
   if (!(isfinite(s->ea) && s->ea > 0.0))
     return perr(p, hl,
-                "%s: EA = E width thickness = %g N is outside the range this tool "
+                "%s: EA = E width thickness = %s N is outside the range this tool "
                 "computes with",
-                what, s->ea);
+                what, G(s->ea));
   return FM_OK;
 }
 
@@ -741,7 +763,8 @@ static fm_status finish_points(parser *p, fm_deck *d) {
       return perr(p, in->line, "[point] at line %d needs 'x' (m, from the root)", in->line);
     fm_point q = {in->val[K_PT_X], in->val[K_PT_MASS], in->val[K_PT_INERTIA], in->val[K_PT_K]};
     if (q.x > len * (1.0 + 1e-12))
-      return perr(p, kl[K_PT_X], "'x' = %g m lies beyond the tip: the link is %g m long", q.x, len);
+      return perr(p, kl[K_PT_X], "'x' = %s m lies beyond the tip: the link is %s m long", G(q.x),
+                  G(len));
     if (!(q.mass > 0.0 || q.inertia > 0.0 || q.k > 0.0))
       return perr(p, in->line,
                   "[point] at line %d needs 'mass' (kg), 'inertia' (kg m^2) or 'k' (N/m) > 0",

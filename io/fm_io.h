@@ -19,6 +19,10 @@
 #include "fm_run.h"
 #include "fm_transient.h"
 
+/* A deck is refused beyond this size (README, "Deck reference": limits);
+ * lines are at most 199 characters (libinih's INI_MAX_LINE). */
+#define FM_DECK_MAX_BYTES (1 << 20)
+
 typedef struct {
   fm_model model;       /* the model, ready for fm_model_check */
   char path[4096];      /* the deck's name as given */

@@ -11,18 +11,27 @@
  * accepted; no inf, nan, hex or thousands separators).
  * Every problem is reported as "FILE:LINE: what is wrong" with FM_EINPUT and
  * nothing is returned: non-numeric, non-finite or missing fields, extra
- * fields, empty or duplicate column names, a first line of numbers (no
- * header), NUL bytes, lines over FM_TABLE_MAX_LINE characters, more than
- * FM_TABLE_MAX_COLS columns, no header, no data rows.
+ * fields, empty, duplicate, non-printable or over-long column names, a first
+ * line of numbers (no header), NUL bytes, lines over FM_TABLE_MAX_LINE
+ * characters, more than FM_TABLE_MAX_COLS columns, FM_TABLE_MAX_ROWS rows,
+ * FM_TABLE_MAX_VALUES numbers or FM_TABLE_MAX_BYTES bytes, no header, no data
+ * rows.  Reading stops at the first problem (a NUL byte, an over-long line):
+ * a device like /dev/zero is refused at once.
  */
 #ifndef FM_TABLE_H
 #define FM_TABLE_H
 
 #include "fm_base.h"
 
+/* Limits (README, "Tables"): characters a line, columns, characters a
+ * column name, data rows, numbers in all (rows x columns: 160 MB of
+ * doubles) and bytes in the file. */
 #define FM_TABLE_MAX_LINE 4096
 #define FM_TABLE_MAX_COLS 64
-#define FM_TABLE_MAX_ROWS 50000000L
+#define FM_TABLE_MAX_NAME 64
+#define FM_TABLE_MAX_ROWS 10000000L
+#define FM_TABLE_MAX_VALUES 20000000L
+#define FM_TABLE_MAX_BYTES (256 << 20)
 
 typedef struct {
   int ncols;     /* columns */

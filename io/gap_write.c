@@ -18,9 +18,12 @@ static fm_status read_measured(const char *path, double m[FM_GAP_CASES][2], fm_e
   char line[512];
   int lineno = 0;
   fm_status st = FM_OK;
-  while (!st && fgets(line, sizeof line, f)) {
-    lineno++;
-    line[strcspn(line, "\r\n")] = '\0';
+  int got;
+  while (!st && (got = fm_text_line(f, line, sizeof line, path, &lineno, err)) != 0) {
+    if (got < 0) {
+      st = err->status;
+      break;
+    }
     char kind[32], cas[64], val[32];
     int mode;
     if (line[0] == '#' || !line[0] || !strncmp(line, "kind,", 5))
@@ -31,10 +34,11 @@ static fm_status read_measured(const char *path, double m[FM_GAP_CASES][2], fm_e
     }
     if (strcmp(kind, "experiment"))
       continue;
-    char *end;
-    double x = strtod(val, &end);
-    if (end == val || *end || !(x > 0.0) || !isfinite(x)) {
-      st = fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a frequency > 0", path, lineno, val);
+    double x = 0.0;
+    if (fm_parse_number(val, &x) || !(x > 0.0)) {
+      char q[FM_QUOTE_SIZE];
+      st = fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a frequency > 0", path, lineno,
+                   fm_quote(q, sizeof q, val));
       break;
     }
     for (int k = 0; k < FM_GAP_CASES; k++)

@@ -2,6 +2,8 @@
 #ifndef FM_IO_INTERNAL_H
 #define FM_IO_INTERNAL_H
 
+#include "fm_base.h"
+
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
@@ -11,5 +13,11 @@ char *fm_json_finish(cJSON *root);
 /* Close an open_memstream stream and return its buffer (NULL on failure,
  * the buffer freed): the buffer is final only after fclose. */
 char *fm_memstream_finish(FILE *f, char **buf);
+
+/* Read one line of f into buf (size bytes, the newline and a CR before it
+ * dropped) and count it in *lineno: 1; 0 at the end of the file; -1 with
+ * "NAME:LINE: ..." in err for a NUL byte or a line of size - 1 characters or
+ * more (size - 2 is the longest accepted), where reading stops. */
+int fm_text_line(FILE *f, char *buf, size_t size, const char *name, int *lineno, fm_error *err);
 
 #endif

@@ -66,29 +66,16 @@ static int split(char *line, char **field, int max) {
   }
 }
 
-/* A finite decimal number filling all of s: 1 and *x, else 0 (*nonfinite
- * says whether it was a number that is infinite, NaN or out of range). */
+/* A finite decimal number filling all of s (fm_parse_number, the grammar of
+ * every reader): 1 and *x, else 0 (*nonfinite: a number out of range). */
 static int number(const char *s, double *x, int *nonfinite) {
-  *nonfinite = 0;
-  if (!*s || strspn(s, "0123456789+-.eE") != strlen(s)) {
-    /* inf, nan, hex floats, units, thousands separators: refuse; say why */
-    char *end;
-    double v = strtod(s, &end);
-    *nonfinite = end != s && !*end && !isfinite(v);
-    return 0;
-  }
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (end == s || *end)
-    return 0;
-  if (!isfinite(v)) {
-    *nonfinite = 1;
-    return 0;
-  }
-  *x = v;
-  return 1;
+  fm_numstatus ns = fm_parse_number(s, x);
+  *nonfinite = ns == FM_NUM_RANGE;
+  return ns == FM_NUM_OK;
 }
+
+/* A user's text in a message (fm_quote), as a printf argument. */
+#define Q(s) fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, (s))
 
 /* The header's names, as "t, theta, ..." (truncated), for messages. */
 static void name_list(const fm_table *t, char *buf, size_t size) {
@@ -134,6 +121,14 @@ static fm_status header(fm_table *t, char *s, const char *name, long ln, fm_erro
     if (!*f)
       return fm_fail(err, FM_EINPUT, "%s:%ld: column %d has an empty name, expected a name", name,
                      ln, c + 1);
+    /* names are echoed in messages and outputs: printable, and short */
+    if (!fm_printable(f) || strlen(f) > FM_TABLE_MAX_NAME)
+      return fm_fail(err, FM_EINPUT,
+                     "%s:%ld: column %d's name '%s' has %s, expected a name of at most %d "
+                     "printable characters",
+                     name, ln, c + 1, Q(f),
+                     fm_printable(f) ? "more characters" : "control characters or invalid UTF-8",
+                     FM_TABLE_MAX_NAME);
     for (int d = 0; d < t->ncols; d++)
       if (strcasecmp(t->names[d], f) == 0)
         return fm_fail(err, FM_EINPUT,
@@ -148,15 +143,21 @@ static fm_status header(fm_table *t, char *s, const char *name, long ln, fm_erro
   return FM_OK;
 }
 
-/* Room for one more row. */
-static fm_status grow(fm_table *t, long *cap, const char *name, fm_error *err) {
+/* Room for one more row (line ln). */
+static fm_status grow(fm_table *t, long *cap, const char *name, long ln, fm_error *err) {
   if (t->nrows < *cap)
     return FM_OK;
-  if (t->nrows >= FM_TABLE_MAX_ROWS)
-    return fm_fail(err, FM_EINPUT, "%s: more than %ld data rows", name, FM_TABLE_MAX_ROWS);
+  long most = FM_TABLE_MAX_VALUES / t->ncols; /* rows */
+  if (most > FM_TABLE_MAX_ROWS)
+    most = FM_TABLE_MAX_ROWS;
+  if (t->nrows >= most)
+    return fm_fail(err, FM_EINPUT,
+                   "%s:%ld: more than %ld data rows of %d columns: a table holds at most %ld "
+                   "rows and %ld numbers",
+                   name, ln, most, t->ncols, FM_TABLE_MAX_ROWS, FM_TABLE_MAX_VALUES);
   long nc = *cap ? 2 * *cap : 1024;
-  if (nc > FM_TABLE_MAX_ROWS)
-    nc = FM_TABLE_MAX_ROWS;
+  if (nc > most)
+    nc = most;
   double *d = realloc(t->data, (size_t)nc * (size_t)t->ncols * sizeof *d);
   if (!d)
     return fm_fail(err, FM_ESYS, "out of memory reading %s (%ld rows)", name, t->nrows);
@@ -189,8 +190,9 @@ static fm_status row(fm_table *t, char *s, const char *name, long ln, fm_error *
       return fm_fail(err, FM_EINPUT, "%s:%ld: field %d ('%s') is empty, expected a number", name,
                      ln, c + 1, t->names[c]);
     if (!number(field[c], &out[c], &nonfinite))
-      return fm_fail(err, FM_EINPUT, "%s:%ld: field %d ('%s') is %s: '%.40s'", name, ln, c + 1,
-                     t->names[c], nonfinite ? "not a finite number" : "not a number", field[c]);
+      return fm_fail(err, FM_EINPUT, "%s:%ld: field %d ('%s') is %s: '%s'", name, ln, c + 1,
+                     t->names[c], nonfinite ? "not a finite number" : "not a number",
+                     Q(field[c]));
   }
   t->line[t->nrows++] = (int)ln;
   return FM_OK;
@@ -223,7 +225,7 @@ static fm_status parse(fm_table *t, const char *name, const char *buf, size_t le
     s = trim(s);
     if (!*s || *s == '#')
       continue;
-    fm_status st = t->names ? grow(t, &cap, name, err) : FM_OK;
+    fm_status st = t->names ? grow(t, &cap, name, ln, err) : FM_OK;
     if (!st)
       st = t->names ? row(t, s, name, ln, err) : header(t, s, name, ln, err);
     if (st)
@@ -256,23 +258,42 @@ fm_status fm_table_read_mem(const char *name, const char *buf, size_t len, fm_ta
   return FM_OK;
 }
 
-/* All of f into a malloc'd buffer. */
+/* All of f into a malloc'd buffer, or as much of it as shows the first
+ * error: reading stops after a NUL byte or once the last line is over
+ * FM_TABLE_MAX_LINE (the parse then refuses that line, at its number), so
+ * /dev/zero is refused at once; a file over FM_TABLE_MAX_BYTES is refused. */
 static fm_status slurp(FILE *f, const char *name, char **buf, size_t *len, fm_error *err) {
-  size_t cap = 1 << 16, n = 0;
+  size_t cap = 1 << 16, n = 0, line_start = 0;
+  long lines = 1;
   char *b = malloc(cap);
   if (!b)
     return fm_fail(err, FM_ESYS, "out of memory reading %s", name);
   for (;;) {
-    n += fread(b + n, 1, cap - n, f);
-    if (n < cap)
-      break;
-    char *g = cap <= SIZE_MAX / 2 ? realloc(b, 2 * cap) : NULL;
-    if (!g) {
-      free(b);
-      return fm_fail(err, FM_ESYS, "out of memory reading %s", name);
+    if (n == cap) {
+      char *g = realloc(b, 2 * cap);
+      if (!g) {
+        free(b);
+        return fm_fail(err, FM_ESYS, "out of memory reading %s (%zu MB)", name, n >> 20);
+      }
+      b = g;
+      cap *= 2;
     }
-    b = g;
-    cap *= 2;
+    size_t got = fread(b + n, 1, cap - n, f);
+    if (!got)
+      break;
+    int nul = memchr(b + n, '\0', got) != NULL;
+    for (char *c = b + n, *e = b + n + got; (c = memchr(c, '\n', (size_t)(e - c))); c++) {
+      line_start = (size_t)(c - b) + 1;
+      lines++;
+    }
+    n += got;
+    if (nul || n - line_start > FM_TABLE_MAX_LINE + 2)
+      break;
+    if (n > FM_TABLE_MAX_BYTES) {
+      free(b);
+      return fm_fail(err, FM_EINPUT, "%s:%ld: the table is larger than %d MB (%d bytes)", name,
+                     lines, FM_TABLE_MAX_BYTES >> 20, FM_TABLE_MAX_BYTES);
+    }
   }
   if (ferror(f)) {
     free(b);

@@ -74,6 +74,9 @@ static const char *case_words(int c) {
   return W[c];
 }
 
+/* A user's text in a message (fm_quote), as a printf argument. */
+#define Q(s) fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, (s))
+
 /* One data line of the reference file. */
 typedef struct {
   char kind[32], name[64], val[32], src[64], note[160];
@@ -90,13 +93,8 @@ static fm_status ref_parse(FILE *f, const char *name, refrow **rows, int *nrows,
   int lineno = 0, cap = 0;
   *rows = NULL;
   *nrows = 0;
-  while (fgets(line, sizeof line, f)) {
-    lineno++;
-    size_t len = strlen(line);
-    if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f))
-      return fm_fail(err, FM_EINPUT, "%s:%d: line longer than %zu characters", name, lineno,
-                     sizeof line - 2);
-    line[strcspn(line, "\r\n")] = '\0';
+  int got;
+  while ((got = fm_text_line(f, line, sizeof line, name, &lineno, err)) > 0) {
     if (line[0] == '#' || line[0] == '\0' || !strncmp(line, "kind,", 5))
       continue;
     refrow r = {0};
@@ -107,17 +105,17 @@ static fm_status ref_parse(FILE *f, const char *name, refrow **rows, int *nrows,
     r.line = lineno;
     r.cas = case_index(r.name);
     if (r.cas < 0 || r.mode < 1 || r.mode > 5)
-      return fm_fail(err, FM_EINPUT, "%s:%d: unknown case '%s' or mode %d", name, lineno, r.name,
+      return fm_fail(err, FM_EINPUT, "%s:%d: unknown case '%s' or mode %d", name, lineno, Q(r.name),
                      r.mode);
     int known = 0;
     for (size_t k = 0; k < sizeof KINDS / sizeof *KINDS; k++)
       known |= !strcmp(r.kind, KINDS[k]);
     if (!known)
-      return fm_fail(err, FM_EINPUT, "%s:%d: unknown kind '%s'", name, lineno, r.kind);
-    char *end;
-    double x = strtod(r.val, &end);
-    if (end == r.val || *end || !isfinite(x))
-      return fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a number", name, lineno, r.val);
+      return fm_fail(err, FM_EINPUT, "%s:%d: unknown kind '%s'", name, lineno, Q(r.kind));
+    double x;
+    if (fm_parse_number(r.val, &x))
+      return fm_fail(err, FM_EINPUT, "%s:%d: '%s' is not a number", name, lineno,
+                     Q(r.val));
     if (*nrows == cap) {
       cap = cap ? 2 * cap : 64;
       refrow *grown = realloc(*rows, (size_t)cap * sizeof *grown);
@@ -127,6 +125,8 @@ static fm_status ref_parse(FILE *f, const char *name, refrow **rows, int *nrows,
     }
     (*rows)[(*nrows)++] = r;
   }
+  if (got < 0)
+    return err->status;
   if (ferror(f))
     return fm_fail(err, FM_EINPUT, "%s: read error", name);
   return FM_OK;

@@ -35,8 +35,9 @@ fm_status fm_fit_param_parse(const char *name, fm_fit_param *p, fm_error *err) {
       *p = (fm_fit_param)i;
       return FM_OK;
     }
+  char q[FM_QUOTE_SIZE];
   return fm_fail(err, FM_EINPUT, "unknown parameter '%s' (t0, kt, jm, ex, ey, mp, jp, k, ei_scale)",
-                 name);
+                 fm_quote(q, sizeof q, name));
 }
 
 int fm_fit_param_log(fm_fit_param p) {

@@ -132,7 +132,7 @@ fm_status fm_param_parse(const char *name, fm_param *p, fm_error *err) {
     }
   return fm_fail(err, FM_EINPUT,
                  "unknown parameter '%s': expected Mp, Gamma_p, K, mp, Jp, k, D, EI, rho or L",
-                 name);
+                 fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, name));
 }
 
 const char *fm_param_name(fm_param p) { return PARAMS[p].name; }
