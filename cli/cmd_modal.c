@@ -55,8 +55,10 @@ static int run_extended(fm_deck *deck, const char *path, const char *output, fm_
   double *rigid_hz = NULL;
   char *text = NULL;
   int rc = FM_OK;
-  if (fm_run_link(&l, nm, &r, err))
+  if (fm_run_link(&l, nm, &r, err)) {
+    fm_deck_locate(deck, err); /* a buckling refusal at the pretension key */
     goto fail;
+  }
   if (solver_given && r->nwarn < FM_LINK_MAX_WARN)
     snprintf(r->warn[r->nwarn++], sizeof r->warn[0],
              "--solver/[analysis] solver applies to the paper's model only; this deck used %s",

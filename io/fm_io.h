@@ -66,6 +66,13 @@ fm_status fm_deck_read_mem(const char *name, const char *buf, size_t len, fm_dec
 fm_status fm_deck_paper_only(const fm_deck *d, const char *cmd, int allow_pretension,
                              fm_error *err);
 
+/* A library failure about the deck's model (err: FM_EINPUT, e.g. "pre-tension
+ * T0 = ... buckles the link", "segment 2 ...", "point 1 ...", "hub ...")
+ * given the deck's "FILE:LINE: " of the key or section it is about; other
+ * failures, and messages that have a FILE already, are left as they are.
+ * Returns err->status. */
+fm_status fm_deck_locate(const fm_deck *d, fm_error *err);
+
 /* Load the motion table of a table profile into deck->sim.motion (columns t
  * in s and theta in degrees, any order, other columns ignored); nothing to do
  * for other profiles.  Errors name the table's FILE:LINE.  Release with

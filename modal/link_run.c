@@ -171,11 +171,14 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
       goto fail;
     if (l->t0 > 0.0 && !(l->t0 < r->t0_crit)) {
       double l0 = hypot(fm_link_length(l), l->d);
+      char t0s[32], tcs[32];
       st = fm_fail(err, FM_EINPUT,
-                   "pre-tension T0 = %g N buckles the link: its compression 2 T0 L/l0 = %.4g N "
-                   "exceeds what it carries; the critical pre-tension is T0 = %.6g N "
+                   "pre-tension T0 = %s N buckles the link: its compression 2 T0 L/l0 = %.4g N "
+                   "exceeds what it carries; the critical pre-tension is T0 = %s N "
                    "(compression %.6g N)",
-                   l->t0, r->compression, r->t0_crit, 2.0 * r->t0_crit * fm_link_length(l) / l0);
+                   fm_shortest(t0s, sizeof t0s, l->t0), r->compression,
+                   fm_shortest(tcs, sizeof tcs, r->t0_crit),
+                   2.0 * r->t0_crit * fm_link_length(l) / l0);
       goto fail;
     }
     if (l->t0 > 0.9 * r->t0_crit)
