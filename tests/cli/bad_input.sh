@@ -900,5 +900,119 @@ warn_once "simulate: pre-tension compression neglected, warned once" "compressio
 warn_once "fit: kt at its bound, warned once" "is at its upper bound" \
   fit "$MESHES/steel_nocable.ini" --measured 1.28 --param kt --restarts 0 --search-elements 8
 
+# Issue 13, items 15-21: the readers.  Runs that used to hang or eat memory
+# run under a 20 s timeout and a 2 GB address-space cap (a subshell), so a
+# regression fails here instead of hurting the machine.
+capped() { # DESC RC TEXT ARGS...: as expect, under timeout 20 and ulimit -v
+  c_desc=$1 c_rc=$2 c_text=$3
+  shift 3
+  ( ulimit -v 2000000; exec timeout 20 "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
+  RC=$?
+  why_rc "$c_rc"
+  if [ "$RC" -eq 124 ]; then WHY="timed out (20 s), expected exit $c_rc"; fi
+  if [ -n "$c_text" ] && ! grep -qF -e "$c_text" "$WORK/err"; then
+    add_why "stderr lacks \"$c_text\""
+  fi
+  if [ -s "$WORK/out" ]; then add_why "stdout not empty"; fi
+  if [ -n "$WHY" ]; then fail "$c_desc" "$WHY; stderr: $(said)"; else pass "$c_desc"; fi
+  IN=/dev/null
+}
+# 15: the deck reader stops at its first error
+capped "15: modal /dev/zero is refused at once (NUL byte, line 1)" 2 \
+  "flexmodal: /dev/zero:1: binary data (NUL byte)" modal /dev/zero
+printf '[link]\nlength = 0.6\n[oops\n' >"$WORK/oops_head"
+IN=$WORK/oops_fifo
+rm -f "$IN"
+if mkfifo "$IN"; then
+  ( cat "$WORK/oops_head"; yes 'x = 1' ) >"$IN" 2>"$WORK/yes_err" &
+  capped "15: an error, then endless lines: refused at the error" 2 \
+    "flexmodal: <stdin>:3: section header without closing ']'" modal -
+  wait
+else skip "15: an error, then endless lines" "no mkfifo"; IN=/dev/null; fi
+IN=$WORK/comments_fifo
+rm -f "$IN"
+if mkfifo "$IN"; then
+  ( yes '# a comment' ) >"$IN" 2>"$WORK/yes_err" &
+  capped "15: endless comments: refused at 1 MiB" 2 \
+    "the deck is larger than 1048576 bytes" modal -
+  wait
+else skip "15: endless comments" "no mkfifo"; IN=/dev/null; fi
+if truncate -s 1G "$WORK/zeros.ini"; then
+  capped "15: a 1 GB file of zeros is refused at once" 2 \
+    "flexmodal: $WORK/zeros.ini:1: binary data (NUL byte)" modal "$WORK/zeros.ini"
+  rm -f "$WORK/zeros.ini"
+else skip "15: a 1 GB file of zeros" "no truncate"; fi
+printf '[link]\nlength = 0.6\nEI = 0.1775\x00\nrho = 0.164\n' >"$WORK/nul3.ini"
+capped "15: a NUL byte is an error at its line" 2 \
+  "flexmodal: $WORK/nul3.ini:3: binary data (NUL byte)" modal "$WORK/nul3.ini"
+# 16: tables: limits, and reading stops at the first error
+capped "16: identify /dev/zero is refused at once" 2 \
+  "flexmodal: /dev/zero:1: binary data (NUL byte)" identify /dev/zero
+{ cat "$GOOD"; printf '[motion]\nprofile = table\ntable = /dev/zero\n'; } >"$WORK/tzero.ini"
+capped "16: [motion] table = /dev/zero is refused at once" 2 \
+  "flexmodal: /dev/zero:1: binary data (NUL byte)" simulate "$WORK/tzero.ini"
+{ printf 't,y\n0,1\n'; head -c 3000000 /dev/zero | tr '\0' '7'; } >"$WORK/longline.csv"
+capped "16: a 3 MB table line is refused at its line" 2 \
+  "flexmodal: $WORK/longline.csv:3: line longer than 4096 characters" identify "$WORK/longline.csv"
+# 17: section names are trimmed
+sed 's/^\[link\]/[ link ]/' "$GOOD" >"$WORK/sp_both.ini"
+sed 's/^\[link\]/[link ]/' "$GOOD" >"$WORK/sp_right.ini"
+expect_ok "17: [ link ] is [link]" modal "$WORK/sp_both.ini"
+expect_ok "17: [link ] is [link]" modal "$WORK/sp_right.ini"
+# 18: one number grammar: decimal only
+sed 's/^length = .*/length = 0x1p-1/' "$GOOD" >"$WORK/hexlen.ini"
+HL=$(grep -n '^length' "$WORK/hexlen.ini" | cut -d: -f1)
+expect "18: a hex float in a deck is refused" 2 \
+  "flexmodal: $WORK/hexlen.ini:$HL: 'length' expects a number in m, got '0x1p-1'" \
+  modal "$WORK/hexlen.ini"
+expect "18: a hex number in an option is refused" 2 \
+  "--elements expects a whole number in" modal --elements 0x10
+expect "18: a hex float in --t-end is refused" 2 "got '0x1p1'" simulate --t-end 0x1p1
+expect "18: inf in an option is refused" 2 "got 'inf'" simulate --t-end inf
+printf 't,y\n0,1\n0x1p-2,2\n' >"$WORK/hex.csv"
+expect "18: a hex float in a table is refused" 2 \
+  "flexmodal: $WORK/hex.csv:3: field 1 ('t') is not a number: '0x1p-2'" identify "$WORK/hex.csv"
+# 19: FILE:LINE for a buckling refusal; digits that show the difference
+sed 's/^D = 0.1 .*/D = 0.1\npretension = 300/' "$GOOD" >"$WORK/buckle.ini"
+BL=$(grep -n '^pretension' "$WORK/buckle.ini" | cut -d: -f1)
+expect "19: a buckling refusal names the pretension line" 2 \
+  "flexmodal: $WORK/buckle.ini:$BL: pre-tension T0 = 300 N buckles the link" modal "$WORK/buckle.ini"
+{ cat "$GOOD"; printf '[point]\nx = 0.6000000001\nmass = 0.01\n'; } >"$WORK/xtip.ini"
+XL=$(grep -n '^x = ' "$WORK/xtip.ini" | cut -d: -f1)
+expect "19: x just beyond the tip is printed with the digits that show it" 2 \
+  "flexmodal: $WORK/xtip.ini:$XL: 'x' = 0.6000000001 m lies beyond the tip: the link is 0.6 m long" \
+  modal "$WORK/xtip.ini"
+{ cat "$GOOD"; printf '[damping]\nratio = 1.0000000001\n[simulate]\nbasis = 4\n'; } >"$WORK/ratio.ini"
+expect "19: a ratio just over 1 is shown with its digits" 2 \
+  "'ratio' is a damping ratio: it must be < 1, got 1.0000000001" simulate "$WORK/ratio.ini" --t-end 1
+# 20: memory checked before allocating, in every command
+capped "20: simulate --elements 10000000 is refused up front" 2 \
+  "10000000 elements in a simulation need about" simulate --elements 10000000 --t-end 0.1
+capped "20: modal of an extended deck checks memory too" 2 \
+  "need about" modal "$MESHES/stepped_link.ini" --elements 3000000 --modes 3
+capped "20: modal checks memory under ulimit -v" 2 \
+  "3000000 elements and 3 modes need about" modal --elements 3000000 --modes 3
+# 21: a user's text is quoted with control bytes and invalid UTF-8 escaped
+printf '[link]\nlength = \033]0:pwned\007\264\334x\n' >"$WORK/esc.ini"
+run modal "$WORK/esc.ini"
+WHY=
+why_rc 2
+grep -qF "got '\\x1b]0:pwned\\x07\\xb4\\xdcx'" "$WORK/err" || add_why "no escaped quote"
+if LC_ALL=C grep -q "$(printf '[\001-\010\013-\037\177\200-\377]')" "$WORK/err"; then
+  add_why "raw control or high bytes on stderr"
+fi
+if [ -n "$WHY" ]; then fail "21: control bytes and invalid UTF-8 escaped in a deck message" "$WHY; stderr: $(said)"
+else pass "21: control bytes and invalid UTF-8 escaped in a deck message"; fi
+{ printf '[link]\n'; printf 'length = %s\n' "$(printf 'y%.0s' $(seq 1 150))"; } >"$WORK/longval.ini"
+expect "21: a long quote is cut" 2 "got 'yyyyyyyyyy" modal "$WORK/longval.ini"
+if grep -q "$(printf 'y%.0s' $(seq 1 100))" "$WORK/err" || ! grep -qF "...'" "$WORK/err"; then
+  fail "21: the long quote ends in ..." "$(said)"; else pass "21: the long quote ends in ..."; fi
+printf 't,\033[2Jy\n0,1\n1,2\n' >"$WORK/esc.csv"
+expect "21: a table's column name with ESC is refused, escaped" 2 \
+  "flexmodal: $WORK/esc.csv:1: column 2's name '\\x1b[2Jy' has control characters" \
+  identify "$WORK/esc.csv"
+expect "21: an option value is quoted" 2 "got '\\x1b[2J'" modal --format "$(printf '\033[2J')"
+expect "21: an unknown command is quoted" 2 "unknown command '\\x1b[2J'" "$(printf '\033[2J')"
+
 echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]
