@@ -5,6 +5,7 @@
 #include "fm_test.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -326,6 +327,111 @@ START_TEST(extended_axial) {
 }
 END_TEST
 
+
+/* Issue 13, items 15, 17, 18, 19, 21: the shared number grammar, quoting and
+ * digits, and the deck reader stopping at its first error. */
+START_TEST(number_grammar) {
+  static const struct {
+    const char *s;
+    fm_numstatus want;
+    double x;
+  } C[] = {{"0.6", FM_NUM_OK, 0.6},        {"-2.5", FM_NUM_OK, -2.5},
+           {".5", FM_NUM_OK, 0.5},         {"3.", FM_NUM_OK, 3.0},
+           {"+1e-3", FM_NUM_OK, 1e-3},     {"2E+6", FM_NUM_OK, 2e6},
+           {"1e-400", FM_NUM_OK, 0.0},     {"0x10", FM_NUM_SYNTAX, 0},
+           {"0x1p-2", FM_NUM_SYNTAX, 0},   {"1e", FM_NUM_SYNTAX, 0},
+           {".", FM_NUM_SYNTAX, 0},        {"", FM_NUM_SYNTAX, 0},
+           {" 1", FM_NUM_SYNTAX, 0},       {"1 ", FM_NUM_SYNTAX, 0},
+           {"1,000", FM_NUM_SYNTAX, 0},    {"1.0 mm", FM_NUM_SYNTAX, 0},
+           {"inf", FM_NUM_RANGE, 0},       {"-Infinity", FM_NUM_RANGE, 0},
+           {"NaN", FM_NUM_RANGE, 0},       {"1e999", FM_NUM_RANGE, 0},
+           {"nan(1)", FM_NUM_SYNTAX, 0},   {"e5", FM_NUM_SYNTAX, 0}};
+  for (size_t i = 0; i < sizeof C / sizeof *C; i++) {
+    double x = -99.0;
+    fm_numstatus got = fm_parse_number(C[i].s, &x);
+    ck_assert_msg(got == C[i].want && (got || x == C[i].x),
+                  "'%s': status %d (want %d), value %.17g (want %.17g)", C[i].s, got, C[i].want, x,
+                  C[i].x);
+  }
+}
+END_TEST
+
+START_TEST(quoting) {
+  char q[FM_QUOTE_SIZE];
+  ck_assert_str_eq(fm_quote(q, sizeof q, "plain text"), "plain text");
+  ck_assert_str_eq(fm_quote(q, sizeof q, "\x1b[31mred\x07"), "\\x1b[31mred\\x07");
+  ck_assert_str_eq(fm_quote(q, sizeof q, "\xb4\xdc" "F("), "\\xb4\\xdcF("); /* lone bytes */
+  ck_assert_str_eq(fm_quote(q, sizeof q, "\xc2\x9b" "2J"), "\\xc2\\x9b2J"); /* C1 CSI */
+  ck_assert_str_eq(fm_quote(q, sizeof q, "caf\xc3\xa9 \xe2\x84\x83"), "caf\xc3\xa9 \xe2\x84\x83");
+  ck_assert_str_eq(fm_quote(q, sizeof q, "\xed\xa0\x80"), "\\xed\\xa0\\x80"); /* surrogate */
+  char longer[300];
+  memset(longer, 'y', sizeof longer - 1);
+  longer[sizeof longer - 1] = '\0';
+  fm_quote(q, sizeof q, longer);
+  ck_assert_msg(strlen(q) == FM_QUOTE_MAX + 3 && !strcmp(q + FM_QUOTE_MAX, "..."),
+                "a 299-byte quote cut to %d + '...': got %zu bytes", FM_QUOTE_MAX, strlen(q));
+  memset(longer, 0x1b, sizeof longer - 1);
+  fm_quote(q, sizeof q, longer);
+  ck_assert_msg(strlen(q) < FM_QUOTE_SIZE && strstr(q, "..."), "ESCs cut: '%s'", q);
+  char small[8];
+  ck_assert_str_eq(fm_quote(small, sizeof small, "abcdefgh"), "abcd...");
+  ck_assert(fm_printable("t, theta") && !fm_printable("a\x1b") && !fm_printable("\xff"));
+}
+END_TEST
+
+START_TEST(shortest_digits) {
+  char b[32];
+  ck_assert_str_eq(fm_shortest(b, sizeof b, 0.6), "0.6");
+  ck_assert_str_eq(fm_shortest(b, sizeof b, 3000.0), "3000");
+  ck_assert_str_eq(fm_shortest(b, sizeof b, 0.6000000001), "0.6000000001");
+  ck_assert_str_eq(fm_shortest(b, sizeof b, 0.1 + 0.2), "0.30000000000000004");
+}
+END_TEST
+
+START_TEST(reader_first_error) {
+  fm_deck d;
+  static const struct {
+    const char *text;
+    size_t len;
+    const char *want;
+  } C[] = {
+      /* a NUL byte: an error at its line, nothing after it read */
+      {"[link]\nlength = 0.6\nEI = 1\0\n[oops\n", 32, ":3: binary data (NUL byte)"},
+      /* the first error wins, later lines are not read */
+      {"[link]\n[oops\nlength = abc\n", 26, ":2: section header without closing ']'"},
+      /* trimmed section names are the sections */
+      {"[ link ]\nlength = 0x1p-2\n", 25, ":2: 'length' expects a number in m, got '0x1p-2'"},
+      {"[link ]\nlength = \x1b[2J\n", 22, ":2: 'length' expects a number in m, got '\\x1b[2J'"},
+      {"[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n[point]\nx = 0.6000000001\nmass = 1\n", 78,
+       ":6: 'x' = 0.6000000001 m lies beyond the tip: the link is 0.6 m long"},
+  };
+  for (size_t i = 0; i < sizeof C / sizeof *C; i++) {
+    fm_error e = {0};
+    fm_status st = fm_deck_read_mem("t.ini", C[i].text, C[i].len, &d, &e);
+    ck_assert_msg(st == FM_EINPUT && strstr(e.msg, C[i].want), "case %zu: '%s' lacks '%s'", i,
+                  e.msg, C[i].want);
+  }
+  /* over 1 MiB of comments: refused, at the line where the limit falls */
+  size_t n = FM_DECK_MAX_BYTES + 100;
+  char *big = malloc(n);
+  ck_assert(big);
+  for (size_t i = 0; i < n; i++)
+    big[i] = i % 10 == 9 ? '\n' : '#';
+  fm_error e = {0};
+  ck_assert_int_eq(fm_deck_read_mem("big.ini", big, n, &d, &e), FM_EINPUT);
+  ck_assert_msg(strstr(e.msg, "big.ini:104858: the deck is larger than 1048576 bytes"), "%s", e.msg);
+  free(big);
+  /* the buckling refusal of the library, located at the pretension key */
+  fm_error b = {0};
+  const char *deck = "[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n[cable]\nk = 3700\nD = 0.1\n"
+                     "pretension = 300\n";
+  ck_assert_int_eq(fm_deck_read_mem("p.ini", deck, strlen(deck), &d, &b), FM_OK);
+  fm_fail(&b, FM_EINPUT, "pre-tension T0 = 300 N buckles the link");
+  fm_deck_locate(&d, &b);
+  ck_assert_str_eq(b.msg, "p.ini:8: pre-tension T0 = 300 N buckles the link");
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("deck");
   TCase *t = tcase_create("core");
@@ -337,6 +443,10 @@ static Suite *suite(void) {
   tcase_add_test(t, paper_deck_link);
   tcase_add_test(t, extended_deck_values);
   tcase_add_test(t, extended_axial);
+  tcase_add_test(t, number_grammar);
+  tcase_add_test(t, quoting);
+  tcase_add_test(t, shortest_digits);
+  tcase_add_test(t, reader_first_error);
   suite_add_tcase(s, t);
   return s;
 }

@@ -906,10 +906,10 @@ warn_once "fit: kt at its bound, warned once" "is at its upper bound" \
 capped() { # DESC RC TEXT ARGS...: as expect, under timeout 20 and ulimit -v
   c_desc=$1 c_rc=$2 c_text=$3
   shift 3
-  ( ulimit -v 2000000; exec timeout 20 "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
+  ( ulimit -v 2000000; exec timeout "${CAP_T:-20}" "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
   RC=$?
   why_rc "$c_rc"
-  if [ "$RC" -eq 124 ]; then WHY="timed out (20 s), expected exit $c_rc"; fi
+  if [ "$RC" -eq 124 ]; then WHY="timed out (${CAP_T:-20} s), expected exit $c_rc"; fi
   if [ -n "$c_text" ] && ! grep -qF -e "$c_text" "$WORK/err"; then
     add_why "stderr lacks \"$c_text\""
   fi
@@ -938,7 +938,7 @@ if mkfifo "$IN"; then
   wait
 else skip "15: endless comments" "no mkfifo"; IN=/dev/null; fi
 if truncate -s 1G "$WORK/zeros.ini"; then
-  capped "15: a 1 GB file of zeros is refused at once" 2 \
+  CAP_T=3 capped "15: a 1 GB file of zeros is refused at once (3 s)" 2 \
     "flexmodal: $WORK/zeros.ini:1: binary data (NUL byte)" modal "$WORK/zeros.ini"
   rm -f "$WORK/zeros.ini"
 else skip "15: a 1 GB file of zeros" "no truncate"; fi
