@@ -938,8 +938,10 @@ if mkfifo "$IN"; then
   wait
 else skip "15: endless comments" "no mkfifo"; IN=/dev/null; fi
 if truncate -s 1G "$WORK/zeros.ini"; then
-  CAP_T=3 capped "15: a 1 GB file of zeros is refused at once (3 s)" 2 \
+  CAP_T=3
+  capped "15: a 1 GB file of zeros is refused at once (3 s)" 2 \
     "flexmodal: $WORK/zeros.ini:1: binary data (NUL byte)" modal "$WORK/zeros.ini"
+  CAP_T=20
   rm -f "$WORK/zeros.ini"
 else skip "15: a 1 GB file of zeros" "no truncate"; fi
 printf '[link]\nlength = 0.6\nEI = 0.1775\x00\nrho = 0.164\n' >"$WORK/nul3.ini"
