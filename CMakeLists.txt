@@ -72,7 +72,7 @@ set(FM_HEADERS
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c fem/text.c
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
@@ -80,7 +80,7 @@ set(FM_SOURCES
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
-  io/gap_write.c io/fit_write.c io/blas.c io/outset.c)
+  io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>

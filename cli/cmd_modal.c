@@ -55,8 +55,10 @@ static int run_extended(fm_deck *deck, fm_outset *os, int id, fm_format fmt, lon
   double *rigid_hz = NULL;
   char *text = NULL;
   int rc = FM_OK;
-  if (fm_run_link(&l, nm, &r, err))
+  if (fm_run_link(&l, nm, &r, err)) {
+    fm_deck_locate(deck, err); /* a buckling refusal at the pretension key */
     goto fail;
+  }
   if (solver_given && r->nwarn < FM_LINK_MAX_WARN)
     snprintf(r->warn[r->nwarn++], sizeof r->warn[0],
              "--solver/[analysis] solver applies to the paper's model only; this deck used %s",
@@ -150,7 +152,7 @@ int fm_cmd_modal(int argc, char **argv) {
       solver = optarg;
       if (strcmp(solver, "auto") && strcmp(solver, "dense") && strcmp(solver, "sparse")) {
         fprintf(stderr, "flexmodal modal: --solver expects auto, dense or sparse, got '%s'\n",
-                solver);
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, solver));
         return FM_EINPUT;
       }
       break;
@@ -163,7 +165,7 @@ int fm_cmd_modal(int argc, char **argv) {
         fmt = FM_FMT_CSV;
       else {
         fprintf(stderr, "flexmodal modal: --format expects text, json or csv, got '%s'\n",
-                optarg);
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
         return FM_EINPUT;
       }
       break;
@@ -194,8 +196,9 @@ int fm_cmd_modal(int argc, char **argv) {
     }
   }
   if (argc - optind > 1) {
-    fprintf(stderr, "flexmodal modal: one deck at most, got '%s' and '%s'\n", argv[optind],
-            argv[optind + 1]);
+    fprintf(stderr, "flexmodal modal: one deck at most, got '%s' and '%s'\n",
+            fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind]),
+            fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind + 1]));
     return FM_EINPUT;
   }
   const char *path = optind < argc ? argv[optind] : fm_cli_default_deck();
