@@ -11,7 +11,7 @@ foreach(t element analytic fe deck solver failures study render identify transie
 endforeach()
 
 add_test(NAME cli_bad_input
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:flexmodal-cli>
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
 
 # What outputs do to what they land on: devices, FIFOs, modes, symlinks, signals,

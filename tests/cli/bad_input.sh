@@ -1016,7 +1016,7 @@ if truncate -s 1G "$WORK/zeros.ini"; then
   CAP_T=20
   rm -f "$WORK/zeros.ini"
 else skip "15: a 1 GB file of zeros" "no truncate"; fi
-printf '[link]\nlength = 0.6\nEI = 0.1775\x00\nrho = 0.164\n' >"$WORK/nul3.ini"
+printf '[link]\nlength = 0.6\nEI = 0.1775\000\nrho = 0.164\n' >"$WORK/nul3.ini"
 capped "15: a NUL byte is an error at its line" 2 \
   "flexmodal: $WORK/nul3.ini:3: binary data (NUL byte)" modal "$WORK/nul3.ini"
 # 16: tables: limits, and reading stops at the first error
