@@ -57,20 +57,29 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   draw_fn draw = load(err);
   if (!draw)
     return err->status;
-  size_t len = strlen(path) + 16;
+  size_t len = strlen(path) + 64;
   char *tmp = malloc(len);
   if (!tmp)
     return fm_fail(err, FM_ESYS, "out of memory");
-  snprintf(tmp, len, "%s.tmp%s", path, dot); /* keep the extension for the driver */
-  if (fm_tmp_track(tmp) != 0) {              /* a signal or exit while drawing removes it */
-    free(tmp);
-    return fm_fail(err, FM_ESYS, "out of memory");
+  /* A name of this process's own beside the target (two runs drawing the
+   * same file must not take each other's temporary), created exclusively;
+   * the extension stays last for the driver.  PLplot exits the process when
+   * it cannot open its file: make sure it can. */
+  int fd = -1;
+  for (unsigned k = 0; fd < 0 && k < 100; k++) {
+    snprintf(tmp, len, "%s.tmp.%ld.%u%s", path, (long)getpid(), k, dot);
+    if (fm_tmp_track(tmp) != 0) { /* a signal or exit while drawing removes it */
+      free(tmp);
+      return fm_fail(err, FM_ESYS, "out of memory");
+    }
+    fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd < 0)
+      fm_tmp_untrack(tmp);
+    if (fd < 0 && errno != EEXIST)
+      break;
   }
-  /* PLplot exits the process when it cannot open its file: make sure it can */
-  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) {
     fm_status st = fm_fail(err, FM_ESYS, "%s: cannot write the plot: %s", path, strerror(errno));
-    fm_tmp_untrack(tmp);
     free(tmp);
     return st;
   }
