@@ -20,20 +20,73 @@ START_TEST(cantilever_roots) {
 }
 END_TEST
 
-/* Clamped-pinned limit (stiff tip spring): tan x = tanh x. */
+/* Clamped-pinned limit (stiff tip spring): tan x = tanh x (Blevins, Table
+ * 8-1: 3.9266023, 7.0685827, 10.2101761).  The roots are computed here by
+ * Newton on sin x - cos x tanh x from (n + 1/4) pi, in long double, not
+ * taken from a table of too few digits.  The tip spring Kc = 1e12 (not
+ * infinite) lowers them by 0.12 x^3/Kc relative (measured: 7.3e-12 for root
+ * 1); the tolerance is 1e-12 + 0.25 x^3/Kc, so the old literal 7.0685827500
+ * (6e-10 off) fails it. */
+static double tan_tanh_root(int n) {
+  long double x = (n + 0.25L) * 3.14159265358979323846264338327950288L;
+  for (int it = 0; it < 50; it++) {
+    long double t = tanhl(x), f = sinl(x) - cosl(x) * t;
+    long double df = cosl(x) + sinl(x) * t - cosl(x) * (1.0L - t * t);
+    long double dx = f / df;
+    x -= dx;
+    if (fabsl(dx) < 1e-30L)
+      break;
+  }
+  return (double)x;
+}
+
 START_TEST(clamped_pinned_limit) {
   fm_det_params p = {0, 0, 1e12};
-  const double want[3] = {3.9266023120, 7.0685827500, 10.2101761242};
-  roots_match(p, want, 3, 1e-9, "clamped-pinned");
+  double want[3];
+  for (int i = 0; i < 3; i++)
+    want[i] = tan_tanh_root(i + 1);
+  /* the classical digits, as a check on the Newton roots themselves */
+  ck_assert_msg(fabs(want[1] - 7.0685827456) < 1e-10 && fabs(want[2] - 10.2101761228) < 1e-10,
+                "tan x = tanh x roots %.12f %.12f vs 7.0685827456 10.2101761228", want[1],
+                want[2]);
+  double x[3];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_det_roots(&p, 3, x, &e), FM_OK);
+  for (int i = 0; i < 3; i++) {
+    double shift = 0.25 * want[i] * want[i] * want[i] / 1e12; /* the finite spring's */
+    ck_assert_msg(fabs(x[i] - want[i]) <= (1e-12 + shift) * want[i],
+                  "clamped-pinned root %d: bL %.15f vs tan x = tanh x (Newton) %.15f, rel %.2e "
+                  "> tol 1e-12 + %.1e (Kc = 1e12)",
+                  i + 1, x[i], want[i], fabs(x[i] / want[i] - 1), shift);
+  }
 }
 END_TEST
 
 /* Clamped beam with a tip mass equal to the beam mass: bL = 1.24792
  * (Blevins, Table 8-8, M/(mL) = 1). */
+/* The same root to full precision, by bisection on the classical frequency
+ * equation of a cantilever with a tip mass ratio M = 1 (Blevins, Table 8-8):
+ * 1 + cos x cosh x + M x (cos x sinh x - sin x cosh x) = 0. */
+static double tip_mass_root(double mr) {
+  double a = 1.0, b = 1.6;
+  for (int it = 0; it < 200; it++) {
+    double x = 0.5 * (a + b);
+    double f = 1 + cos(x) * cosh(x) + mr * x * (cos(x) * sinh(x) - sin(x) * cosh(x));
+    double fa = 1 + cos(a) * cosh(a) + mr * a * (cos(a) * sinh(a) - sin(a) * cosh(a));
+    if ((f > 0) == (fa > 0))
+      a = x;
+    else
+      b = x;
+  }
+  return 0.5 * (a + b);
+}
+
 START_TEST(tip_mass_ratio_one) {
   fm_det_params p = {1.0, 0, 0};
   const double want[1] = {1.24792};
-  roots_match(p, want, 1, 2e-5, "tip mass");
+  roots_match(p, want, 1, 2e-5, "tip mass (Blevins' 6 digits)");
+  const double exact[1] = {tip_mass_root(1.0)};
+  roots_match(p, exact, 1, 1e-12, "tip mass (frequency equation bisected in the test)");
 }
 END_TEST
 

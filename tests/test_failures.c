@@ -3,6 +3,7 @@
  * presented as good. */
 #include "fm_io.h"
 #include "fm_run.h"
+#include "fm_analytic.h"
 #include "fm_test.h"
 
 #include <string.h>
@@ -87,6 +88,19 @@ START_TEST(lanczos_cap) {
   fm_status st = fm_sparse_start(s, p, 1, x, l, &e);
   ck_assert_msg(st == FM_OK || (st == FM_ENUM && strstr(e.msg, "did not converge")),
                 "status %d: %s", st, e.msg);
+  if (st == FM_OK) {
+    /* what it returns must be the model's: the lowest five against the
+     * frequency determinant (REFERENCE.md Eqs. 28-35; the FE's own
+     * discretization error on 60 elements is below 1e-6 for modes 1-5) */
+    fm_det_params dp = fm_det_params_of(&m);
+    double bl[5];
+    ck_assert_int_eq(fm_det_roots(&dp, 5, bl, &e), FM_OK);
+    for (int i = 0; i < 5; i++) {
+      double f = fm_hz_from_lambda(l[i]), want = fm_det_hz(&m, bl[i]);
+      ck_assert_msg(fabs(f / want - 1) < 1e-5, "Lanczos mode %d: %.9f Hz vs determinant %.9f Hz, "
+                    "rel %.2e > tol 1e-5", i + 1, f, want, fabs(f / want - 1));
+    }
+  }
   free(x);
   fm_system_free(s);
 }

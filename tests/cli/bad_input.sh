@@ -44,11 +44,12 @@ if command -v timeout >/dev/null 2>&1; then TIMEOUT="timeout 120"; fi
 
 N=0
 FAILED=0
+SKIPPED=0
 IN=/dev/null   # stdin of the next run (reset after each case)
 OUTF=          # -o target of the next run that must not exist afterwards
 
 pass() { N=$((N + 1)); echo "ok $N - $1"; }
-skip() { N=$((N + 1)); echo "ok $N - $1 # SKIP $2"; }
+skip() { N=$((N + 1)); SKIPPED=$((SKIPPED + 1)); echo "ok $N - $1 # SKIP $2"; }
 fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
 
 # One line of what the program said, for failure messages.
@@ -842,5 +843,5 @@ expect "gap: --plot not png/svg" 2 "--plot expects a .png or .svg file" gap --pl
 expect_ok "control: fit --help" fit --help
 expect_ok "control: gap --help" gap --help
 
-echo "# $N cases, $((N - FAILED)) passed, $FAILED failed"
+echo "# $N cases, $((N - FAILED - SKIPPED)) passed, $SKIPPED skipped, $FAILED failed"
 [ "$FAILED" -eq 0 ]
