@@ -66,12 +66,15 @@ START_TEST(two_modes_in_noise) {
            "%.1e), amplitude %.5f vs %.5f (rel %.2e); f_fft %.5f\n",
            c->freq, f[k], ef, c->freq_se, c->zeta, zeta[k], ez, c->zeta_se, c->amplitude, amp[k],
            ea, c->freq_fft);
-    ck_assert_msg(ef < 1e-3, "mode %d: f %.6f vs %.6f Hz, rel %.2e > tol 1e-3", k + 1, c->freq,
-                  f[k], ef);
-    ck_assert_msg(ez < 0.05, "mode %d: zeta %.6f vs %.6f, rel %.2e > tol 0.05", k + 1, c->zeta,
-                  zeta[k], ez);
-    ck_assert_msg(ea < 0.05, "mode %d: amplitude %.5f vs %.5f, rel %.2e > tol 0.05", k + 1,
-                  c->amplitude, amp[k], ea);
+    /* tolerances about 10x what this fixed-seed noise leaves (README: f to
+     * 5.8e-6 and 6.1e-5, zeta to 1.1e-3 and 2.6e-3, amplitude 1.2e-3, 4.7e-3) */
+    const double tf[2] = {6e-5, 6e-4}, tz[2] = {1e-2, 2.5e-2}, ta[2] = {1.2e-2, 4.5e-2};
+    ck_assert_msg(ef < tf[k], "mode %d: f %.6f vs %.6f Hz, rel %.2e > tol %.0e", k + 1, c->freq,
+                  f[k], ef, tf[k]);
+    ck_assert_msg(ez < tz[k], "mode %d: zeta %.6f vs %.6f, rel %.2e > tol %.1e", k + 1, c->zeta,
+                  zeta[k], ez, tz[k]);
+    ck_assert_msg(ea < ta[k], "mode %d: amplitude %.5f vs %.5f, rel %.2e > tol %.1e", k + 1,
+                  c->amplitude, amp[k], ea, ta[k]);
     /* the standard errors are honest: the truth within 5 of them */
     ck_assert_msg(fabs(c->freq - f[k]) < 5.0 * c->freq_se + 1e-12,
                   "mode %d: |f - %.6f| = %.2e beyond 5 se (%.2e)", k + 1, f[k],
@@ -106,14 +109,39 @@ START_TEST(sinusoid_between_bins) {
   printf("sinusoid: f %.12f Hz, fit %.12f (rel %.2e), FFT peak %.9f (rel %.2e), nearest bin "
          "rel %.2e, zeta %.2e, amplitude %.12f\n",
          f, c->freq, efit, c->freq_fft, efft, ebin, c->zeta, c->amplitude);
-  ck_assert_msg(efit < 1e-6, "fit f %.12f vs %.12f Hz, rel %.2e > tol 1e-6", c->freq, f, efit);
-  ck_assert_msg(efft > 10.0 * efit && ebin > 10.0 * efit,
-                "FFT peak rel %.2e, nearest bin rel %.2e: not worse than the fit's %.2e", efft,
-                ebin, efit);
-  ck_assert_msg(fabs(c->zeta) < 1e-8, "zeta %.3e, want 0 within 1e-8", c->zeta);
-  ck_assert_msg(fabs(c->amplitude - a) < 1e-6 * a, "amplitude %.12f, want %.12f within 1e-6",
+  /* README: the fit to 1.4e-14, the interpolated FFT peak 4.7e-6, the
+   * nearest bin 0.37/137.37 = 2.7e-3 */
+  ck_assert_msg(efit < 2e-13, "fit f %.15f vs %.15f Hz, rel %.2e > tol 2e-13", c->freq, f, efit);
+  ck_assert_msg(efft < 1e-5, "FFT peak %.9f vs %.9f Hz, rel %.2e > tol 1e-5", c->freq_fft, f, efft);
+  ck_assert_msg(fabs(ebin - 0.37 / 137.37) < 1e-12, "nearest bin rel %.3e vs 0.37/137.37", ebin);
+  /* The peak interpolation against a reference computed here by another
+   * route: the windowed, zero-padded DFT at the three bins around the
+   * maximum by direct summation (no FFT), and the parabola through their log
+   * magnitudes, vertex at k + (a - g) / (2 (a - 2b + g)). */
+  {
+    double mean = 0.0, mag[3];
+    for (int i = 0; i < N; i++)
+      mean += y[i] / N;
+    for (int j = 0; j < 3; j++) {
+      double re = 0.0, im = 0.0, kk = 136 + j; /* bins 136, 137, 138 of 4096 */
+      for (int i = 0; i < N; i++) {
+        double w = 0.5 - 0.5 * cos(2.0 * FM_PI * i / (N - 1)), ph = 2.0 * FM_PI * kk * i / 4096.0;
+        re += (y[i] - mean) * w * cos(ph);
+        im -= (y[i] - mean) * w * sin(ph);
+      }
+      mag[j] = log(hypot(re, im));
+    }
+    double d = mag[0] - 2.0 * mag[1] + mag[2];
+    double fref = (137.0 + 0.5 * (mag[0] - mag[2]) / d) * bin;
+    ck_assert_msg(fabs(c->freq_fft - fref) < 1e-12 * fref && fabs(fref / f - 1) > 1e-6,
+                  "FFT peak %.12f Hz vs the direct-DFT parabola %.12f Hz (tol 1e-12; true f %.12f)",
+                  c->freq_fft, fref, f);
+  }
+  ck_assert_msg(fabs(c->zeta) < 1e-14, "zeta %.3e, want 0 within 1e-14", c->zeta);
+  ck_assert_msg(fabs(c->amplitude - a) < 1e-12 * a, "amplitude %.15f, want %.15f within 1e-12",
                 c->amplitude, a);
-  ck_assert_msg(fabs(id->offset - 0.75) < 1e-6, "offset %.12f, want 0.75 within 1e-6", id->offset);
+  ck_assert_msg(fabs(id->offset - 0.75) < 1e-12, "offset %.15f, want 0.75 within 1e-12",
+                id->offset);
   fm_identification_free(id);
 }
 END_TEST
