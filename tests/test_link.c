@@ -245,6 +245,232 @@ START_TEST(axial_flexibility_small) {
 }
 END_TEST
 
+/* ---- references that share no code with fem/link.c ----------------------- */
+
+/* The payload's tip mass matrix derived here from its kinetic energy: its
+ * centre at (L + u_L - ey theta_L, w_L + ex theta_L) to first order, so the
+ * velocity is J (u', w', theta') with J = [1 0 -ey; 0 1 ex], and
+ * T = 1/2 mp |J qdot|^2 + 1/2 Jp theta'^2: M = mp J^T J + diag(0, 0, Jp). */
+START_TEST(tip_mass_by_hand) {
+  const double off[3][2] = {{0.01, 0.005}, {-0.02, 0.0}, {0.0, -0.03}};
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 10);
+    l.ex = off[c][0];
+    l.ey = off[c][1];
+    double jac[2][3] = {{1, 0, -l.ey}, {0, 1, l.ex}}, mt[9];
+    fm_link_tip_mass(&l, mt);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        double want = l.mp * (jac[0][i] * jac[0][j] + jac[1][i] * jac[1][j]) +
+                      (i == 2 && j == 2 ? l.jp : 0.0);
+        ck_assert_msg(fabs(mt[3 * i + j] - want) <= 1e-15 * (l.mp + l.jp),
+                      "offset (%g, %g): tip mass [%d][%d] %.17g vs mp J^T J + Jp %.17g", l.ex,
+                      l.ey, i, j, mt[3 * i + j], want);
+      }
+  }
+}
+END_TEST
+
+/* Clamped Euler-Bernoulli beam (rigid axial, clamped hub, T0 = 0: one taut
+ * cable, kc on w_L) whose tip carries the 2x2 mass matrix Mt on (w, w'):
+ * with w = A (cosh - cos) + B (sinh - sin)(beta x), the boundary terms of the
+ * energy give at x = L
+ *   EI w''  = omega^2 (Mt_tw w + Mt_tt w'),
+ *   EI w''' = kc w - omega^2 (Mt_ww w + Mt_wt w');
+ * the 2x2 determinant (divided by cosh beta L) as a function of x = beta L. */
+typedef struct {
+  double ei, rho, len, kc, mww, mwt, mtt;
+} offset_beam;
+
+static double offset_det(const offset_beam *b, double x) {
+  double be = x / b->len, w2 = be * be * be * be * b->ei / b->rho;
+  double ch = 1.0, sh = tanh(x), c = cos(x) / cosh(x), s = sin(x) / cosh(x);
+  double w[2] = {ch - c, sh - s}, wp[2] = {be * (sh + s), be * (ch - c)};
+  double w2p[2] = {be * be * (ch + c), be * be * (sh + s)};
+  double w3p[2] = {be * be * be * (sh - s), be * be * be * (ch + c)};
+  double r[2][2];
+  for (int j = 0; j < 2; j++) {
+    r[0][j] = (b->ei * w2p[j] - w2 * (b->mwt * w[j] + b->mtt * wp[j])) / (b->ei * be * be);
+    r[1][j] = (b->ei * w3p[j] - b->kc * w[j] + w2 * (b->mww * w[j] + b->mwt * wp[j])) /
+              (b->ei * be * be * be);
+  }
+  return r[0][0] * r[1][1] - r[0][1] * r[1][0];
+}
+
+/* The first n roots in Hz: sign changes on a grid of x, then bisection. */
+static void offset_roots(const offset_beam *b, int n, double *hz) {
+  double a = 0.05, fa = offset_det(b, a);
+  for (int k = 0; k < n;) {
+    double x = a + 0.005, fx = offset_det(b, x);
+    if ((fa < 0) != (fx < 0)) {
+      double lo = a, hi = x, flo = fa;
+      for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi), fm = offset_det(b, mid);
+        if ((fm < 0) == (flo < 0)) {
+          lo = mid;
+          flo = fm;
+        } else
+          hi = mid;
+      }
+      double be = 0.5 * (lo + hi) / b->len;
+      hz[k++] = be * be * sqrt(b->ei / b->rho) / (2 * FM_PI);
+    }
+    a = x;
+    fa = fx;
+  }
+}
+
+/* Acceptance (README "Verified", payload offset (0.01, 0.005) m, rigid
+ * axial): FE and exact against the determinant above, which builds the
+ * payload's mass from ex, ey itself.  The FE's discretization error is
+ * 1.6e-11 (mode 1) .. 1.1e-7 (mode 5) at 100 elements: tolerances 10x per
+ * mode; the exact solution agrees to 1.2e-12: tolerance 1e-11.
+ * And the README's effect of a 20 mm offset along the link on f1 (-0.16 %). */
+START_TEST(payload_offset_determinant) {
+  const double readme[5] = {2.722267, 6.926513, 14.390504, 32.551910, 60.297506};
+  const double off[3][2] = {{0.01, 0.005}, {0.02, 0.0}, {0.0, 0.0}};
+  /* the FE's discretization error per mode (measured 1.6e-11 .. 1.1e-7), x10 */
+  const double tfe[5] = {2e-10, 1.3e-8, 5.5e-8, 3e-7, 1.1e-6};
+  double f1[3];
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 100);
+    l.ex = off[c][0];
+    l.ey = off[c][1];
+    double l0 = sqrt(0.36 + 0.01);
+    offset_beam b = {0.1775, 0.164, 0.6, 3700.0 * 0.01 / (l0 * l0), 0.01, 0.01 * l.ex,
+                     0.01 * (l.ex * l.ex + l.ey * l.ey) + 3.537e-3};
+    double hz[5];
+    offset_roots(&b, 5, hz);
+    fm_link_result *r = run(&l, 5);
+    for (int j = 0; j < 5; j++) {
+      double efe = fabs(r->fe_hz[j] / hz[j] - 1), eex = fabs(r->ex_hz[j] / hz[j] - 1);
+      printf("offset (%g, %g) mode %d: determinant %.9f Hz, FE rel %.1e, exact rel %.1e\n", l.ex,
+             l.ey, j + 1, hz[j], efe, eex);
+      ck_assert_msg(efe < tfe[j] && eex < 1e-11,
+                    "offset (%g, %g) mode %d: FE %.9f, exact %.9f vs determinant %.9f Hz (rel "
+                    "%.1e, %.1e; tol %.1e, 1e-11)",
+                    l.ex, l.ey, j + 1, r->fe_hz[j], r->ex_hz[j], hz[j], efe, eex, tfe[j]);
+      if (c == 0)
+        ck_assert_msg(fabs(hz[j] - readme[j]) < 6e-7 * readme[j], "mode %d: determinant %.7f vs "
+                      "README %.6f Hz", j + 1, hz[j], readme[j]);
+    }
+    f1[c] = hz[0];
+    fm_link_result_free(r);
+  }
+  double shift = f1[1] / f1[2] - 1;
+  printf("20 mm offset along the link: f1 %+.4f %%\n", 100 * shift);
+  ck_assert_msg(fabs(shift - -0.0016) < 0.00005, "a 20 mm offset along the link moves f1 by "
+                "%.4f %% (README: -0.16 %%)", 100 * shift);
+}
+END_TEST
+
+/* The cables' potential with the true lengths, written here: cable j from
+ * the anchor (0, y_j) turned with the hub by theta_0, i.e. at
+ * (-y_j sin theta_0, y_j cos theta_0), to the tip (L + u_L, w_L);
+ * V = sum_j k/2 (l_j - l_n)^2, l_n = l0 - T0/k, both cables when T0 > 0, the
+ * +D one (as a two-sided spring) when T0 = 0.  Long double throughout. */
+static long double cable_potential(const fm_link *l, const long double q[3]) {
+  long double len = 0.6L, l0 = sqrtl(len * len + (long double)l->d * l->d);
+  long double ln = l0 - (long double)l->t0 / l->k, v = 0.0L;
+  for (int j = 0; j < (l->t0 > 0 ? 2 : 1); j++) {
+    long double y = j == 0 ? l->d : -l->d;
+    long double dx = len + q[0] + y * sinl(q[2]), dy = q[1] - y * cosl(q[2]);
+    long double lj = sqrtl(dx * dx + dy * dy);
+    v += 0.5L * l->k * (lj - ln) * (lj - ln);
+  }
+  return v;
+}
+
+/* fm_link_cable_stiffness against the central-difference Hessian of that
+ * potential at q = 0 (step 1e-5 m or rad: truncation ~(h/l0)^2, measured
+ * 2.3e-10 of the largest entry, the long double round-off below it);
+ * tolerance 2e-9 of the largest entry, so the string stiffness T0 Hess(l)
+ * (2e-6 of it at T0 = 0.3 N) must be right. */
+START_TEST(cable_stiffness_fd_hessian) {
+  const double t0s[3] = {0.0, 0.3, 2.0};
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 10);
+    l.t0 = t0s[c];
+    double kc[9], big = 0.0, worst = 0.0;
+    fm_link_cable_stiffness(&l, kc);
+    const long double h = 1e-5L;
+    long double hs[9];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        long double s = 0.0L;
+        for (int a = -1; a <= 1; a += 2)
+          for (int b = -1; b <= 1; b += 2) {
+            long double q[3] = {0, 0, 0};
+            q[i] += a * h;
+            q[j] += b * h;
+            s += a * b * cable_potential(&l, q);
+          }
+        hs[3 * i + j] = s / (4.0L * h * h);
+        big = fmax(big, fabs((double)hs[3 * i + j]));
+      }
+    for (int i = 0; i < 9; i++)
+      worst = fmax(worst, fabs(kc[i] - (double)hs[i]));
+    printf("cable stiffness T0 = %g N: max |K - FD Hessian| / max|H| = %.2e\n", l.t0,
+           worst / big);
+    ck_assert_msg(worst < 2e-9 * big,
+                  "T0 = %g N: cable stiffness vs FD Hessian of the true-length potential: max "
+                  "|diff| %.3e N/m > 2e-9 x %.4g (e.g. [2][2] %.12g vs %.12g, [1][1] %.12g vs "
+                  "%.12g)",
+                  l.t0, worst, big, kc[8], (double)hs[8], kc[4], (double)hs[4]);
+  }
+}
+END_TEST
+
+/* Tc against the closed form: the link (clamped, rigid axial) under the
+ * dead compression N = 2 T0 L/l0 with its tip held sideways by the cables'
+ * linearised stiffness k_s = 2 (k D^2/l0^2 + T0 L^2/l0^3) buckles when, with
+ * mu^2 = N/EI (Timoshenko & Gere, Theory of Elastic Stability, Sect. 2.4:
+ * a column clamped at the base, elastically supported at the top),
+ *   EI mu^3 / k_s = mu L - tan(mu L),  mu L in (pi/2, 4.4934).
+ * Solved here by bisection on T0; README: Tc = 5.005 N (compression 9.87 N). */
+static double tc_closed_form_residual(double t0) {
+  double ei = 0.1775, len = 0.6, l0 = sqrt(0.37), k = 3700, d = 0.1;
+  double mu = sqrt(2 * t0 * len / l0 / ei), ks = 2 * (k * d * d / (l0 * l0) + t0 * len * len / (l0 * l0 * l0));
+  return ei * mu * mu * mu / ks - (mu * len - tan(mu * len));
+}
+
+START_TEST(tc_closed_form) {
+  double l0 = sqrt(0.37), lo = 0.0, hi = 0.0;
+  /* bracket: mu L from just above pi/2 to the clamped-pinned 4.4934 */
+  double tlo = (FM_PI / 2 + 1e-6) * (FM_PI / 2 + 1e-6) / 0.36 * 0.1775 * l0 / (2 * 0.6);
+  double thi = 4.4934094579 * 4.4934094579 / 0.36 * 0.1775 * l0 / (2 * 0.6);
+  lo = tlo;
+  hi = thi;
+  ck_assert(tc_closed_form_residual(lo) < 0 && tc_closed_form_residual(hi) > 0);
+  for (int it = 0; it < 200; it++) {
+    double mid = 0.5 * (lo + hi);
+    if (tc_closed_form_residual(mid) < 0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double want = 0.5 * (lo + hi), err[2];
+  /* measured: +5.6e-9 at 100 elements (discretization), -1.6e-9 at 200,
+   * where the inertia count of K(T0) meets its round-off (cond K ~ N^4);
+   * tolerances 2x of that */
+  const long els[2] = {100, 200};
+  const double tol[2] = {1.2e-8, 3.5e-9};
+  for (int i = 0; i < 2; i++) {
+    double tc = 0;
+    fm_link l = table1(1, els[i]);
+    fm_error e = {0};
+    ck_assert_int_eq(fm_link_t0_critical(&l, &tc, &e), FM_OK);
+    err[i] = fabs(tc / want - 1);
+    printf("Tc %ld elements: %.12f N, closed form %.12f N, rel %.2e\n", els[i], tc, want, err[i]);
+    ck_assert_msg(err[i] < tol[i], "%ld elements: Tc %.12f N vs closed form %.12f N, rel %.2e > "
+                  "tol %.1e", els[i], tc, want, err[i], tol[i]);
+  }
+  ck_assert_msg(fabs(want - 5.005) < 5e-4 && fabs(2 * want * 0.6 / l0 - 9.87) < 5e-3,
+                "closed-form Tc %.5f N, compression %.4f N vs README 5.005 N, 9.87 N", want,
+                2 * want * 0.6 / l0);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("link");
   TCase *tc = tcase_create("core");
@@ -254,6 +480,10 @@ static Suite *suite(void) {
   tcase_add_test(tc, pinned_free_hub_inertia);
   tcase_add_test(tc, buckling_check);
   tcase_add_test(tc, axial_flexibility_small);
+  tcase_add_test(tc, tip_mass_by_hand);
+  tcase_add_test(tc, payload_offset_determinant);
+  tcase_add_test(tc, cable_stiffness_fd_hessian);
+  tcase_add_test(tc, tc_closed_form);
   suite_add_tcase(s, tc);
   return s;
 }
