@@ -1,7 +1,7 @@
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
 foreach(t element analytic fe deck solver failures study render identify transient exact link
-          fit outputs)
+          fit outputs trajectory)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
   target_compile_definitions(test_${t} PRIVATE
