@@ -443,11 +443,123 @@ START_TEST(hub_move_against_reference) {
 }
 END_TEST
 
+/* ---- the rotating frame: a hub spinning at a constant rate ----------------
+
+ * In the frame turning at a constant Omega the link's free vibration obeys
+ * M q'' + (K - Omega^2 M_th) q = 0, and for in-plane bending the first
+ * frequency follows the Southwell form (R. V. Southwell and B. S. Gough,
+ * ARC R&M 766, 1921; for in-plane bending the -Omega^2 of the rotating-frame
+ * kinetic energy, e.g. A. D. Wright, C. E. Smith, R. W. Thresher and J. L. C.
+ * Wang, J. Appl. Mech. 49 (1982) 197-202)
+ *   omega^2 = omega_0^2 + (K_s - 1) Omega^2,
+ * with, to first order in Omega^2 (Rayleigh quotient of the non-rotating
+ * mode phi, mass-normalised), K_s - 1 = int P phi'^2 - phi^T M_w phi: the
+ * spin tension's stiffening (centrifugal option) less the softening of the
+ * mass that turns (M_w: without Jp).  Here -A11 of the reference's modal
+ * projection.  The check on the coefficient itself: a uniform cantilever
+ * without payload has K_s = 1.1933 (Wright et al. 1982, Table 1, hub radius
+ * 0). */
+START_TEST(southwell_coefficient_uniform) {
+  fm_model m = fm_test_table1(0, NEL);
+  m.mp = m.jp = 0.0;
+  static refsys rs;
+  ref_build(&m, 1, &rs);
+  double ks = 1.0 - rs.A[0];
+  printf("uniform cantilever: K_s %.6f (Wright et al. 1.1933)\n", ks);
+  ck_assert_msg(fabs(ks - 1.1933) < 2e-4, "uniform cantilever: Rayleigh-quotient K_s %.6f vs "
+                "Wright et al. 1.1933 (tol 2e-4)", ks);
+}
+END_TEST
+
+/* The hub turns at theta = Omega (t - 1) after a ramp theta = Omega t^2/4 on
+ * [0, 2] s (a [motion] table, clamped spline through points every 0.05 s),
+ * which excites the free vibration; f1 is identified from w_tip over
+ * [3, 12] s, well inside the constant rate.  Against the lowest eigenvalue of
+ * diag(omega_a^2) - Omega^2 A (the reference's 30-mode projection: a steady
+ * eigenproblem, not a transient), shifted by Newmark's period error, and
+ * against the Southwell form (first order in Omega^2: its own error is the
+ * second-order term, measured and bounded below).  Steel, no cables,
+ * Omega = 3 rad/s (Omega^2 = 9 against omega_0^2 = 43.1), with and without
+ * the centrifugal stiffening. */
+START_TEST(constant_spin_southwell) {
+  const int cen = _i;
+  const double om = 3.0;
+  fm_model m = deck_model("steel_nocable");
+  enum { NP = 281 };
+  double tt[NP], th[NP];
+  for (int i = 0; i < NP; i++) {
+    tt[i] = 0.05 * i;
+    th[i] = tt[i] < 2 ? om * tt[i] * tt[i] / 4 : om * (tt[i] - 1);
+  }
+  fm_sim_opts o = fm_sim_opts_default();
+  fm_error e = {0};
+  ck_assert_int_eq(fm_motion_table(&o.motion, tt, th, NP, &e), FM_OK);
+  o.t_end = 14.0;
+  o.centrifugal = cen;
+  fm_sim_result *r = NULL;
+  ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+  long k0 = 0, k1 = 0;
+  while (r->h[FM_H_T][k0] < 3.0)
+    k0++;
+  while (k1 < r->nout && r->h[FM_H_T][k1] <= 12.0)
+    k1++;
+  for (long k = k0; k < k1; k++)
+    ck_assert_msg(fabs(r->h[FM_H_THD][k] - om) < 1e-9, "theta-dot %.12g at t = %g, want %g",
+                  r->h[FM_H_THD][k], r->h[FM_H_T][k], om);
+  fm_identify_opts io = fm_identify_opts_default();
+  io.max_peaks = 3;
+  fm_identification *id = NULL;
+  ck_assert_msg(fm_identify(r->h[FM_H_W] + k0, k1 - k0, r->dt, &io, &id, &e) == FM_OK, "%s",
+                e.msg);
+  static refsys rs;
+  ref_build(&m, cen, &rs);
+  /* the rotating link's eigenvalues in the 30-mode basis (M = I there) */
+  static double a[NM * NM], w[NM];
+  for (int i = 0; i < NM * NM; i++)
+    a[i] = -om * om * rs.A[i];
+  for (int i = 0; i < NM; i++)
+    a[i * NM + i] += rs.om2[i];
+  ck_assert_int_eq(LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', NM, a, NM, w), 0);
+  double f_eig = sqrt(w[0]) / (2 * FM_PI), f0 = sqrt(rs.om2[0]) / (2 * FM_PI);
+  double f_sw = sqrt(rs.om2[0] - om * om * rs.A[0]) / (2 * FM_PI), ks = 1.0 - rs.A[0];
+  double f = NAN, best = INFINITY;
+  for (int i = 0; i < id->ncomp; i++)
+    if (fabs(id->comp[i].freq / f_eig - 1) < best) {
+      best = fabs(id->comp[i].freq / f_eig - 1);
+      f = id->comp[i].freq;
+    }
+  double fpred = newmark_hz(f_eig, r->dt);
+  printf("spin %g rad/s%s: identified %.9f Hz, rotating eigenvalue %.9f (Newmark %.9f, rel "
+         "%.1e), Southwell %.9f (K_s %.5f, rel %.1e), at rest %.6f\n",
+         om, cen ? " (centrifugal)" : "", f, f_eig, fpred, f / fpred - 1, f_sw, ks, f / f_sw - 1,
+         f0);
+  fflush(stdout);
+  /* measured 7.2e-7 (softening only) and 3.0e-7 (with the centrifugal term) */
+  ck_assert_msg(fabs(f / fpred - 1) < 3e-6, "spin %g rad/s%s: identified f1 %.9f Hz vs the "
+                "rotating link's eigenvalue %.9f Hz (Newmark-shifted %.9f), rel %.2e > tol 3e-6",
+                om, cen ? " (centrifugal)" : "", f, f_eig, fpred, f / fpred - 1);
+  /* Southwell, first order: the second-order term is (Omega^2)^2 sum_a A_1a^2 /
+   * (omega_1^2 - omega_a^2) / (2 omega_1^2) in f, bounded by 3x that estimate */
+  double second = 0;
+  for (int i = 1; i < NM; i++)
+    second += rs.A[i] * rs.A[i] / (rs.om2[0] - rs.om2[i]);
+  second = fabs(0.5 * pow(om, 4) * second / (rs.om2[0] - om * om * rs.A[0]));
+  ck_assert_msg(fabs(f / f_sw - 1) < 3 * second + 1e-6, "spin %g rad/s%s: identified f1 %.9f Hz "
+                "vs Southwell %.9f Hz (K_s %.5f), rel %.2e > tol %.1e (3x its second-order term)",
+                om, cen ? " (centrifugal)" : "", f, f_sw, ks, f / f_sw - 1, 3 * second + 1e-6);
+  fm_identification_free(id);
+  fm_motion_clear(&o.motion);
+  fm_sim_result_free(r);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("trajectory");
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 300);
   tcase_add_loop_test(tc, hub_move_against_reference, 0, (int)(sizeof ROWS / sizeof ROWS[0]));
+  tcase_add_test(tc, southwell_coefficient_uniform);
+  tcase_add_loop_test(tc, constant_spin_southwell, 0, 2);
   suite_add_tcase(s, tc);
   return s;
 }
