@@ -1,6 +1,9 @@
-/* test_render.c -- the studies' renderings and figures: every format carries
- * the numbers it was given, the VTK file is well formed, each figure is written
- * (PNG and SVG) and nothing is left behind on a refused name. */
+/* test_render.c -- the studies' renderings and figures: the CSV of every
+ * study is parsed back (by the test's own reader) and its numbers compared with the result
+ * they were rendered from and with independent references (REFERENCE.md's
+ * recomputed frequencies, the modal mass by quadrature of the parsed shapes),
+ * the VTK file is well formed, each figure is written (PNG and SVG) and
+ * nothing is left behind on a refused name. */
 #include "fm_studyio.h"
 #include "fm_test.h"
 
@@ -13,6 +16,59 @@ static long file_size(const char *p) {
   struct stat sb;
   return stat(p, &sb) == 0 ? (long)sb.st_size : -1;
 }
+
+/* A rendered CSV parsed back by the test (header of names, rows of fields;
+ * a field that is not a number, e.g. a parameter's name, reads as NAN). */
+enum { CSV_MAXC = 16, CSV_MAXR = 64 };
+typedef struct {
+  int ncols;
+  long nrows;
+  char names[CSV_MAXC][16];
+  double v[CSV_MAXR][CSV_MAXC];
+} csv_t;
+
+static csv_t *parse_csv(const char *text) {
+  csv_t *t = calloc(1, sizeof *t);
+  const char *p = text;
+  for (long line = -1; *p; line++) {
+    const char *end = strchr(p, '\n');
+    ck_assert_msg(end != NULL, "CSV line without newline");
+    ck_assert_msg(line < CSV_MAXR, "CSV longer than %d rows", CSV_MAXR);
+    int c = 0;
+    for (const char *f = p; f <= end; c++) {
+      const char *comma = memchr(f, ',', (size_t)(end - f));
+      const char *fe = comma ? comma : end;
+      ck_assert_msg(c < CSV_MAXC, "CSV wider than %d columns", CSV_MAXC);
+      if (line < 0) {
+        snprintf(t->names[c], sizeof t->names[c], "%.*s", (int)(fe - f), f);
+      } else {
+        char buf[64], *ep;
+        snprintf(buf, sizeof buf, "%.*s", (int)(fe - f), f);
+        double x = strtod(buf, &ep);
+        t->v[line][c] = ep != buf && *ep == '\0' ? x : NAN;
+      }
+      f = fe + 1;
+    }
+    if (line < 0)
+      t->ncols = c;
+    else {
+      ck_assert_msg(c == t->ncols, "CSV row %ld has %d fields, header %d", line + 1, c, t->ncols);
+      t->nrows = line + 1;
+    }
+    p = end + 1;
+  }
+  return t;
+}
+
+static int column(const csv_t *t, const char *name) {
+  for (int c = 0; c < t->ncols; c++)
+    if (strcmp(t->names[c], name) == 0)
+      return c;
+  ck_abort_msg("no column '%s' in the CSV", name);
+  return -1;
+}
+
+static double csv_at(const csv_t *t, long r, int c) { return t->v[r][c]; }
 
 static int count_lines(const char *s) {
   int n = 0;
@@ -33,6 +89,31 @@ START_TEST(converge_renderings) {
   ck_assert_msg(strstr(t, "smallest mesh here meeting tol") && strstr(t, "O(h^4) prediction"), "%s", t);
   ck_assert(strstr(j, "\"recommended_elements\":") && strstr(j, "\"roundoff\":"));
   ck_assert_int_eq(count_lines(c), 1 + 5 * 3); /* header + meshes 4..64 x 3 modes */
+  {
+    /* every number of the CSV read back: the result's (%.17g: exact), the
+     * determinant's against REFERENCE.md's recomputed frequencies (6 digits) */
+    const double ref[3] = {2.724224, 6.935316, 14.37799};
+    csv_t *tb = parse_csv(c);
+    int ce = column(tb, "elements"), cm = column(tb, "mode"), cf = column(tb, "fe_hz");
+    int cx = column(tb, "exact_hz"), cr = column(tb, "rel_err");
+    ck_assert_int_eq(tb->nrows, 15);
+    for (long i = 0; i < tb->nrows; i++) {
+      int mesh = (int)(i / 3), mode = (int)csv_at(tb, i, cm) - 1;
+      double fe = csv_at(tb, i, cf), ex = csv_at(tb, i, cx);
+      ck_assert_msg(mode == (int)(i % 3) && csv_at(tb, i, ce) == (double)r->elements[mesh],
+                    "row %ld: mesh %g mode %d", i, csv_at(tb, i, ce), mode + 1);
+      ck_assert_msg(fe == r->hz[mesh * 3 + mode] && ex == r->exact_hz[mode],
+                    "row %ld: CSV %.17g / %.17g vs result %.17g / %.17g", i, fe, ex,
+                    r->hz[mesh * 3 + mode], r->exact_hz[mode]);
+      ck_assert_msg(fabs(ex / ref[mode] - 1) < 6e-7, "exact mode %d %.9f vs REFERENCE.md %.7g",
+                    mode + 1, ex, ref[mode]);
+      double rel = fabs(fe - ex) / ex;
+      ck_assert_msg(fabs(csv_at(tb, i, cr) - rel) <= 1e-4 * rel,
+                    "row %ld: rel_err %.5g vs |fe - exact|/exact %.5g from the parsed numbers", i,
+                    csv_at(tb, i, cr), rel);
+    }
+    free(tb);
+  }
   ck_assert_int_eq(fm_plot_converge(r, "/tmp/fm_test_converge.png", &e), FM_OK);
   ck_assert_int_eq(fm_plot_converge(r, "/tmp/fm_test_converge.svg", &e), FM_OK);
   ck_assert(file_size("/tmp/fm_test_converge.png") > 10000 && file_size("/tmp/fm_test_converge.svg") > 10000);
@@ -67,6 +148,32 @@ START_TEST(sweep_renderings) {
   ck_assert(t && j && c);
   ck_assert(strstr(j, "\"param\":\t\"K\"") && strstr(j, "\"param\":\t\"L\""));
   ck_assert_int_eq(count_lines(c), 1 + 2 * 4 * 3);
+  {
+    /* read back (%.12g): the sweep's numbers; K = 0 is Table 2's no-cable
+     * link (REFERENCE.md 1.044648, 3.124261, 13.10975 Hz); FE and
+     * determinant within the 40-element discretization error (3e-7) */
+    const double nocab[3] = {1.044648, 3.124261, 13.10975};
+    csv_t *tb = parse_csv(c);
+    int cv = column(tb, "value"), cm = column(tb, "mode"), cf = column(tb, "fe_hz");
+    int ca = column(tb, "analytic_hz");
+    ck_assert_int_eq(tb->nrows, 24);
+    for (long i = 0; i < tb->nrows; i++) {
+      int q = (int)(i / 12), v = (int)(i % 12) / 3, md = (int)(i % 3);
+      double f_fe = csv_at(tb, i, cf), f_an = csv_at(tb, i, ca);
+      ck_assert_msg(csv_at(tb, i, cv) == vals[q][v] && csv_at(tb, i, cm) == md + 1,
+                    "row %ld: value %g mode %g", i, csv_at(tb, i, cv), csv_at(tb, i, cm));
+      ck_assert_msg(fabs(f_fe / fe[q][v * 3 + md] - 1) < 1e-11 &&
+                        fabs(f_an / an[q][v * 3 + md] - 1) < 1e-11,
+                    "row %ld: CSV %.12g / %.12g vs sweep %.12g / %.12g", i, f_fe, f_an,
+                    fe[q][v * 3 + md], an[q][v * 3 + md]);
+      ck_assert_msg(fabs(f_fe / f_an - 1) < 3e-7, "row %ld: FE %.12g vs determinant %.12g", i,
+                    f_fe, f_an);
+      if (q == 0 && v == 0)
+        ck_assert_msg(fabs(f_an / nocab[md] - 1) < 6e-7,
+                      "K = 0 mode %d: %.9f vs REFERENCE.md %.7g", md + 1, f_an, nocab[md]);
+    }
+    free(tb);
+  }
   fm_error e = {0};
   ck_assert_int_eq(fm_plot_sweep(sw, 2, "/tmp/fm_test_sweep.png", &e), FM_OK);
   ck_assert(file_size("/tmp/fm_test_sweep.png") > 10000);
@@ -91,6 +198,44 @@ START_TEST(shapes_renderings) {
   char *c = fm_render_shapes(&sh, NULL, FM_FMT_CSV), *v = fm_render_vtk(&sh);
   ck_assert(t && j && c && v);
   ck_assert_int_eq(count_lines(c), 1 + 21);
+  {
+    /* read back (%.10g): the shapes are M-normalised, which the parsed
+     * numbers must show by themselves: int rho w^2 over the Hermite
+     * interpolant of (w, w') (5-point Gauss) + mp w_L^2 + Jp w'_L^2 = 1 */
+    static const double gx[5] = {0.046910077030668, 0.230765344947158, 0.5, 0.769234655052842,
+                                 0.953089922969332};
+    static const double gw[5] = {0.118463442528095, 0.239314335249683, 0.284444444444444,
+                                 0.239314335249683, 0.118463442528095};
+    csv_t *tb = parse_csv(c);
+    ck_assert_int_eq(tb->nrows, 21);
+    for (int md = 0; md < 4; md++) {
+      char nw[8], ns[12];
+      snprintf(nw, sizeof nw, "w%d", md + 1);
+      snprintf(ns, sizeof ns, "slope%d", md + 1);
+      int cw = column(tb, nw), cs = column(tb, ns), cx = column(tb, "s");
+      double mass = 0;
+      for (long i = 0; i + 1 < tb->nrows; i++) {
+        double x0 = csv_at(tb, i, cx), hh = csv_at(tb, i + 1, cx) - x0;
+        double a[4] = {csv_at(tb, i, cw), csv_at(tb, i, cs), csv_at(tb, i + 1, cw),
+                       csv_at(tb, i + 1, cs)};
+        for (int gq = 0; gq < 5; gq++) {
+          double u = gx[gq], u2 = u * u, u3 = u2 * u;
+          double w = a[0] * (1 - 3 * u2 + 2 * u3) + a[1] * hh * (u - 2 * u2 + u3) +
+                     a[2] * (3 * u2 - 2 * u3) + a[3] * hh * (u3 - u2);
+          mass += gw[gq] * hh * m.rho * w * w;
+        }
+      }
+      long last = tb->nrows - 1;
+      mass += m.mp * pow(csv_at(tb, last, cw), 2) + m.jp * pow(csv_at(tb, last, cs), 2);
+      ck_assert_msg(fabs(mass - 1) < 1e-8, "mode %d: modal mass of the parsed shape %.12f, want 1 "
+                    "(tol 1e-8, the CSV's 10 digits)", md + 1, mass);
+      const double *x = r->modes->x + (size_t)md * (size_t)r->sys->n;
+      ck_assert_msg(fabs(csv_at(tb, last, cw) - x[r->sys->n - 2]) <= 1e-9 * fabs(x[r->sys->n - 2]),
+                    "mode %d: tip w %.10g in the CSV, %.10g in the result", md + 1,
+                    csv_at(tb, last, cw), x[r->sys->n - 2]);
+    }
+    free(tb);
+  }
   ck_assert(strstr(v, "POINTS 21 double") && strstr(v, "POINT_DATA 21") &&
             strstr(v, "VECTORS mode4_") && strstr(v, "SCALARS slope1"));
   ck_assert(strstr(j, "\"effective_inertia\"") && strstr(j, "\"positions\""));
