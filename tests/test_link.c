@@ -125,6 +125,23 @@ START_TEST(fe_matches_exact) {
     break;
   }
   fm_link_result *r = run(&l, 5);
+  /* README "Verified" (the exact solution's digits; the dynamic-stiffness
+   * method shares no code with the FE, and its nodal inputs, the payload's
+   * mass and the cables' stiffness, are checked by hand and by a
+   * finite-difference Hessian in this file); 0: rigid */
+  static const double readme[8][5] = {
+      {2.688204, 8.482394, 15.857736, 32.750244, 60.210738},
+      {2.688204, 8.482394, 15.857736, 32.750244, 60.210738},
+      {2.712322, 5.392933, 14.137516, 31.789882, 60.122202},
+      {0, 2.808098, 13.869934, 30.799239, 59.821787},
+      {2.722239, 6.925304, 14.389753, 32.551709, 60.297428},
+      {2.722267, 6.926513, 14.390504, 32.551910, 60.297506},
+      {2.368545, 7.796517, 14.848039, 30.958570, 58.677274},
+      {2.335053, 6.912904, 15.041903, 29.501465, 57.189047}};
+  for (int j = 0; j < 5; j++)
+    ck_assert_msg(fabs(r->ex_hz[j] - readme[_i][j]) <= 5e-7 * (1 + readme[_i][j]),
+                  "%s, mode %d: exact %.7f Hz vs README %.6f", what, j + 1, r->ex_hz[j],
+                  readme[_i][j]);
   for (int j = 0; j < 5; j++) {
     if (r->ex_hz[j] == 0.0) {
       ck_assert_msg(r->fe_hz[j] == 0.0, "%s: exact rigid mode, FE %.3g Hz", what, r->fe_hz[j]);
@@ -271,30 +288,36 @@ START_TEST(tip_mass_by_hand) {
 }
 END_TEST
 
-/* Clamped Euler-Bernoulli beam (rigid axial, clamped hub, T0 = 0: one taut
- * cable, kc on w_L) whose tip carries the 2x2 mass matrix Mt on (w, w'):
- * with w = A (cosh - cos) + B (sinh - sin)(beta x), the boundary terms of the
- * energy give at x = L
- *   EI w''  = omega^2 (Mt_tw w + Mt_tt w'),
- *   EI w''' = kc w - omega^2 (Mt_ww w + Mt_wt w');
- * the 2x2 determinant (divided by cosh beta L) as a function of x = beta L. */
+/* Clamped Euler-Bernoulli beam-column (rigid axial, clamped hub) under the
+ * dead compression N, its tip held sideways by the spring kc and carrying
+ * the 2x2 mass matrix Mt on (w, w').  With n = N/EI, s = sqrt(n^2 + 4 beta^4),
+ * a = sqrt((s + n)/2), b = sqrt((s - n)/2) (a = b = beta when N = 0), the
+ * clamped-root solutions are w = A (cosh bx - cos ax) + B (sinh bx - (b/a)
+ * sin ax), and the boundary terms of 1/2 int (EI w''^2 - N w'^2) give at L
+ *   EI w''          = omega^2 (Mt_tw w + Mt_tt w'),
+ *   EI w''' + N w'  = kc w - omega^2 (Mt_ww w + Mt_wt w');
+ * the 2x2 determinant (divided by cosh bL) as a function of x = beta L. */
 typedef struct {
-  double ei, rho, len, kc, mww, mwt, mtt;
+  double ei, rho, len, kc, mww, mwt, mtt, n;
 } offset_beam;
 
 static double offset_det(const offset_beam *b, double x) {
-  double be = x / b->len, w2 = be * be * be * be * b->ei / b->rho;
-  double ch = 1.0, sh = tanh(x), c = cos(x) / cosh(x), s = sin(x) / cosh(x);
-  double w[2] = {ch - c, sh - s}, wp[2] = {be * (sh + s), be * (ch - c)};
-  double w2p[2] = {be * be * (ch + c), be * be * (sh + s)};
-  double w3p[2] = {be * be * be * (sh - s), be * be * be * (ch + c)};
-  double r[2][2];
+  double be = x / b->len, w2 = be * be * be * be * b->ei / b->rho, nn = b->n / b->ei;
+  double sq = sqrt(nn * nn + 4 * be * be * be * be), a = sqrt(0.5 * (sq + nn));
+  double c = sqrt(0.5 * (sq - nn)), L = b->len, ich = 1.0 / cosh(c * L), ch = 1.0;
+  double sh = tanh(c * L), ca = cos(a * L) * ich, sa = sin(a * L) * ich, r = c / a;
+  double w[2] = {ch - ca, sh - r * sa};
+  double wp[2] = {c * sh + a * sa, c * ch - c * ca};
+  double w2p[2] = {c * c * ch + a * a * ca, c * c * sh + a * c * sa};
+  double w3p[2] = {c * c * c * sh - a * a * a * sa, c * c * c * ch + a * a * c * ca};
+  double m[2][2];
   for (int j = 0; j < 2; j++) {
-    r[0][j] = (b->ei * w2p[j] - w2 * (b->mwt * w[j] + b->mtt * wp[j])) / (b->ei * be * be);
-    r[1][j] = (b->ei * w3p[j] - b->kc * w[j] + w2 * (b->mww * w[j] + b->mwt * wp[j])) /
+    m[0][j] = (b->ei * w2p[j] - w2 * (b->mwt * w[j] + b->mtt * wp[j])) / (b->ei * be * be);
+    m[1][j] = (b->ei * w3p[j] + b->n * wp[j] - b->kc * w[j] +
+               w2 * (b->mww * w[j] + b->mwt * wp[j])) /
               (b->ei * be * be * be);
   }
-  return r[0][0] * r[1][1] - r[0][1] * r[1][0];
+  return m[0][0] * m[1][1] - m[0][1] * m[1][0];
 }
 
 /* The first n roots in Hz: sign changes on a grid of x, then bisection. */
@@ -338,7 +361,7 @@ START_TEST(payload_offset_determinant) {
     l.ey = off[c][1];
     double l0 = sqrt(0.36 + 0.01);
     offset_beam b = {0.1775, 0.164, 0.6, 3700.0 * 0.01 / (l0 * l0), 0.01, 0.01 * l.ex,
-                     0.01 * (l.ex * l.ex + l.ey * l.ey) + 3.537e-3};
+                     0.01 * (l.ex * l.ex + l.ey * l.ey) + 3.537e-3, 0.0};
     double hz[5];
     offset_roots(&b, 5, hz);
     fm_link_result *r = run(&l, 5);
@@ -361,6 +384,45 @@ START_TEST(payload_offset_determinant) {
   printf("20 mm offset along the link: f1 %+.4f %%\n", 100 * shift);
   ck_assert_msg(fabs(shift - -0.0016) < 0.00005, "a 20 mm offset along the link moves f1 by "
                 "%.4f %% (README: -0.16 %%)", 100 * shift);
+}
+END_TEST
+
+/* Acceptance (README "Verified", pre-tension 0.3 N, rigid axial and EA =
+ * 4.3e6 N): both cables taut, the link compressed by N = 2 T0 L/l0 and its
+ * tip held by ks = 2 (k D^2/l0^2 + T0 L^2/l0^3) (the cables' linearisation,
+ * checked against the true-length potential below); the beam-column
+ * determinant written here against FE (tolerances 10x its measured
+ * discretization error), exact (1e-11) and the README's digits.  With EA
+ * both cables' axial pulls cancel: the same determinant holds to the same
+ * tolerances (measured: identical digits). */
+START_TEST(pretension_determinant) {
+  const double readme[5] = {2.688204, 8.482394, 15.857736, 32.750244, 60.210738};
+  const double tfe[5] = {2e-10, 1.3e-8, 5.5e-8, 3e-7, 1.1e-6};
+  double t0 = 0.3, l0 = sqrt(0.37);
+  offset_beam b = {0.1775, 0.164, 0.6,
+                   2 * (3700.0 * 0.01 / (l0 * l0) + t0 * 0.36 / (l0 * l0 * l0)), 0.01, 0.0,
+                   3.537e-3, 2 * t0 * 0.6 / l0};
+  double hz[5];
+  offset_roots(&b, 5, hz);
+  for (int c = 0; c < 2; c++) {
+    fm_link l = table1(1, 100);
+    l.t0 = t0;
+    if (c)
+      l.seg[0].ea = 4.3e6;
+    fm_link_result *r = run(&l, 5);
+    for (int j = 0; j < 5; j++) {
+      double efe = fabs(r->fe_hz[j] / hz[j] - 1), eex = fabs(r->ex_hz[j] / hz[j] - 1);
+      printf("T0 0.3 N%s mode %d: determinant %.9f Hz, FE rel %.1e, exact rel %.1e\n",
+             c ? " EA" : "", j + 1, hz[j], efe, eex);
+      ck_assert_msg(efe < tfe[j] && eex < 1e-11,
+                    "T0 = 0.3 N%s mode %d: FE %.9f, exact %.9f vs beam-column determinant %.9f "
+                    "Hz (rel %.1e, %.1e)",
+                    c ? ", EA = 4.3e6 N" : "", j + 1, r->fe_hz[j], r->ex_hz[j], hz[j], efe, eex);
+      ck_assert_msg(fabs(r->ex_hz[j] - readme[j]) < 5e-7 * readme[j] + 5e-7,
+                    "mode %d: exact %.7f vs README %.6f Hz", j + 1, r->ex_hz[j], readme[j]);
+    }
+    fm_link_result_free(r);
+  }
 }
 END_TEST
 
@@ -482,6 +544,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, axial_flexibility_small);
   tcase_add_test(tc, tip_mass_by_hand);
   tcase_add_test(tc, payload_offset_determinant);
+  tcase_add_test(tc, pretension_determinant);
   tcase_add_test(tc, cable_stiffness_fd_hessian);
   tcase_add_test(tc, tc_closed_form);
   suite_add_tcase(s, tc);
