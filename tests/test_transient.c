@@ -247,17 +247,28 @@ START_TEST(energy_conservation) {
   fm_model m = deck_model("steel_nocable");
   m.elements = 40;
   fm_sim_result *r = run(&m, &o);
-  ck_assert_msg(r->energy_drift < 1e-9, "no cables: energy drift %.3g", r->energy_drift);
+  ck_assert_msg(r->energy_drift < 1e-9, "no cables: energy drift %.3g (README 2.0e-10, tol 1e-9)",
+                r->energy_drift);
   fm_sim_result_free(r);
   m = deck_model("steel_cable");
   m.elements = 40;
   r = run(&m, &o);
+  /* the README's table (dt, drift): the exact motion conserves energy (the
+   * reference is 0), so these are the integrator's error, asserted to their
+   * printed three digits */
+  const double drift[4] = {1.27e-05, 3.26e-06, 8.14e-07, 2.04e-07};
   double dt = r->dt, prev = r->energy_drift;
   ck_assert_msg(prev < 1e-4, "cables, default dt %.3g s: drift %.3g", dt, prev);
+  printf("energy drift default dt: %.4g\n", prev);
+  ck_assert_msg(fabs(prev - drift[0]) <= 0.51 * pow(10, floor(log10(drift[0])) - 2),
+                "default dt: drift %.4g vs README %.3g", prev, drift[0]);
   fm_sim_result_free(r);
   for (int k = 1; k <= 3; k++) {
     o.dt = dt / pow(2, k);
     r = run(&m, &o);
+    printf("energy drift dt/%d: %.4g\n", 1 << k, r->energy_drift);
+    ck_assert_msg(fabs(r->energy_drift - drift[k]) <= 0.51 * pow(10, floor(log10(drift[k])) - 2),
+                  "dt/%d: drift %.4g vs README %.3g", 1 << k, r->energy_drift, drift[k]);
     double order = log2(prev / r->energy_drift);
     ck_assert_msg(order > 1.8 && order < 2.2, "dt %.3g s: drift %.3g, observed order %.2f", o.dt,
                   r->energy_drift, order);
