@@ -150,6 +150,13 @@ START_TEST(fe_matches_exact) {
     ck_assert_msg(fabs(r->rel_diff[j]) < 1e-6, "%s, mode %d: FE %.10g, exact %.10g Hz (%.2e)",
                   what, j + 1, r->fe_hz[j], r->ex_hz[j], r->rel_diff[j]);
   }
+  /* the README's "max rel. diff" column: the FE's discretization error */
+  const double maxrel[8] = {1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.3e-9, 1.1e-9};
+  double worst = 0;
+  for (int j = 0; j < 5; j++)
+    worst = fmax(worst, fabs(r->rel_diff[j]));
+  ck_assert_msg(fabs(worst - maxrel[_i]) <= 0.05 * maxrel[_i],
+                "%s: max |FE - exact|/exact %.2e vs README %.1e", what, worst, maxrel[_i]);
   ck_assert_msg(r->sturm_fe == 5 && r->ww_count == 5, "%s: Sturm %ld, W-W %ld", what, r->sturm_fe,
                 r->ww_count);
   ck_assert_msg(r->checks_ok, "%s: checks failed (%s)", what, r->nwarn ? r->warn[0] : "");
