@@ -85,11 +85,13 @@ def build(scratch, jobs):
     return run(["cmake", "--build", os.path.join(scratch, "build"), "-j", str(jobs)], scratch)
 
 
-def ctest(scratch, jobs, timeout, exclude):
+def ctest(scratch, jobs, timeout, exclude, stop=False):
+    cmd = ["ctest", "--test-dir", os.path.join(scratch, "build"), "-E", exclude, "-j", str(jobs),
+           "--timeout", str(timeout)]
+    if stop:
+        cmd.append("--stop-on-failure")
     try:
-        rc, out = run(["ctest", "--test-dir", os.path.join(scratch, "build"), "-E", exclude,
-                       "-j", str(jobs), "--timeout", str(timeout)], scratch,
-                      timeout=timeout * 4)
+        rc, out = run(cmd, scratch, timeout=timeout * 4)
     except subprocess.TimeoutExpired:
         return 1, ["(ctest timed out)"]
     failed = re.findall(r"^\s*\d+ - (\S+) \(", out.split("The following tests FAILED:")[-1],
@@ -108,6 +110,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=int, default=300, help="per-test timeout, s")
     ap.add_argument("--exclude", default="valgrind|oom", help="ctest -E regex")
+    ap.add_argument("--all-tests", action="store_true",
+                    help="run every test on each mutant (default: stop at the first failure, "
+                         "so 'killed by' names the first test that failed)")
     ap.add_argument("--out", help="also write the table to this file")
     ap.add_argument("--check", action="store_true",
                     help="only check that every mutant applies to the current tree")
@@ -174,7 +179,7 @@ def main():
                 broken += 1
                 print(out[-3000:], file=sys.stderr)
             else:
-                rc, failed = ctest(scratch, a.jobs, a.timeout, a.exclude)
+                rc, failed = ctest(scratch, a.jobs, a.timeout, a.exclude, not a.all_tests)
                 status = "killed" if failed else "SURVIVED"
                 by = ", ".join(failed) if failed else "-"
                 survived += 0 if failed else 1
