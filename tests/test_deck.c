@@ -326,6 +326,44 @@ START_TEST(extended_axial) {
 }
 END_TEST
 
+/* [motion] angles are degrees (README deck reference): 45 degrees is pi/4
+ * rad, and a table's theta column in degrees passes through its points in
+ * rad (the clamped spline interpolates: 30 degrees at t = 1 s is pi/6). */
+START_TEST(motion_units) {
+  char dir[64] = "/tmp/fm_motion_XXXXXX", deck[96], csv[96];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(deck, sizeof deck, "%s/deck.ini", dir);
+  snprintf(csv, sizeof csv, "%s/hub.csv", dir);
+  const char *base = "[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n";
+  FILE *f = fopen(deck, "w");
+  fprintf(f, "%s[motion]\nprofile = quintic\nangle = 45\nduration = 2\n", base);
+  fclose(f);
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(fm_deck_read(deck, &d, &e) == FM_OK, "%s", e.msg);
+  double th, thd, thdd;
+  fm_motion_eval(&d.sim.motion, 5.0, &th, &thd, &thdd);
+  ck_assert_msg(fabs(d.sim.motion.angle - FM_PI / 4) < 1e-15 && fabs(th - FM_PI / 4) < 1e-15,
+                "angle = 45 degrees: %.17g rad, final %.17g, want pi/4", d.sim.motion.angle, th);
+  f = fopen(csv, "w");
+  fputs("t,theta\n0,0\n1,30\n2,90\n", f);
+  fclose(f);
+  f = fopen(deck, "w");
+  fprintf(f, "%s[motion]\nprofile = table\ntable = hub.csv\n", base);
+  fclose(f);
+  ck_assert_msg(fm_deck_read(deck, &d, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(fm_deck_motion(&d, &e) == FM_OK, "%s", e.msg);
+  fm_motion_eval(&d.sim.motion, 1.0, &th, &thd, &thdd);
+  ck_assert_msg(fabs(th - FM_PI / 6) < 1e-14 && fabs(fm_motion_final(&d.sim.motion) - FM_PI / 2) < 1e-15,
+                "table in degrees: theta(1 s) %.17g rad (want pi/6), final %.17g (want pi/2)", th,
+                fm_motion_final(&d.sim.motion));
+  fm_motion_clear(&d.sim.motion);
+  unlink(csv);
+  unlink(deck);
+  rmdir(dir);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("deck");
   TCase *t = tcase_create("core");
@@ -337,6 +375,7 @@ static Suite *suite(void) {
   tcase_add_test(t, paper_deck_link);
   tcase_add_test(t, extended_deck_values);
   tcase_add_test(t, extended_axial);
+  tcase_add_test(t, motion_units);
   suite_add_tcase(s, t);
   return s;
 }
