@@ -146,6 +146,52 @@ START_TEST(sinusoid_between_bins) {
 }
 END_TEST
 
+/* The standard errors against a Monte Carlo reference: 60 records of one
+ * damped mode (2.7 Hz, zeta 0.02, amplitude 1, 500 Hz, 4 s) in 5 % Gaussian
+ * noise of fresh draws; the scatter of the fitted f and zeta over the records
+ * must be what the reported standard errors say (their mean), within the
+ * sampling error of a 60-sample standard deviation (9 %: the bounds 0.7 and
+ * 1.4 are about 3.5 of it). */
+START_TEST(standard_errors_monte_carlo) {
+  enum { N = 2000, R = 60 };
+  const double fs = 500.0, f = 2.7, z = 0.02, amp = 1.0, phi = 0.4;
+  static double clean[N], y[N];
+  damped(clean, N, fs, 1, &f, &z, &amp, &phi);
+  double sf = 0, sf2 = 0, sz = 0, sz2 = 0, sef = 0, sez = 0;
+  for (int r = 0; r < R; r++) {
+    for (int i = 0; i < N; i++)
+      y[i] = clean[i] + 0.05 * 0.5 * gauss(); /* 5 % of the signal's rms (~0.5) */
+    fm_identify_opts o = fm_identify_opts_default();
+    o.max_peaks = 1;
+    fm_identification *id = NULL;
+    fm_error e = {0};
+    ck_assert_msg(fm_identify(y, N, 1.0 / fs, &o, &id, &e) == FM_OK, "%s", e.msg);
+    ck_assert(id->fit_converged && id->ncomp == 1);
+    const fm_component *c = &id->comp[0];
+    sf += c->freq;
+    sf2 += c->freq * c->freq;
+    sz += c->zeta;
+    sz2 += c->zeta * c->zeta;
+    sef += c->freq_se;
+    sez += c->zeta_se;
+    fm_identification_free(id);
+  }
+  double mf = sf / R, mz = sz / R;
+  double stf = sqrt((sf2 - R * mf * mf) / (R - 1)), stz = sqrt((sz2 - R * mz * mz) / (R - 1));
+  double rf = stf / (sef / R), rz = stz / (sez / R);
+  printf("Monte Carlo: f scatter %.3e vs se %.3e (ratio %.3f), zeta scatter %.3e vs se %.3e "
+         "(ratio %.3f)\n",
+         stf, sef / R, rf, stz, sez / R, rz);
+  ck_assert_msg(rf > 0.7 && rf < 1.4, "f: scatter over %d records %.3e Hz, mean reported se %.3e "
+                "(ratio %.3f, want 0.7 .. 1.4)", R, stf, sef / R, rf);
+  ck_assert_msg(rz > 0.7 && rz < 1.4, "zeta: scatter over %d records %.3e, mean reported se "
+                "%.3e (ratio %.3f, want 0.7 .. 1.4)", R, stz, sez / R, rz);
+  ck_assert_msg(fabs(mf - f) < 4 * stf / sqrt(R) && fabs(mz - z) < 4 * stz / sqrt(R),
+                "mean f %.7f (true %.7f), mean zeta %.6f (true %.6f): biased beyond 4 se of "
+                "the mean", mf, f, mz, z);
+}
+END_TEST
+
 START_TEST(identify_refuses) {
   double y[64] = {0};
   fm_identification *id = NULL;
@@ -277,6 +323,7 @@ static Suite *suite(void) {
   TCase *t = tcase_create("core");
   tcase_add_test(t, two_modes_in_noise);
   tcase_add_test(t, sinusoid_between_bins);
+  tcase_add_test(t, standard_errors_monte_carlo);
   tcase_add_test(t, identify_refuses);
   tcase_add_test(t, table_good);
   tcase_add_loop_test(t, table_bad, 0, (int)(sizeof BAD / sizeof BAD[0]));
