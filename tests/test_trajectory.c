@@ -126,7 +126,7 @@ static void ref_build(const fm_model *m, int centrifugal, refsys *rs) {
       G1f[b] = G1[a];
     }
   Mth[(NDOF - 1) * NDOF + (NDOF - 1)] -= m->jp; /* rotary inertia: no thd^2 w'^2 term */
-  Kf[(NDOF - 2) * NDOF + (NDOF - 2)] += rs->kc;   /* the basis: the linearised cable */
+  Kf[(NDOF - 2) * NDOF + (NDOF - 2)] += rs->kc; /* the basis: the linearised cable */
   static double V[NDOF * NDOF], B[NDOF * NDOF], w[NDOF];
   memcpy(V, Kf, sizeof V);
   memcpy(B, Mf, sizeof B);
@@ -331,10 +331,9 @@ static const readme_row ROWS[] = {
     {"copper_cable", 0, 2.003706, 2.003453, 1.3e-04, 3.263, 1.115, 123, 2.02, 1e-4, 5e-2, 1e-4,
      6e-6},
     {"copper_nocable", 0, 0.761520, 0.761520, -2.4e-07, 359.3, 612.2, 0, 0, 1e-4, 1e-4, 0, 2e-7},
-    {"aluminium_cable", 0, 1.592423, 1.592301, 7.7e-05, 3.677, 1.682, 108, 2.27, 3e-3, 1.5e-2,
-     3e-3, 5e-5},
-    {"aluminium_nocable", 0, 0.603126, 0.603128, -2.9e-06, 465.2, 758.3, 0, 0, 1e-4, 1e-4, 0,
-     2e-7},
+    {"aluminium_cable", 0, 1.592423, 1.592301, 7.7e-05, 3.677, 1.682, 108, 2.27, 3e-3, 1.5e-2, 3e-3,
+     5e-5},
+    {"aluminium_nocable", 0, 0.603126, 0.603128, -2.9e-06, 465.2, 758.3, 0, 0, 1e-4, 1e-4, 0, 2e-7},
     {"steel_nocable", 1, NAN, 1.044648, NAN, 379.5, NAN, 0, 0, 5e-5, 5e-5, 0, 2e-7},
     {"steel_cable", 1, NAN, 2.724224, NAN, 3.405, 0.582, -1, NAN, 2e-4, 2e-2, 2e-4, 1e-5},
 };
@@ -349,15 +348,15 @@ static double newmark_hz(double f, double dt) {
 
 /* |x - ref| <= tol |ref| with the message naming both and the tolerance */
 #define CLOSE(what, lib, ref, tol)                                                                 \
-  ck_assert_msg(fabs((lib) - (ref)) <= (tol) * fabs(ref),                                          \
+  ck_assert_msg(fabs((lib) - (ref)) <= (tol)*fabs(ref),                                            \
                 "%s%s, %s: fm_simulate %.9g vs reference trajectory %.9g, rel %.2e > tol %.1e",    \
                 row->deck, row->centrifugal ? " (centrifugal)" : "", what, (double)(lib),          \
                 (double)(ref), fabs((lib) - (ref)) / fabs(ref), (double)(tol))
 /* the README's printed figure is fm_simulate's, to its last digit */
 #define PRINTED(what, lib, printed, half)                                                          \
   ck_assert_msg(isnan(printed) || fabs((lib) - (printed)) <= (half),                               \
-                "%s%s, %s: README prints %.7g, fm_simulate gives %.9g (+- %g)", row->deck,        \
-                row->centrifugal ? " (centrifugal)" : "", what, (double)(printed), (double)(lib), \
+                "%s%s, %s: README prints %.7g, fm_simulate gives %.9g (+- %g)", row->deck,         \
+                row->centrifugal ? " (centrifugal)" : "", what, (double)(printed), (double)(lib),  \
                 (double)(half))
 
 START_TEST(hub_move_against_reference) {
@@ -375,11 +374,11 @@ START_TEST(hub_move_against_reference) {
   printf("%s%s: peak move %.6f/%.6f mm (%.1e), overshoot %.6f/%.6f mm (%.1e), f %.8f/%.8f Hz "
          "(%.1e; Newmark-corrected %.1e), modal f1 %.9f/%.9f, tension %.6f/%.6f N (%.1e), "
          "alternations %ld/%ld\n",
-         row->deck, row->centrifugal ? " (centrifugal)" : "", 1e3 * r->peak_move,
-         1e3 * s.peak_move, r->peak_move / s.peak_move - 1, 1e3 * r->peak_free,
-         1e3 * s.peak_free, r->peak_free / s.peak_free - 1, r->f_ident, s.f_ident,
-         r->f_ident / s.f_ident - 1, r->f_ident / fpred - 1, r->modal_hz[0], s.f1, tl, tr,
-         m.has_cable ? tl / tr - 1 : 0.0, r->alternations, s.alternations);
+         row->deck, row->centrifugal ? " (centrifugal)" : "", 1e3 * r->peak_move, 1e3 * s.peak_move,
+         r->peak_move / s.peak_move - 1, 1e3 * r->peak_free, 1e3 * s.peak_free,
+         r->peak_free / s.peak_free - 1, r->f_ident, s.f_ident, r->f_ident / s.f_ident - 1,
+         r->f_ident / fpred - 1, r->modal_hz[0], s.f1, tl, tr, m.has_cable ? tl / tr - 1 : 0.0,
+         r->alternations, s.alternations);
   fflush(stdout);
   /* the linearised model: the same 40-element discretization, eigenvalues by
    * dsygv with energy-form Rayleigh quotients (measured 1e-12) */
@@ -407,11 +406,13 @@ START_TEST(hub_move_against_reference) {
     ck_assert_msg(r->both_taut == 0 && s.both_taut == 0, "%s: both taut in %ld / %ld steps",
                   row->deck, r->both_taut, s.both_taut);
     ck_assert_msg(r->alternations == s.alternations,
-                  "%s: %ld alternations, the reference trajectory %ld", row->deck,
-                  r->alternations, s.alternations);
+                  "%s: %ld alternations, the reference trajectory %ld", row->deck, r->alternations,
+                  s.alternations);
     if (row->alternations >= 0)
-      ck_assert_msg(r->alternations == row->alternations, "%s: README %ld alternations, "
-                    "fm_simulate %ld", row->deck, row->alternations, r->alternations);
+      ck_assert_msg(r->alternations == row->alternations,
+                    "%s: README %ld alternations, "
+                    "fm_simulate %ld",
+                    row->deck, row->alternations, r->alternations);
     if (!row->centrifugal) {
       /* the differences are Newmark's: at dt/4 they fall by 8x or more (the
        * identified frequency by 3x or more: aluminium's falls 9.6e-6 -> 2.8e-6,
@@ -435,7 +436,8 @@ START_TEST(hub_move_against_reference) {
       for (int q = 0; q < 4; q++)
         ck_assert_msg(b[q] < a[q] / (q == 3 ? 3 : 8) || b[q] < 2e-6,
                       "%s, %s: fm_simulate vs reference %.2e at dt, %.2e at dt/4: not Newmark's "
-                      "second-order error", row->deck, nm[q], a[q], b[q]);
+                      "second-order error",
+                      row->deck, nm[q], a[q], b[q]);
       fm_sim_result_free(r4);
     }
   }
@@ -466,8 +468,10 @@ START_TEST(southwell_coefficient_uniform) {
   ref_build(&m, 1, &rs);
   double ks = 1.0 - rs.A[0];
   printf("uniform cantilever: K_s %.6f (Wright et al. 1.1933)\n", ks);
-  ck_assert_msg(fabs(ks - 1.1933) < 2e-4, "uniform cantilever: Rayleigh-quotient K_s %.6f vs "
-                "Wright et al. 1.1933 (tol 2e-4)", ks);
+  ck_assert_msg(fabs(ks - 1.1933) < 2e-4,
+                "uniform cantilever: Rayleigh-quotient K_s %.6f vs "
+                "Wright et al. 1.1933 (tol 2e-4)",
+                ks);
 }
 END_TEST
 
@@ -509,8 +513,7 @@ START_TEST(constant_spin_southwell) {
   fm_identify_opts io = fm_identify_opts_default();
   io.max_peaks = 3;
   fm_identification *id = NULL;
-  ck_assert_msg(fm_identify(r->h[FM_H_W] + k0, k1 - k0, r->dt, &io, &id, &e) == FM_OK, "%s",
-                e.msg);
+  ck_assert_msg(fm_identify(r->h[FM_H_W] + k0, k1 - k0, r->dt, &io, &id, &e) == FM_OK, "%s", e.msg);
   static refsys rs;
   ref_build(&m, cen, &rs);
   /* the rotating link's eigenvalues in the 30-mode basis (M = I there) */
@@ -535,7 +538,8 @@ START_TEST(constant_spin_southwell) {
          f0);
   fflush(stdout);
   /* measured 7.2e-7 (softening only) and 3.0e-7 (with the centrifugal term) */
-  ck_assert_msg(fabs(f / fpred - 1) < 3e-6, "spin %g rad/s%s: identified f1 %.9f Hz vs the "
+  ck_assert_msg(fabs(f / fpred - 1) < 3e-6,
+                "spin %g rad/s%s: identified f1 %.9f Hz vs the "
                 "rotating link's eigenvalue %.9f Hz (Newmark-shifted %.9f), rel %.2e > tol 3e-6",
                 om, cen ? " (centrifugal)" : "", f, f_eig, fpred, f / fpred - 1);
   /* Southwell, first order: the second-order term is (Omega^2)^2 sum_a A_1a^2 /
@@ -544,7 +548,8 @@ START_TEST(constant_spin_southwell) {
   for (int i = 1; i < NM; i++)
     second += rs.A[i] * rs.A[i] / (rs.om2[0] - rs.om2[i]);
   second = fabs(0.5 * pow(om, 4) * second / (rs.om2[0] - om * om * rs.A[0]));
-  ck_assert_msg(fabs(f / f_sw - 1) < 3 * second + 1e-6, "spin %g rad/s%s: identified f1 %.9f Hz "
+  ck_assert_msg(fabs(f / f_sw - 1) < 3 * second + 1e-6,
+                "spin %g rad/s%s: identified f1 %.9f Hz "
                 "vs Southwell %.9f Hz (K_s %.5f), rel %.2e > tol %.1e (3x its second-order term)",
                 om, cen ? " (centrifugal)" : "", f, f_sw, ks, f / f_sw - 1, 3 * second + 1e-6);
   fm_identification_free(id);
