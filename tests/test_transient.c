@@ -176,7 +176,8 @@ static fm_sim_result *run(const fm_model *m, const fm_sim_opts *o) {
 
 /* Acceptance: after the paper's move (quintic, 90 degrees in 1 s, 40
  * elements, 10 s of free vibration), the fundamental identified from d_rtp is
- * within 0.3 % of the linearised model's f1 for all six decks; with cables
+ * within 0.15 % (cables) or 3e-5 (none) of the linearised model's f1 for all
+ * six decks (test_trajectory.c checks the figures against a reference); with cables
  * and no pre-tension one cable is slack whenever the other is taut, and they
  * alternate. */
 START_TEST(free_vibration_frequency) {
@@ -188,8 +189,11 @@ START_TEST(free_vibration_frequency) {
   fm_sim_opts o = fm_sim_opts_default();
   o.t_end = 11.0;
   fm_sim_result *r = run(&m, &o);
-  ck_assert_msg(fabs(r->f_rel) < 3e-3, "%s: identified %.6f Hz, modal %.6f Hz (%.2e)", decks[_i],
-                r->f_ident, r->modal_hz[0], r->f_rel);
+  /* measured 7.7e-5 .. 1.3e-4 with cables (their hardening, 1.5 |w_L|/D),
+   * 2.4e-7 .. 2.9e-6 without (Newmark's period error): tolerances ~10x */
+  double tol = m.has_cable ? 1.5e-3 : 3e-5;
+  ck_assert_msg(fabs(r->f_rel) < tol, "%s: identified %.6f Hz, modal %.6f Hz (%.2e > tol %.1e)",
+                decks[_i], r->f_ident, r->modal_hz[0], r->f_rel, tol);
   ck_assert_msg(r->substeps == 0 && r->newton_max < 10, "%s: Newton %d max, %ld halvings",
                 decks[_i], r->newton_max, r->substeps);
   if (m.has_cable) {
