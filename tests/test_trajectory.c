@@ -66,11 +66,12 @@ typedef struct {
   double b[NM];       /* Phi^T M r */
   double p[NM];       /* tip deflection of each mode */
   double f1;          /* the linearised model's lowest frequency, Hz */
+  double eta0[NM];    /* modal coordinates of the initial shape (unit tip deflection) */
 } refsys;
 
 /* Assemble K, M, M_w, G (spin), G1 and M r densely on the free DOFs (root
  * clamped), solve the linearised eigenproblem, project. */
-static void ref_build(const fm_model *m, int centrifugal, refsys *rs) {
+static void ref_build(const fm_model *m, int centrifugal, double t0, refsys *rs) {
   const int n = NDOF;
   const size_t nf = NDOF + 2; /* with the root's two DOFs */
   static double K[(NDOF + 2) * (NDOF + 2)], M[(NDOF + 2) * (NDOF + 2)];
@@ -89,8 +90,10 @@ static void ref_build(const fm_model *m, int centrifugal, refsys *rs) {
   rs->k = m->k;
   rs->d = m->d;
   double l0 = sqrt(L * L + m->d * m->d);
-  rs->ln = l0;
-  rs->kc = m->has_cable ? m->k * m->d * m->d / (l0 * l0) : 0.0;
+  rs->ln = l0 - t0 / m->k; /* natural length: T0 at w = 0 */
+  rs->kc = !m->has_cable ? 0.0
+           : t0 > 0.0    ? 2 * (m->k * m->d * m->d / (l0 * l0) + t0 * L * L / (l0 * l0 * l0))
+                         : m->k * m->d * m->d / (l0 * l0);
   for (int e = 0; e < NEL; e++)
     for (int g = 0; g < 5; g++) {
       double x = (e + GX[g]) * h, wq = GW[g] * h, nn[4], d1[4], d2[4];
@@ -126,6 +129,16 @@ static void ref_build(const fm_model *m, int centrifugal, refsys *rs) {
       G1f[b] = G1[a];
     }
   Mth[(NDOF - 1) * NDOF + (NDOF - 1)] -= m->jp; /* rotary inertia: no thd^2 w'^2 term */
+  /* the initial shape: the cantilever's under a tip load (no cable), unit tip
+   * deflection */
+  static double q0[NDOF], Kc[NDOF * NDOF];
+  memcpy(Kc, Kf, sizeof Kc);
+  memset(q0, 0, sizeof q0);
+  q0[NDOF - 2] = 1.0;
+  ck_assert_int_eq(LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', n, 1, Kc, n, q0, n), 0);
+  double qt = q0[NDOF - 2];
+  for (size_t i = 0; i < NDOF; i++)
+    q0[i] /= qt;
   Kf[(NDOF - 2) * NDOF + (NDOF - 2)] += rs->kc; /* the basis: the linearised cable */
   static double V[NDOF * NDOF], B[NDOF * NDOF], w[NDOF];
   memcpy(V, Kf, sizeof V);
@@ -151,6 +164,10 @@ static void ref_build(const fm_model *m, int centrifugal, refsys *rs) {
       for (size_t j = 0; j < NDOF; j++)
         em += pa[i] * Mf[i * NDOF + j] * pa[j];
     rs->om2[a] = ek / em;
+    rs->eta0[a] = 0;
+    for (size_t i = 0; i < NDOF; i++)
+      for (size_t j = 0; j < NDOF; j++)
+        rs->eta0[a] += pa[i] * Mf[i * NDOF + j] * q0[j];
     rs->p[a] = pa[n - 2];
     rs->b[a] = 0;
     for (size_t i = 0; i < NDOF; i++)
@@ -218,11 +235,13 @@ typedef struct {
 } refsum;
 
 /* Integrate to t_end sampling every dt (the library's step), summarise. */
-static refsum ref_run(const fm_model *m, int centrifugal, const fm_motion *mo, double dt,
-                      long nsteps, int sub_steps, double f_modal) {
+static refsum ref_run(const fm_model *m, int centrifugal, double t0, double w0, const fm_motion *mo,
+                      double dt, long nsteps, int sub_steps, double f_modal) {
   static refsys rs;
-  ref_build(m, centrifugal, &rs);
+  ref_build(m, centrifugal, t0, &rs);
   double y[2 * NM] = {0}, k1[2 * NM], k2[2 * NM], k3[2 * NM], k4[2 * NM], yt[2 * NM];
+  for (int a = 0; a < NM; a++)
+    y[a] = w0 * rs.eta0[a];
   double *d = malloc((size_t)(nsteps + 1) * sizeof *d);
   refsum s = {0};
   s.f1 = rs.f1;
@@ -233,17 +252,17 @@ static refsum ref_run(const fm_model *m, int centrifugal, const fm_motion *mo, d
     double t = (double)k * dt;
     if (k > 0)
       for (int sub = 0; sub < sub_steps; sub++) {
-        double t0 = (double)(k - 1) * dt + sub * h;
-        rhs(&rs, mo, t0, y, k1);
+        double ts = (double)(k - 1) * dt + sub * h;
+        rhs(&rs, mo, ts, y, k1);
         for (int i = 0; i < 2 * NM; i++)
           yt[i] = y[i] + 0.5 * h * k1[i];
-        rhs(&rs, mo, t0 + 0.5 * h, yt, k2);
+        rhs(&rs, mo, ts + 0.5 * h, yt, k2);
         for (int i = 0; i < 2 * NM; i++)
           yt[i] = y[i] + 0.5 * h * k2[i];
-        rhs(&rs, mo, t0 + 0.5 * h, yt, k3);
+        rhs(&rs, mo, ts + 0.5 * h, yt, k3);
         for (int i = 0; i < 2 * NM; i++)
           yt[i] = y[i] + h * k3[i];
-        rhs(&rs, mo, t0 + h, yt, k4);
+        rhs(&rs, mo, ts + h, yt, k4);
         for (int i = 0; i < 2 * NM; i++)
           y[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
       }
@@ -368,7 +387,7 @@ START_TEST(hub_move_against_reference) {
   fm_sim_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
-  refsum s = ref_run(&m, row->centrifugal, &o.motion, r->dt, r->nsteps, 8, r->modal_hz[0]);
+  refsum s = ref_run(&m, row->centrifugal, 0, 0, &o.motion, r->dt, r->nsteps, 8, r->modal_hz[0]);
   double tl = fmax(r->tmax[0], r->tmax[1]), tr = fmax(s.tmax[0], s.tmax[1]);
   double fpred = newmark_hz(s.f_ident, r->dt);
   printf("%s%s: peak move %.6f/%.6f mm (%.1e), overshoot %.6f/%.6f mm (%.1e), f %.8f/%.8f Hz "
@@ -422,7 +441,7 @@ START_TEST(hub_move_against_reference) {
       o4.dt = r->dt / 4;
       fm_sim_result *r4 = NULL;
       ck_assert_msg(fm_simulate(&m, &o4, &r4, &e) == FM_OK, "simulate: %s", e.msg);
-      refsum s4 = ref_run(&m, 0, &o.motion, r4->dt, r4->nsteps, 2, r4->modal_hz[0]);
+      refsum s4 = ref_run(&m, 0, 0, 0, &o.motion, r4->dt, r4->nsteps, 2, r4->modal_hz[0]);
       const double a[4] = {fabs(r->peak_move / s.peak_move - 1),
                            fabs(r->peak_free / s.peak_free - 1), fabs(tl / tr - 1),
                            fabs(r->f_ident / s.f_ident - 1)};
@@ -442,6 +461,52 @@ START_TEST(hub_move_against_reference) {
     }
   }
   fm_sim_result_free(r);
+}
+END_TEST
+
+/* README (the transient paragraph under "Verified"): the hub held, the tip
+ * released from 0.3 mm (the cantilever's tip-load shape, at rest); with
+ * T0 = 0.5 N both cables stay taut throughout and the identified f1 moves
+ * from 2.724385 to 2.750021 Hz against the linearised 2.724224 -> 2.750067 Hz
+ * (the README printed 2.724425 for the first, which the code does not give).
+ * The reference trajectory: the same construction as above, both cables
+ * with the natural length l0 - T0/k, the initial shape solved for here. */
+START_TEST(pretension_release_against_reference) {
+  const double t0s[2] = {0.0, 0.5}, ident[2] = {2.724385, 2.750021}, lin[2] = {2.724224, 2.750067};
+  fm_model m = deck_model("steel_cable");
+  for (int c = 0; c < 2; c++) {
+    fm_sim_opts o = fm_sim_opts_default();
+    o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+    o.t_end = 10.0;
+    o.w0 = 3e-4;
+    o.t0 = t0s[c];
+    fm_sim_result *r = NULL;
+    fm_error e = {0};
+    ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+    refsum s = ref_run(&m, 0, o.t0, o.w0, &o.motion, r->dt, r->nsteps, 8, r->modal_hz[0]);
+    double fpred = newmark_hz(s.f_ident, r->dt);
+    printf("release from 0.3 mm, T0 = %g N: identified %.8f Hz, reference %.8f (Newmark %.8f, "
+           "rel %.1e), linearised %.9f / %.9f, both taut %ld / %ld of %ld\n",
+           o.t0, r->f_ident, s.f_ident, fpred, r->f_ident / fpred - 1, r->modal_hz[0], s.f1,
+           r->both_taut, s.both_taut, r->nout);
+    fflush(stdout);
+    ck_assert_msg(fabs(r->modal_hz[0] / s.f1 - 1) < 1e-10 && fabs(r->modal_hz[0] - lin[c]) < 5e-7,
+                  "T0 = %g N: linearised f1 %.9f Hz vs reference %.9f, README %.6f", o.t0,
+                  r->modal_hz[0], s.f1, lin[c]);
+    /* measured 3.5e-6 (one cable taut at a time) and 6.5e-7 (both taut) */
+    const double tol = c ? 5e-6 : 2e-5;
+    ck_assert_msg(fabs(r->f_ident / fpred - 1) < tol,
+                  "T0 = %g N: identified f1 %.9f Hz vs the reference trajectory's %.9f "
+                  "(Newmark-shifted %.9f), rel %.2e > tol %.0e",
+                  o.t0, r->f_ident, s.f_ident, fpred, r->f_ident / fpred - 1, tol);
+    ck_assert_msg(fabs(r->f_ident - ident[c]) < 5e-7, "T0 = %g N: identified %.7f Hz, README %.6f",
+                  o.t0, r->f_ident, ident[c]);
+    if (c)
+      ck_assert_msg(r->both_taut == r->nout && s.both_taut == r->nout,
+                    "T0 = 0.5 N: both taut in %ld (reference %ld) of %ld steps", r->both_taut,
+                    s.both_taut, r->nout);
+    fm_sim_result_free(r);
+  }
 }
 END_TEST
 
@@ -465,7 +530,7 @@ START_TEST(southwell_coefficient_uniform) {
   fm_model m = fm_test_table1(0, NEL);
   m.mp = m.jp = 0.0;
   static refsys rs;
-  ref_build(&m, 1, &rs);
+  ref_build(&m, 1, 0, &rs);
   double ks = 1.0 - rs.A[0];
   printf("uniform cantilever: K_s %.6f (Wright et al. 1.1933)\n", ks);
   ck_assert_msg(fabs(ks - 1.1933) < 2e-4,
@@ -515,7 +580,7 @@ START_TEST(constant_spin_southwell) {
   fm_identification *id = NULL;
   ck_assert_msg(fm_identify(r->h[FM_H_W] + k0, k1 - k0, r->dt, &io, &id, &e) == FM_OK, "%s", e.msg);
   static refsys rs;
-  ref_build(&m, cen, &rs);
+  ref_build(&m, cen, 0, &rs);
   /* the rotating link's eigenvalues in the 30-mode basis (M = I there) */
   static double a[NM * NM], w[NM];
   for (int i = 0; i < NM * NM; i++)
@@ -563,6 +628,7 @@ static Suite *suite(void) {
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 300);
   tcase_add_loop_test(tc, hub_move_against_reference, 0, (int)(sizeof ROWS / sizeof ROWS[0]));
+  tcase_add_test(tc, pretension_release_against_reference);
   tcase_add_test(tc, southwell_coefficient_uniform);
   tcase_add_loop_test(tc, constant_spin_southwell, 0, 2);
   suite_add_tcase(s, tc);
