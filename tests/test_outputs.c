@@ -5,7 +5,9 @@
  * against the exact solution. */
 #include "fm_exact.h"
 #include "fm_gapio.h"
+#include "fm_io.h"
 #include "fm_linkio.h"
+#include "fm_run.h"
 #include "fm_simio.h"
 #include "fm_test.h"
 
@@ -148,6 +150,39 @@ START_TEST(link_sparse_and_rendering) {
 }
 END_TEST
 
+/* The modal command's JSON, parsed back: every mode's FE and analytic
+ * frequency is REFERENCE.md's recomputed value for Table 1 with cables (6-7
+ * digits), and analytic_bL is the root that gives it (f = (bL)^2
+ * sqrt(EI/rho)/(2 pi L^2)). */
+START_TEST(modal_rendering) {
+  const double ref[5] = {2.724224, 6.935316, 14.37799, 32.53828, 60.28499};
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(fm_deck_read(FM_MESHES "/steel_cable.ini", &d, &e) == FM_OK, "%s", e.msg);
+  fm_solve_opts o = fm_solve_opts_default(5);
+  fm_modal_result *r = NULL;
+  ck_assert_int_eq(fm_run_modal(&d.model, &o, &r, &e), FM_OK);
+  char *js = fm_render_modal(r, &d, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert_ptr_nonnull(root);
+  for (int j = 0; j < 5; j++) {
+    char p[3][32];
+    snprintf(p[0], sizeof p[0], "modes.%d.fe_hz", j);
+    snprintf(p[1], sizeof p[1], "modes.%d.analytic_hz", j);
+    snprintf(p[2], sizeof p[2], "modes.%d.analytic_bL", j);
+    double fe = jnum(root, p[0]), an = jnum(root, p[1]), bl = jnum(root, p[2]);
+    double fb = bl * bl * sqrt(0.1775 / 0.164) / (2 * FM_PI * 0.36);
+    ck_assert_msg(fabs(fe / ref[j] - 1) < 6e-7 && fabs(an / ref[j] - 1) < 6e-7 &&
+                      fabs(fb / an - 1) < 1e-12,
+                  "mode %d: JSON fe_hz %.9f, analytic_hz %.9f, from analytic_bL %.9f vs "
+                  "REFERENCE.md %.7g", j + 1, fe, an, fb, ref[j]);
+  }
+  cJSON_Delete(root);
+  free(js);
+  fm_modal_result_free(r);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("outputs");
   TCase *tc = tcase_create("core");
@@ -155,6 +190,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, gap_study);
   tcase_add_test(tc, simulate_renderings);
   tcase_add_test(tc, link_sparse_and_rendering);
+  tcase_add_test(tc, modal_rendering);
   suite_add_tcase(s, tc);
   return s;
 }
