@@ -540,6 +540,43 @@ START_TEST(tc_closed_form) {
 }
 END_TEST
 
+/* The FE's axial rod: a clamped-free rod with a tip mass M has the classical
+ * frequency equation (gamma L) tan(gamma L) = rho L / M, gamma = omega
+ * sqrt(rho/EA) (e.g. Blevins, Formulas for Natural Frequency and Mode Shape,
+ * Ch. 8), solved here by bisection.  The axial DOFs are switched on by a
+ * vanishing offset ey (no cables, no rotary inertia); linear elements with
+ * consistent mass converge as (gamma h)^2/24 (measured 6.9e-6 here, 100
+ * elements): the FE mode nearest the root must be within 7e-5, the exact one
+ * within 1e-10. */
+START_TEST(axial_rod_tip_mass) {
+  fm_link l = table1(1, 100);
+  l.has_cable = 0;
+  l.jp = 0.0;
+  l.ey = 1e-9;
+  l.seg[0].ea = 4.3e6;
+  double ratio = l.seg[0].rho * 0.6 / l.mp, a = 0.1, b = FM_PI / 2 - 1e-12;
+  for (int it = 0; it < 200; it++) {
+    double c = 0.5 * (a + b);
+    if (c * tan(c) < ratio)
+      a = c;
+    else
+      b = c;
+  }
+  double gl = 0.5 * (a + b), want = gl / 0.6 * sqrt(4.3e6 / l.seg[0].rho) / (2 * FM_PI);
+  fm_link_result *r = run(&l, 24);
+  double bf = INFINITY, be = INFINITY;
+  for (int j = 0; j < 24; j++) {
+    bf = fmin(bf, fabs(r->fe_hz[j] / want - 1));
+    be = fmin(be, fabs(r->ex_hz[j] / want - 1));
+  }
+  printf("axial rod with tip mass: %.6f Hz, FE rel %.1e, exact rel %.1e\n", want, bf, be);
+  ck_assert_msg(bf < 7e-5 && be < 1e-10, "rod with tip mass: (gamma L) tan(gamma L) = %g gives "
+                "%.6f Hz; nearest FE mode rel %.2e (tol 7e-5), exact %.2e (tol 1e-10)",
+                ratio, want, bf, be);
+  fm_link_result_free(r);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("link");
   TCase *tc = tcase_create("core");
@@ -554,6 +591,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, pretension_determinant);
   tcase_add_test(tc, cable_stiffness_fd_hessian);
   tcase_add_test(tc, tc_closed_form);
+  tcase_add_test(tc, axial_rod_tip_mass);
   suite_add_tcase(s, tc);
   return s;
 }
