@@ -66,12 +66,15 @@ START_TEST(two_modes_in_noise) {
            "%.1e), amplitude %.5f vs %.5f (rel %.2e); f_fft %.5f\n",
            c->freq, f[k], ef, c->freq_se, c->zeta, zeta[k], ez, c->zeta_se, c->amplitude, amp[k],
            ea, c->freq_fft);
-    ck_assert_msg(ef < 1e-3, "mode %d: f %.6f vs %.6f Hz, rel %.2e > tol 1e-3", k + 1, c->freq,
-                  f[k], ef);
-    ck_assert_msg(ez < 0.05, "mode %d: zeta %.6f vs %.6f, rel %.2e > tol 0.05", k + 1, c->zeta,
-                  zeta[k], ez);
-    ck_assert_msg(ea < 0.05, "mode %d: amplitude %.5f vs %.5f, rel %.2e > tol 0.05", k + 1,
-                  c->amplitude, amp[k], ea);
+    /* tolerances about 10x what this fixed-seed noise leaves (README: f to
+     * 5.8e-6 and 6.1e-5, zeta to 1.1e-3 and 2.6e-3, amplitude 1.2e-3, 4.7e-3) */
+    const double tf[2] = {6e-5, 6e-4}, tz[2] = {1e-2, 2.5e-2}, ta[2] = {1.2e-2, 4.5e-2};
+    ck_assert_msg(ef < tf[k], "mode %d: f %.6f vs %.6f Hz, rel %.2e > tol %.0e", k + 1, c->freq,
+                  f[k], ef, tf[k]);
+    ck_assert_msg(ez < tz[k], "mode %d: zeta %.6f vs %.6f, rel %.2e > tol %.1e", k + 1, c->zeta,
+                  zeta[k], ez, tz[k]);
+    ck_assert_msg(ea < ta[k], "mode %d: amplitude %.5f vs %.5f, rel %.2e > tol %.1e", k + 1,
+                  c->amplitude, amp[k], ea, ta[k]);
     /* the standard errors are honest: the truth within 5 of them */
     ck_assert_msg(fabs(c->freq - f[k]) < 5.0 * c->freq_se + 1e-12,
                   "mode %d: |f - %.6f| = %.2e beyond 5 se (%.2e)", k + 1, f[k],
@@ -106,15 +109,86 @@ START_TEST(sinusoid_between_bins) {
   printf("sinusoid: f %.12f Hz, fit %.12f (rel %.2e), FFT peak %.9f (rel %.2e), nearest bin "
          "rel %.2e, zeta %.2e, amplitude %.12f\n",
          f, c->freq, efit, c->freq_fft, efft, ebin, c->zeta, c->amplitude);
-  ck_assert_msg(efit < 1e-6, "fit f %.12f vs %.12f Hz, rel %.2e > tol 1e-6", c->freq, f, efit);
-  ck_assert_msg(efft > 10.0 * efit && ebin > 10.0 * efit,
-                "FFT peak rel %.2e, nearest bin rel %.2e: not worse than the fit's %.2e", efft,
-                ebin, efit);
-  ck_assert_msg(fabs(c->zeta) < 1e-8, "zeta %.3e, want 0 within 1e-8", c->zeta);
-  ck_assert_msg(fabs(c->amplitude - a) < 1e-6 * a, "amplitude %.12f, want %.12f within 1e-6",
+  /* README: the fit to 1.4e-14, the interpolated FFT peak 4.7e-6, the
+   * nearest bin 0.37/137.37 = 2.7e-3 */
+  ck_assert_msg(efit < 2e-13, "fit f %.15f vs %.15f Hz, rel %.2e > tol 2e-13", c->freq, f, efit);
+  ck_assert_msg(efft < 1e-5, "FFT peak %.9f vs %.9f Hz, rel %.2e > tol 1e-5", c->freq_fft, f, efft);
+  ck_assert_msg(fabs(ebin - 0.37 / 137.37) < 1e-12, "nearest bin rel %.3e vs 0.37/137.37", ebin);
+  /* The peak interpolation against a reference computed here by another
+   * route: the windowed, zero-padded DFT at the three bins around the
+   * maximum by direct summation (no FFT), and the parabola through their log
+   * magnitudes, vertex at k + (a - g) / (2 (a - 2b + g)). */
+  {
+    double mean = 0.0, mag[3];
+    for (int i = 0; i < N; i++)
+      mean += y[i] / N;
+    for (int j = 0; j < 3; j++) {
+      double re = 0.0, im = 0.0, kk = 136 + j; /* bins 136, 137, 138 of 4096 */
+      for (int i = 0; i < N; i++) {
+        double w = 0.5 - 0.5 * cos(2.0 * FM_PI * i / (N - 1)), ph = 2.0 * FM_PI * kk * i / 4096.0;
+        re += (y[i] - mean) * w * cos(ph);
+        im -= (y[i] - mean) * w * sin(ph);
+      }
+      mag[j] = log(hypot(re, im));
+    }
+    double d = mag[0] - 2.0 * mag[1] + mag[2];
+    double fref = (137.0 + 0.5 * (mag[0] - mag[2]) / d) * bin;
+    ck_assert_msg(fabs(c->freq_fft - fref) < 1e-12 * fref && fabs(fref / f - 1) > 1e-6,
+                  "FFT peak %.12f Hz vs the direct-DFT parabola %.12f Hz (tol 1e-12; true f %.12f)",
+                  c->freq_fft, fref, f);
+  }
+  ck_assert_msg(fabs(c->zeta) < 1e-14, "zeta %.3e, want 0 within 1e-14", c->zeta);
+  ck_assert_msg(fabs(c->amplitude - a) < 1e-12 * a, "amplitude %.15f, want %.15f within 1e-12",
                 c->amplitude, a);
-  ck_assert_msg(fabs(id->offset - 0.75) < 1e-6, "offset %.12f, want 0.75 within 1e-6", id->offset);
+  ck_assert_msg(fabs(id->offset - 0.75) < 1e-12, "offset %.15f, want 0.75 within 1e-12",
+                id->offset);
   fm_identification_free(id);
+}
+END_TEST
+
+/* The standard errors against a Monte Carlo reference: 60 records of one
+ * damped mode (2.7 Hz, zeta 0.02, amplitude 1, 500 Hz, 4 s) in 5 % Gaussian
+ * noise of fresh draws; the scatter of the fitted f and zeta over the records
+ * must be what the reported standard errors say (their mean), within the
+ * sampling error of a 60-sample standard deviation (9 %: the bounds 0.7 and
+ * 1.4 are about 3.5 of it). */
+START_TEST(standard_errors_monte_carlo) {
+  enum { N = 2000, R = 60 };
+  const double fs = 500.0, f = 2.7, z = 0.02, amp = 1.0, phi = 0.4;
+  static double clean[N], y[N];
+  damped(clean, N, fs, 1, &f, &z, &amp, &phi);
+  double sf = 0, sf2 = 0, sz = 0, sz2 = 0, sef = 0, sez = 0;
+  for (int r = 0; r < R; r++) {
+    for (int i = 0; i < N; i++)
+      y[i] = clean[i] + 0.05 * 0.5 * gauss(); /* 5 % of the signal's rms (~0.5) */
+    fm_identify_opts o = fm_identify_opts_default();
+    o.max_peaks = 1;
+    fm_identification *id = NULL;
+    fm_error e = {0};
+    ck_assert_msg(fm_identify(y, N, 1.0 / fs, &o, &id, &e) == FM_OK, "%s", e.msg);
+    ck_assert(id->fit_converged && id->ncomp == 1);
+    const fm_component *c = &id->comp[0];
+    sf += c->freq;
+    sf2 += c->freq * c->freq;
+    sz += c->zeta;
+    sz2 += c->zeta * c->zeta;
+    sef += c->freq_se;
+    sez += c->zeta_se;
+    fm_identification_free(id);
+  }
+  double mf = sf / R, mz = sz / R;
+  double stf = sqrt((sf2 - R * mf * mf) / (R - 1)), stz = sqrt((sz2 - R * mz * mz) / (R - 1));
+  double rf = stf / (sef / R), rz = stz / (sez / R);
+  printf("Monte Carlo: f scatter %.3e vs se %.3e (ratio %.3f), zeta scatter %.3e vs se %.3e "
+         "(ratio %.3f)\n",
+         stf, sef / R, rf, stz, sez / R, rz);
+  ck_assert_msg(rf > 0.7 && rf < 1.4, "f: scatter over %d records %.3e Hz, mean reported se %.3e "
+                "(ratio %.3f, want 0.7 .. 1.4)", R, stf, sef / R, rf);
+  ck_assert_msg(rz > 0.7 && rz < 1.4, "zeta: scatter over %d records %.3e, mean reported se "
+                "%.3e (ratio %.3f, want 0.7 .. 1.4)", R, stz, sez / R, rz);
+  ck_assert_msg(fabs(mf - f) < 4 * stf / sqrt(R) && fabs(mz - z) < 4 * stz / sqrt(R),
+                "mean f %.7f (true %.7f), mean zeta %.6f (true %.6f): biased beyond 4 se of "
+                "the mean", mf, f, mz, z);
 }
 END_TEST
 
@@ -249,6 +323,7 @@ static Suite *suite(void) {
   TCase *t = tcase_create("core");
   tcase_add_test(t, two_modes_in_noise);
   tcase_add_test(t, sinusoid_between_bins);
+  tcase_add_test(t, standard_errors_monte_carlo);
   tcase_add_test(t, identify_refuses);
   tcase_add_test(t, table_good);
   tcase_add_loop_test(t, table_bad, 0, (int)(sizeof BAD / sizeof BAD[0]));

@@ -125,6 +125,23 @@ START_TEST(fe_matches_exact) {
     break;
   }
   fm_link_result *r = run(&l, 5);
+  /* README "Verified" (the exact solution's digits; the dynamic-stiffness
+   * method shares no code with the FE, and its nodal inputs, the payload's
+   * mass and the cables' stiffness, are checked by hand and by a
+   * finite-difference Hessian in this file); 0: rigid */
+  static const double readme[8][5] = {
+      {2.688204, 8.482394, 15.857736, 32.750244, 60.210738},
+      {2.688204, 8.482394, 15.857736, 32.750244, 60.210738},
+      {2.712322, 5.392933, 14.137516, 31.789882, 60.122202},
+      {0, 2.808098, 13.869934, 30.799239, 59.821787},
+      {2.722239, 6.925304, 14.389753, 32.551709, 60.297428},
+      {2.722267, 6.926513, 14.390504, 32.551910, 60.297506},
+      {2.368545, 7.796517, 14.848039, 30.958570, 58.677274},
+      {2.335053, 6.912904, 15.041903, 29.501465, 57.189047}};
+  for (int j = 0; j < 5; j++)
+    ck_assert_msg(fabs(r->ex_hz[j] - readme[_i][j]) <= 5e-7 * (1 + readme[_i][j]),
+                  "%s, mode %d: exact %.7f Hz vs README %.6f", what, j + 1, r->ex_hz[j],
+                  readme[_i][j]);
   for (int j = 0; j < 5; j++) {
     if (r->ex_hz[j] == 0.0) {
       ck_assert_msg(r->fe_hz[j] == 0.0, "%s: exact rigid mode, FE %.3g Hz", what, r->fe_hz[j]);
@@ -133,6 +150,13 @@ START_TEST(fe_matches_exact) {
     ck_assert_msg(fabs(r->rel_diff[j]) < 1e-6, "%s, mode %d: FE %.10g, exact %.10g Hz (%.2e)",
                   what, j + 1, r->fe_hz[j], r->ex_hz[j], r->rel_diff[j]);
   }
+  /* the README's "max rel. diff" column: the FE's discretization error */
+  const double maxrel[8] = {1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.1e-7, 1.3e-9, 1.1e-9};
+  double worst = 0;
+  for (int j = 0; j < 5; j++)
+    worst = fmax(worst, fabs(r->rel_diff[j]));
+  ck_assert_msg(fabs(worst - maxrel[_i]) <= 0.05 * maxrel[_i],
+                "%s: max |FE - exact|/exact %.2e vs README %.1e", what, worst, maxrel[_i]);
   ck_assert_msg(r->sturm_fe == 5 && r->ww_count == 5, "%s: Sturm %ld, W-W %ld", what, r->sturm_fe,
                 r->ww_count);
   ck_assert_msg(r->checks_ok, "%s: checks failed (%s)", what, r->nwarn ? r->warn[0] : "");
@@ -245,6 +269,314 @@ START_TEST(axial_flexibility_small) {
 }
 END_TEST
 
+/* ---- references that share no code with fem/link.c ----------------------- */
+
+/* The payload's tip mass matrix derived here from its kinetic energy: its
+ * centre at (L + u_L - ey theta_L, w_L + ex theta_L) to first order, so the
+ * velocity is J (u', w', theta') with J = [1 0 -ey; 0 1 ex], and
+ * T = 1/2 mp |J qdot|^2 + 1/2 Jp theta'^2: M = mp J^T J + diag(0, 0, Jp). */
+START_TEST(tip_mass_by_hand) {
+  const double off[3][2] = {{0.01, 0.005}, {-0.02, 0.0}, {0.0, -0.03}};
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 10);
+    l.ex = off[c][0];
+    l.ey = off[c][1];
+    double jac[2][3] = {{1, 0, -l.ey}, {0, 1, l.ex}}, mt[9];
+    fm_link_tip_mass(&l, mt);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        double want = l.mp * (jac[0][i] * jac[0][j] + jac[1][i] * jac[1][j]) +
+                      (i == 2 && j == 2 ? l.jp : 0.0);
+        ck_assert_msg(fabs(mt[3 * i + j] - want) <= 1e-15 * (l.mp + l.jp),
+                      "offset (%g, %g): tip mass [%d][%d] %.17g vs mp J^T J + Jp %.17g", l.ex,
+                      l.ey, i, j, mt[3 * i + j], want);
+      }
+  }
+}
+END_TEST
+
+/* Clamped Euler-Bernoulli beam-column (rigid axial, clamped hub) under the
+ * dead compression N, its tip held sideways by the spring kc and carrying
+ * the 2x2 mass matrix Mt on (w, w').  With n = N/EI, s = sqrt(n^2 + 4 beta^4),
+ * a = sqrt((s + n)/2), b = sqrt((s - n)/2) (a = b = beta when N = 0), the
+ * clamped-root solutions are w = A (cosh bx - cos ax) + B (sinh bx - (b/a)
+ * sin ax), and the boundary terms of 1/2 int (EI w''^2 - N w'^2) give at L
+ *   EI w''          = omega^2 (Mt_tw w + Mt_tt w'),
+ *   EI w''' + N w'  = kc w - omega^2 (Mt_ww w + Mt_wt w');
+ * the 2x2 determinant (divided by cosh bL) as a function of x = beta L. */
+typedef struct {
+  double ei, rho, len, kc, mww, mwt, mtt, n;
+} offset_beam;
+
+static double offset_det(const offset_beam *b, double x) {
+  double be = x / b->len, w2 = be * be * be * be * b->ei / b->rho, nn = b->n / b->ei;
+  double sq = sqrt(nn * nn + 4 * be * be * be * be), a = sqrt(0.5 * (sq + nn));
+  double c = sqrt(0.5 * (sq - nn)), L = b->len, ich = 1.0 / cosh(c * L), ch = 1.0;
+  double sh = tanh(c * L), ca = cos(a * L) * ich, sa = sin(a * L) * ich, r = c / a;
+  double w[2] = {ch - ca, sh - r * sa};
+  double wp[2] = {c * sh + a * sa, c * ch - c * ca};
+  double w2p[2] = {c * c * ch + a * a * ca, c * c * sh + a * c * sa};
+  double w3p[2] = {c * c * c * sh - a * a * a * sa, c * c * c * ch + a * a * c * ca};
+  double m[2][2];
+  for (int j = 0; j < 2; j++) {
+    m[0][j] = (b->ei * w2p[j] - w2 * (b->mwt * w[j] + b->mtt * wp[j])) / (b->ei * be * be);
+    m[1][j] = (b->ei * w3p[j] + b->n * wp[j] - b->kc * w[j] +
+               w2 * (b->mww * w[j] + b->mwt * wp[j])) /
+              (b->ei * be * be * be);
+  }
+  return m[0][0] * m[1][1] - m[0][1] * m[1][0];
+}
+
+/* The first n roots in Hz: sign changes on a grid of x, then bisection. */
+static void offset_roots(const offset_beam *b, int n, double *hz) {
+  double a = 0.05, fa = offset_det(b, a);
+  for (int k = 0; k < n;) {
+    double x = a + 0.005, fx = offset_det(b, x);
+    if ((fa < 0) != (fx < 0)) {
+      double lo = a, hi = x, flo = fa;
+      for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi), fm = offset_det(b, mid);
+        if ((fm < 0) == (flo < 0)) {
+          lo = mid;
+          flo = fm;
+        } else
+          hi = mid;
+      }
+      double be = 0.5 * (lo + hi) / b->len;
+      hz[k++] = be * be * sqrt(b->ei / b->rho) / (2 * FM_PI);
+    }
+    a = x;
+    fa = fx;
+  }
+}
+
+/* Acceptance (README "Verified", payload offset (0.01, 0.005) m, rigid
+ * axial): FE and exact against the determinant above, which builds the
+ * payload's mass from ex, ey itself.  The FE's discretization error is
+ * 1.6e-11 (mode 1) .. 1.1e-7 (mode 5) at 100 elements: tolerances 10x per
+ * mode; the exact solution agrees to 1.2e-12: tolerance 1e-11.
+ * And the README's effect of a 20 mm offset along the link on f1 (-0.16 %). */
+START_TEST(payload_offset_determinant) {
+  const double readme[5] = {2.722267, 6.926513, 14.390504, 32.551910, 60.297506};
+  const double off[3][2] = {{0.01, 0.005}, {0.02, 0.0}, {0.0, 0.0}};
+  /* the FE's discretization error per mode (measured 1.6e-11 .. 1.1e-7), x10 */
+  const double tfe[5] = {2e-10, 1.3e-8, 5.5e-8, 3e-7, 1.1e-6};
+  double f1[3];
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 100);
+    l.ex = off[c][0];
+    l.ey = off[c][1];
+    double l0 = sqrt(0.36 + 0.01);
+    offset_beam b = {0.1775, 0.164, 0.6, 3700.0 * 0.01 / (l0 * l0), 0.01, 0.01 * l.ex,
+                     0.01 * (l.ex * l.ex + l.ey * l.ey) + 3.537e-3, 0.0};
+    double hz[5];
+    offset_roots(&b, 5, hz);
+    fm_link_result *r = run(&l, 5);
+    for (int j = 0; j < 5; j++) {
+      double efe = fabs(r->fe_hz[j] / hz[j] - 1), eex = fabs(r->ex_hz[j] / hz[j] - 1);
+      printf("offset (%g, %g) mode %d: determinant %.9f Hz, FE rel %.1e, exact rel %.1e\n", l.ex,
+             l.ey, j + 1, hz[j], efe, eex);
+      ck_assert_msg(efe < tfe[j] && eex < 1e-11,
+                    "offset (%g, %g) mode %d: FE %.9f, exact %.9f vs determinant %.9f Hz (rel "
+                    "%.1e, %.1e; tol %.1e, 1e-11)",
+                    l.ex, l.ey, j + 1, r->fe_hz[j], r->ex_hz[j], hz[j], efe, eex, tfe[j]);
+      if (c == 0)
+        ck_assert_msg(fabs(hz[j] - readme[j]) < 6e-7 * readme[j], "mode %d: determinant %.7f vs "
+                      "README %.6f Hz", j + 1, hz[j], readme[j]);
+    }
+    f1[c] = hz[0];
+    fm_link_result_free(r);
+  }
+  double shift = f1[1] / f1[2] - 1;
+  printf("20 mm offset along the link: f1 %+.4f %%\n", 100 * shift);
+  ck_assert_msg(fabs(shift - -0.0016) < 0.00005, "a 20 mm offset along the link moves f1 by "
+                "%.4f %% (README: -0.16 %%)", 100 * shift);
+}
+END_TEST
+
+/* Acceptance (README "Verified", pre-tension 0.3 N, rigid axial and EA =
+ * 4.3e6 N): both cables taut, the link compressed by N = 2 T0 L/l0 and its
+ * tip held by ks = 2 (k D^2/l0^2 + T0 L^2/l0^3) (the cables' linearisation,
+ * checked against the true-length potential below); the beam-column
+ * determinant written here against FE (tolerances 10x its measured
+ * discretization error), exact (1e-11) and the README's digits.  With EA
+ * both cables' axial pulls cancel: the same determinant holds to the same
+ * tolerances (measured: identical digits). */
+START_TEST(pretension_determinant) {
+  const double readme[5] = {2.688204, 8.482394, 15.857736, 32.750244, 60.210738};
+  const double tfe[5] = {2e-10, 1.3e-8, 5.5e-8, 3e-7, 1.1e-6};
+  double t0 = 0.3, l0 = sqrt(0.37);
+  offset_beam b = {0.1775, 0.164, 0.6,
+                   2 * (3700.0 * 0.01 / (l0 * l0) + t0 * 0.36 / (l0 * l0 * l0)), 0.01, 0.0,
+                   3.537e-3, 2 * t0 * 0.6 / l0};
+  double hz[5];
+  offset_roots(&b, 5, hz);
+  for (int c = 0; c < 2; c++) {
+    fm_link l = table1(1, 100);
+    l.t0 = t0;
+    if (c)
+      l.seg[0].ea = 4.3e6;
+    fm_link_result *r = run(&l, 5);
+    for (int j = 0; j < 5; j++) {
+      double efe = fabs(r->fe_hz[j] / hz[j] - 1), eex = fabs(r->ex_hz[j] / hz[j] - 1);
+      printf("T0 0.3 N%s mode %d: determinant %.9f Hz, FE rel %.1e, exact rel %.1e\n",
+             c ? " EA" : "", j + 1, hz[j], efe, eex);
+      ck_assert_msg(efe < tfe[j] && eex < 1e-11,
+                    "T0 = 0.3 N%s mode %d: FE %.9f, exact %.9f vs beam-column determinant %.9f "
+                    "Hz (rel %.1e, %.1e)",
+                    c ? ", EA = 4.3e6 N" : "", j + 1, r->fe_hz[j], r->ex_hz[j], hz[j], efe, eex);
+      ck_assert_msg(fabs(r->ex_hz[j] - readme[j]) < 5e-7 * readme[j] + 5e-7,
+                    "mode %d: exact %.7f vs README %.6f Hz", j + 1, r->ex_hz[j], readme[j]);
+    }
+    fm_link_result_free(r);
+  }
+}
+END_TEST
+
+/* The cables' potential with the true lengths, written here: cable j from
+ * the anchor (0, y_j) turned with the hub by theta_0, i.e. at
+ * (-y_j sin theta_0, y_j cos theta_0), to the tip (L + u_L, w_L);
+ * V = sum_j k/2 (l_j - l_n)^2, l_n = l0 - T0/k, both cables when T0 > 0, the
+ * +D one (as a two-sided spring) when T0 = 0.  Long double throughout. */
+static long double cable_potential(const fm_link *l, const long double q[3]) {
+  long double len = 0.6L, l0 = sqrtl(len * len + (long double)l->d * l->d);
+  long double ln = l0 - (long double)l->t0 / l->k, v = 0.0L;
+  for (int j = 0; j < (l->t0 > 0 ? 2 : 1); j++) {
+    long double y = j == 0 ? l->d : -l->d;
+    long double dx = len + q[0] + y * sinl(q[2]), dy = q[1] - y * cosl(q[2]);
+    long double lj = sqrtl(dx * dx + dy * dy);
+    v += 0.5L * l->k * (lj - ln) * (lj - ln);
+  }
+  return v;
+}
+
+/* fm_link_cable_stiffness against the central-difference Hessian of that
+ * potential at q = 0 (step 1e-5 m or rad: truncation ~(h/l0)^2, measured
+ * 2.3e-10 of the largest entry, the long double round-off below it);
+ * tolerance 2e-9 of the largest entry, so the string stiffness T0 Hess(l)
+ * (2e-6 of it at T0 = 0.3 N) must be right. */
+START_TEST(cable_stiffness_fd_hessian) {
+  const double t0s[3] = {0.0, 0.3, 2.0};
+  for (int c = 0; c < 3; c++) {
+    fm_link l = table1(1, 10);
+    l.t0 = t0s[c];
+    double kc[9], big = 0.0, worst = 0.0;
+    fm_link_cable_stiffness(&l, kc);
+    const long double h = 1e-5L;
+    long double hs[9];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        long double s = 0.0L;
+        for (int a = -1; a <= 1; a += 2)
+          for (int b = -1; b <= 1; b += 2) {
+            long double q[3] = {0, 0, 0};
+            q[i] += a * h;
+            q[j] += b * h;
+            s += a * b * cable_potential(&l, q);
+          }
+        hs[3 * i + j] = s / (4.0L * h * h);
+        big = fmax(big, fabs((double)hs[3 * i + j]));
+      }
+    for (int i = 0; i < 9; i++)
+      worst = fmax(worst, fabs(kc[i] - (double)hs[i]));
+    printf("cable stiffness T0 = %g N: max |K - FD Hessian| / max|H| = %.2e\n", l.t0,
+           worst / big);
+    ck_assert_msg(worst < 2e-9 * big,
+                  "T0 = %g N: cable stiffness vs FD Hessian of the true-length potential: max "
+                  "|diff| %.3e N/m > 2e-9 x %.4g (e.g. [2][2] %.12g vs %.12g, [1][1] %.12g vs "
+                  "%.12g)",
+                  l.t0, worst, big, kc[8], (double)hs[8], kc[4], (double)hs[4]);
+  }
+}
+END_TEST
+
+/* Tc against the closed form: the link (clamped, rigid axial) under the
+ * dead compression N = 2 T0 L/l0 with its tip held sideways by the cables'
+ * linearised stiffness k_s = 2 (k D^2/l0^2 + T0 L^2/l0^3) buckles when, with
+ * mu^2 = N/EI (Timoshenko & Gere, Theory of Elastic Stability, Sect. 2.4:
+ * a column clamped at the base, elastically supported at the top),
+ *   EI mu^3 / k_s = mu L - tan(mu L),  mu L in (pi/2, 4.4934).
+ * Solved here by bisection on T0; README: Tc = 5.005 N (compression 9.87 N). */
+static double tc_closed_form_residual(double t0) {
+  double ei = 0.1775, len = 0.6, l0 = sqrt(0.37), k = 3700, d = 0.1;
+  double mu = sqrt(2 * t0 * len / l0 / ei), ks = 2 * (k * d * d / (l0 * l0) + t0 * len * len / (l0 * l0 * l0));
+  return ei * mu * mu * mu / ks - (mu * len - tan(mu * len));
+}
+
+START_TEST(tc_closed_form) {
+  double l0 = sqrt(0.37), lo = 0.0, hi = 0.0;
+  /* bracket: mu L from just above pi/2 to the clamped-pinned 4.4934 */
+  double tlo = (FM_PI / 2 + 1e-6) * (FM_PI / 2 + 1e-6) / 0.36 * 0.1775 * l0 / (2 * 0.6);
+  double thi = 4.4934094579 * 4.4934094579 / 0.36 * 0.1775 * l0 / (2 * 0.6);
+  lo = tlo;
+  hi = thi;
+  ck_assert(tc_closed_form_residual(lo) < 0 && tc_closed_form_residual(hi) > 0);
+  for (int it = 0; it < 200; it++) {
+    double mid = 0.5 * (lo + hi);
+    if (tc_closed_form_residual(mid) < 0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double want = 0.5 * (lo + hi), err[2];
+  /* measured: +5.6e-9 at 100 elements (discretization), -1.6e-9 at 200,
+   * where the inertia count of K(T0) meets its round-off (cond K ~ N^4);
+   * tolerances 2x of that */
+  const long els[2] = {100, 200};
+  const double tol[2] = {1.2e-8, 3.5e-9};
+  for (int i = 0; i < 2; i++) {
+    double tc = 0;
+    fm_link l = table1(1, els[i]);
+    fm_error e = {0};
+    ck_assert_int_eq(fm_link_t0_critical(&l, &tc, &e), FM_OK);
+    err[i] = fabs(tc / want - 1);
+    printf("Tc %ld elements: %.12f N, closed form %.12f N, rel %.2e\n", els[i], tc, want, err[i]);
+    ck_assert_msg(err[i] < tol[i], "%ld elements: Tc %.12f N vs closed form %.12f N, rel %.2e > "
+                  "tol %.1e", els[i], tc, want, err[i], tol[i]);
+  }
+  ck_assert_msg(fabs(want - 5.005) < 5e-4 && fabs(2 * want * 0.6 / l0 - 9.87) < 5e-3,
+                "closed-form Tc %.5f N, compression %.4f N vs README 5.005 N, 9.87 N", want,
+                2 * want * 0.6 / l0);
+}
+END_TEST
+
+/* The FE's axial rod: a clamped-free rod with a tip mass M has the classical
+ * frequency equation (gamma L) tan(gamma L) = rho L / M, gamma = omega
+ * sqrt(rho/EA) (e.g. Blevins, Formulas for Natural Frequency and Mode Shape,
+ * Ch. 8), solved here by bisection.  The axial DOFs are switched on by a
+ * vanishing offset ey (no cables, no rotary inertia); linear elements with
+ * consistent mass converge as (gamma h)^2/24 (measured 6.9e-6 here, 100
+ * elements): the FE mode nearest the root must be within 7e-5, the exact one
+ * within 1e-10. */
+START_TEST(axial_rod_tip_mass) {
+  fm_link l = table1(1, 100);
+  l.has_cable = 0;
+  l.jp = 0.0;
+  l.ey = 1e-9;
+  l.seg[0].ea = 4.3e6;
+  double ratio = l.seg[0].rho * 0.6 / l.mp, a = 0.1, b = FM_PI / 2 - 1e-12;
+  for (int it = 0; it < 200; it++) {
+    double c = 0.5 * (a + b);
+    if (c * tan(c) < ratio)
+      a = c;
+    else
+      b = c;
+  }
+  double gl = 0.5 * (a + b), want = gl / 0.6 * sqrt(4.3e6 / l.seg[0].rho) / (2 * FM_PI);
+  fm_link_result *r = run(&l, 24);
+  double bf = INFINITY, be = INFINITY;
+  for (int j = 0; j < 24; j++) {
+    bf = fmin(bf, fabs(r->fe_hz[j] / want - 1));
+    be = fmin(be, fabs(r->ex_hz[j] / want - 1));
+  }
+  printf("axial rod with tip mass: %.6f Hz, FE rel %.1e, exact rel %.1e\n", want, bf, be);
+  ck_assert_msg(bf < 7e-5 && be < 1e-10, "rod with tip mass: (gamma L) tan(gamma L) = %g gives "
+                "%.6f Hz; nearest FE mode rel %.2e (tol 7e-5), exact %.2e (tol 1e-10)",
+                ratio, want, bf, be);
+  fm_link_result_free(r);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("link");
   TCase *tc = tcase_create("core");
@@ -254,6 +586,12 @@ static Suite *suite(void) {
   tcase_add_test(tc, pinned_free_hub_inertia);
   tcase_add_test(tc, buckling_check);
   tcase_add_test(tc, axial_flexibility_small);
+  tcase_add_test(tc, tip_mass_by_hand);
+  tcase_add_test(tc, payload_offset_determinant);
+  tcase_add_test(tc, pretension_determinant);
+  tcase_add_test(tc, cable_stiffness_fd_hessian);
+  tcase_add_test(tc, tc_closed_form);
+  tcase_add_test(tc, axial_rod_tip_mass);
   suite_add_tcase(s, tc);
   return s;
 }
