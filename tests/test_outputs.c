@@ -94,6 +94,28 @@ START_TEST(simulate_renderings) {
   ck_assert_double_eq_tol(jnum(root, "summary.peak_tension_N.0"), r->tmax[0], 1e-12);
   ck_assert_double_eq_tol(jnum(root, "run.steps"), (double)r->nsteps, 0.5);
   ck_assert_double_eq_tol(jnum(root, "run.modal_hz.0"), r->modal_hz[0], 1e-12);
+  /* every number of the summary, by key */
+  const struct {
+    const char *key;
+    double v;
+  } sum[] = {{"summary.t_move_end_s", r->t_move_end},
+             {"summary.peak_drtp_move_m", r->peak_move},
+             {"summary.overshoot_deg", r->overshoot_deg},
+             {"summary.settle_tol_m", r->settle_tol},
+             {"summary.peak_tension_N.1", r->tmax[1]},
+             {"summary.least_tension_N.0", r->tmin[0]},
+             {"summary.least_tension_N.1", r->tmin[1]},
+             {"summary.steps_both_taut", (double)r->both_taut},
+             {"summary.steps_both_slack", (double)r->both_slack},
+             {"summary.alternations", (double)r->alternations},
+             {"summary.energy_drift", r->energy_drift},
+             {"summary.identified_zeta", r->zeta_ident},
+             {"summary.modal_f1_hz", r->modal_hz[0]},
+             {"summary.identified_rel_diff", r->f_rel}};
+  for (size_t i = 0; i < sizeof sum / sizeof sum[0]; i++)
+    ck_assert_msg(fabs(jnum(root, sum[i].key) - sum[i].v) <= 1e-12 * fabs(sum[i].v),
+                  "JSON %s = %.17g, the result %.17g", sum[i].key, jnum(root, sum[i].key),
+                  sum[i].v);
   cJSON_Delete(root);
   char *csv = fm_render_history(r), *txt = fm_render_sim(r, NULL, &m, &o, FM_FMT_TEXT);
   long lines = 0;
@@ -101,6 +123,17 @@ START_TEST(simulate_renderings) {
     lines += *c == '\n';
   ck_assert_int_eq(lines, r->nout + 2);
   ck_assert_ptr_nonnull(strstr(txt, "mode 1 (component nearest the linearised f1)"));
+  /* the text's peak and overshoot, parsed back (6 digits) */
+  double pk = NAN, ov = NAN;
+  const char *at = strstr(txt, "peak |d_rtp| during the move");
+  ck_assert_ptr_nonnull(at);
+  ck_assert_int_eq(sscanf(at, "peak |d_rtp| during the move %lf mm", &pk), 1);
+  at = strstr(txt, "overshoot (peak |d_rtp|)");
+  ck_assert_ptr_nonnull(at);
+  ck_assert_int_eq(sscanf(at, "overshoot (peak |d_rtp|) %lf mm", &ov), 1);
+  ck_assert_msg(fabs(pk / (1e3 * r->peak_move) - 1) < 1e-5 && fabs(ov / (1e3 * r->peak_free) - 1) < 1e-5,
+                "text: peak %.6g mm, overshoot %.6g mm; the result %.9g, %.9g mm", pk, ov,
+                1e3 * r->peak_move, 1e3 * r->peak_free);
   free(js);
   free(csv);
   free(txt);
