@@ -12,6 +12,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* A scratch path of this process (the suites of other checkouts may run at
+ * the same time and write the same names). */
+static const char *tmp(const char *name) {
+  static char buf[8][128];
+  static int next = 0;
+  char *b = buf[next++ % 8];
+  snprintf(b, sizeof buf[0], "/tmp/fm_test_%ld_%s", (long)getpid(), name);
+  return b;
+}
+
 static long file_size(const char *p) {
   struct stat sb;
   return stat(p, &sb) == 0 ? (long)sb.st_size : -1;
@@ -114,16 +124,16 @@ START_TEST(converge_renderings) {
     }
     free(tb);
   }
-  ck_assert_int_eq(fm_plot_converge(r, "/tmp/fm_test_converge.png", &e), FM_OK);
-  ck_assert_int_eq(fm_plot_converge(r, "/tmp/fm_test_converge.svg", &e), FM_OK);
-  ck_assert(file_size("/tmp/fm_test_converge.png") > 10000 && file_size("/tmp/fm_test_converge.svg") > 10000);
+  ck_assert_int_eq(fm_plot_converge(r, tmp("converge.png"), &e), FM_OK);
+  ck_assert_int_eq(fm_plot_converge(r, tmp("converge.svg"), &e), FM_OK);
+  ck_assert(file_size(tmp("converge.png")) > 10000 && file_size(tmp("converge.svg")) > 10000);
   fm_error e2 = {0};
-  ck_assert_int_eq(fm_plot_converge(r, "/tmp/fm_test_converge.jpg", &e2), FM_EINPUT);
-  ck_assert(file_size("/tmp/fm_test_converge.jpg") < 0);
+  ck_assert_int_eq(fm_plot_converge(r, tmp("converge.jpg"), &e2), FM_EINPUT);
+  ck_assert(file_size(tmp("converge.jpg")) < 0);
   fm_error e3 = {0};
   ck_assert_int_eq(fm_plot_converge(r, "/nonexistent/dir/x.png", &e3), FM_ESYS);
-  unlink("/tmp/fm_test_converge.png");
-  unlink("/tmp/fm_test_converge.svg");
+  unlink(tmp("converge.png"));
+  unlink(tmp("converge.svg"));
   free(t);
   free(j);
   free(c);
@@ -175,9 +185,9 @@ START_TEST(sweep_renderings) {
     free(tb);
   }
   fm_error e = {0};
-  ck_assert_int_eq(fm_plot_sweep(sw, 2, "/tmp/fm_test_sweep.png", &e), FM_OK);
-  ck_assert(file_size("/tmp/fm_test_sweep.png") > 10000);
-  unlink("/tmp/fm_test_sweep.png");
+  ck_assert_int_eq(fm_plot_sweep(sw, 2, tmp("sweep.png"), &e), FM_OK);
+  ck_assert(file_size(tmp("sweep.png")) > 10000);
+  unlink(tmp("sweep.png"));
   free(t);
   free(j);
   free(c);
@@ -239,9 +249,9 @@ START_TEST(shapes_renderings) {
   ck_assert(strstr(v, "POINTS 21 double") && strstr(v, "POINT_DATA 21") &&
             strstr(v, "VECTORS mode4_") && strstr(v, "SCALARS slope1"));
   ck_assert(strstr(j, "\"effective_inertia\"") && strstr(j, "\"positions\""));
-  ck_assert_int_eq(fm_plot_shapes(&sh, "/tmp/fm_test_shapes.svg", &e), FM_OK);
-  ck_assert(file_size("/tmp/fm_test_shapes.svg") > 10000);
-  unlink("/tmp/fm_test_shapes.svg");
+  ck_assert_int_eq(fm_plot_shapes(&sh, tmp("shapes.svg"), &e), FM_OK);
+  ck_assert(file_size(tmp("shapes.svg")) > 10000);
+  unlink(tmp("shapes.svg"));
   free(t);
   free(j);
   free(c);
@@ -256,28 +266,28 @@ START_TEST(validation_renderings) {
   ck_assert_int_eq(fm_validate(FM_MESHES, FM_TESTDATA "/paper_reference.csv", &v, &e), FM_OK);
   char *t = fm_render_validation(v, FM_FMT_TEXT), *c = fm_render_validation(v, FM_FMT_CSV);
   ck_assert(t && c && strstr(t, "0 values outside") && count_lines(c) == 1 + v->n);
-  ck_assert_int_eq(fm_plot_chi(v, "/tmp/fm_test_chi.png", &e), FM_OK);
-  ck_assert_int_eq(fm_plot_materials(v, "/tmp/fm_test_mat.png", &e), FM_OK);
-  ck_assert(file_size("/tmp/fm_test_chi.png") > 10000 && file_size("/tmp/fm_test_mat.png") > 10000);
-  unlink("/tmp/fm_test_chi.png");
-  unlink("/tmp/fm_test_mat.png");
+  ck_assert_int_eq(fm_plot_chi(v, tmp("chi.png"), &e), FM_OK);
+  ck_assert_int_eq(fm_plot_materials(v, tmp("mat.png"), &e), FM_OK);
+  ck_assert(file_size(tmp("chi.png")) > 10000 && file_size(tmp("mat.png")) > 10000);
+  unlink(tmp("chi.png"));
+  unlink(tmp("mat.png"));
   free(t);
   free(c);
   fm_validation_free(v);
   /* a malformed reference file names its line */
-  FILE *f = fopen("/tmp/fm_test_ref.csv", "w");
+  FILE *f = fopen(tmp("ref.csv"), "w");
   fputs("# comment\ntable,steel_cable,1,2.724,Table 2,\nbogus line\n", f);
   fclose(f);
   fm_error e2 = {0};
-  ck_assert_int_eq(fm_validate(FM_MESHES, "/tmp/fm_test_ref.csv", &v, &e2), FM_EINPUT);
-  ck_assert_msg(strstr(e2.msg, "fm_test_ref.csv:3:") != NULL, "%s", e2.msg);
-  f = fopen("/tmp/fm_test_ref.csv", "w");
+  ck_assert_int_eq(fm_validate(FM_MESHES, tmp("ref.csv"), &v, &e2), FM_EINPUT);
+  ck_assert_msg(strstr(e2.msg, "_ref.csv:3:") != NULL, "%s", e2.msg);
+  f = fopen(tmp("ref.csv"), "w");
   fputs("table,titanium_cable,1,2.7,Table 9,\n", f);
   fclose(f);
   fm_error e3 = {0};
-  ck_assert_int_eq(fm_validate(FM_MESHES, "/tmp/fm_test_ref.csv", &v, &e3), FM_EINPUT);
+  ck_assert_int_eq(fm_validate(FM_MESHES, tmp("ref.csv"), &v, &e3), FM_EINPUT);
   ck_assert_msg(strstr(e3.msg, "unknown case 'titanium_cable'") != NULL, "%s", e3.msg);
-  unlink("/tmp/fm_test_ref.csv");
+  unlink(tmp("ref.csv"));
   /* the reader alone, from memory (what the fuzz harness drives) */
   const struct {
     const char *text, *words;
