@@ -109,7 +109,9 @@ def main():
     ap.add_argument("--only", nargs="*", help="mutant ids to run (default: all)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=int, default=300, help="per-test timeout, s")
-    ap.add_argument("--exclude", default="valgrind|oom", help="ctest -E regex")
+    ap.add_argument("--exclude", default="valgrind|oom|readme_figures|blas_once|pkgconfig_user",
+                    help="ctest -E regex (the README drift check compares the code with its own"
+                    " earlier output: a regression check, not a reference)")
     ap.add_argument("--all-tests", action="store_true",
                     help="run every test on each mutant (default: stop at the first failure, "
                          "so 'killed by' names the first test that failed)")
