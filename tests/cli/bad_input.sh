@@ -976,10 +976,24 @@ warn_once "fit: kt at its bound, warned once" "is at its upper bound" \
 # Issue 13, items 15-21: the readers.  Runs that used to hang or eat memory
 # run under a 20 s timeout and a 2 GB address-space cap (a subshell), so a
 # regression fails here instead of hurting the machine.
+# An AddressSanitizer build reserves terabytes of address space for its shadow
+# memory and cannot start under ulimit -v: there the cap is ASan's own RSS limit,
+# and the cases that test the memory check under ulimit -v ("20: ...") are skipped
+# (the main build runs them).
+ASAN_BIN=0
+if nm "$BIN" 2>/dev/null | grep -q ' __asan_init$'; then ASAN_BIN=1; fi
 capped() { # DESC RC TEXT ARGS...: as expect, under timeout 20 and ulimit -v
   c_desc=$1 c_rc=$2 c_text=$3
   shift 3
-  ( ulimit -v 2000000; exec timeout "${CAP_T:-20}" "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
+  if [ "$ASAN_BIN" = 1 ]; then
+    case $c_desc in
+      20:*) skip "$c_desc" "AddressSanitizer build: no ulimit -v"; IN=/dev/null; return ;;
+    esac
+    ( ASAN_OPTIONS="${ASAN_OPTIONS:-}:hard_rss_limit_mb=2000" \
+      exec timeout "${CAP_T:-20}" "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
+  else
+    ( ulimit -v 2000000; exec timeout "${CAP_T:-20}" "$BIN" "$@" ) <"$IN" >"$WORK/out" 2>"$WORK/err"
+  fi
   RC=$?
   why_rc "$c_rc"
   if [ "$RC" -eq 124 ]; then WHY="timed out (${CAP_T:-20} s), expected exit $c_rc"; fi
