@@ -48,10 +48,12 @@ add_test(NAME blas_once
           ${FM_ALL_BINARIES})
 
 # The README's library example against an install of this build (pkg-config).
-# (A sanitizer build's library needs the sanitizer runtime in the user's link too.)
+# (A sanitizer or coverage build's library needs its runtime in the user's link too.)
 set(FM_USER_CFLAGS "")
 if(FM_SANITIZE)
   set(FM_USER_CFLAGS "-fsanitize=address,undefined")
+elseif(FM_COVERAGE)
+  set(FM_USER_CFLAGS "--coverage")
 endif()
 add_test(NAME pkgconfig_user
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pkgconfig_user.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
