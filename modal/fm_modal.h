@@ -90,13 +90,31 @@ fm_status fm_lanczos(const fm_system *s, struct fm_shift *shift, int p, int maxi
 /* p lowest modes by ARPACK shift-invert Lanczos on K^{-1} M (fm_flex_solve). */
 fm_status fm_sparse_start(const fm_system *s, int p, int maxiter, double *x, double *lambda,
                           fm_error *err);
+/* The operator the refinement works with: M by rows and A = K^{-1} applied
+ * without factoring K (fm_flex_solve for an fm_system, fm_linkflex_solve for
+ * the extended link).  ctx is the model the two functions read. */
+typedef struct fm_op {
+  int n;            /* DOFs */
+  const void *ctx;
+  /* rows [r0, r1) of M X for the p columns of X (ldx) into Y (ldy) */
+  void (*mass_rows)(const void *ctx, const double *x, int ldx, int p, int r0, int r1, double *y,
+                    int ldy);
+  /* in place: loads in, displacements u = K^{-1} f out; work: work_n doubles */
+  void (*solve)(const void *ctx, double *x, double *work);
+  size_t work_n;
+} fm_op;
+/* The operator of an fm_system (its M products and fm_flex_solve). */
+fm_op fm_system_op(const fm_system *s);
+/* y = M x over all op->n rows. */
+void fm_op_mass(const fm_op *op, const double *x, double *y);
+
 /* Refine the p columns of x (a basis near the lowest modes; lam: their
  * eigenvalue estimates, ascending) until the first k meet opts->tol.  On
  * return x holds the Ritz vectors, lam[0..k) = 1/rho (the flexibility
  * quotients), est[0..k) their relative error bounds and vec_est[0..k) (may be
  * NULL) the bounds on the vectors' angles.  zwork: n x p doubles of workspace,
  * or NULL to allocate it. */
-fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
+fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
                     const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
                     int *iters, int *converged, fm_error *err);
 /* Largest accepted bound on sin(angle) between a returned vector and its
@@ -115,7 +133,7 @@ fm_status fm_slice_extend(const fm_system *s, const fm_solve_opts *opts, fm_mode
  * (K - sigma M)^{-1}): the quotient rho = y.z / y.x into *rho, x^T M x into
  * *xmx, and the return value ||z - rho x||_M / ||x||_M.  r, mr: n doubles of
  * scratch each. */
-double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
+double fm_op_residual(const fm_op *op, const double *x, const double *y, const double *z,
                       double *r, double *mr, double *rho, double *xmx);
 /* Kato-Temple / Krylov-Weinstein bound on |nu_exact - rho| from the residual
  * norm rn and the gap to the nearest other Ritz value. */

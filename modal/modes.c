@@ -167,7 +167,8 @@ static fm_status solve_p(const fm_system *s, int k, int p, const fm_solve_opts *
     info->kind = kind;
   }
   info->p = p;
-  st = fm_refine(s, x, lam, p, k, opts, est, vec_est, work, &info->iters, &info->converged,
+  fm_op op = fm_system_op(s);
+  st = fm_refine(&op, x, lam, p, k, opts, est, vec_est, work, &info->iters, &info->converged,
                  err);
 done:
   fm_system_free(c);

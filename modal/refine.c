@@ -32,15 +32,31 @@
 
 #define ROWBLOCK 512
 
+static void system_mass_rows(const void *ctx, const double *x, int ldx, int p, int r0, int r1,
+                             double *y, int ldy) {
+  fm_matrix_rows(ctx, FM_MASS, x, ldx, p, r0, r1, y, ldy);
+}
+static void system_solve(const void *ctx, double *x, double *work) {
+  fm_flex_solve(ctx, x, work);
+}
+
+fm_op fm_system_op(const fm_system *s) {
+  return (fm_op){s->n, s, system_mass_rows, system_solve, (size_t)s->n};
+}
+
+void fm_op_mass(const fm_op *op, const double *x, double *y) {
+  op->mass_rows(op->ctx, x, op->n, 1, 0, op->n, y, op->n);
+}
+
 /* Kr = Z^T M X and Mr = Z^T M Z, over row blocks of W = M Z. */
-static void grams(const fm_system *s, const double *x, const double *z, int p, double *kr,
+static void grams(const fm_op *op, const double *x, const double *z, int p, double *kr,
                   double *mr, double *w) {
-  const int n = s->n;
+  const int n = op->n;
   memset(kr, 0, (size_t)p * (size_t)p * sizeof *kr);
   memset(mr, 0, (size_t)p * (size_t)p * sizeof *mr);
   for (int i0 = 0; i0 < n; i0 += ROWBLOCK) {
     int i1 = i0 + ROWBLOCK < n ? i0 + ROWBLOCK : n, b = i1 - i0;
-    fm_matrix_rows(s, FM_MASS, z, n, p, i0, i1, w, ROWBLOCK);
+    op->mass_rows(op->ctx, z, n, p, i0, i1, w, ROWBLOCK);
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, b, 1.0, w, ROWBLOCK, x + i0, n,
                 1.0, kr, p);
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, b, 1.0, w, ROWBLOCK, z + i0, n,
@@ -54,16 +70,16 @@ static void grams(const fm_system *s, const double *x, const double *z, int p, d
 }
 
 /* z = A x for column j; for j < k also the quotient and its bound. */
-static void test_column(const fm_system *s, const double *xj, double *zj, const double *lam,
+static void test_column(const fm_op *op, const double *xj, double *zj, const double *lam,
                         int p, int j, double *tmp, double *nu, double *est, double *ang) {
-  const size_t n = (size_t)s->n;
+  const size_t n = (size_t)op->n;
   double *y = tmp, *r = tmp + n, *mr = tmp + 2 * n, *work = tmp + 3 * n;
-  fm_matrix_mv(s, FM_MASS, xj, y);
+  fm_op_mass(op, xj, y);
   memcpy(zj, y, n * sizeof *zj);
-  fm_flex_solve(s, zj, work);
+  op->solve(op->ctx, zj, work);
   if (!nu)
     return;
-  double rho, xmx, rn = fm_op_residual(s, xj, y, zj, r, mr, &rho, &xmx), gap = INFINITY;
+  double rho, xmx, rn = fm_op_residual(op, xj, y, zj, r, mr, &rho, &xmx), gap = INFINITY;
   for (int i = 0; i < p; i++)
     if (i != j && lam[i] > 0.0)
       gap = fmin(gap, fabs(rho - 1.0 / lam[i]));
@@ -114,14 +130,14 @@ FMA_CLONES static double dot2(size_t n, const double *x, const double *y) {
   return s + cs;
 }
 
-double fm_op_residual(const fm_system *s, const double *x, const double *y, const double *z,
+double fm_op_residual(const fm_op *op, const double *x, const double *y, const double *z,
                       double *r, double *mr, double *rho, double *xmx) {
-  const size_t n = (size_t)s->n;
+  const size_t n = (size_t)op->n;
   *xmx = dot2(n, y, x);
   *rho = dot2(n, y, z) / *xmx;
   for (size_t i = 0; i < n; i++)
     r[i] = z[i] - *rho * x[i];
-  fm_matrix_mv(s, FM_MASS, r, mr);
+  fm_op_mass(op, r, mr);
   return sqrt(fabs(cblas_ddot((int)n, r, 1, mr, 1)) / *xmx);
 }
 
@@ -131,13 +147,13 @@ double fm_vector_tol(double lambda1, double lambdaj) {
 
 double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) / 32.0); }
 
-fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
+fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
                     const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
                     int *iters, int *converged, fm_error *err) {
-  const size_t n = (size_t)s->n, np = n * (size_t)p;
+  const size_t n = (size_t)op->n, np = n * (size_t)p;
   fm_status st = FM_OK;
   double *zown = zwork ? NULL : fm_alloc(np * sizeof *zown), *z = zwork ? zwork : zown;
-  double *tmp = fm_alloc(4 * n * sizeof *tmp);
+  double *tmp = fm_alloc((3 * n + op->work_n) * sizeof *tmp);
   double *kr = malloc((size_t)p * (size_t)p * sizeof *kr);
   double *mr = malloc((size_t)p * (size_t)p * sizeof *mr);
   double *w = malloc((size_t)ROWBLOCK * (size_t)p * sizeof *w);
@@ -151,7 +167,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
    * compensated statics solve.  Calibrated against the determinant (largest
    * error seen from N = 10^2 to 10^6: 49 eps, at 10^6); the bound is not meaningful
    * below it, so no estimate claims less. */
-  const double floor_ = fm_roundoff_floor(s->n);
+  const double floor_ = fm_roundoff_floor(op->n);
   *converged = 0;
   *iters = 0;
   double best = INFINITY;
@@ -159,7 +175,7 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
   for (int it = 0;; it++) {
     double worst = 0.0, worst_ang = 0.0;
     for (int j = 0; j < k; j++) {
-      test_column(s, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, nu, est, ang);
+      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, nu, est, ang);
       worst = fmax(worst, est[j]);
       /* the angle bound's floor grows like eps lambda_j / lambda_1 (~ (bL)^4:
        * the statics solve's cancellation for oscillating loads) */
@@ -182,8 +198,8 @@ fm_status fm_refine(const fm_system *s, double *x, double *lam, int p, int k,
       break;
     }
     for (int j = k; j < p; j++) /* the guard columns, for Rayleigh-Ritz */
-      test_column(s, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL);
-    grams(s, x, z, p, kr, mr, w);
+      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL);
+    grams(op, x, z, p, kr, mr, w);
     /* Scale the columns of Z to unit M-norm: ||z_j||_M ~ 1/lambda_j spans the
      * subspace's spectrum, and an unscaled Mr (spread squared) would spoil
      * dsygv's Cholesky step for any but a narrow block. */

@@ -48,7 +48,8 @@ static fm_status window_bounds(const fm_system *s, fm_shift *f, double *x, int m
       free(nu);
       return fm_fail(err, FM_ENUM, "solve with K - sigma M failed (sigma = %g)", sigma);
     }
-    double rho, xmx, rn = fm_op_residual(s, xj, y, z, r, mr, &rho, &xmx), gap = INFINITY;
+    fm_op op = fm_system_op(s);
+    double rho, xmx, rn = fm_op_residual(&op, xj, y, z, r, mr, &rho, &xmx), gap = INFINITY;
     for (int i = 0; i < m; i++)
       if (i != j)
         gap = fmin(gap, fabs(rho - nu[i]));

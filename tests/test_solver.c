@@ -62,7 +62,8 @@ START_TEST(missed_mode_is_caught) {
   memmove(l + 1, l + 2, 10 * sizeof *l);
   fm_solve_opts o = fm_solve_opts_default(k);
   int iters, conv;
-  ck_assert_int_eq(fm_refine(s, x, l, p, k, &o, est, NULL, NULL, &iters, &conv, &e), FM_OK);
+  fm_op op = fm_system_op(s);
+  ck_assert_int_eq(fm_refine(&op, x, l, p, k, &o, est, NULL, NULL, &iters, &conv, &e), FM_OK);
   fm_modes *md = fm_modes_new(n, k);
   for (int j = 0; j < k; j++)
     md->lambda[j] = l[j];
