@@ -67,17 +67,17 @@ set(FM_HEADERS
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
   fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
-  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h modal/fm_linkmodes.h io/fm_linkio.h
+  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h fem/fm_linkflex.h modal/fm_linkmodes.h io/fm_linkio.h
   modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h io/fm_blas.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link.c fem/text.c
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link_flex.c fem/link.c fem/text.c
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
   modal/identify.c modal/fit.c modal/fit_link.c modal/gap.c
-  modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
+  modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_sturm.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
   io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c)

@@ -7,17 +7,18 @@ cd "$(dirname "$0")/.."
 BIN=${1:-build/flexmodal}
 out=bench/results_link.md
 cases=(
-  "stepped_link, 3 x 100 elements (600 DOFs, dense)|meshes/stepped_link.ini"
-  "steel_cable_rig, 100 elements (301 DOFs, dense)|meshes/steel_cable_rig.ini"
-  "stepped_link, 3 x 1000 elements (6000 DOFs, sparse)|meshes/stepped_link.ini --elements 1000"
-  "steel_cable_rig, 3000 elements, 8 modes (9001 DOFs, sparse)|meshes/steel_cable_rig.ini --elements 3000 --modes 8"
+  "stepped_link, 3 x 100 elements (600 DOFs)|meshes/stepped_link.ini"
+  "steel_cable_rig, 100 elements (301 DOFs)|meshes/steel_cable_rig.ini"
+  "stepped_link, 3 x 1000 elements (6000 DOFs)|meshes/stepped_link.ini --elements 1000"
+  "steel_cable_rig, 3000 elements, 8 modes (9001 DOFs)|meshes/steel_cable_rig.ini --elements 3000 --modes 8"
+  "steel_cable_rig, 40000 elements (120001 DOFs)|meshes/steel_cable_rig.ini --elements 40000"
 )
 {
   echo "# modal on extended decks"
   echo
   echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
   echo "$(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo); $(date -u +%Y-%m-%d)."
-  echo "Whole process (FE, exact dynamic stiffness, buckling check, counts): median of 15 hyperfine runs."
+  echo "Whole process (FE start on <= 300 elements, refinement on the statics operator, exact dynamic stiffness, buckling check, counts): median of 15 hyperfine runs."
   echo
   echo "| case | whole [ms] | max rel. FE vs exact | peak RSS [MB] |"
   echo "|---|---:|---:|---:|"

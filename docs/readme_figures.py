@@ -598,18 +598,16 @@ def _(c):
 
 @fig("extended-roundoff")
 def _(c):
-    """`flexmodal modal meshes/stepped_link.ini --elements N --relax --format json` (N per
-    segment: 333, 1000, 1667, 2667, 4000, three segments): FE against exact as the mesh
-    grows."""
+    """`flexmodal modal meshes/stepped_link.ini --elements N --format json` (N per segment:
+    333 .. 13334, three segments): FE against exact as the mesh grows."""
     parts = []
-    for n in (333, 1000, 1667, 2667, 4000):
+    for n in (333, 1000, 4000, 13334):
         d = c.json("modal", "meshes/stepped_link.ini", "--elements", str(n), "--relax",
                    codes=(0, 3))
         parts.append((f"{d['model']['elements']:,}", e1(d["checks"]["max_rel_diff"])))
-    (n1, a1), (n2, a2), (n3, a3), (n4, a4), (n5, a5) = parts
-    return (f"FE and exact agree to {a1} at {n1} and {a2} at {n2} elements in all "
-            f"(`modal meshes/stepped_link.ini --elements N`, N per segment), but only to {a3}, "
-            f"{a4} and {a5} at {n3}, {n4} and {n5}")
+    (n1, a1), (n2, a2), (n3, a3), (n4, a4) = parts
+    return (f"FE and exact agree to {a1} at {n1}, {a2} at {n2}, {a3} at {n3} and {a4} at {n4} "
+            f"elements in all (`modal meshes/stepped_link.ini --elements N`, N per segment)")
 
 
 # -------------------------------------------------------------------- gap

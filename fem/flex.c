@@ -12,20 +12,10 @@
  * so that step cannot break down.
  */
 #include "fm_fem.h"
+#include "fm_ksum.h"
 
 #include <math.h>
 
-/* Neumaier's compensated sum: s + c carries the running total to about one
- * rounding, whatever the number of terms (N can reach 10^7). */
-typedef struct {
-  double s, c;
-} ksum;
-static inline void kadd(ksum *k, double x) {
-  double t = k->s + x;
-  k->c += fabs(k->s) >= fabs(x) ? (k->s - t) + x : (x - t) + k->s;
-  k->s = t;
-}
-static inline double kval(const ksum *k) { return k->s + k->c; }
 
 void fm_flex_solve(const fm_system *s, double *x, double *work) {
   const int ne = s->nel;

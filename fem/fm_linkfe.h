@@ -39,6 +39,7 @@ typedef struct {
   double ei_min;  /* smallest segment EI, N m^2 (scales) */
   double *el_ei;  /* per element EI, N m^2 [nel] */
   double *el_ea;  /* per element EA, N (INFINITY: rigid) [nel] */
+  double *el_rho; /* per element mass per length, kg/m [nel] */
   fm_link link;   /* the link as meshed (lumped terms for fm_linkfe_energy) */
   int pt_node[FM_MAX_POINTS]; /* the node each of link.pts sits on */
 } fm_linkfe;
@@ -60,6 +61,15 @@ double fm_linkfe_energy(const fm_linkfe *fe, const double *x);
 double fm_linkfe_lambda_scale(const fm_linkfe *fe);
 /* x^T M x. */
 double fm_linkfe_mass_energy(const fm_linkfe *fe, const double *x);
+
+/* The same link on a coarser mesh: each segment's elements scaled so that
+ * about target elements remain (at least 2 a segment).  NULL with err. */
+fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, fm_error *err);
+
+/* Hermite-interpolate a vector xc of the mesh c onto the mesh f of the same
+ * link (w cubic, theta its derivative, u linear, theta_0 copied): exact for
+ * every field the coarse elements represent. */
+void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, double *xf);
 
 /* Bytes fm_linkfe_new would allocate for this link (to refuse meshes the
  * machine cannot hold). */

@@ -22,6 +22,7 @@ void fm_linkfe_free(fm_linkfe *fe) {
   free(fe->gv);
   free(fe->el_ei);
   free(fe->el_ea);
+  free(fe->el_rho);
   free(fe);
 }
 
@@ -160,7 +161,9 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
   int *eseg = malloc((size_t)nel * sizeof(int));
   fe->el_ei = malloc((size_t)nel * sizeof(double));
   fe->el_ea = malloc((size_t)nel * sizeof(double));
-  if (!fe->x || !fe->dof_u || !fe->dof_w || !fe->dof_t || !eseg || !fe->el_ei || !fe->el_ea) {
+  fe->el_rho = malloc((size_t)nel * sizeof(double));
+  if (!fe->x || !fe->dof_u || !fe->dof_w || !fe->dof_t || !eseg || !fe->el_ei || !fe->el_ea ||
+      !fe->el_rho) {
     free(eseg);
     goto nomem;
   }
@@ -187,11 +190,26 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
     }
   }
   fe->n = n;
+  /* the coordinate lists at their final size (growing them by doubling would
+   * hold up to twice that, and both copies while moving): per element at
+   * most 10 + 3 upper-triangle entries (beam, rod), 3 a point, 1 the hub,
+   * 6 + 6 the payload and the cables */
+  b.cap = 13L * nel + 3L * l->npts + 16;
+  fe->ri = malloc((size_t)b.cap * sizeof(int));
+  fe->ci = malloc((size_t)b.cap * sizeof(int));
+  fe->kv = malloc((size_t)b.cap * sizeof(double));
+  fe->mv = malloc((size_t)b.cap * sizeof(double));
+  fe->gv = malloc((size_t)b.cap * sizeof(double));
+  if (!fe->ri || !fe->ci || !fe->kv || !fe->mv || !fe->gv) {
+    free(eseg);
+    goto nomem;
+  }
   /* elements */
   for (int e = 0; e < fe->nel; e++) {
     const fm_segment *s = &l->seg[eseg[e]];
     fe->el_ei[e] = s->ei;
     fe->el_ea[e] = s->ea;
+    fe->el_rho[e] = s->rho;
     double h = fe->x[e + 1] - fe->x[e], ke[16], me[16], ge[16];
     fm_element_stiffness(h, s->ei, ke);
     fm_element_mass(h, s->rho, me);
@@ -300,4 +318,37 @@ double fm_linkfe_lambda_scale(const fm_linkfe *fe) {
     mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
   double s = fe->ei_min / (mass * len * len * len);
   return isfinite(s) && s > 0.0 ? s : 1.0;
+}
+
+void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, double *xf) {
+  int e = 0;
+  if (f->dof_t[0] >= 0)
+    xf[f->dof_t[0]] = at(xc, c->dof_t[0]);
+  for (int j = 1; j < f->nnodes; j++) {
+    double x = f->x[j];
+    while (e < c->nel - 1 && x > c->x[e + 1])
+      e++;
+    double a = c->x[e], h = c->x[e + 1] - a, s = fmin(1.0, fmax(0.0, (x - a) / h));
+    double wa = at(xc, c->dof_w[e]), ta = at(xc, c->dof_t[e]);
+    double wb = at(xc, c->dof_w[e + 1]), tb = at(xc, c->dof_t[e + 1]);
+    double s2 = s * s, s3 = s2 * s;
+    xf[f->dof_w[j]] = (1 - 3 * s2 + 2 * s3) * wa + h * (s - 2 * s2 + s3) * ta +
+                      (3 * s2 - 2 * s3) * wb + h * (s3 - s2) * tb;
+    xf[f->dof_t[j]] = (6 * s2 - 6 * s) / h * wa + (1 - 4 * s + 3 * s2) * ta +
+                      (6 * s - 6 * s2) / h * wb + (3 * s2 - 2 * s) * tb;
+    if (f->dof_u[j] >= 0)
+      xf[f->dof_u[j]] = (1 - s) * at(xc, c->dof_u[e]) + s * at(xc, c->dof_u[e + 1]);
+  }
+}
+
+fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, fm_error *err) {
+  fm_link l = fe->link;
+  long total = 0;
+  for (int s = 0; s < l.nseg; s++)
+    total += l.seg[s].elements;
+  for (int s = 0; total > target && s < l.nseg; s++) {
+    long e = lround((double)l.seg[s].elements * (double)target / (double)total);
+    l.seg[s].elements = e < 2 ? 2 : e;
+  }
+  return fm_linkfe_new(&l, err);
 }

@@ -40,7 +40,8 @@ typedef struct {
   double *fe_hz;       /* FE natural frequencies, Hz [nmodes] (rigid modes: 0) */
   double *ex_hz;       /* exact (dynamic stiffness) frequencies, Hz [nmodes] */
   double *rel_diff;    /* (fe - exact)/exact (NAN for rigid modes) [nmodes] */
-  double *resid;       /* scaled residual ||Kx - l Mx|| / ((||K|| + |l| ||M||) ||x|| n eps) */
+  double *resid;       /* scaled residual of the statics operator, as the paper model's
+                          (modal/checks.c, fm_linkfe_info.resid) */
   int nrigid_fe;       /* FE modes with |lambda| below the rigid threshold */
   int nrigid_ex;       /* rigid modes of the exact model */
   double sturm_shift;  /* rad^2/s^2 */
@@ -60,13 +61,34 @@ typedef struct {
 fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_error *err);
 void fm_link_result_free(fm_link_result *r);
 
+/* What a solve did.  est and resid are the caller's: arrays of p, or NULL. */
+typedef struct {
+  double *est;        /* relative eigenvalue error bound per mode (solve and round-off) */
+  double *resid;      /* scaled residual of the statics operator per mode, as fm_modes's
+                         (modal/checks.c): ||A M x - x/l||_M / (||x||_M/l max(n eps, vtol));
+                         a rigid mode: x^T K x / (l_top x^T M x n eps) */
+  const char *start;  /* the start's solver: "dense-dsygvx" or "sparse-arpack-cholmod" */
+  int start_elements; /* elements of the mesh it ran on */
+  int iterations;     /* refinement sweeps */
+  int converged;      /* every mode met the tolerance (or its round-off floor) */
+  double next;        /* an upper bound of the next eigenvalue (INFINITY: unknown) */
+  int cg_steps;       /* most CG steps of one compression solve (0: no compression) */
+  double cg_resid;    /* their largest final relative residual */
+} fm_linkfe_info;
+
 /* The lowest p eigenpairs of (K, M) of an assembled link: lambda [p]
  * (rad^2/s^2, ascending) and, if x is not NULL, the M-orthonormal vectors
- * (n x p).  method receives the solver's name. */
+ * (n x p).  The start (dsygvx, or ARPACK on CHOLMOD, on this mesh or a
+ * coarse one interpolated onto it) is refined by subspace iteration on the
+ * statics operator (fm_linkflex.h, fm_refine), so the eigenvalues do not
+ * carry K's conditioning.  A free hub's rigid rotation is mode 1 (lambda 0).
+ * info (may be NULL) receives what the solve did. */
 fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
-                          const char **method, fm_error *err);
+                          fm_linkfe_info *info, fm_error *err);
 
-/* Eigenvalues of (K, M) below s (inertia of K - s M). */
+/* Eigenvalues of (K, M) below s: the inertia of K - s M by a frontal LDL^T
+ * in double-double (modal/link_sturm.c).  FM_ENUM when s is an eigenvalue
+ * of a leading block (move it). */
 fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err);
 
 /* Critical pre-tension of the link (N): INFINITY if K(T0) stays positive

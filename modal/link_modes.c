@@ -4,7 +4,11 @@
  */
 #include "fm_linkmodes.h"
 
+#include "fm_linkflex.h"
+#include "fm_modal.h"
+
 #include <arpack/arpack.h>
+#include <float.h>
 #include <cholmod.h>
 #include <float.h>
 #include <lapacke.h>
@@ -40,40 +44,6 @@ static void start(cholmod_common *c, int ldl) {
     c->supernodal = CHOLMOD_SIMPLICIAL;
     c->final_ll = 0;
   }
-}
-
-/* Negative pivots of the LDL^T of K - s M: eigenvalues below s. */
-fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err) {
-  cholmod_common c;
-  start(&c, 1);
-  fm_status st = FM_OK;
-  cholmod_sparse *a = pencil(fe, 1.0, -s, &c);
-  cholmod_factor *l = a ? cholmod_analyze(a, &c) : NULL;
-  if (!a || !l) {
-    st = fm_fail(err, FM_ESYS, "out of memory factoring K - s M (%d DOFs)", fe->n);
-    goto done;
-  }
-  if (!cholmod_factorize(a, l, &c) || c.status < CHOLMOD_OK || l->is_super) {
-    st = fm_fail(err, FM_ENUM, "LDL^T of K - s M failed (s = %.6g, CHOLMOD status %d)", s,
-                 c.status);
-    goto done;
-  }
-  const int *lp = l->p;
-  const double *lx = l->x;
-  long neg = 0;
-  for (int j = 0; j < fe->n; j++) {
-    if (lx[lp[j]] == 0.0 || !isfinite(lx[lp[j]])) {
-      st = fm_fail(err, FM_ENUM, "K - s M is singular at s = %.6g (an eigenvalue there)", s);
-      goto done;
-    }
-    neg += lx[lp[j]] < 0.0;
-  }
-  *count = neg;
-done:
-  cholmod_free_factor(&l, &c);
-  cholmod_free_sparse(&a, &c);
-  cholmod_finish(&c);
-  return st;
 }
 
 /* ---- eigen solvers ---------------------------------------------------- */
@@ -234,26 +204,281 @@ done:
   return st;
 }
 
-fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
-                          const char **method, fm_error *err) {
-  if (p < 1 || p > fe->n)
-    return fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", p, fe->n);
+/* The start: the lowest p pairs of fe by dsygvx or ARPACK on the assembled
+ * matrices (accurate where fe is small). */
+static fm_status start_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
+                             const char **method, fm_error *err) {
   int dense = fe->n <= FM_LINK_DENSE_MAX || p >= fe->n - 1;
   if (method)
     *method = dense ? "dense-dsygvx" : "sparse-arpack-cholmod";
-  double *v = x ? x : malloc((size_t)fe->n * (size_t)p * sizeof(double));
-  if (!v)
-    return fm_fail(err, FM_ESYS, "out of memory for %d modes", p);
-  fm_status st = dense ? dense_modes(fe, p, lambda, v, err) : sparse_modes(fe, p, lambda, v, err);
-  /* Rayleigh quotients in energy form: what is left of the solver's error is
-   * the square of its vectors' */
-  for (int j = 0; !st && j < p; j++) {
-    const double *xj = v + (size_t)j * (size_t)fe->n;
-    double xm = fm_linkfe_mass_energy(fe, xj);
-    if (xm > 0.0)
-      lambda[j] = fm_linkfe_energy(fe, xj) / xm;
+  return dense ? dense_modes(fe, p, lambda, x, err) : sparse_modes(fe, p, lambda, x, err);
+}
+
+/* The refinement's operator: M and K^{-1} of the link (fm_linkflex), in the
+ * M-orthogonal complement of a free hub's rigid rotation. */
+typedef struct {
+  const fm_linkflex *f;
+  const double *r; /* rigid rotation, or NULL */
+  double *mr;      /* M r */
+  double rmr;      /* r^T M r */
+} link_op;
+
+static void op_mass_rows(const void *ctx, const double *x, int ldx, int p, int r0, int r1,
+                         double *y, int ldy) {
+  const link_op *o = ctx;
+  fm_linkflex_mass_rows(o->f, x, ldx, p, r0, r1, y, ldy);
+}
+
+/* The operator of f; mr: n doubles for M r when f has a rigid rotation. */
+static link_op link_op_make(const fm_linkflex *f, double *mr) {
+  const double *r = fm_linkflex_rigid(f);
+  link_op o = {f, r, mr, 0.0};
+  if (r) {
+    const int n = fm_linkflex_n(f);
+    fm_linkflex_mass_rows(f, r, n, 1, 0, n, mr, n);
+    for (int i = 0; i < n; i++)
+      o.rmr += r[i] * mr[i];
   }
-  if (!x)
-    free(v);
+  return o;
+}
+
+/* x <- M-orthogonal projection of x off r. */
+static void deflate(const link_op *o, double *x, int n) {
+  if (!o->r)
+    return;
+  double a = 0.0;
+  for (int i = 0; i < n; i++)
+    a += o->mr[i] * x[i];
+  a /= o->rmr;
+  for (int i = 0; i < n; i++)
+    x[i] -= a * o->r[i];
+}
+
+static void op_solve(const void *ctx, double *x, double *work) {
+  const link_op *o = ctx;
+  fm_linkflex_solve(o->f, x, work);
+  deflate(o, x, fm_linkflex_n(o->f));
+}
+
+static int guards(int k);
+
+/* The start without a factorization: p - nr shapes w = sin((j - 1/2) pi x / L)
+ * (j = 1, 2, ...; their slopes on theta, a ramp on u), refined on the
+ * statics operator of fe until converged; column 0 is the rigid rotation
+ * when nr = 1. */
+static fm_status smooth_start(const fm_linkfe *fe, int p, int nr, double *lam, double *x,
+                              fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  fm_linkflex *f = fm_linkflex_new(fe, err);
+  if (!f)
+    return err->status;
+  const double *r = fm_linkflex_rigid(f), len = fe->x[fe->nnodes - 1];
+  const int k = p - nr;
+  double *mr = r ? malloc(n * sizeof *mr) : NULL, *est = malloc((size_t)p * sizeof *est);
+  fm_status st = FM_OK;
+  if ((r && !mr) || !est) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the start");
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  double *xe = x + (size_t)nr * n;
+  for (int j = 0; j < k; j++) {
+    double *c = xe + (size_t)j * n, a = (j + 0.5) * FM_PI / len;
+    memset(c, 0, n * sizeof *c);
+    if (fe->dof_t[0] >= 0)
+      c[fe->dof_t[0]] = a;
+    for (int q = 1; q < fe->nnodes; q++) {
+      c[fe->dof_w[q]] = sin(a * fe->x[q]);
+      c[fe->dof_t[q]] = a * cos(a * fe->x[q]);
+      if (fe->dof_u[q] >= 0)
+        c[fe->dof_u[q]] = (j % 3 == 2) * fe->x[q] / len;
+    }
+    deflate(&o, c, (int)n);
+    lam[nr + j] = 1.0;
+  }
+  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
+  int kk = k - guards(1) > 0 ? k - guards(1) : k, iters, conv;
+  fm_solve_opts so = fm_solve_opts_default(kk);
+  so.maxit = 500;
+  so.tol = 1e-10; /* the start's job: the refinement on the mesh does the rest */
+  if ((st = fm_refine(&op, xe, lam + nr, k, kk, &so, est, NULL, NULL, &iters, &conv, err)))
+    goto done;
+  if (r) {
+    lam[0] = 0.0;
+    for (size_t i = 0; i < n; i++)
+      x[i] = r[i] / sqrt(o.rmr);
+  }
+done:
+  free(mr);
+  free(est);
+  fm_linkflex_free(f);
+  return st;
+}
+
+/* The scaled residual of each mode (fm_linkfe_info.resid). */
+static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const double *lambda,
+                           const double *x, int p, double *resid, fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  const double *r = fm_linkflex_rigid(f);
+  double *y = malloc(n * sizeof *y), *z = malloc(n * sizeof *z), *mz = malloc(n * sizeof *mz);
+  double *mr = r ? malloc(n * sizeof *mr) : NULL;
+  double *work = malloc(fm_linkflex_work(f) * sizeof *work);
+  fm_status st = FM_OK;
+  if (!y || !z || !mz || !work || (r && !mr)) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the residuals (%d DOFs)", fe->n);
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  const double top = fabs(lambda[p - 1]);
+  double l1 = 0.0;
+  for (int j = 0; j < p && l1 == 0.0; j++)
+    if (fabs(lambda[j]) > 1e-8 * top)
+      l1 = lambda[j];
+  for (int j = 0; j < p; j++) {
+    const double *xj = x + (size_t)j * n, l = lambda[j];
+    fm_linkflex_mass_rows(f, xj, (int)n, 1, 0, (int)n, y, (int)n);
+    double xmx = 0.0;
+    for (size_t i = 0; i < n; i++)
+      xmx += xj[i] * y[i];
+    if (fabs(l) <= 1e-8 * top) { /* a rigid mode: its energy against the top mode's */
+      resid[j] = fabs(fm_linkfe_energy(fe, xj)) / (top * xmx * (double)n * DBL_EPSILON);
+      continue;
+    }
+    memcpy(z, y, n * sizeof *z);
+    op_solve(&o, z, work);
+    for (size_t i = 0; i < n; i++)
+      z[i] -= xj[i] / l;
+    fm_linkflex_mass_rows(f, z, (int)n, 1, 0, (int)n, mz, (int)n);
+    double rmr = 0.0;
+    for (size_t i = 0; i < n; i++)
+      rmr += z[i] * mz[i];
+    double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
+    resid[j] = sqrt(fabs(rmr) / xmx) * fabs(l) / unit;
+  }
+done:
+  free(y);
+  free(z);
+  free(mz);
+  free(mr);
+  free(work);
+  return st;
+}
+
+/* Vectors refined beside the k wanted: mode k converges like
+ * (lambda_k / lambda_{p+1}) per sweep. */
+static int guards(int k) { return k / 2 > 4 ? k / 2 : 4; }
+
+/* Elements of the start mesh (FM_LINK_DENSE_MAX DOFs for the dense solver). */
+#define START_ELEMENTS 300
+
+fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
+                          fm_linkfe_info *info, fm_error *err) {
+  if (p < 1 || p > fe->n)
+    return fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", p, fe->n);
+  fm_linkfe_info dummy = {0};
+  if (!info)
+    info = &dummy;
+  double *want_est = info->est, *want_resid = info->resid;
+  memset(info, 0, sizeof *info);
+  info->est = want_est;
+  info->resid = want_resid;
+  const size_t n = (size_t)fe->n;
+  fm_status st = FM_OK;
+  fm_linkflex *f = fm_linkflex_new(fe, err);
+  if (!f)
+    return err->status;
+  const double *r = fm_linkflex_rigid(f);
+  const int nr = r ? 1 : 0, k = p - nr; /* elastic modes wanted */
+  int q = k + guards(k);                 /* vectors refined */
+  if (q > fe->n - nr - 1)
+    q = fe->n - nr - 1;
+  fm_linkfe *c = NULL;
+  double *xs = NULL, *ls = NULL, *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL;
+  if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
+    st = start_modes(fe, p, lambda, x, &info->start, err);
+    info->converged = 1;
+    info->start_elements = fe->nel;
+    for (int j = 0; info->est && j < p; j++)
+      info->est[j] = fm_roundoff_floor(fe->n);
+    if (!st && info->resid && x)
+      st = residuals(fe, f, lambda, x, p, info->resid, err);
+    goto done;
+  }
+  /* start: on this mesh, or on a coarse one interpolated onto it */
+  const int coarse = fe->nel > START_ELEMENTS && fe->n > FM_LINK_DENSE_MAX;
+  long target = START_ELEMENTS > 8L * q ? START_ELEMENTS : 8L * q;
+  if (coarse && !(c = fm_linkfe_coarse(fe, target, err))) {
+    st = err->status;
+    goto done;
+  }
+  const fm_linkfe *sm = coarse ? c : fe;
+  const int ps = q + nr > sm->n ? sm->n : q + nr;
+  xs = malloc((size_t)sm->n * (size_t)ps * sizeof *xs);
+  ls = malloc((size_t)ps * sizeof *ls);
+  xr = fm_alloc(n * (size_t)q * sizeof *xr);
+  lr = malloc((size_t)q * sizeof *lr);
+  est = malloc((size_t)q * sizeof *est);
+  vest = malloc((size_t)q * sizeof *vest);
+  mr = r ? malloc(n * sizeof *mr) : NULL;
+  if (!xs || !ls || !xr || !lr || !est || !vest || (r && !mr)) {
+    st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
+    goto done;
+  }
+  if ((st = start_modes(sm, ps, ls, xs, &info->start, err)) == FM_ENUM) {
+    /* a factorization the start mesh defeats (an element 1e-7 m long: K's
+     * entries EI/h^3 ~ 1e20): subspace iteration on its statics operator
+     * from smooth shapes instead */
+    memset(err, 0, sizeof *err);
+    st = smooth_start(sm, ps, nr, ls, xs, err);
+    info->start = "statics-subspace";
+  }
+  if (st)
+    goto done;
+  info->start_elements = sm->nel;
+  link_op o = link_op_make(f, mr);
+  for (int j = 0; j < q; j++) { /* the start's elastic modes (the rigid one is first) */
+    const double *src = xs + (size_t)(j + nr) * (size_t)sm->n;
+    double *dst = xr + (size_t)j * n;
+    if (coarse)
+      fm_linkfe_interp(sm, src, fe, dst);
+    else
+      memcpy(dst, src, n * sizeof *dst);
+    deflate(&o, dst, (int)n);
+    lr[j] = ls[j + nr];
+  }
+  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
+  fm_solve_opts so = fm_solve_opts_default(k);
+  if ((st = fm_refine(&op, xr, lr, q, k, &so, est, vest, NULL, &info->iterations,
+                      &info->converged, err)))
+    goto done;
+  if (r) {
+    lambda[0] = 0.0;
+    if (x)
+      for (size_t i = 0; i < n; i++)
+        x[i] = r[i] / sqrt(o.rmr);
+    if (info->est)
+      info->est[0] = 0.0;
+  }
+  for (int j = 0; j < k; j++) {
+    lambda[nr + j] = lr[j];
+    if (info->est)
+      info->est[nr + j] = est[j];
+    if (x)
+      memcpy(x + (size_t)(nr + j) * n, xr + (size_t)j * n, n * sizeof *x);
+  }
+  if (info->resid && x && (st = residuals(fe, f, lambda, x, p, info->resid, err)))
+    goto done;
+  info->next = q > k ? lr[k] : INFINITY;
+  fm_linkflex_stats(f, &info->cg_steps, &info->cg_resid);
+done:
+  fm_linkflex_free(f);
+  fm_linkfe_free(c);
+  free(xs);
+  free(ls);
+  free(xr);
+  free(lr);
+  free(est);
+  free(vest);
+  free(mr);
   return st;
 }

@@ -105,32 +105,6 @@ fm_status fm_link_t0_critical(const fm_link *l, double *t0, fm_error *err) {
   return FM_OK;
 }
 
-/* y = A x for the symmetric coordinate list (upper triangle) vals. */
-static void sym_mv(const fm_linkfe *fe, const double *vals, const double *x, double *y) {
-  memset(y, 0, (size_t)fe->n * sizeof(double));
-  for (long q = 0; q < fe->nz; q++) {
-    int i = fe->ri[q], j = fe->ci[q];
-    y[i] += vals[q] * x[j];
-    if (i != j)
-      y[j] += vals[q] * x[i];
-  }
-}
-
-static double sym_norm1(const fm_linkfe *fe, const double *vals) {
-  double *s = calloc((size_t)fe->n, sizeof(double)), best = 0.0;
-  if (!s)
-    return NAN;
-  for (long q = 0; q < fe->nz; q++) {
-    s[fe->ri[q]] += fabs(vals[q]);
-    if (fe->ri[q] != fe->ci[q])
-      s[fe->ci[q]] += fabs(vals[q]);
-  }
-  for (int i = 0; i < fe->n; i++)
-    best = fmax(best, s[i]);
-  free(s);
-  return best;
-}
-
 fm_status fm_link_frequencies(const fm_link *l, int p, double *hz, fm_error *err) {
   fm_status st = fm_link_check(l, err);
   if (st)
@@ -162,7 +136,7 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");
   fm_linkfe *fe = NULL;
-  double *lam = NULL, *x = NULL, *kx = NULL, *mx = NULL, *om = NULL;
+  double *lam = NULL, *x = NULL, *om = NULL;
   r->nmodes = nmodes;
   r->compression = fm_link_compression(l);
   r->t0_crit = NAN;
@@ -189,19 +163,6 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
     st = err->status;
     goto fail;
   }
-  if (fe->nel > FM_LINK_MAX_ELEMENTS) {
-    st = fm_fail(err, FM_EINPUT,
-                 "%d elements: the extended model's solver takes at most %d (beyond, round-off "
-                 "from K's condition number, ~N^4, swamps the lowest modes; 100-1000 elements "
-                 "per segment already agree with the exact solution to 1e-9)",
-                 fe->nel, FM_LINK_MAX_ELEMENTS);
-    goto fail;
-  }
-  if (fe->nel > FM_LINK_ROUNDOFF_ELEMENTS)
-    warn(r, "%d elements: beyond about %d the round-off of this solver (measured 1e-7 .. 1e-5 "
-            "at 5,000 .. 12,000 elements) exceeds the discretization error; fewer elements are "
-            "more accurate",
-         fe->nel, FM_LINK_ROUNDOFF_ELEMENTS);
   r->n = fe->n;
   r->nel = fe->nel;
   if (nmodes > fe->n) {
@@ -212,38 +173,40 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
   size_t un = (size_t)fe->n;
   lam = malloc((size_t)p * sizeof(double));
   x = malloc(un * (size_t)p * sizeof(double));
-  kx = malloc(un * sizeof(double));
-  mx = malloc(un * sizeof(double));
   om = malloc((size_t)nmodes * sizeof(double));
   r->fe_hz = malloc((size_t)nmodes * sizeof(double));
   r->ex_hz = malloc((size_t)nmodes * sizeof(double));
   r->rel_diff = malloc((size_t)nmodes * sizeof(double));
   r->resid = malloc((size_t)nmodes * sizeof(double));
-  if (!lam || !x || !kx || !mx || !om || !r->fe_hz || !r->ex_hz || !r->rel_diff || !r->resid) {
+  if (!lam || !x || !om || !r->fe_hz || !r->ex_hz || !r->rel_diff || !r->resid) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", nmodes, fe->n);
     goto fail;
   }
-  if ((st = fm_linkfe_modes(fe, p, lam, x, &r->method, err)))
-    goto fail;
-
-  /* residuals and rigid modes */
-  double nk = sym_norm1(fe, fe->kv), nm = sym_norm1(fe, fe->mv), top = fabs(lam[p - 1]);
-  if (isnan(nk) || isnan(nm)) {
-    st = fm_fail(err, FM_ESYS, "out of memory for the residual norms");
+  double *resid = malloc((size_t)p * sizeof *resid);
+  if (!resid) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
     goto fail;
   }
+  fm_linkfe_info info = {.resid = resid};
+  st = fm_linkfe_modes(fe, p, lam, x, &info, err);
+  memcpy(r->resid, resid, (size_t)nmodes * sizeof *resid);
+  free(resid);
+  if (st)
+    goto fail;
+  r->method = strcmp(info.start, "dense-dsygvx") == 0 ? "dense-dsygvx+subspace"
+              : strcmp(info.start, "statics-subspace") == 0 ? "statics-subspace"
+                                                            : "sparse-arpack-cholmod+subspace";
+  if (!info.converged)
+    warn(r, "the refinement stopped after %d sweeps short of its tolerance: the frequencies "
+            "carry more than the round-off error", info.iterations);
+  if (info.cg_steps > 0 && info.cg_resid > 1e-12)
+    warn(r, "the compression solve stopped at a relative residual %.2g after %d steps",
+         info.cg_resid, info.cg_steps);
+
+  /* rigid modes */
+  double top = fabs(lam[p - 1]);
   r->nrigid_fe = 0;
   for (int j = 0; j < nmodes; j++) {
-    const double *xj = x + (size_t)j * un;
-    sym_mv(fe, fe->kv, xj, kx);
-    sym_mv(fe, fe->mv, xj, mx);
-    double rn = 0.0, xn = 0.0;
-    for (size_t i = 0; i < un; i++) {
-      double d = kx[i] - lam[j] * mx[i];
-      rn = fmax(rn, fabs(d));
-      xn = fmax(xn, fabs(xj[i]));
-    }
-    r->resid[j] = rn / ((nk + fabs(lam[j]) * nm) * xn * (double)fe->n * DBL_EPSILON);
     int rigid = fabs(lam[j]) <= 1e-8 * top;
     r->nrigid_fe += rigid;
     r->fe_hz[j] = rigid ? 0.0 : sqrt(fmax(lam[j], 0.0)) / (2.0 * FM_PI);
@@ -289,8 +252,6 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
   fm_linkfe_free(fe);
   free(lam);
   free(x);
-  free(kx);
-  free(mx);
   free(om);
   *out = r;
   return FM_OK;
@@ -298,8 +259,6 @@ fail:
   fm_linkfe_free(fe);
   free(lam);
   free(x);
-  free(kx);
-  free(mx);
   free(om);
   fm_link_result_free(r);
   return st ? st : FM_ESYS;

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "fm_blas.h"
+#include "fm_link.h"
 #include "fm_model.h"
 
 /* The paper's Table 1 link (REFERENCE.md), with or without cables. */
@@ -23,6 +24,30 @@ static inline fm_model fm_test_table1(int cable, long elements) {
   m.d = 0.1;        /* m */
   m.elements = elements;
   return m;
+}
+
+/* Issue 12's all-features link on the Table 1 steel link with cables: two
+ * segments (per_segment elements each), a point with mass and spring, kt and
+ * jm, an offset payload, T0 = 0.2 N, axial rods. */
+static inline fm_link fm_test_all_features(long per_segment) {
+  fm_model m = fm_test_table1(1, per_segment);
+  fm_link l = fm_link_from_model(&m);
+  l.nseg = 2;
+  l.seg[0].length = 0.35;
+  l.seg[1] = l.seg[0];
+  l.seg[1].length = 0.25;
+  l.seg[1].ei = 0.09;
+  l.seg[1].rho = 0.12;
+  l.seg[0].ea = 4.3e6;
+  l.seg[1].ea = 2.2e6;
+  l.npts = 1;
+  l.pts[0] = (fm_point){0.2, 0.005, 1e-6, 150.0};
+  l.kt = 50.0;
+  l.jm = 1e-4;
+  l.ex = 0.01;
+  l.ey = 0.005;
+  l.t0 = 0.2;
+  return l;
 }
 
 /* Every suite first reports the BLAS/LAPACK it runs on and fails, before any

@@ -165,8 +165,9 @@ START_TEST(link_sparse_and_rendering) {
   fm_link_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_run_link(&l, 5, &r, &e) == FM_OK, "%s", e.msg);
-  ck_assert_str_eq(r->method, "sparse-arpack-cholmod");
-  ck_assert_msg(r->max_rel_diff < 1e-8 && r->checks_ok, "sparse path: %.2e from exact, checks %d",
+  /* 3000 elements start on a coarse mesh and refine on the statics operator */
+  ck_assert_str_eq(r->method, "dense-dsygvx+subspace");
+  ck_assert_msg(r->max_rel_diff < 1e-12 && r->checks_ok, "fine mesh: %.2e from exact, checks %d",
                 r->max_rel_diff, r->checks_ok);
   char *js = fm_render_link(r, &l, "x.ini", NULL, 1e-6, FM_FMT_JSON);
   cJSON *root = cJSON_Parse(js);

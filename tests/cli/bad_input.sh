@@ -791,8 +791,9 @@ for c in converge sweep shapes simulate; do
     "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
     $c "$MESHES/stepped_link.ini" $( [ $c = sweep ] && echo --param Mp )
 done
-expect "extended model beyond its element limit" 2 \
-  "flexmodal: 30000 elements: the extended model's solver takes at most 20000" \
+# the extended model once stopped at 20,000 elements (round-off of K); its
+# statics operator has no such limit: 30,000 elements run clean
+expect_ok "extended model at 30000 elements, no limit, no warning" \
   modal "$MESHES/steel_cable_rig.ini" --elements 30000
 HL=$(grep -n '^\[hub\]' "$MESHES/steel_cable_rig.ini" | cut -d: -f1)
 expect "simulate refuses a hub spring" 2 \
@@ -964,8 +965,6 @@ warn_once() { # DESC PATTERN ARGS...
 }
 warn_once "modal: mesh finer than helps, warned once" "finer than helps" \
   modal --elements 200000 --modes 3
-warn_once "modal: extended deck beyond 4000 elements, warned once" "4,000\|4000" \
-  modal "$MESHES/stepped_link.ini" --elements 4500 --modes 3
 warn_once "simulate: no cables, deflection beyond 5 % of L, warned once" "of the link length" \
   simulate "$MESHES/steel_nocable.ini" --elements 20 --t-end 2
 warn_once "simulate: pre-tension compression neglected, warned once" "compression" \
