@@ -87,6 +87,10 @@ double fm_link_length(const fm_link *l);
  * and something couples axial motion to bending (cables or an offset ey). */
 int fm_link_axial(const fm_link *l);
 
+/* Rigid-body modes of the link: 1 when the hub is free (kt = 0) and no
+ * ground spring holds it (the rigid rotation about the hub), else 0. */
+int fm_link_rigid_modes(const fm_link *l);
+
 /* Compression the pre-tension puts into the link, N (>= 0). */
 double fm_link_compression(const fm_link *l);
 

@@ -29,6 +29,7 @@ typedef struct {
   int *dof_u;     /* DOF of each node's u, -1 when fixed or absent [nnodes] */
   int *dof_w;     /* ... of w (-1 at the root) [nnodes] */
   int *dof_t;     /* ... of theta (-1 at a clamped root) [nnodes] */
+  int has_lists;  /* 0: the coordinate lists were not built (nz = 0) */
   long nz;        /* entries in the coordinate lists */
   int *ri, *ci;   /* row <= column of each entry [nz] */
   double *kv;     /* K (elastic + geometric + lumped springs + cables) [nz] */
@@ -47,6 +48,11 @@ typedef struct {
 /* Mesh and assemble a checked link (fm_link_check).  NULL with err on
  * failure. */
 fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err);
+/* The same; lists = 0 leaves out the coordinate lists (nz = 0): what the
+ * statics operator, the energies and the Sturm count need is the mesh and
+ * the element data (fine meshes, where the lists would be most of the
+ * memory). */
+fm_linkfe *fm_linkfe_build(const fm_link *l, int lists, fm_error *err);
 void fm_linkfe_free(fm_linkfe *fe);
 
 /* x^T K x for a vector of the model's DOFs, element by element from sums of
@@ -57,14 +63,14 @@ void fm_linkfe_free(fm_linkfe *fe);
  * Rayleigh quotient of a dense solver's vector accurate on fine meshes. */
 double fm_linkfe_energy(const fm_linkfe *fe, const double *x);
 /* A scale of the lowest eigenvalues, EI / (m L^3) with the weakest EI and
- * all the mass, rad^2/s^2 (for shifts and thresholds). */
+ * the link's whole mass (segments, points, payload), rad^2/s^2 (for shifts
+ * and thresholds). */
 double fm_linkfe_lambda_scale(const fm_linkfe *fe);
-/* x^T M x. */
-double fm_linkfe_mass_energy(const fm_linkfe *fe, const double *x);
+
 
 /* The same link on a coarser mesh: each segment's elements scaled so that
  * about target elements remain (at least 2 a segment).  NULL with err. */
-fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, fm_error *err);
+fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, int lists, fm_error *err);
 
 /* Hermite-interpolate a vector xc of the mesh c onto the mesh f of the same
  * link (w cubic, theta its derivative, u linear, theta_0 copied): exact for

@@ -44,6 +44,15 @@ static double cable_l0(const fm_link *l) {
   return hypot(fm_link_length(l), l->d);
 }
 
+int fm_link_rigid_modes(const fm_link *l) {
+  if (l->kt != 0.0)
+    return 0;
+  for (int p = 0; p < l->npts; p++)
+    if (l->pts[p].k > 0.0)
+      return 0;
+  return 1;
+}
+
 double fm_link_compression(const fm_link *l) {
   if (!l->has_cable || !(l->t0 > 0.0))
     return 0.0;

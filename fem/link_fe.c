@@ -70,10 +70,11 @@ typedef struct {
   fm_linkfe *fe;
   long cap;
   int fail;
+  int off; /* no coordinate lists: add() keeps nothing */
 } builder;
 
 static void add(builder *b, int i, int j, double k, double m, double g) {
-  if (i < 0 || j < 0 || (k == 0.0 && m == 0.0 && g == 0.0))
+  if (b->off || i < 0 || j < 0 || (k == 0.0 && m == 0.0 && g == 0.0))
     return;
   if (i > j) {
     int t = i;
@@ -125,7 +126,9 @@ static void add_block(builder *b, const int *d, int n, const double *k, const do
     }
 }
 
-fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
+fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) { return fm_linkfe_build(l, 1, err); }
+
+fm_linkfe *fm_linkfe_build(const fm_link *l, int lists, fm_error *err) {
   double bp[2 * FM_MAX_SEGMENTS + FM_MAX_POINTS + 2];
   int seg[2 * FM_MAX_SEGMENTS + FM_MAX_POINTS + 2];
   int nint = breakpoints(l, bp, seg);
@@ -143,7 +146,7 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
   if (fm_memory_check(3.0 * (double)nel * 8.0 * (3.0 * 6.0 + 40.0), what, err))
     return NULL;
   fm_linkfe *fe = calloc(1, sizeof *fe);
-  builder b = {fe, 0, 0};
+  builder b = {fe, 0, 0, !lists};
   if (!fe)
     goto nomem;
   int nn = (int)nel + 1, axial = fm_link_axial(l), clamped = isinf(l->kt);
@@ -194,12 +197,13 @@ fm_linkfe *fm_linkfe_new(const fm_link *l, fm_error *err) {
    * hold up to twice that, and both copies while moving): per element at
    * most 10 + 3 upper-triangle entries (beam, rod), 3 a point, 1 the hub,
    * 6 + 6 the payload and the cables */
-  b.cap = 13L * nel + 3L * l->npts + 16;
-  fe->ri = malloc((size_t)b.cap * sizeof(int));
-  fe->ci = malloc((size_t)b.cap * sizeof(int));
-  fe->kv = malloc((size_t)b.cap * sizeof(double));
-  fe->mv = malloc((size_t)b.cap * sizeof(double));
-  fe->gv = malloc((size_t)b.cap * sizeof(double));
+  b.cap = lists ? 13L * nel + 3L * l->npts + 16 : 0;
+  fe->ri = malloc((size_t)(b.cap + 1) * sizeof(int));
+  fe->ci = malloc((size_t)(b.cap + 1) * sizeof(int));
+  fe->kv = malloc((size_t)(b.cap + 1) * sizeof(double));
+  fe->mv = malloc((size_t)(b.cap + 1) * sizeof(double));
+  fe->gv = malloc((size_t)(b.cap + 1) * sizeof(double));
+  fe->has_lists = lists;
   if (!fe->ri || !fe->ci || !fe->kv || !fe->mv || !fe->gv) {
     free(eseg);
     goto nomem;
@@ -303,23 +307,16 @@ double fm_linkfe_energy(const fm_linkfe *fe, const double *x) {
   return sum;
 }
 
-double fm_linkfe_mass_energy(const fm_linkfe *fe, const double *x) {
-  double sum = 0.0;
-  for (long q = 0; q < fe->nz; q++) {
-    double a = fe->mv[q] * x[fe->ri[q]] * x[fe->ci[q]];
-    sum += fe->ri[q] == fe->ci[q] ? a : 2.0 * a;
-  }
-  return sum;
-}
-
 double fm_linkfe_lambda_scale(const fm_linkfe *fe) {
-  double len = fe->x[fe->nnodes - 1], mass = 0.0;
-  for (long q = 0; q < fe->nz; q++)
-    mass += fe->ri[q] == fe->ci[q] ? fe->mv[q] : 0.0;
-  double s = fe->ei_min / (mass * len * len * len);
-  return isfinite(s) && s > 0.0 ? s : 1.0;
+  const fm_link *l = &fe->link;
+  double len = fe->x[fe->nnodes - 1], mass = l->mp;
+  for (int s = 0; s < l->nseg; s++)
+    mass += l->seg[s].rho * l->seg[s].length;
+  for (int p = 0; p < l->npts; p++)
+    mass += l->pts[p].mass;
+  double sc = fe->ei_min / (mass * len * len * len);
+  return isfinite(sc) && sc > 0.0 ? sc : 1.0;
 }
-
 void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, double *xf) {
   int e = 0;
   if (f->dof_t[0] >= 0)
@@ -341,7 +338,7 @@ void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, 
   }
 }
 
-fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, fm_error *err) {
+fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, int lists, fm_error *err) {
   fm_link l = fe->link;
   long total = 0;
   for (int s = 0; s < l.nseg; s++)
@@ -350,5 +347,5 @@ fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, fm_error *err) {
     long e = lround((double)l.seg[s].elements * (double)target / (double)total);
     l.seg[s].elements = e < 2 ? 2 : e;
   }
-  return fm_linkfe_new(&l, err);
+  return fm_linkfe_build(&l, lists, err);
 }

@@ -39,11 +39,16 @@ struct fm_linkflex {
   double c[MAX_LOW * MAX_LOW];  /* C, row-major m x m */
   double s[MAX_LOW * MAX_LOW];  /* LU of S = I + C U^T Z, column-major */
   lapack_int piv[MAX_LOW];
-  double *z;      /* K_0^{-1} U, n x m column-major */
+  /* (Z = K_0^{-1} U is not kept: Z s is one more statics solve of the load U s) */
   double comp;    /* compression N, N */
-  long *rp;       /* M as full symmetric CSR [n + 1] */
-  int *ci;
-  double *mv;
+  /* M is applied element by element; the rows of DOFs shared by several
+   * nodes (the u of an axially rigid segment) are kept whole instead */
+  int nshared;
+  int *sh_dof;    /* those DOFs [nshared] */
+  long *sh_rp;    /* their rows, CSR [nshared + 1] */
+  int *sh_ci;
+  double *sh_v;
+  unsigned char *is_shared; /* [n] */
   int cg_steps;   /* statistics of the CG solves (written by solve) */
   double cg_resid;
 };
@@ -91,7 +96,8 @@ static void flex_base(const fm_linkflex *f, double *x, double *work) {
   }
 }
 
-/* x <- A_1 x = (K_0 + U C U^T)^{-1} x. */
+/* x <- A_1 x = (K_0 + U C U^T)^{-1} x: y = K_0^{-1} x, then
+ * x = y - K_0^{-1} U s with S s = C U^T y.  work: 3 nel + n doubles. */
 static void flex_lowrank(const fm_linkflex *f, double *x, double *work) {
   flex_base(f, x, work);
   if (f->m == 0)
@@ -104,11 +110,13 @@ static void flex_lowrank(const fm_linkflex *f, double *x, double *work) {
       t[i] += f->c[i * m + j] * x[f->dof[j]];
   }
   LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', m, 1, f->s, m, f->piv, t, m);
-  for (int j = 0; j < m; j++) {
-    const double *zj = f->z + (size_t)j * (size_t)f->n;
-    for (int i = 0; i < f->n; i++)
-      x[i] -= t[j] * zj[i];
-  }
+  double *load = work + 3 * (size_t)f->nel;
+  memset(load, 0, (size_t)f->n * sizeof *load);
+  for (int j = 0; j < m; j++)
+    load[f->dof[j]] += t[j];
+  flex_base(f, load, work);
+  for (int i = 0; i < f->n; i++)
+    x[i] -= load[i];
 }
 
 /* y = G x, the geometric stiffness of a unit compression (K = K_1 - N G). */
@@ -151,7 +159,7 @@ static double k_energy(const fm_linkflex *f, const double *x) {
 }
 
 void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
-  double *base = work, *r = work + 3 * f->nel, *p = r + f->n, *q = p + f->n, *g = q + f->n;
+  double *base = work, *r = work + 3 * (size_t)f->nel + f->n, *p = r + f->n, *g = p + f->n;
   const size_t bytes = (size_t)f->n * sizeof *x;
   flex_lowrank(f, x, base); /* b = A_1 f */
   if (!(f->comp > 0.0))
@@ -167,12 +175,12 @@ void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
   for (; it < CG_MAXIT && rr > 1e-32 * rr0 && rr > 0.0; it++) {
     geo_mv(f, p, g);
     flex_lowrank(f, g, base);
-    for (int i = 0; i < f->n; i++)
-      q[i] = p[i] - f->comp * g[i];
+    for (int i = 0; i < f->n; i++) /* g <- B p = p - N A_1 G p */
+      g[i] = p[i] - f->comp * g[i];
     double pq = k_energy(f, p), alpha = rr / pq;
     for (int i = 0; i < f->n; i++) {
       x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
+      r[i] -= alpha * g[i];
     }
     double rn = k_energy(f, r) + f->comp * geo_energy(f, r), beta = rn / rr;
     rr = rn;
@@ -187,6 +195,7 @@ void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
 }
 
 size_t fm_linkflex_work(const fm_linkflex *f) { return 3 * (size_t)f->nel + 4 * (size_t)f->n; }
+/* (flex_lowrank: 3 nel + n; the CG adds r, p and g) */
 
 const double *fm_linkflex_rigid(const fm_linkflex *f) { return f->rigid; }
 
@@ -195,18 +204,182 @@ void fm_linkflex_stats(const fm_linkflex *f, int *cg_steps, double *cg_resid) {
   *cg_resid = f->cg_resid;
 }
 
+/* First node whose DOFs reach row r (the DOFs are numbered node by node). */
+static int first_node(const fm_linkfe *fe, int r) {
+  int lo = 0, hi = fe->nnodes - 1;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    int top = fe->dof_t[mid] >= 0 ? fe->dof_t[mid] : -1;
+    if (top < r)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
 void fm_linkflex_mass_rows(const fm_linkflex *f, const double *x, int ldx, int p, int r0, int r1,
                            double *y, int ldy) {
-  for (int c = 0; c < p; c++) {
-    const double *xc = x + (size_t)c * (size_t)ldx;
-    double *yc = y + (size_t)c * (size_t)ldy;
-    for (int i = r0; i < r1; i++) {
-      double s = 0.0;
-      for (long k = f->rp[i]; k < f->rp[i + 1]; k++)
-        s += f->mv[k] * xc[f->ci[k]];
-      yc[i - r0] = s;
+  const fm_linkfe *fe = f->fe;
+  const fm_link *l = &fe->link;
+  for (int c = 0; c < p; c++)
+    memset(y + (size_t)c * (size_t)ldy, 0, (size_t)(r1 - r0) * sizeof *y);
+  if (r1 <= r0)
+    return;
+  const int j0 = first_node(fe, r0), j1 = first_node(fe, r1 - 1);
+  const unsigned char *sh = f->is_shared;
+#define IN(d) ((d) >= r0 && (d) < r1 && !(sh && sh[d]))
+  int e0 = j0 > 0 ? j0 - 1 : 0, e1 = j1 < f->nel ? j1 : f->nel - 1;
+  for (int e = e0; e <= e1; e++) {
+    double h = f->h[e], cm = fe->el_rho[e] * h / 420.0, h2 = h * h;
+    const double me[16] = {156 * cm,     22 * h * cm,  54 * cm,      -13 * h * cm,
+                           22 * h * cm,  4 * h2 * cm,  13 * h * cm,  -3 * h2 * cm,
+                           54 * cm,      13 * h * cm,  156 * cm,     -22 * h * cm,
+                           -13 * h * cm, -3 * h2 * cm, -22 * h * cm, 4 * h2 * cm};
+    const int d[4] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1]};
+    const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
+    const double mr = fe->el_rho[e] * h;
+    for (int c = 0; c < p; c++) {
+      const double *xc = x + (size_t)c * (size_t)ldx;
+      double *yc = y + (size_t)c * (size_t)ldy - r0;
+      double v[4] = {at(xc, d[0]), at(xc, d[1]), at(xc, d[2]), at(xc, d[3])};
+      for (int r = 0; r < 4; r++)
+        if (IN(d[r]))
+          yc[d[r]] += me[4 * r] * v[0] + me[4 * r + 1] * v[1] + me[4 * r + 2] * v[2] +
+                      me[4 * r + 3] * v[3];
+      if (du[0] >= 0 || du[1] >= 0) {
+        double ua = at(xc, du[0]), ub = at(xc, du[1]);
+        if (IN(du[0]))
+          yc[du[0]] += mr * (ua / 3.0 + ub / 6.0);
+        if (IN(du[1]))
+          yc[du[1]] += mr * (ua / 6.0 + ub / 3.0);
+      }
     }
   }
+  /* lumped masses on the nodes j0..j1 */
+  for (int c = 0; c < p; c++) {
+    const double *xc = x + (size_t)c * (size_t)ldx;
+    double *yc = y + (size_t)c * (size_t)ldy - r0;
+    if (j0 == 0 && IN(fe->dof_t[0]))
+      yc[fe->dof_t[0]] += l->jm * xc[fe->dof_t[0]];
+    for (int q = 0; q < l->npts; q++) {
+      int j = fe->pt_node[q];
+      if (j < j0 || j > j1)
+        continue;
+      if (IN(fe->dof_w[j]))
+        yc[fe->dof_w[j]] += l->pts[q].mass * xc[fe->dof_w[j]];
+      if (IN(fe->dof_u[j]))
+        yc[fe->dof_u[j]] += l->pts[q].mass * xc[fe->dof_u[j]];
+      if (IN(fe->dof_t[j]))
+        yc[fe->dof_t[j]] += l->pts[q].inertia * xc[fe->dof_t[j]];
+    }
+    const int t = fe->nnodes - 1;
+    if (j1 == t) {
+      double mt[9];
+      fm_link_tip_mass(l, mt);
+      const int dt[3] = {fe->dof_u[t], fe->dof_w[t], fe->dof_t[t]};
+      double v[3] = {at(xc, dt[0]), at(xc, dt[1]), at(xc, dt[2])};
+      for (int r = 0; r < 3; r++)
+        if (IN(dt[r]))
+          yc[dt[r]] += mt[3 * r] * v[0] + mt[3 * r + 1] * v[1] + mt[3 * r + 2] * v[2];
+    }
+    for (int k = 0; k < f->nshared; k++) { /* the shared rows, whole */
+      int d = f->sh_dof[k];
+      if (d < r0 || d >= r1)
+        continue;
+      double sum = 0.0;
+      for (long q = f->sh_rp[k]; q < f->sh_rp[k + 1]; q++)
+        sum += f->sh_v[q] * xc[f->sh_ci[q]];
+      yc[d] += sum;
+    }
+  }
+#undef IN
+}
+
+/* The rows of M of the DOFs that several nodes share, from the element data
+ * (fm_linkflex's comment).  Each shared u couples itself, the u of the
+ * flexible elements at its group's ends, and at the tip the payload's
+ * rotation. */
+static fm_status shared_rows(fm_linkflex *f, fm_error *err) {
+  const fm_linkfe *fe = f->fe;
+  const fm_link *l = &fe->link;
+  f->is_shared = calloc((size_t)f->n, 1);
+  if (!f->is_shared)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  for (int j = 1; j < fe->nnodes; j++)
+    if (fe->dof_u[j] >= 0 && fe->dof_u[j] == fe->dof_u[j - 1] && !f->is_shared[fe->dof_u[j]]) {
+      f->is_shared[fe->dof_u[j]] = 1;
+      f->nshared++;
+    }
+  if (f->nshared == 0) {
+    free(f->is_shared);
+    f->is_shared = NULL;
+    return FM_OK;
+  }
+  const int ns = f->nshared, width = 8; /* itself, two neighbours, tip terms */
+  f->sh_dof = malloc((size_t)ns * sizeof *f->sh_dof);
+  f->sh_rp = malloc(((size_t)ns + 1) * sizeof *f->sh_rp);
+  f->sh_ci = malloc((size_t)ns * (size_t)width * sizeof *f->sh_ci);
+  f->sh_v = calloc((size_t)ns * (size_t)width, sizeof *f->sh_v);
+  if (!f->sh_dof || !f->sh_rp || !f->sh_ci || !f->sh_v)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  int k = 0;
+  for (int d = 0; d < f->n; d++)
+    if (f->is_shared[d])
+      f->sh_dof[k++] = d;
+  long *cnt = calloc((size_t)ns, sizeof *cnt);
+  if (!cnt)
+    return fm_fail(err, FM_ESYS, "out of memory");
+  /* add v to row (shared DOF) d, column c */
+#define ADD(d, c, v)                                                                        \
+  do {                                                                                     \
+    int k_ = 0;                                                                            \
+    while (f->sh_dof[k_] != (d))                                                           \
+      k_++;                                                                                \
+    long q_ = (long)k_ * width, e_ = q_ + cnt[k_];                                         \
+    for (; q_ < e_ && f->sh_ci[q_] != (c); q_++)                                           \
+      ;                                                                                    \
+    if (q_ == e_) {                                                                        \
+      f->sh_ci[q_] = (c);                                                                  \
+      cnt[k_]++;                                                                           \
+    }                                                                                      \
+    f->sh_v[q_] += (v);                                                                    \
+  } while (0)
+  for (int e = 0; e < f->nel; e++) {
+    const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
+    const double mr = fe->el_rho[e] * f->h[e];
+    const double mm[4] = {mr / 3.0, mr / 6.0, mr / 6.0, mr / 3.0};
+    for (int r = 0; r < 2; r++)
+      for (int c = 0; c < 2; c++)
+        if (du[r] >= 0 && du[c] >= 0 && f->is_shared[du[r]])
+          ADD(du[r], du[c], mm[2 * r + c]);
+  }
+  for (int q = 0; q < l->npts; q++) {
+    int d = fe->dof_u[fe->pt_node[q]];
+    if (d >= 0 && f->is_shared[d])
+      ADD(d, d, l->pts[q].mass);
+  }
+  const int t = fe->nnodes - 1, dt[3] = {fe->dof_u[t], fe->dof_w[t], fe->dof_t[t]};
+  if (dt[0] >= 0 && f->is_shared[dt[0]]) {
+    double mt[9];
+    fm_link_tip_mass(l, mt);
+    for (int c = 0; c < 3; c++)
+      if (dt[c] >= 0 && mt[c] != 0.0)
+        ADD(dt[0], dt[c], mt[c]);
+  }
+#undef ADD
+  /* compact into CSR */
+  long w = 0;
+  for (int i = 0; i < ns; i++) {
+    f->sh_rp[i] = w;
+    for (long q = 0; q < cnt[i]; q++, w++) {
+      f->sh_ci[w] = f->sh_ci[(long)i * width + q];
+      f->sh_v[w] = f->sh_v[(long)i * width + q];
+    }
+  }
+  f->sh_rp[ns] = w;
+  free(cnt);
+  return FM_OK;
 }
 
 void fm_linkflex_free(fm_linkflex *f) {
@@ -215,10 +388,11 @@ void fm_linkflex_free(fm_linkflex *f) {
   free(f->h);
   free(f->ea_inv);
   free(f->rigid);
-  free(f->z);
-  free(f->rp);
-  free(f->ci);
-  free(f->mv);
+  free(f->sh_dof);
+  free(f->sh_rp);
+  free(f->sh_ci);
+  free(f->sh_v);
+  free(f->is_shared);
   free(f);
 }
 
@@ -229,44 +403,6 @@ static int low_index(fm_linkflex *f, int d) {
       return i;
   f->dof[f->m] = d;
   return f->m++;
-}
-
-/* C as filled with dense indices ci[] into a row-major m x m after the set is known. */
-static fm_status mass_csr(fm_linkflex *f, fm_error *err) {
-  const fm_linkfe *fe = f->fe;
-  f->rp = calloc((size_t)f->n + 1, sizeof *f->rp);
-  long nnz = 0;
-  for (long q = 0; q < fe->nz; q++)
-    if (fe->mv[q] != 0.0)
-      nnz += fe->ri[q] == fe->ci[q] ? 1 : 2;
-  f->ci = malloc((size_t)(nnz ? nnz : 1) * sizeof *f->ci);
-  f->mv = malloc((size_t)(nnz ? nnz : 1) * sizeof *f->mv);
-  long *next = malloc(((size_t)f->n + 1) * sizeof *next);
-  if (!f->rp || !f->ci || !f->mv || !next) {
-    free(next);
-    return fm_fail(err, FM_ESYS, "out of memory for the mass matrix (%d DOFs)", f->n);
-  }
-  for (long q = 0; q < fe->nz; q++)
-    if (fe->mv[q] != 0.0) {
-      f->rp[fe->ri[q] + 1]++;
-      if (fe->ri[q] != fe->ci[q])
-        f->rp[fe->ci[q] + 1]++;
-    }
-  for (int i = 0; i < f->n; i++)
-    f->rp[i + 1] += f->rp[i];
-  memcpy(next, f->rp, ((size_t)f->n + 1) * sizeof *next);
-  for (long q = 0; q < fe->nz; q++)
-    if (fe->mv[q] != 0.0) {
-      int i = fe->ri[q], j = fe->ci[q];
-      f->ci[next[i]] = j;
-      f->mv[next[i]++] = fe->mv[q];
-      if (i != j) {
-        f->ci[next[j]] = i;
-        f->mv[next[j]++] = fe->mv[q];
-      }
-    }
-  free(next);
-  return FM_OK;
 }
 
 fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
@@ -289,12 +425,11 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     f->h[e] = fe->x[e + 1] - fe->x[e];
     f->ea_inv[e] = isinf(fe->el_ea[e]) ? 0.0 : f->h[e] / fe->el_ea[e];
   }
-  if (mass_csr(f, err))
+  if (shared_rows(f, err))
     goto fail;
   /* the lumped stiffness: springs and the cables, theta_0 theta_0 to K_0 */
   const double len = fm_link_length(l);
   double kc[9], spring_rot = 0.0;
-  int springs = 0;
   fm_link_cable_stiffness(l, kc);
   double cmat[MAX_LOW][MAX_LOW];
   memset(cmat, 0, sizeof cmat);
@@ -303,7 +438,6 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
       int node = fe->pt_node[p], i = low_index(f, fe->dof_w[node]);
       cmat[i][i] += l->pts[p].k;
       spring_rot += l->pts[p].k * fe->x[node] * fe->x[node];
-      springs = 1;
     }
   const int t = fe->nnodes - 1;
   const int dc[3] = {fe->dof_u[t], fe->dof_w[t], f->root};
@@ -316,7 +450,7 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     }
   if (f->root >= 0) {
     const double kb = l->kt + (l->has_cable ? kc[8] : 0.0), scale = fe->ei_min / len;
-    if (l->kt == 0.0 && !springs) { /* free hub: a rigid rotation */
+    if (fm_link_rigid_modes(l)) { /* free hub: a rigid rotation */
       f->k_art = scale;
       f->k_root = kb + f->k_art;
       f->rigid = calloc((size_t)f->n, sizeof *f->rigid);
@@ -341,22 +475,24 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     for (int j = 0; j < m; j++)
       f->c[i * m + j] = 0.5 * (cmat[i][j] + cmat[j][i]);
   if (m > 0) {
-    f->z = fm_alloc((size_t)f->n * (size_t)m * sizeof *f->z);
+    col = malloc((size_t)f->n * sizeof *col);
     work = malloc(3 * (size_t)f->nel * sizeof *work);
-    if (!f->z || !work)
+    if (!col || !work)
       goto nomem;
-    for (int j = 0; j < m; j++) {
-      col = f->z + (size_t)j * (size_t)f->n;
+    /* S = I + C U^T Z, column-major, Z's columns one at a time */
+    double uz[MAX_LOW * MAX_LOW];
+    for (int k = 0; k < m; k++) {
       memset(col, 0, (size_t)f->n * sizeof *col);
-      col[f->dof[j]] = 1.0;
+      col[f->dof[k]] = 1.0;
       flex_base(f, col, work);
+      for (int j = 0; j < m; j++)
+        uz[j + k * m] = col[f->dof[j]];
     }
-    /* S = I + C U^T Z, column-major */
     for (int i = 0; i < m; i++)
       for (int k = 0; k < m; k++) {
         double s = i == k ? 1.0 : 0.0;
         for (int j = 0; j < m; j++)
-          s += f->c[i * m + j] * f->z[(size_t)k * (size_t)f->n + (size_t)f->dof[j]];
+          s += f->c[i * m + j] * uz[j + k * m];
         f->s[i + k * m] = s;
       }
     double norm = 0.0;
@@ -375,11 +511,13 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     }
   }
   free(work);
+  free(col);
   return f;
 nomem:
   fm_fail(err, FM_ESYS, "out of memory for the statics operator (%d DOFs)", fe->n);
 fail:
   free(work);
+  free(col);
   fm_linkflex_free(f);
   return NULL;
 }

@@ -54,6 +54,16 @@ static void start(cholmod_common *c, int ldl) {
  * Asking dsygvx for the dominant mu rather than the smallest lambda keeps the
  * lowest modes clear of K's conditioning: (K, M) directly gave errors growing
  * like eps ||K|| / lambda_1 (2e-4 on 400 elements), this pencil 2e-9. */
+/* x^T M x from the coordinate list. */
+static double list_mass_energy(const fm_linkfe *fe, const double *x) {
+  double sum = 0.0;
+  for (long q = 0; q < fe->nz; q++) {
+    double a = fe->mv[q] * x[fe->ri[q]] * x[fe->ci[q]];
+    sum += fe->ri[q] == fe->ci[q] ? a : 2.0 * a;
+  }
+  return sum;
+}
+
 static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                              fm_error *err) {
   const int n = fe->n;
@@ -87,7 +97,7 @@ static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double 
       const double *zs = z + (size_t)src * (size_t)n;
       double *xj = x + (size_t)j * (size_t)n;
       memcpy(xj, zs, (size_t)n * sizeof(double));
-      double m = fm_linkfe_mass_energy(fe, xj);
+      double m = list_mass_energy(fe, xj);
       for (int i = 0; i < n; i++)
         xj[i] /= sqrt(m);
     }
@@ -365,11 +375,120 @@ done:
 }
 
 /* Vectors refined beside the k wanted: mode k converges like
- * (lambda_k / lambda_{p+1}) per sweep. */
+ * (lambda_k / lambda_{q+1}) per sweep.  On large meshes started from the
+ * interpolated modes of a coarser one, two guards only (the modes are
+ * already close; the guards' job left is the gap in the error bound): that
+ * is most of the memory there (as modal/modes.c's FM_LEAN_N). */
 static int guards(int k) { return k / 2 > 4 ? k / 2 : 4; }
+#define LEAN_N 200000
+static int vectors(int n, int nr, int k, int from_coarse) {
+  int q = from_coarse && n >= LEAN_N ? k + 2 : k + guards(k);
+  return q > n - nr - 1 ? n - nr - 1 : q;
+}
 
-/* Elements of the start mesh (FM_LINK_DENSE_MAX DOFs for the dense solver). */
+/* Meshes of at most START_ELEMENTS x 2 elements start from a solver on the
+ * assembled matrices; finer ones from their coarsening (N/2), recursively,
+ * each level's modes interpolated onto the next and refined there: one or
+ * two sweeps a level, so the whole cascade costs about twice the finest
+ * level (as the paper path's, modal/modes.c). */
 #define START_ELEMENTS 300
+
+/* The q lowest elastic pairs of fe into x (n x q) and lam, the first k
+ * refined to tol; est (q, may be NULL) their bounds.  *fout (may be NULL)
+ * receives fe's operator. */
+static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x, double *lam,
+                       double *est, fm_linkfe_info *info, fm_linkflex **fout, fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  fm_status st = FM_OK;
+  fm_linkflex *f = fm_linkflex_new(fe, err);
+  if (!f)
+    return err->status;
+  const double *r = fm_linkflex_rigid(f);
+  const int nr = r ? 1 : 0;
+  fm_linkfe *c = NULL, *listed = NULL;
+  double *xs = NULL, *ls = NULL, *mr = r ? malloc(n * sizeof *mr) : NULL;
+  double *e2 = malloc((size_t)q * sizeof *e2);
+  if ((r && !mr) || !e2) {
+    st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  const int small = fe->nel <= 2 * START_ELEMENTS || fe->n <= FM_LINK_DENSE_MAX;
+  if (small) { /* start here, on the assembled matrices */
+    const fm_linkfe *sm = fe;
+    if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err))) {
+      st = err->status;
+      goto done;
+    }
+    const int ps = q + nr;
+    xs = malloc(n * (size_t)ps * sizeof *xs);
+    ls = malloc((size_t)ps * sizeof *ls);
+    if (!xs || !ls) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", ps, fe->n);
+      goto done;
+    }
+    if ((st = start_modes(sm, ps, ls, xs, &info->start, err)) == FM_ENUM) {
+      /* a factorization the mesh defeats (an element 1e-7 m long: K's
+       * entries EI/h^3 ~ 1e20): subspace iteration on its statics operator
+       * from smooth shapes instead */
+      memset(err, 0, sizeof *err);
+      st = smooth_start(sm, ps, nr, ls, xs, err);
+      info->start = "statics-subspace";
+    }
+    if (st)
+      goto done;
+    info->start_elements = fe->nel;
+    memcpy(x, xs + (size_t)nr * n, n * (size_t)q * sizeof *x);
+    memcpy(lam, ls + nr, (size_t)q * sizeof *lam);
+  } else { /* start from the coarsening */
+    long half = fe->nel / 2;
+    if (!(c = fm_linkfe_coarse(fe, half, 0, err))) {
+      st = err->status;
+      goto done;
+    }
+    const int qc = vectors(c->n, nr, k, c->nel > 2 * START_ELEMENTS);
+    xs = fm_alloc((size_t)c->n * (size_t)qc * sizeof *xs);
+    ls = malloc((size_t)qc * sizeof *ls);
+    if (!xs || !ls || qc < q) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", qc, c->n);
+      goto done;
+    }
+    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, info, NULL, err)))
+      goto done;
+    for (int j = 0; j < q; j++)
+      fm_linkfe_interp(c, xs + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
+    memcpy(lam, ls, (size_t)q * sizeof *lam);
+    free(xs);
+    xs = NULL;
+    fm_linkfe_free(c);
+    c = NULL;
+  }
+  for (int j = 0; j < q; j++)
+    deflate(&o, x + (size_t)j * n, (int)n);
+  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
+  fm_solve_opts so = fm_solve_opts_default(k);
+  so.tol = tol;
+  int iters = 0, conv = 0;
+  if ((st = fm_refine(&op, x, lam, q, k, &so, est ? est : e2, NULL, NULL, &iters, &conv, err)))
+    goto done;
+  if (est) { /* the top level */
+    info->iterations = iters;
+    info->converged = conv;
+    fm_linkflex_stats(f, &info->cg_steps, &info->cg_resid);
+  }
+done:
+  if (fout && !st)
+    *fout = f;
+  else
+    fm_linkflex_free(f);
+  fm_linkfe_free(c);
+  fm_linkfe_free(listed);
+  free(xs);
+  free(ls);
+  free(mr);
+  free(e2);
+  return st;
+}
 
 fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                           fm_linkfe_info *info, fm_error *err) {
@@ -382,82 +501,64 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   memset(info, 0, sizeof *info);
   info->est = want_est;
   info->resid = want_resid;
+  info->next = INFINITY;
   const size_t n = (size_t)fe->n;
+  const int nr = fm_link_rigid_modes(&fe->link), k = p - nr;
+  const int q = vectors(fe->n, nr, k, fe->nel > 2 * START_ELEMENTS);
   fm_status st = FM_OK;
-  fm_linkflex *f = fm_linkflex_new(fe, err);
-  if (!f)
-    return err->status;
-  const double *r = fm_linkflex_rigid(f);
-  const int nr = r ? 1 : 0, k = p - nr; /* elastic modes wanted */
-  int q = k + guards(k);                 /* vectors refined */
-  if (q > fe->n - nr - 1)
-    q = fe->n - nr - 1;
-  fm_linkfe *c = NULL;
-  double *xs = NULL, *ls = NULL, *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL;
+  fm_linkflex *f = NULL;
+  fm_linkfe *listed = NULL;
+  double *xr = NULL, *lr = NULL, *est = NULL, *mr = NULL;
   if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
-    st = start_modes(fe, p, lambda, x, &info->start, err);
+    const fm_linkfe *sm = fe;
+    if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err)))
+      return err->status;
+    xr = malloc(n * (size_t)p * sizeof *xr);
+    if (!xr) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes", p);
+      goto done;
+    }
+    if ((st = start_modes(sm, p, lambda, xr, &info->start, err)))
+      goto done;
     info->converged = 1;
     info->start_elements = fe->nel;
     for (int j = 0; info->est && j < p; j++)
       info->est[j] = fm_roundoff_floor(fe->n);
-    if (!st && info->resid && x)
-      st = residuals(fe, f, lambda, x, p, info->resid, err);
+    if (!(f = fm_linkflex_new(fe, err))) {
+      st = err->status;
+      goto done;
+    }
+    if (info->resid && (st = residuals(fe, f, lambda, xr, p, info->resid, err)))
+      goto done;
+    if (x)
+      memcpy(x, xr, n * (size_t)p * sizeof *x);
     goto done;
   }
-  /* start: on this mesh, or on a coarse one interpolated onto it */
-  const int coarse = fe->nel > START_ELEMENTS && fe->n > FM_LINK_DENSE_MAX;
-  long target = START_ELEMENTS > 8L * q ? START_ELEMENTS : 8L * q;
-  if (coarse && !(c = fm_linkfe_coarse(fe, target, err))) {
-    st = err->status;
-    goto done;
-  }
-  const fm_linkfe *sm = coarse ? c : fe;
-  const int ps = q + nr > sm->n ? sm->n : q + nr;
-  xs = malloc((size_t)sm->n * (size_t)ps * sizeof *xs);
-  ls = malloc((size_t)ps * sizeof *ls);
   xr = fm_alloc(n * (size_t)q * sizeof *xr);
   lr = malloc((size_t)q * sizeof *lr);
   est = malloc((size_t)q * sizeof *est);
-  vest = malloc((size_t)q * sizeof *vest);
-  mr = r ? malloc(n * sizeof *mr) : NULL;
-  if (!xs || !ls || !xr || !lr || !est || !vest || (r && !mr)) {
+  if (!xr || !lr || !est) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
     goto done;
   }
-  if ((st = start_modes(sm, ps, ls, xs, &info->start, err)) == FM_ENUM) {
-    /* a factorization the start mesh defeats (an element 1e-7 m long: K's
-     * entries EI/h^3 ~ 1e20): subspace iteration on its statics operator
-     * from smooth shapes instead */
-    memset(err, 0, sizeof *err);
-    st = smooth_start(sm, ps, nr, ls, xs, err);
-    info->start = "statics-subspace";
-  }
-  if (st)
+  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, est, info, &f, err)))
     goto done;
-  info->start_elements = sm->nel;
-  link_op o = link_op_make(f, mr);
-  for (int j = 0; j < q; j++) { /* the start's elastic modes (the rigid one is first) */
-    const double *src = xs + (size_t)(j + nr) * (size_t)sm->n;
-    double *dst = xr + (size_t)j * n;
-    if (coarse)
-      fm_linkfe_interp(sm, src, fe, dst);
-    else
-      memcpy(dst, src, n * sizeof *dst);
-    deflate(&o, dst, (int)n);
-    lr[j] = ls[j + nr];
-  }
-  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
-  fm_solve_opts so = fm_solve_opts_default(k);
-  if ((st = fm_refine(&op, xr, lr, q, k, &so, est, vest, NULL, &info->iterations,
-                      &info->converged, err)))
-    goto done;
+  const double *r = fm_linkflex_rigid(f);
   if (r) {
+    if (!(mr = malloc(n * sizeof *mr))) {
+      st = fm_fail(err, FM_ESYS, "out of memory");
+      goto done;
+    }
+    link_op o = link_op_make(f, mr);
     lambda[0] = 0.0;
     if (x)
       for (size_t i = 0; i < n; i++)
         x[i] = r[i] / sqrt(o.rmr);
     if (info->est)
       info->est[0] = 0.0;
+    if (info->resid) /* K r = 0: its energy against the top mode's */
+      info->resid[0] =
+          fabs(fm_linkfe_energy(fe, r)) / (lr[k - 1] * o.rmr * (double)n * DBL_EPSILON);
   }
   for (int j = 0; j < k; j++) {
     lambda[nr + j] = lr[j];
@@ -466,19 +567,15 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
     if (x)
       memcpy(x + (size_t)(nr + j) * n, xr + (size_t)j * n, n * sizeof *x);
   }
-  if (info->resid && x && (st = residuals(fe, f, lambda, x, p, info->resid, err)))
+  if (info->resid && (st = residuals(fe, f, lr, xr, k, info->resid + nr, err)))
     goto done;
   info->next = q > k ? lr[k] : INFINITY;
-  fm_linkflex_stats(f, &info->cg_steps, &info->cg_resid);
 done:
   fm_linkflex_free(f);
-  fm_linkfe_free(c);
-  free(xs);
-  free(ls);
+  fm_linkfe_free(listed);
   free(xr);
   free(lr);
   free(est);
-  free(vest);
   free(mr);
   return st;
 }

@@ -136,7 +136,7 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");
   fm_linkfe *fe = NULL;
-  double *lam = NULL, *x = NULL, *om = NULL;
+  double *lam = NULL, *om = NULL;
   r->nmodes = nmodes;
   r->compression = fm_link_compression(l);
   r->t0_crit = NAN;
@@ -159,7 +159,11 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
       warn(r, "pre-tension %g N is %.1f %% of the critical %.6g N: mode 1 is close to buckling",
            l->t0, 100.0 * l->t0 / r->t0_crit, r->t0_crit);
   }
-  if (!(fe = fm_linkfe_new(l, err))) {
+  /* the coordinate lists only where the start solver uses this mesh itself */
+  long total = 0;
+  for (int s = 0; s < l->nseg; s++)
+    total += l->seg[s].elements;
+  if (!(fe = fm_linkfe_build(l, total <= 1000, err))) {
     st = err->status;
     goto fail;
   }
@@ -170,15 +174,13 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
     goto fail;
   }
   int p = nmodes < fe->n ? nmodes + 1 : nmodes;
-  size_t un = (size_t)fe->n;
   lam = malloc((size_t)p * sizeof(double));
-  x = malloc(un * (size_t)p * sizeof(double));
   om = malloc((size_t)nmodes * sizeof(double));
   r->fe_hz = malloc((size_t)nmodes * sizeof(double));
   r->ex_hz = malloc((size_t)nmodes * sizeof(double));
   r->rel_diff = malloc((size_t)nmodes * sizeof(double));
   r->resid = malloc((size_t)nmodes * sizeof(double));
-  if (!lam || !x || !om || !r->fe_hz || !r->ex_hz || !r->rel_diff || !r->resid) {
+  if (!lam || !om || !r->fe_hz || !r->ex_hz || !r->rel_diff || !r->resid) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", nmodes, fe->n);
     goto fail;
   }
@@ -188,7 +190,7 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
     goto fail;
   }
   fm_linkfe_info info = {.resid = resid};
-  st = fm_linkfe_modes(fe, p, lam, x, &info, err);
+  st = fm_linkfe_modes(fe, p, lam, NULL, &info, err);
   memcpy(r->resid, resid, (size_t)nmodes * sizeof *resid);
   free(resid);
   if (st)
@@ -251,14 +253,12 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
     warn(r, "FE rigid-body modes %d, exact %d", r->nrigid_fe, r->nrigid_ex);
   fm_linkfe_free(fe);
   free(lam);
-  free(x);
   free(om);
   *out = r;
   return FM_OK;
 fail:
   fm_linkfe_free(fe);
   free(lam);
-  free(x);
   free(om);
   fm_link_result_free(r);
   return st ? st : FM_ESYS;

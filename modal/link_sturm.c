@@ -147,10 +147,16 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
   }
   const double comp = fe->compression;
   int pt = 0;
+  dd b[16];
+  double ph = -1.0, pei = -1.0, prho = -1.0; /* the element matrix kept while they repeat */
   for (int e = 0; e < fe->nel && !f->zero && !f->overflow; e++) {
     double h = fe->x[e + 1] - fe->x[e];
-    dd b[16];
-    beam(h, fe->el_ei[e], fe->el_rho[e], comp, s, b);
+    if (h != ph || fe->el_ei[e] != pei || fe->el_rho[e] != prho) {
+      beam(h, fe->el_ei[e], fe->el_rho[e], comp, s, b);
+      ph = h;
+      pei = fe->el_ei[e];
+      prho = fe->el_rho[e];
+    }
     const int d[4] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1]};
     assemble(f, d, 4, b);
     const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
