@@ -90,6 +90,12 @@ int fm_link_axial(const fm_link *l);
 /* Rigid-body modes of the link: 1 when the hub is free (kt = 0) and no
  * ground spring holds it (the rigid rotation about the hub), else 0. */
 int fm_link_rigid_modes(const fm_link *l);
+/* 1 when the hub's rotation about it is a mode of its own, found apart from
+ * the others: free (kt = 0) or so nearly free (kt below 1e-8 EI/L, the
+ * weakest EI) that the rest of the link sees a free hub to 1e-8, and no
+ * ground spring holds it.  Its frequency is then sqrt(kt / J), J the link's
+ * rotary inertia about the hub (0 when free). */
+int fm_link_hub_mode(const fm_link *l);
 
 /* Compression the pre-tension puts into the link, N (>= 0). */
 double fm_link_compression(const fm_link *l);

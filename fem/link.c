@@ -47,6 +47,15 @@ static double cable_l0(const fm_link *l) {
 int fm_link_rigid_modes(const fm_link *l) {
   if (l->kt != 0.0)
     return 0;
+  return fm_link_hub_mode(l);
+}
+
+int fm_link_hub_mode(const fm_link *l) {
+  double ei = INFINITY;
+  for (int s = 0; s < l->nseg; s++)
+    ei = fmin(ei, l->seg[s].ei);
+  if (!(l->kt < 1e-8 * ei / fm_link_length(l)))
+    return 0;
   for (int p = 0; p < l->npts; p++)
     if (l->pts[p].k > 0.0)
       return 0;

@@ -450,7 +450,7 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     }
   if (f->root >= 0) {
     const double kb = l->kt + (l->has_cable ? kc[8] : 0.0), scale = fe->ei_min / len;
-    if (fm_link_rigid_modes(l)) { /* free hub: a rigid rotation */
+    if (fm_link_hub_mode(l)) { /* free hub: a rigid rotation */
       f->k_art = scale;
       f->k_root = kb + f->k_art;
       f->rigid = calloc((size_t)f->n, sizeof *f->rigid);

@@ -103,16 +103,63 @@ static int negcount2(double a, double b, double d) {
   return (a + d) < 0.0 ? 1 : 0;
 }
 
-/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed). */
+/* A DOF of the assembly as a combination of the solver's DOFs: the far node
+ * of a short member is carried relative to its near node (below). */
+typedef struct {
+  int n;
+  int d[8];
+  double c[8];
+} xdof;
+
+static xdof xd(int d) { return d >= 0 ? (xdof){1, {d}, {1.0}} : (xdof){0, {0}, {0.0}}; }
+
+/* a + s b (terms beyond 8 cannot occur: at most two short members in a row
+ * are merged this way, see is_short) */
+static xdof xd_axpy(xdof a, double s, xdof b) {
+  for (int k = 0; k < b.n && a.n < 8; k++) {
+    a.d[a.n] = b.d[k];
+    a.c[a.n++] = s * b.c[k];
+  }
+  return a;
+}
+
+static void add_x(double *a, int ld, xdof i, xdof j, double v) {
+  for (int p = 0; p < i.n; p++)
+    for (int q = 0; q < j.n; q++)
+      add(a, ld, i.d[p], j.d[q], i.c[p] * j.c[q] * v);
+}
+
+/* A member so short that its stiffness (EI/h^3) would swamp the rest in
+ * double precision: the link's length over h above 20 (a stiffness ratio
+ * 8000), and its dynamic and axial terms past their first order negligible
+ * ((alpha h)^4 and N h^2/EI below 1e-8). */
+static int is_short(const fm_segment *s, double h, double len, double omega, double n) {
+  double a4 = s->rho * omega * omega * h * h * h * h / s->ei;
+  return h * 20.0 < len && a4 < 1e-8 && fabs(n) * h * h / s->ei < 1e-8;
+}
+
+/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed).
+ *
+ * A short member (is_short) from node a to node b is assembled in the
+ * relative DOFs dw = w_b - w_a - h theta_a, dt = theta_b - theta_a (a unit
+ * triangular congruence: the inertia, hence the count, is unchanged).  Its
+ * rigid motion costs no elastic energy, so the static stiffness lands on
+ * (dw, dt) alone, exactly, as the cantilever's EI/h^3 [12 -6h; -6h 4h^2];
+ * its first-order terms -omega^2 M - N G (the consistent mass and geometric
+ * stiffness, exact to the neglected orders) and everything else at node b
+ * go through the combinations, with no large entry to cancel.  Assembled
+ * directly, a 1e-7 m member's 1e21 N/m against the link's ~1 N/m lost every
+ * digit and counted a negative static eigenvalue. */
 static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a, int nd) {
   const fm_link *l = c->l;
-  double w2 = omega * omega;
-  int dof = 0, th0 = -1, wl = -1, tl = -1, ul = -1;
+  double w2 = omega * omega, len = fm_link_length(l);
+  int dof = 0, th0 = -1;
   if (isfinite(kt)) {
     th0 = dof++;
     add(a, nd, th0, th0, kt - w2 * l->jm);
   }
-  int wp = -1, tp = th0, up = -1; /* DOFs of the near node (root: w, u fixed) */
+  xdof wp = xd(-1), tp = xd(th0); /* the near node (root: w, u fixed) */
+  int up = -1;
   for (int i = 0; i < c->npc; i++) {
     const piece *p = &c->pc[i];
     const fm_segment *s = &l->seg[p->seg];
@@ -121,12 +168,32 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
       int w = dof++, t = dof++, u = up;
       if (c->ax && isfinite(s->ea))
         u = dof++;
-      double kb[16];
-      fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
-      const int id[4] = {wp, tp, w, t};
-      for (int r = 0; r < 4; r++)
-        for (int q = 0; q < 4; q++)
-          add(a, nd, id[r], id[q], kb[4 * r + q]);
+      xdof wb = xd(w), tb = xd(t);
+      if (is_short(s, h, len, omega, c->n) && wp.n + tp.n + 1 <= 8) {
+        double k0 = s->ei / (h * h * h);
+        add(a, nd, w, w, 12.0 * k0);
+        add(a, nd, w, t, -6.0 * h * k0);
+        add(a, nd, t, w, -6.0 * h * k0);
+        add(a, nd, t, t, 4.0 * h * h * k0);
+        wb = xd_axpy(xd_axpy(xd(w), 1.0, wp), h, tp);
+        tb = xd_axpy(xd(t), 1.0, tp);
+        const double cm = s->rho * h / 420.0, cg = 1.0 / (30.0 * h), h2 = h * h;
+        const double m0[16] = {156, 22 * h, 54, -13 * h, 22 * h, 4 * h2, 13 * h, -3 * h2,
+                               54, 13 * h, 156, -22 * h, -13 * h, -3 * h2, -22 * h, 4 * h2};
+        const double g0[16] = {36, 3 * h, -36, 3 * h, 3 * h, 4 * h2, -3 * h, -h2,
+                               -36, -3 * h, 36, -3 * h, 3 * h, -h2, -3 * h, 4 * h2};
+        const xdof id[4] = {wp, tp, wb, tb};
+        for (int r = 0; r < 4; r++)
+          for (int q = 0; q < 4; q++)
+            add_x(a, nd, id[r], id[q], -w2 * cm * m0[4 * r + q] - c->n * cg * g0[4 * r + q]);
+      } else {
+        double kb[16];
+        fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
+        const xdof id[4] = {wp, tp, wb, tb};
+        for (int r = 0; r < 4; r++)
+          for (int q = 0; q < 4; q++)
+            add_x(a, nd, id[r], id[q], kb[4 * r + q]);
+      }
       if (c->ax && isfinite(s->ea)) {
         double kr[4];
         fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
@@ -137,22 +204,20 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
       } else if (c->ax) { /* axially rigid: moves with its near end */
         add(a, nd, u, u, -w2 * s->rho * h);
       }
-      wp = w;
-      tp = t;
+      wp = wb;
+      tp = tb;
       up = u;
     }
-    add(a, nd, wp, wp, p->k - w2 * p->mass);
+    add_x(a, nd, wp, wp, p->k - w2 * p->mass);
     add(a, nd, up, up, -w2 * p->mass);
-    add(a, nd, tp, tp, -w2 * p->inertia);
+    add_x(a, nd, tp, tp, -w2 * p->inertia);
   }
-  wl = wp;
-  tl = tp;
-  ul = c->ax ? up : -1;
-  const int it[3] = {ul, wl, tl}, ic[3] = {ul, wl, th0};
+  const xdof ul = xd(c->ax ? up : -1);
+  const xdof it[3] = {ul, wp, tp}, ic[3] = {ul, wp, xd(th0)};
   for (int r = 0; r < 3; r++)
     for (int q = 0; q < 3; q++) {
-      add(a, nd, it[r], it[q], -w2 * c->mt[3 * r + q]);
-      add(a, nd, ic[r], ic[q], c->kc[3 * r + q]);
+      add_x(a, nd, it[r], it[q], -w2 * c->mt[3 * r + q]);
+      add_x(a, nd, ic[r], ic[q], c->kc[3 * r + q]);
     }
 }
 
@@ -256,8 +321,43 @@ static fm_status prepare(const fm_link *l, double n_comp, ctx *c, fm_error *err)
   return FM_OK;
 }
 
+/* Rotary inertia of the whole link about the hub, kg m^2: what a rigid
+ * rotation moves (the hub, the segments, the points, the offset payload). */
+static double hub_inertia(const fm_link *l) {
+  double j = l->jm, x = 0.0, len = fm_link_length(l);
+  for (int i = 0; i < l->nseg; i++) {
+    double b = x + l->seg[i].length;
+    j += l->seg[i].rho * (b * b * b - x * x * x) / 3.0;
+    x = b;
+  }
+  for (int i = 0; i < l->npts; i++)
+    j += l->pts[i].mass * l->pts[i].x * l->pts[i].x + l->pts[i].inertia;
+  return j + l->mp * ((len + l->ex) * (len + l->ex) + l->ey * l->ey) + l->jp;
+}
+
+/* A hub so nearly free (fm_link_hub_mode, kt > 0) that K is singular to
+ * round-off: the link is solved free, and its rigid mode becomes the hub
+ * mode omega^2 = kt / J (first order in kt; the neglected terms are below
+ * 1e-8 of the rest by the definition). */
+static int nearly_free(const fm_link *l, fm_link *free_link, double *omega_hub) {
+  if (!(l->kt > 0.0) || !fm_link_hub_mode(l))
+    return 0;
+  *free_link = *l;
+  free_link->kt = 0.0;
+  *omega_hub = sqrt(l->kt / hub_inertia(l));
+  return 1;
+}
+
 fm_status fm_exact_count_force(const fm_link *l, double n_comp, double w, long *count,
                                fm_error *err) {
+  fm_link lf;
+  double wh;
+  if (nearly_free(l, &lf, &wh)) {
+    fm_status st = fm_exact_count_force(&lf, n_comp, w, count, err);
+    if (!st && w <= wh && *count > 0)
+      (*count)--;
+    return st;
+  }
   ctx *c = malloc(sizeof *c);
   if (!c)
     return fm_fail(err, FM_ESYS, "exact count: out of memory");
@@ -323,6 +423,17 @@ fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, doub
                                int *nrigid, fm_error *err) {
   if (nmodes < 1)
     return fm_fail(err, FM_EINPUT, "exact: number of modes must be >= 1 (got %d)", nmodes);
+  fm_link lf;
+  double wh;
+  if (nearly_free(l, &lf, &wh)) {
+    fm_status st = fm_exact_modes_force(&lf, n_comp, nmodes, omega, nrigid, err);
+    if (!st) {
+      omega[0] = wh;
+      if (nrigid)
+        *nrigid = 0;
+    }
+    return st;
+  }
   ctx *c = malloc(sizeof *c);
   if (!c)
     return fm_fail(err, FM_ESYS, "exact: out of memory");

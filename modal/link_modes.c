@@ -503,7 +503,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   info->resid = want_resid;
   info->next = INFINITY;
   const size_t n = (size_t)fe->n;
-  const int nr = fm_link_rigid_modes(&fe->link), k = p - nr;
+  const int nr = fm_link_hub_mode(&fe->link), k = p - nr;
   const int q = vectors(fe->n, nr, k, fe->nel > 2 * START_ELEMENTS);
   fm_status st = FM_OK;
   fm_linkflex *f = NULL;
@@ -550,7 +550,10 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
       goto done;
     }
     link_op o = link_op_make(f, mr);
-    lambda[0] = 0.0;
+    /* the hub mode: rigid when free, else kt / J to first order in kt
+     * (the rest of K adds nothing on r: the cables and the compression
+     * cancel on a rigid rotation) */
+    lambda[0] = fe->link.kt > 0.0 ? fe->link.kt / o.rmr : 0.0;
     if (x)
       for (size_t i = 0; i < n; i++)
         x[i] = r[i] / sqrt(o.rmr);

@@ -206,10 +206,10 @@ fm_status fm_run_link(const fm_link *l, int nmodes, fm_link_result **out, fm_err
          info.cg_resid, info.cg_steps);
 
   /* rigid modes */
-  double top = fabs(lam[p - 1]);
   r->nrigid_fe = 0;
+  const int nrig = fm_link_rigid_modes(l);
   for (int j = 0; j < nmodes; j++) {
-    int rigid = fabs(lam[j]) <= 1e-8 * top;
+    int rigid = j < nrig; /* the free hub's rotation (fm_linkfe_modes puts it first) */
     r->nrigid_fe += rigid;
     r->fe_hz[j] = rigid ? 0.0 : sqrt(fmax(lam[j], 0.0)) / (2.0 * FM_PI);
     if (lam[j] < 0.0 && !rigid)

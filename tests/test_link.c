@@ -583,13 +583,12 @@ END_TEST
  * Wittrick-Williams count, each feature alone and all at once.  (The solver
  * on the assembled K lost 1.8e-5 at 12,000 elements.) */
 START_TEST(fine_mesh_every_feature) {
-  /* cases 3 and 4 (a point 1e-7 m, a segment end 1e-6 m from the tip) are
-   * not run: the FE side now handles them (a start without factorization),
-   * but modal/exact.c's stability check reports the link unstable there
-   * (issue 12, open) */
+  /* cases 3 and 4: a point 1e-7 m, a segment end 1e-6 m from the tip (the
+   * FE start solver's factorization fails on such an element, the exact
+   * assembly lost every digit to its 1e21 N/m stiffness) */
   const char *what[] = {"all features", "free hub with cables", "heavy payload Gamma_p = 1e3",
                         "point 1e-7 m from the tip", "segment end 1e-6 m from the tip"};
-  for (int c = 0; c < 3; c++) {
+  for (int c = 0; c < 5; c++) {
     fm_link l = fm_test_all_features(20000);
     if (c == 1) {
       l = table1(1, 40000);
@@ -600,9 +599,7 @@ START_TEST(fine_mesh_every_feature) {
       l.jp = 1e3 * 0.164 * 0.6 * 0.6 * 0.6;
     } else if (c == 3) {
       l.pts[0].x = 0.6 - 1e-7;
-      l.t0 = 0.0; /* modal/exact.c's stability check fails on it with compression */
     } else if (c == 4) {
-      l.t0 = 0.0;
       l.seg[0].length = 0.6 - 1e-6;
       l.seg[1].length = 1e-6;
     }
