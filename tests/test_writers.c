@@ -1,0 +1,461 @@
+/* test_writers.c -- the renderings of fit, gap, link and simulate results
+ * (text, JSON, CSV, figure) read back and held against independent values:
+ * the truth a fit was measured from, REFERENCE.md's recomputed frequencies,
+ * Sect. 6's measurements, the pinned-free beam's classical roots; and the
+ * one-output writer (fm_write_atomic) with what it promises. */
+#include "fm_fit.h"
+#include "fm_gapio.h"
+#include "fm_io.h"
+#include "fm_linkio.h"
+#include "fm_linkmodes.h"
+#include "fm_simio.h"
+#include "fm_test.h"
+
+#include <cjson/cJSON.h>
+#include <stdint.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* "a.b.c" or "a.2.b" in a JSON document: objects by key, arrays by index. */
+static const cJSON *jget(const cJSON *o, const char *path) {
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", path);
+  const cJSON *cur = o;
+  for (char *tok = strtok(buf, "."); tok && cur; tok = strtok(NULL, "."))
+    cur = cJSON_IsArray(cur) ? cJSON_GetArrayItem(cur, atoi(tok))
+                             : cJSON_GetObjectItemCaseSensitive(cur, tok);
+  ck_assert_msg(cur != NULL, "JSON has nothing at %s", path);
+  return cur;
+}
+
+/* The line of text that starts with prefix (NULL: none); copied into buf. */
+static const char *line_of(const char *text, const char *prefix, char *buf, size_t len) {
+  size_t n = strlen(prefix);
+  for (const char *p = text; p && *p; p = strchr(p, '\n') ? strchr(p, '\n') + 1 : NULL)
+    if (!strncmp(p, prefix, n)) {
+      size_t k = strcspn(p, "\n");
+      snprintf(buf, len, "%.*s", (int)(k < len ? k : len - 1), p);
+      return buf;
+    }
+  return NULL;
+}
+
+static long count_lines(const char *s) {
+  long n = 0;
+  for (; *s; s++)
+    n += *s == '\n';
+  return n;
+}
+
+/* Table 1 steel with cables, t0 = 0.3 N, kt = 40 N m/rad, jm = 1e-4 kg m^2:
+ * the truth the fits below are measured from. */
+static fm_link truth(long elements) {
+  fm_model m = fm_test_table1(1, elements);
+  fm_link l = fm_link_from_model(&m);
+  l.t0 = 0.3;
+  l.kt = 40.0;
+  l.jm = 1e-4;
+  return l;
+}
+
+static fm_fit_problem measured(const fm_link *l, int nmodes) {
+  fm_fit_problem p = fm_fit_problem_default();
+  fm_error err = {0};
+  ck_assert_msg(fm_link_frequencies(l, nmodes, p.meas_hz, &err) == FM_OK, "%s", err.msg);
+  p.nmeas = nmodes;
+  for (int i = 0; i < nmodes; i++)
+    p.mode[i] = i + 1;
+  return p;
+}
+
+/* The fit of t0 and kt to three frequencies of the truth, as CSV and text:
+ * the CSV's estimates are the truth (1e-6), its modes the measured input
+ * with the FE at the estimates equal to them (1e-6); the text's correlation
+ * matrix has a unit diagonal and is symmetric, and the text says
+ * "identifiable: yes". */
+START_TEST(fit_csv_and_text) {
+  fm_link t = truth(40), start = t;
+  fm_fit_problem p = measured(&t, 3);
+  p.npar = 2;
+  p.par[0] = FM_FIT_T0;
+  p.par[1] = FM_FIT_KT;
+  p.restarts = 2;
+  start.t0 = 0.05;
+  start.kt = 500.0;
+  fm_fit_result r;
+  fm_error err = {0};
+  ck_assert_msg(fm_fit_link(&start, &p, &r, &err) == FM_OK, "%s", err.msg);
+  char *csv = fm_render_fit(&r, "truth.ini", FM_FMT_CSV);
+  ck_assert_ptr_nonnull(csv);
+  ck_assert_msg(!strncmp(csv, "kind,name,unit,estimate,se,se_prior,lo,hi,at_bound,mode,"
+                              "measured_hz,fe_hz,exact_hz,residual_sigma\n", 95),
+                "CSV header: %.120s", csv);
+  ck_assert_int_eq(count_lines(csv), 1 + 2 + 3);
+  const double want[2] = {0.3, 40.0};
+  const char *unit[2] = {"N", "N m/rad"};
+  int params = 0, modes = 0;
+  for (char *save = NULL, *ln = strtok_r(csv, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
+    char name[16], un[16];
+    double est, se, sep, lo, hi, meas, fe, ex, res;
+    int mode;
+    if (sscanf(ln, "param,%15[^,],%15[^,],%lf,%lf,%lf,%lf,%lf,", name, un, &est, &se, &sep, &lo,
+               &hi) == 7) {
+      int j = strcmp(name, "t0") ? 1 : 0;
+      ck_assert_str_eq(name, j ? "kt" : "t0");
+      ck_assert_str_eq(un, unit[j]);
+      ck_assert_msg(fabs(est / want[j] - 1) < 1e-6, "CSV %s = %.10g, truth %g (tol 1e-6)", name,
+                    est, want[j]);
+      ck_assert_msg(lo < want[j] && want[j] < hi && se > 0 && sep > 0,
+                    "CSV %s: bounds [%g, %g], se %g, se_prior %g", name, lo, hi, se, sep);
+      /* inside its bounds: the at_bound field is empty */
+      ck_assert_msg(strstr(ln, ",,,,,,") != NULL, "CSV %s row: '%s'", name, ln);
+      params++;
+    } else if (sscanf(ln, "mode,,,,,,,,,%d,%lf,%lf,%lf,%lf", &mode, &meas, &fe, &ex, &res) == 5) {
+      ck_assert_int_eq(mode, modes + 1);
+      ck_assert_msg(fabs(meas / p.meas_hz[mode - 1] - 1) < 1e-9,
+                    "CSV mode %d measured %.10g, the input %.10g", mode, meas, p.meas_hz[mode - 1]);
+      ck_assert_msg(fabs(fe / meas - 1) < 1e-6 && fabs(ex / meas - 1) < 1e-3,
+                    "CSV mode %d: FE %.10g, exact %.10g vs the truth's %.10g", mode, fe, ex, meas);
+      modes++;
+    }
+  }
+  ck_assert_int_eq(params, 2);
+  ck_assert_int_eq(modes, 3);
+  free(csv);
+
+  char *txt = fm_render_fit(&r, "truth.ini", FM_FMT_TEXT), b[256];
+  ck_assert_ptr_nonnull(txt);
+  ck_assert_ptr_nonnull(line_of(txt, "flexmodal ", b, sizeof b));
+  ck_assert_msg(strstr(b, " fit of truth.ini"), "header: '%s'", b);
+  ck_assert_ptr_nonnull(strstr(txt, "\ncorrelation\n"));
+  double c00, c01, c10, c11;
+  ck_assert_ptr_nonnull(line_of(txt, "t0 ", b, sizeof b));
+  char *row = strstr(strstr(txt, "\ncorrelation\n") + 1, "\nt0 ");
+  ck_assert_ptr_nonnull(row);
+  ck_assert_int_eq(sscanf(row, "\nt0 %lf %lf\nkt %lf %lf", &c00, &c01, &c10, &c11), 4);
+  ck_assert_msg(c00 == 1.0 && c11 == 1.0 && c01 == c10 && fabs(c01) <= 1.0,
+                "correlation [[%g %g] [%g %g]]: unit diagonal, symmetric", c00, c01, c10, c11);
+  ck_assert_msg(fabs(c01 - r.corr[1]) < 5e-5, "text correlation %g, the result's %g", c01,
+                r.corr[1]);
+  ck_assert_ptr_nonnull(strstr(txt, "identifiable: yes\n"));
+  free(txt);
+}
+END_TEST
+
+/* One measurement, two unknowns: not identifiable, and every rendering says
+ * so -- the JSON's identifiable false with the reason, standard errors null
+ * (never a number), the text "NOT IDENTIFIABLE" and no correlation matrix. */
+START_TEST(fit_not_identifiable_rendered) {
+  fm_link t = truth(24);
+  fm_fit_problem p = measured(&t, 1);
+  p.npar = 2;
+  p.par[0] = FM_FIT_T0;
+  p.par[1] = FM_FIT_KT;
+  p.restarts = 1;
+  fm_fit_result r;
+  fm_error err = {0};
+  ck_assert_msg(fm_fit_link(&t, &p, &r, &err) == FM_OK, "%s", err.msg);
+  char *js = fm_render_fit(&r, NULL, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert_ptr_nonnull(root);
+  ck_assert(cJSON_IsFalse(jget(root, "identifiable")));
+  ck_assert_msg(strstr(cJSON_GetStringValue(jget(root, "not_identifiable_because")),
+                       "fewer measurements"),
+                "reason: %s", cJSON_GetStringValue(jget(root, "not_identifiable_because")));
+  ck_assert_ptr_null(cJSON_GetObjectItemCaseSensitive(root, "deck"));
+  for (int j = 0; j < 2; j++) {
+    char k[64];
+    snprintf(k, sizeof k, "parameters.%d.se", j);
+    ck_assert_msg(cJSON_IsNull(jget(root, k)), "%s is not null", k);
+    snprintf(k, sizeof k, "parameters.%d.se_prior", j);
+    ck_assert_msg(cJSON_IsNull(jget(root, k)), "%s is not null", k);
+    snprintf(k, sizeof k, "parameters.%d.correlation.%d", j, 1 - j);
+    ck_assert_msg(cJSON_IsNull(jget(root, k)), "%s is not null", k);
+  }
+  cJSON_Delete(root);
+  free(js);
+  char *txt = fm_render_fit(&r, NULL, FM_FMT_TEXT);
+  ck_assert_ptr_nonnull(strstr(txt, "NOT IDENTIFIABLE: "));
+  ck_assert_ptr_null(strstr(txt, "\ncorrelation\n"));
+  ck_assert_ptr_nonnull(strstr(txt, "identifiable: NO\n"));
+  free(txt);
+}
+END_TEST
+
+/* The classical pinned-free beam: a link on a free hub (kt = 0, jm = 0), no
+ * payload, no cables, has one rigid mode and its elastic modes at
+ * tan(bL) = tanh(bL), bL = 3.9266023120, 7.0685827500 (Blevins, Table 8-1),
+ * f = (bL)^2 sqrt(EI/rho) / (2 pi L^2).  The CSV marks mode 1 rigid and
+ * gives the roots' frequencies (1e-6); the text describes the hub as free and
+ * the link without cables. */
+START_TEST(link_pinned_free_csv) {
+  fm_model m = fm_test_table1(0, 200);
+  m.mp = 0.0;
+  m.jp = 0.0;
+  fm_link l = fm_link_from_model(&m);
+  l.kt = 0.0;
+  l.jm = 0.0;
+  fm_link_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_run_link(&l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  const double bl[2] = {3.9266023120, 7.0685827500};
+  char *csv = fm_render_link(r, &l, "pinned.ini", NULL, 1e-6, FM_FMT_CSV);
+  ck_assert_ptr_nonnull(csv);
+  ck_assert_int_eq(count_lines(csv), 4);
+  ck_assert_msg(!strncmp(csv, "mode,rigid,fe_hz,exact_hz,rel_diff,scaled_residual\n", 51), "%.80s",
+                csv);
+  const char *ln = strchr(csv, '\n') + 1;
+  for (int j = 0; j < 3; j++, ln = strchr(ln, '\n') + 1) {
+    int mode, rigid;
+    double fe, ex;
+    ck_assert_int_eq(sscanf(ln, "%d,%d,%lf,%lf,", &mode, &rigid, &fe, &ex), 4);
+    ck_assert_int_eq(mode, j + 1);
+    ck_assert_int_eq(rigid, j == 0);
+    if (j == 0) {
+      ck_assert_msg(fe == 0.0 && ex == 0.0, "rigid mode: FE %g, exact %g Hz", fe, ex);
+      continue;
+    }
+    double f = bl[j - 1] * bl[j - 1] * sqrt(0.1775 / 0.164) / (2 * FM_PI * 0.36);
+    ck_assert_msg(fabs(fe / f - 1) < 1e-6 && fabs(ex / f - 1) < 1e-8,
+                  "mode %d: CSV FE %.10g, exact %.10g vs pinned-free %.10g Hz (tol 1e-6, 1e-8)",
+                  mode, fe, ex, f);
+  }
+  free(csv);
+  char *txt = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_TEXT), b[256];
+  ck_assert_ptr_nonnull(line_of(txt, "hub ", b, sizeof b));
+  ck_assert_str_eq(b, "hub      free (pinned), inertia jm = 0 kg m^2");
+  ck_assert_ptr_nonnull(line_of(txt, "cables ", b, sizeof b));
+  ck_assert_str_eq(b, "cables   none");
+  ck_assert_ptr_nonnull(line_of(txt, "   1  ", b, sizeof b));
+  ck_assert_msg(strstr(b, "rigid (0)"), "mode 1 row: '%s'", b);
+  free(txt);
+  fm_link_result_free(r);
+}
+END_TEST
+
+/* The gap study as CSV: one row per study row, each case's paper row the
+ * determinant's f1 (REFERENCE.md, 1e-6) with no change, its measured f1 Sect.
+ * 6's, FE and exact agreeing on every row (1e-6), and a softer hub
+ * (kt = 1000 -> 10 N m/rad) lowering f1 step by step. */
+START_TEST(gap_csv) {
+  fm_link links[FM_GAP_CASES];
+  double meas[FM_GAP_CASES][2];
+  fm_error e = {0};
+  ck_assert_msg(fm_gap_inputs(FM_MESHES, FM_TESTDATA "/paper_reference.csv", links, meas, &e) ==
+                    FM_OK,
+                "%s", e.msg);
+  fm_gap_result *g = NULL;
+  ck_assert_msg(fm_gap_study(links, (const double(*)[2])meas, &g, &e) == FM_OK, "%s", e.msg);
+  char *csv = fm_render_gap(g, FM_FMT_CSV);
+  ck_assert_ptr_nonnull(csv);
+  long rows = 0;
+  for (int k = 0; k < FM_GAP_CASES; k++)
+    rows += g->c[k].nrows;
+  ck_assert_int_eq(count_lines(csv), rows + 1);
+  const char *names[4] = {"steel_nocable", "steel_cable", "copper_nocable", "copper_cable"};
+  const double f1[4] = {1.044648, 2.724224, 0.761520, 2.003453}; /* REFERENCE.md */
+  const double m1[4] = {1.28, 2.42, 0.87, 1.71};                  /* Sect. 6 */
+  int paper = 0, kts = 0;
+  double last_kt_f1 = 0;
+  for (char *save = NULL, *ln = strtok_r(csv, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
+    char cas[32], eff[16], rest[256];
+    if (sscanf(ln, "%31[^,],%15[^,],%255[^\n]", cas, eff, rest) != 3 || !strcmp(cas, "case"))
+      continue;
+    int k = 0;
+    while (k < 4 && strcmp(cas, names[k]))
+      k++;
+    ck_assert_msg(k < 4, "unknown case '%s'", cas);
+    /* value,"label",fe_f1,exact_f1,change_f1,fe_f2,exact_f2,change_f2,ok,meas1,meas2 */
+    const char *q = strrchr(rest, '"');
+    ck_assert_ptr_nonnull(q);
+    double v[10];
+    int ok;
+    ck_assert_int_eq(sscanf(q + 1, ",%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf", &v[0], &v[1], &v[2],
+                            &v[3], &v[4], &v[5], &ok, &v[6], &v[7]),
+                     9);
+    ck_assert_msg(ok == 1 && fabs(v[0] / v[1] - 1) <= 1e-6 && fabs(v[3] / v[4] - 1) <= 1e-6,
+                  "%s %s: FE %.10g / %.10g vs exact %.10g / %.10g", cas, eff, v[0], v[3], v[1],
+                  v[4]);
+    ck_assert_msg(fabs(v[6] - m1[k]) < 1e-12, "%s: measured f1 %g, Sect. 6 %g", cas, v[6], m1[k]);
+    if (!strcmp(eff, "paper")) {
+      ck_assert_msg(fabs(v[0] / f1[k] - 1) < 1e-6 && v[2] == 0.0,
+                    "%s paper row: f1 %.9g (change %g %%) vs REFERENCE.md %.6f", cas, v[0], v[2],
+                    f1[k]);
+      paper++;
+      last_kt_f1 = v[0];
+    } else if (!strcmp(eff, "kt")) {
+      ck_assert_msg(v[0] < last_kt_f1 && v[2] < 0,
+                    "%s: a softer hub raised f1 to %.9g (before %.9g, change %g %%)", cas, v[0],
+                    last_kt_f1, v[2]);
+      last_kt_f1 = v[0];
+      kts++;
+    }
+  }
+  ck_assert_int_eq(paper, 4);
+  ck_assert_int_eq(kts, 16);
+  free(csv);
+
+  /* the figure: a PNG of the 2 x 2 panels, 1400 x 1000 pixels */
+  char dir[] = "/tmp/fm-gapplot-XXXXXX", png[64];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(png, sizeof png, "%s/gap.png", dir);
+  ck_assert_msg(fm_plot_gap(g, png, &e) == FM_OK, "%s", e.msg);
+  unsigned char h[24];
+  FILE *f = fopen(png, "rb");
+  ck_assert_ptr_nonnull(f);
+  ck_assert_int_eq((long)fread(h, 1, sizeof h, f), (long)sizeof h);
+  fseek(f, 0, SEEK_END);
+  long size = ftell(f);
+  fclose(f);
+  uint32_t w = (uint32_t)h[16] << 24 | (uint32_t)h[17] << 16 | (uint32_t)h[18] << 8 | h[19];
+  uint32_t ht = (uint32_t)h[20] << 24 | (uint32_t)h[21] << 16 | (uint32_t)h[22] << 8 | h[23];
+  ck_assert_msg(!memcmp(h, "\x89PNG\r\n\x1a\n", 8) && !memcmp(h + 12, "IHDR", 4),
+                "%s is not a PNG", png);
+  ck_assert_msg(w == 1400 && ht == 1000 && size > 10000, "gap.png %ux%u, %ld bytes", w, ht, size);
+  unlink(png);
+  rmdir(dir);
+  fm_gap_result_free(g);
+}
+END_TEST
+
+/* The gap study's reference data: a row that is not kind,case,mode,value and
+ * a measurement that is no frequency are refused with FILE:LINE. */
+START_TEST(gap_reference_refused) {
+  char dir[] = "/tmp/fm-gapref-XXXXXX", path[64];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/ref.csv", dir);
+  const struct {
+    const char *text, *msg;
+  } c[] = {{"kind,case,mode,value\n# a comment\n\nexperiment,steel_cable\n",
+            ":4: expected kind,case,mode,value,..."},
+           {"kind,case,mode,value\nexperiment,steel_cable,1,2.42\nexperiment,copper_cable,1,-1.7\n",
+            ":3: '-1.7' is not a frequency > 0"},
+           {"experiment,steel_cable,1,abc,Sect. 6\n", ":1: 'abc' is not a frequency > 0"}};
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    FILE *f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs(c[i].text, f);
+    fclose(f);
+    fm_link links[FM_GAP_CASES];
+    double meas[FM_GAP_CASES][2];
+    fm_error e = {0};
+    char want[128];
+    snprintf(want, sizeof want, "%s%s", path, c[i].msg);
+    ck_assert_int_eq(fm_gap_inputs(FM_MESHES, path, links, meas, &e), FM_EINPUT);
+    ck_assert_msg(!strcmp(e.msg, want), "case %zu: '%s', want '%s'", i, e.msg, want);
+  }
+  unlink(path);
+  rmdir(dir);
+}
+END_TEST
+
+static void put(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  ck_assert_ptr_nonnull(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static void get(const char *path, char *buf, size_t len) {
+  FILE *f = fopen(path, "r");
+  ck_assert_msg(f != NULL, "%s cannot be read back", path);
+  size_t k = fread(buf, 1, len - 1, f);
+  buf[k] = '\0';
+  fclose(f);
+}
+
+/* fm_write_atomic (fm_io.h): a new file gets the text; an existing one is
+ * replaced with its mode kept (0600 stays 0600); a symlink is written
+ * through; a path that names one of the inputs (here through a symlink) is
+ * refused with FM_EINPUT and left as it was. */
+START_TEST(write_atomic) {
+  char dir[] = "/tmp/fm-atomic-XXXXXX", a[64], in[64], ln[64], buf[128];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(a, sizeof a, "%s/a.txt", dir);
+  snprintf(in, sizeof in, "%s/deck.ini", dir);
+  snprintf(ln, sizeof ln, "%s/link.ini", dir);
+  fm_error e = {0};
+  const char *inputs[] = {in, NULL};
+  ck_assert_msg(fm_write_atomic(a, "first\n", inputs, &e) == FM_OK, "%s", e.msg);
+  get(a, buf, sizeof buf);
+  ck_assert_str_eq(buf, "first\n");
+  ck_assert_int_eq(chmod(a, 0600), 0);
+  ck_assert_msg(fm_write_atomic(a, "second\n", NULL, &e) == FM_OK, "%s", e.msg);
+  get(a, buf, sizeof buf);
+  ck_assert_str_eq(buf, "second\n");
+  struct stat st;
+  ck_assert_int_eq(stat(a, &st), 0);
+  ck_assert_msg((st.st_mode & 07777) == 0600, "mode %o after the rewrite, want 600",
+                st.st_mode & 07777);
+  put(in, "[link]\n");
+  ck_assert_int_eq(symlink("deck.ini", ln), 0);
+  ck_assert_int_eq(fm_write_atomic(ln, "overwritten\n", inputs, &e), FM_EINPUT);
+  char want[256];
+  snprintf(want, sizeof want,
+           "%s (output): refusing to overwrite an input file with output (input %s)", ln, in);
+  ck_assert_str_eq(e.msg, want);
+  get(in, buf, sizeof buf);
+  ck_assert_str_eq(buf, "[link]\n");
+  /* without the input listed, the link is written through, not replaced */
+  ck_assert_msg(fm_write_atomic(ln, "through\n", NULL, &e) == FM_OK, "%s", e.msg);
+  get(in, buf, sizeof buf);
+  ck_assert_str_eq(buf, "through\n");
+  struct stat ls;
+  ck_assert_int_eq(lstat(ln, &ls), 0);
+  ck_assert_msg(S_ISLNK(ls.st_mode), "link.ini was replaced by a file");
+  unlink(ln);
+  unlink(in);
+  unlink(a);
+  ck_assert_int_eq(rmdir(dir), 0); /* nothing else was left */
+}
+END_TEST
+
+/* simulate with the hub held and an initial tip deflection, Rayleigh mass
+ * damping: the text names the motion and the damping as given, the CSV
+ * rendering is the history (one row per kept step), and the free vibration
+ * has the frequency of the paper's no-cable link (REFERENCE.md, 1.044648 Hz,
+ * 0.3 %). */
+START_TEST(simulate_held_damped) {
+  fm_model m = fm_test_table1(0, 12);
+  fm_sim_opts o = fm_sim_opts_default();
+  o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+  o.w0 = 2e-3;
+  o.ray_a = 0.05;
+  o.t_end = 12.0;
+  fm_sim_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "%s", e.msg);
+  char *txt = fm_render_sim(r, NULL, &m, &o, FM_FMT_TEXT), b[256];
+  ck_assert_ptr_nonnull(line_of(txt, "motion ", b, sizeof b));
+  ck_assert_str_eq(b, "motion   hub held (initial tip deflection 0.002 m)");
+  ck_assert_ptr_nonnull(line_of(txt, "damping ", b, sizeof b));
+  ck_assert_str_eq(b, "damping  Rayleigh alpha_m = 0.05 1/s, beta_k = 0 s; modal ratio 0");
+  char *csv = fm_render_sim(r, NULL, &m, &o, FM_FMT_CSV);
+  ck_assert_ptr_nonnull(csv);
+  ck_assert_int_eq(count_lines(csv), r->nout + 2);
+  ck_assert_msg(isfinite(r->f_ident) && fabs(r->f_ident / 1.044648 - 1) < 3e-3,
+                "free vibration at %.7g Hz, the paper's link 1.044648 Hz (tol 0.3 %%)",
+                r->f_ident);
+  free(txt);
+  free(csv);
+  fm_sim_result_free(r);
+}
+END_TEST
+
+static Suite *make(void) {
+  Suite *s = suite_create("writers");
+  TCase *tc = tcase_create("writers");
+  tcase_set_timeout(tc, 120);
+  tcase_add_test(tc, fit_csv_and_text);
+  tcase_add_test(tc, fit_not_identifiable_rendered);
+  tcase_add_test(tc, link_pinned_free_csv);
+  tcase_add_test(tc, gap_csv);
+  tcase_add_test(tc, gap_reference_refused);
+  tcase_add_test(tc, write_atomic);
+  tcase_add_test(tc, simulate_held_damped);
+  suite_add_tcase(s, tc);
+  return s;
+}
+
+FM_RUN_SUITE(make)
