@@ -2,7 +2,8 @@
  * (text, JSON, CSV, figure) read back and held against independent values:
  * the truth a fit was measured from, REFERENCE.md's recomputed frequencies,
  * Sect. 6's measurements, the pinned-free beam's classical roots; and the
- * one-output writer (fm_write_atomic) with what it promises. */
+ * one-output writer (fm_write_atomic) and the output set (fm_outset) with
+ * what they promise, used in order or not. */
 #include "fm_fit.h"
 #include "fm_gapio.h"
 #include "fm_io.h"
@@ -14,7 +15,9 @@
 #include <cjson/cJSON.h>
 #include <stdint.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 /* "a.b.c" or "a.2.b" in a JSON document: objects by key, arrays by index. */
@@ -320,7 +323,8 @@ START_TEST(gap_csv) {
 END_TEST
 
 /* The gap study's reference data: a row that is not kind,case,mode,value and
- * a measurement that is no frequency are refused with FILE:LINE. */
+ * a measurement that is no frequency, and a NUL byte, are refused with
+ * FILE:LINE; CRLF line ends are read. */
 START_TEST(gap_reference_refused) {
   char dir[] = "/tmp/fm-gapref-XXXXXX", path[64];
   ck_assert_ptr_nonnull(mkdtemp(dir));
@@ -328,6 +332,8 @@ START_TEST(gap_reference_refused) {
   const struct {
     const char *text, *msg;
   } c[] = {{"kind,case,mode,value\n# a comment\n\nexperiment,steel_cable\n",
+            ":2: binary data (NUL byte), expected text"},
+           {"kind,case,mode,value\n# a comment\n\nexperiment,steel_cable\n",
             ":4: expected kind,case,mode,value,..."},
            {"kind,case,mode,value\nexperiment,steel_cable,1,2.42\nexperiment,copper_cable,1,-1.7\n",
             ":3: '-1.7' is not a frequency > 0"},
@@ -336,6 +342,8 @@ START_TEST(gap_reference_refused) {
     FILE *f = fopen(path, "w");
     ck_assert_ptr_nonnull(f);
     fputs(c[i].text, f);
+    if (i == 0) /* and a NUL byte on line 2 is the first error */
+      fseek(f, 21, SEEK_SET), fputc('\0', f);
     fclose(f);
     fm_link links[FM_GAP_CASES];
     double meas[FM_GAP_CASES][2];
@@ -345,6 +353,19 @@ START_TEST(gap_reference_refused) {
     ck_assert_int_eq(fm_gap_inputs(FM_MESHES, path, links, meas, &e), FM_EINPUT);
     ck_assert_msg(!strcmp(e.msg, want), "case %zu: '%s', want '%s'", i, e.msg, want);
   }
+  /* CRLF line ends (a spreadsheet's export) read as LF: Sect. 6's values */
+  FILE *f = fopen(path, "w");
+  ck_assert_ptr_nonnull(f);
+  fputs("kind,case,mode,value,source\r\nexperiment,steel_cable,1,2.42,Sect. 6\r\n"
+        "experiment,copper_cable,2,6.06,Sect. 6\r\n",
+        f);
+  fclose(f);
+  fm_link links[FM_GAP_CASES];
+  double meas[FM_GAP_CASES][2];
+  fm_error e = {0};
+  ck_assert_msg(fm_gap_inputs(FM_MESHES, path, links, meas, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(meas[1][0] == 2.42 && meas[3][1] == 6.06 && isnan(meas[0][0]) && isnan(meas[3][0]),
+                "CRLF reference: steel_cable f1 %g, copper_cable f2 %g", meas[1][0], meas[3][1]);
   unlink(path);
   rmdir(dir);
 }
@@ -443,6 +464,179 @@ START_TEST(simulate_held_damped) {
 }
 END_TEST
 
+/* Output sets used out of order are refused, not half done (fm_io.h):
+ * staging or committing before fm_outset_check, committing with an output
+ * not staged, a figure for standard output; and what cannot be an output
+ * name is refused at the check -- a loop of symlinks, "missing-dir/". */
+START_TEST(outset_misuse) {
+  char dir[] = "/tmp/fm-outmis-XXXXXX", a[64], l1[64], l2[64], d2[64], want[256];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(a, sizeof a, "%s/a.txt", dir);
+  snprintf(l1, sizeof l1, "%s/l1", dir);
+  snprintf(l2, sizeof l2, "%s/l2", dir);
+  snprintf(d2, sizeof d2, "%s/missing/", dir);
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  int ia = fm_outset_output(s, a, "-o");
+  ck_assert_int_eq(fm_outset_text(s, ia, "x", &e), FM_ESYS);
+  ck_assert_str_eq(e.msg, "output set: output 0 staged before fm_outset_check");
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_outset_commit(s, &e), FM_ESYS);
+  ck_assert_str_eq(e.msg, "output set: commit before fm_outset_check");
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_OK);
+  ck_assert_int_eq(fm_outset_commit(s, &e), FM_ESYS); /* e is clear: the check passed */
+  snprintf(want, sizeof want, "%s (-o): no result was staged", a);
+  ck_assert_str_eq(e.msg, want);
+  ck_assert_msg(access(a, F_OK) != 0, "a.txt was created");
+  fm_outset_free(s);
+
+  memset(&e, 0, sizeof e);
+  s = fm_outset_new();
+  int io = fm_outset_output(s, "-", "--plot");
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_OK);
+  ck_assert_ptr_null(fm_outset_file(s, io, &e));
+  ck_assert_str_eq(e.msg, "--plot: a figure cannot go to standard output");
+  fm_outset_free(s);
+
+  ck_assert_int_eq(symlink("l2", l1), 0);
+  ck_assert_int_eq(symlink("l1", l2), 0);
+  const struct {
+    const char *path, *why;
+  } bad[] = {{l1, "Too many levels of symbolic links"}, {d2, "Is a directory"}};
+  for (int i = 0; i < 2; i++) {
+    memset(&e, 0, sizeof e);
+    s = fm_outset_new();
+    fm_outset_output(s, bad[i].path, "-o");
+    ck_assert_int_eq(fm_outset_check(s, &e), FM_ESYS);
+    snprintf(want, sizeof want, "%s: cannot create output: %s", bad[i].path, bad[i].why);
+    ck_assert_str_eq(e.msg, want);
+    fm_outset_free(s);
+  }
+  unlink(l1);
+  unlink(l2);
+  ck_assert_int_eq(rmdir(dir), 0);
+}
+END_TEST
+
+/* At most 64 temporaries live at once (the registry a signal empties): the
+ * 65th staged output of one set is refused with that limit, and freeing the
+ * set removes the 64 made. */
+START_TEST(outset_temporaries_limited) {
+  char dir[] = "/tmp/fm-outlim-XXXXXX", p[64];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  int id[65];
+  for (int i = 0; i < 65; i++) {
+    snprintf(p, sizeof p, "%s/o%02d.txt", dir, i);
+    id[i] = fm_outset_output(s, p, "-o");
+  }
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_OK);
+  for (int i = 0; i < 64; i++)
+    ck_assert_msg(fm_outset_text(s, id[i], "x\n", &e) == FM_OK, "output %d: %s", i, e.msg);
+  ck_assert_int_eq(fm_outset_text(s, id[64], "x\n", &e), FM_ESYS);
+  ck_assert_str_eq(e.msg, "too many temporaries (at most 64)");
+  fm_outset_free(s);
+  ck_assert_msg(rmdir(dir) == 0, "temporaries left in %s", dir);
+}
+END_TEST
+
+/* A FIFO output that became a regular file between the check and the commit
+ * is not written into: the commit says so and the file keeps its content. */
+START_TEST(outset_fifo_replaced) {
+  char dir[] = "/tmp/fm-outfifo-XXXXXX", p[64], buf[64], want[128];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(p, sizeof p, "%s/f", dir);
+  ck_assert_int_eq(mkfifo(p, 0600), 0);
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  int id = fm_outset_output(s, p, "-o");
+  ck_assert_msg(fm_outset_check(s, &e) == FM_OK, "%s", e.msg);
+  ck_assert_int_eq(fm_outset_text(s, id, "result\n", &e), FM_OK);
+  unlink(p);
+  put(p, "kept\n");
+  ck_assert_int_eq(fm_outset_commit(s, &e), FM_ESYS);
+  snprintf(want, sizeof want, "%s: cannot write output: no longer a device or FIFO", p);
+  ck_assert_str_eq(e.msg, want);
+  fm_outset_free(s);
+  get(p, buf, sizeof buf);
+  ck_assert_str_eq(buf, "kept\n");
+  unlink(p);
+  ck_assert_int_eq(rmdir(dir), 0);
+}
+END_TEST
+
+/* Standard output redirected to a regular file is that file: an output
+ * naming it too is refused at the check. */
+START_TEST(outset_stdout_file_collides) {
+  char dir[] = "/tmp/fm-outstd-XXXXXX", p[64], want[256];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(p, sizeof p, "%s/out.txt", dir);
+  fflush(stdout);
+  int saved = dup(STDOUT_FILENO);
+  FILE *f = fopen(p, "w");
+  ck_assert_ptr_nonnull(f);
+  ck_assert_int_ge(dup2(fileno(f), STDOUT_FILENO), 0);
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  fm_outset_output(s, NULL, "-o");
+  fm_outset_output(s, p, "--plot");
+  fm_status st = fm_outset_check(s, &e);
+  fm_outset_free(s);
+  dup2(saved, STDOUT_FILENO);
+  close(saved);
+  fclose(f);
+  ck_assert_int_eq(st, FM_EINPUT);
+  snprintf(want, sizeof want, "standard output (-o) and %s (--plot) name the same file", p);
+  ck_assert_str_eq(e.msg, want);
+  unlink(p);
+  ck_assert_int_eq(rmdir(dir), 0);
+}
+END_TEST
+
+/* fm_outset_signals leaves a signal the caller ignores ignored (nohup) and
+ * one the caller handles handled (Check's own SIGTERM handler), and is
+ * idempotent; a signal it handles (SIGPIPE) removes the live temporaries and
+ * still terminates the process with that signal. */
+START_TEST(outset_signals) {
+  struct sigaction ign, cur, term;
+  memset(&ign, 0, sizeof ign);
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  ck_assert_int_eq(sigaction(SIGHUP, &ign, NULL), 0);
+  ck_assert_int_eq(sigaction(SIGTERM, NULL, &term), 0);
+  fm_outset_signals();
+  fm_outset_signals();
+  ck_assert_int_eq(sigaction(SIGHUP, NULL, &cur), 0);
+  ck_assert_msg(cur.sa_handler == SIG_IGN, "an ignored SIGHUP was taken over");
+  ck_assert_int_eq(sigaction(SIGTERM, NULL, &cur), 0);
+  ck_assert_msg(cur.sa_handler == term.sa_handler, "the caller's SIGTERM disposition was replaced");
+  ck_assert_int_eq(sigaction(SIGPIPE, NULL, &cur), 0);
+  ck_assert_msg(cur.sa_handler != SIG_DFL && cur.sa_handler != SIG_IGN,
+                "SIGPIPE has no handler after fm_outset_signals");
+  char dir[] = "/tmp/fm-outsig-XXXXXX", p[64];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(p, sizeof p, "%s/h.csv", dir);
+  fflush(NULL);
+  pid_t kid = fork();
+  ck_assert_int_ge(kid, 0);
+  if (kid == 0) {
+    fm_error e = {0};
+    fm_outset *s = fm_outset_new();
+    int id = fm_outset_output(s, p, "--out");
+    if (fm_outset_check(s, &e) || fm_outset_text(s, id, "t,w\n0,0\n", &e))
+      _exit(3);
+    raise(SIGPIPE);
+    _exit(4);
+  }
+  int ws = 0;
+  ck_assert_int_eq(waitpid(kid, &ws, 0), kid);
+  ck_assert_msg(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGPIPE, "child status %#x, want SIGPIPE", ws);
+  ck_assert_msg(rmdir(dir) == 0, "a temporary survived SIGPIPE in %s", dir);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("writers");
   TCase *tc = tcase_create("writers");
@@ -454,6 +648,11 @@ static Suite *make(void) {
   tcase_add_test(tc, gap_reference_refused);
   tcase_add_test(tc, write_atomic);
   tcase_add_test(tc, simulate_held_damped);
+  tcase_add_test(tc, outset_misuse);
+  tcase_add_test(tc, outset_temporaries_limited);
+  tcase_add_test(tc, outset_fifo_replaced);
+  tcase_add_test(tc, outset_stdout_file_collides);
+  tcase_add_test(tc, outset_signals);
   suite_add_tcase(s, tc);
   return s;
 }
