@@ -4,7 +4,10 @@
  * what the deck hands on when it is accepted, and the unknowns of a fit that
  * the other suites do not fit, each recovered from frequencies of a known
  * truth. */
+#include "fm_analytic.h"
 #include "fm_exact.h"
+#include "fm_modal.h"
+#include "fm_study.h"
 #include "fm_fit.h"
 #include "fm_io.h"
 #include "fm_linkmodes.h"
@@ -470,6 +473,73 @@ START_TEST(exact_arguments) {
 }
 END_TEST
 
+/* ------------------------------------------------------------ studies */
+
+/* The convergence study's and the determinant's arguments, the solver's
+ * size, and the simulation's step count are refused by exact message. */
+START_TEST(study_arguments) {
+  fm_model m = fm_test_table1(1, 4);
+  fm_converge_result *cr = NULL;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_converge(&m, 8, 4, 3, 1e-6, NULL, NULL, &cr, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "mesh range must be 1 <= from <= to <= 10000000 (got 8..4)");
+  ck_assert_ptr_null(cr);
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_converge(&m, 2, 8, 5, 1e-6, NULL, NULL, &cr, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "modes must be in 1..4 for a first mesh of 2 elements");
+  memset(&e, 0, sizeof e);
+  fm_det_params dp = fm_det_params_of(&m);
+  double x[1];
+  ck_assert_int_eq(fm_det_roots(&dp, 0, x, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "number of roots must be >= 1 (got 0)");
+  /* 2 elements, clamped: 4 DOFs, so Lanczos cannot give 4 modes */
+  m.elements = 2;
+  memset(&e, 0, sizeof e);
+  fm_system *sys = fm_system_new(&m, &e);
+  ck_assert_msg(sys && fm_system_assemble(sys, &e) == FM_OK, "%s", e.msg);
+  double vx[16], lam[4];
+  ck_assert_int_eq(fm_lanczos(sys, NULL, 4, 100, vx, lam, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "sparse solver: 4 modes need more than 4 DOFs");
+  fm_system_free(sys);
+  /* the default step (1/20 of the resolved period) over 1e9 s: too many steps */
+  fm_model m4 = fm_test_table1(0, 4);
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 1e9;
+  fm_sim_result *r = NULL;
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_simulate(&m4, &o, &r, &e), FM_EINPUT);
+  ck_assert_msg(strstr(e.msg, " steps of ") &&
+                    strstr(e.msg, "s: more than 1e+08; give a larger dt or fewer resolve_modes"),
+                "%s", e.msg);
+  ck_assert_ptr_null(r);
+}
+END_TEST
+
+/* The sweep parameters read from a model: Eq. 39's non-dimensional groups
+ * by hand for Table 1 (Mp = mp/(rho L) = 0.01/(0.164 * 0.6) = 0.1016260,
+ * Gamma_p = Jp/(rho L^3) = 3.537e-3/(0.164 * 0.216) = 0.0998476, K = k L^3/EI
+ * = 3700 * 0.216/0.1775 = 4502.535), a link without cables has k = D = 0,
+ * and a cable parameter cannot be swept without cables. */
+START_TEST(sweep_parameters) {
+  fm_model c = fm_test_table1(1, 20), n = fm_test_table1(0, 20), out;
+  ck_assert_msg(fabs(fm_param_get(&c, FM_P_MP) / 0.1016260 - 1) < 1e-6, "Mp %.9g",
+                fm_param_get(&c, FM_P_MP));
+  ck_assert_msg(fabs(fm_param_get(&c, FM_P_GAMMA) / 0.0998476 - 1) < 1e-6, "Gamma_p %.9g",
+                fm_param_get(&c, FM_P_GAMMA));
+  ck_assert_msg(fabs(fm_param_get(&c, FM_P_K) / 4502.535 - 1) < 1e-6, "K %.9g",
+                fm_param_get(&c, FM_P_K));
+  ck_assert(fm_param_get(&c, FM_P_KCABLE) == 3700 && fm_param_get(&c, FM_P_D) == 0.1);
+  ck_assert(fm_param_get(&n, FM_P_KCABLE) == 0 && fm_param_get(&n, FM_P_D) == 0);
+  ck_assert(isnan(fm_param_get(&c, FM_NPARAM)));
+  fm_error e = {0};
+  ck_assert_int_eq(fm_param_set(&n, FM_P_D, 0.2, &out, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "sweeping D needs a deck with a [cable] section");
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_param_set(&c, FM_P_L, -1.0, &out, &e), FM_EINPUT);
+  ck_assert_msg(!strncmp(e.msg, "L = -1: ", 8), "%s", e.msg);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("inputs");
   TCase *tc = tcase_create("inputs");
@@ -485,6 +555,8 @@ static Suite *make(void) {
   tcase_add_test(tc, motion_tables);
   tcase_add_test(tc, shift_inertia_counts);
   tcase_add_test(tc, exact_arguments);
+  tcase_add_test(tc, study_arguments);
+  tcase_add_test(tc, sweep_parameters);
   suite_add_tcase(s, tc);
   return s;
 }

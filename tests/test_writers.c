@@ -4,6 +4,7 @@
  * Sect. 6's measurements, the pinned-free beam's classical roots; and the
  * one-output writer (fm_write_atomic) and the output set (fm_outset) with
  * what they promise, used in order or not. */
+#include "fm_exact.h"
 #include "fm_fit.h"
 #include "fm_gapio.h"
 #include "fm_io.h"
@@ -233,6 +234,15 @@ START_TEST(link_pinned_free_csv) {
   ck_assert_ptr_nonnull(line_of(txt, "   1  ", b, sizeof b));
   ck_assert_msg(strstr(b, "rigid (0)"), "mode 1 row: '%s'", b);
   free(txt);
+  char *js = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert_ptr_nonnull(root);
+  ck_assert_msg(cJSON_IsNull(jget(root, "model.cable")), "no cables, but model.cable is not null");
+  ck_assert_msg(cJSON_IsNumber(jget(root, "modes.0.fe_hz")) &&
+                    jget(root, "modes.0.fe_hz")->valuedouble == 0.0,
+                "rigid mode 1 in JSON");
+  cJSON_Delete(root);
+  free(js);
   fm_link_result_free(r);
 }
 END_TEST
@@ -318,6 +328,89 @@ START_TEST(gap_csv) {
   ck_assert_msg(w == 1400 && ht == 1000 && size > 10000, "gap.png %ux%u, %ld bytes", w, ht, size);
   unlink(png);
   rmdir(dir);
+  fm_gap_result_free(g);
+}
+END_TEST
+
+/* An axially flexible link (EA = 1e9 N, cables): the CSV carries the
+ * axially rigid link's exact frequencies beside the FE (the column given),
+ * and at this EA they agree with the flexible ones to 1e-6 (the rigid limit;
+ * the axial modes of a 0.6 m link of EA/rho = 6e9 m^2/s^2 are above 30 kHz). */
+START_TEST(link_flexible_rigid_column) {
+  fm_model m = fm_test_table1(1, 100);
+  fm_link l = fm_link_from_model(&m), rigid;
+  l.seg[0].ea = 1e9;
+  rigid = l;
+  rigid.seg[0].ea = INFINITY;
+  ck_assert(fm_link_axial(&l));
+  double om[3], rhz[3];
+  int nr = 0;
+  fm_error e = {0};
+  ck_assert_msg(fm_exact_modes(&rigid, 3, om, &nr, &e) == FM_OK, "%s", e.msg);
+  for (int j = 0; j < 3; j++)
+    rhz[j] = om[j] / (2 * FM_PI);
+  fm_link_result *r = NULL;
+  ck_assert_msg(fm_run_link(&l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  char *csv = fm_render_link(r, &l, "ea.ini", rhz, 1e-6, FM_FMT_CSV);
+  ck_assert_ptr_nonnull(csv);
+  ck_assert_msg(!strncmp(csv, "mode,rigid,fe_hz,exact_hz,rel_diff,scaled_residual,", 51), "%.90s",
+                csv);
+  const char *ln = strchr(csv, '\n') + 1;
+  for (int j = 0; j < 3; j++, ln = strchr(ln, '\n') + 1) {
+    int mode, rigidf;
+    double fe, ex, rd, res, rg;
+    ck_assert_int_eq(sscanf(ln, "%d,%d,%lf,%lf,%lf,%lf,%lf", &mode, &rigidf, &fe, &ex, &rd, &res, &rg),
+                     7);
+    ck_assert_msg(fabs(rg / rhz[j] - 1) < 1e-11, "mode %d: rigid column %.12g, given %.12g", mode,
+                  rg, rhz[j]);
+    ck_assert_msg(fabs(fe / rg - 1) < 1e-6 && fabs(ex / rg - 1) < 1e-6,
+                  "mode %d: EA = 1e9 N gives FE %.10g, exact %.10g; rigid %.10g (tol 1e-6)", mode,
+                  fe, ex, rg);
+  }
+  free(csv);
+  fm_link_result_free(r);
+}
+END_TEST
+
+/* The gap study's own refusals and limits: links in the wrong slots (a link
+ * with cables where the no-cable case goes) are refused; without
+ * measurements there is no fit row; and the paper's link given as two
+ * segments of the same section has the same f1 (REFERENCE.md, 1e-6). */
+START_TEST(gap_study_inputs) {
+  fm_link links[FM_GAP_CASES], swapped[FM_GAP_CASES];
+  double meas[FM_GAP_CASES][2], none[FM_GAP_CASES][2];
+  fm_error e = {0};
+  ck_assert_msg(fm_gap_inputs(FM_MESHES, FM_TESTDATA "/paper_reference.csv", links, meas, &e) ==
+                    FM_OK,
+                "%s", e.msg);
+  memcpy(swapped, links, sizeof links);
+  swapped[0] = links[1];
+  fm_gap_result *g = NULL;
+  ck_assert_int_eq(fm_gap_study(swapped, (const double(*)[2])meas, &g, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "the steel_nocable link has cables");
+  ck_assert_ptr_null(g);
+  for (int k = 0; k < FM_GAP_CASES; k++)
+    none[k][0] = none[k][1] = NAN;
+  /* steel without cables in two segments of 0.25 and 0.35 m */
+  fm_link two = links[0];
+  two.nseg = 2;
+  two.seg[1] = two.seg[0];
+  two.seg[0].length = 0.25;
+  two.seg[1].length = 0.35;
+  links[0] = two;
+  memset(&e, 0, sizeof e);
+  ck_assert_msg(fm_gap_study(links, (const double(*)[2])none, &g, &e) == FM_OK, "%s", e.msg);
+  for (int k = 0; k < FM_GAP_CASES; k++) {
+    const fm_gap_case *c = &g->c[k];
+    ck_assert_msg(c->rows[c->nrows - 1].effect != FM_GAP_FIT, "%s: a fit row without measurements",
+                  c->name);
+    ck_assert_msg(isnan(c->measured[0]), "%s: measured %g", c->name, c->measured[0]);
+  }
+  ck_assert_msg(fabs(g->c[0].rows[0].fe[0] / 1.044648 - 1) < 1e-6,
+                "two segments: f1 %.9g vs REFERENCE.md 1.044648 Hz", g->c[0].rows[0].fe[0]);
+  char *txt = fm_render_gap(g, FM_FMT_TEXT);
+  ck_assert_ptr_nonnull(txt);
+  free(txt);
   fm_gap_result_free(g);
 }
 END_TEST
@@ -645,6 +738,8 @@ static Suite *make(void) {
   tcase_add_test(tc, fit_not_identifiable_rendered);
   tcase_add_test(tc, link_pinned_free_csv);
   tcase_add_test(tc, gap_csv);
+  tcase_add_test(tc, link_flexible_rigid_column);
+  tcase_add_test(tc, gap_study_inputs);
   tcase_add_test(tc, gap_reference_refused);
   tcase_add_test(tc, write_atomic);
   tcase_add_test(tc, simulate_held_damped);
