@@ -20,6 +20,12 @@ add_test(NAME cli_outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
 
+# What fit, gap and modal print, against REFERENCE.md and Sect. 6, and the
+# messages of the inputs they refuse
+add_test(NAME cli_results
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/results.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
+
 add_test(NAME valgrind_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)

@@ -540,6 +540,33 @@ START_TEST(sweep_parameters) {
 }
 END_TEST
 
+/* The band storage of fm_base.h: a size it cannot hold is NULL (no size,
+ * a negative bandwidth, a count whose bytes overflow), free takes NULL; on
+ * the 3 x 3 tridiagonal [2 -1 0; -1 2 -1; 0 -1 2] the product with (1, 2, 3)
+ * is (0, 0, 4) and the 1-norm 4, by hand. */
+START_TEST(band_helpers) {
+  ck_assert_ptr_null(fm_band_new(0, 2));
+  ck_assert_ptr_null(fm_band_new(3, -1));
+  ck_assert_ptr_null(fm_calloc((size_t)-1 / 4 + 2, 4));
+  fm_band_free(NULL);
+  fm_band *b = fm_band_new(3, 1);
+  ck_assert_ptr_nonnull(b);
+  /* ab[(kd + i - j) + j (kd + 1)]: the diagonal at row kd, the superdiagonal above */
+  for (int j = 0; j < 3; j++) {
+    b->ab[1 + 2 * j] = 2.0;
+    if (j > 0)
+      b->ab[0 + 2 * j] = -1.0;
+  }
+  const double x[3] = {1, 2, 3};
+  double y[3];
+  fm_band_mv(b, x, y);
+  ck_assert_msg(y[0] == 0 && y[1] == 0 && y[2] == 4, "A x = (%g, %g, %g), want (0, 0, 4)", y[0],
+                y[1], y[2]);
+  ck_assert_msg(fm_band_norm1(b) == 4.0, "||A||_1 = %g, want 4", fm_band_norm1(b));
+  fm_band_free(b);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("inputs");
   TCase *tc = tcase_create("inputs");
@@ -557,6 +584,7 @@ static Suite *make(void) {
   tcase_add_test(tc, exact_arguments);
   tcase_add_test(tc, study_arguments);
   tcase_add_test(tc, sweep_parameters);
+  tcase_add_test(tc, band_helpers);
   suite_add_tcase(s, tc);
   return s;
 }
