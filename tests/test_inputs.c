@@ -10,6 +10,7 @@
 #include "fm_study.h"
 #include "fm_fit.h"
 #include "fm_io.h"
+#include "fm_linkfe.h"
 #include "fm_linkmodes.h"
 #include "fm_motion.h"
 #include "fm_shift.h"
@@ -567,6 +568,70 @@ START_TEST(band_helpers) {
 }
 END_TEST
 
+/* ------------------------------------------------------------ the extended model's limits */
+
+/* The buckling check and the extended solver at their edges: no cables, no
+ * critical pre-tension (asked anyway: refused); a link so stiff that its
+ * Euler load pi^2 EI/(4 L^2) = 68,539 N (EI = 1e4 N m^2) exceeds any
+ * compression the cables can give (2 k l0 = 4501 N at most) never buckles
+ * (INFINITY); beyond its critical pre-tension Table 1's link is buckled; more
+ * modes than DOFs, and more elements than the model takes, are refused. */
+START_TEST(link_limits) {
+  fm_model m = fm_test_table1(0, 20);
+  fm_link l = fm_link_from_model(&m);
+  double tc = 0, hz[5];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_link_t0_critical(&l, &tc, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "the buckling check needs cables");
+  m = fm_test_table1(1, 20);
+  fm_link stiff = fm_link_from_model(&m);
+  stiff.seg[0].ei = 1e4;
+  memset(&e, 0, sizeof e);
+  ck_assert_msg(fm_link_t0_critical(&stiff, &tc, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(isinf(tc), "EI = 1e4 N m^2 buckles at T0 = %g N", tc);
+  fm_link t1 = fm_link_from_model(&m);
+  ck_assert_msg(fm_link_t0_critical(&t1, &tc, &e) == FM_OK && isfinite(tc) && tc > 0, "%s",
+                e.msg);
+  t1.t0 = 1.2 * tc;
+  ck_assert_int_ne(fm_link_frequencies(&t1, 2, hz, &e), FM_OK);
+  ck_assert_msg(strstr(e.msg, "the link is buckled") != NULL, "1.2 Tcr: %s", e.msg);
+  /* one clamped element: w and its slope at the tip, 2 DOFs */
+  fm_link one = fm_link_from_model(&m);
+  one.seg[0].elements = 1;
+  fm_link_result *r = NULL;
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_run_link(&one, 5, &r, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "5 modes asked of a model with 2 DOFs");
+  ck_assert_ptr_null(r);
+  memset(&e, 0, sizeof e);
+  fm_linkfe *fe = fm_linkfe_new(&one, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  double lam[3];
+  const char *method = NULL;
+  ck_assert_int_eq(fm_linkfe_modes(fe, 3, lam, NULL, &method, &e), FM_EINPUT);
+  ck_assert_str_eq(e.msg, "3 modes asked of a model with 2 DOFs");
+  fm_linkfe_free(fe);
+  fm_link big = fm_link_from_model(&m);
+  big.nseg = 2;
+  big.seg[1] = big.seg[0];
+  big.seg[0].elements = big.seg[1].elements = 6000000;
+  memset(&e, 0, sizeof e);
+  ck_assert_ptr_null(fm_linkfe_new(&big, &e));
+  ck_assert_str_eq(e.msg, "12000000 elements in all: at most 10000000");
+}
+END_TEST
+
+/* A [hub] that says clamped is the paper's root (kt infinite, its line
+ * kept). */
+START_TEST(deck_hub_clamped) {
+  fm_deck d;
+  fm_error e;
+  ck_assert_msg(read_deck("[hub]\ntype = clamped\n", &d, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(isinf(d.link.kt) && d.link.kt > 0, "clamped hub: kt = %g", d.link.kt);
+  ck_assert_int_eq(d.line_hub, 13);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("inputs");
   TCase *tc = tcase_create("inputs");
@@ -585,6 +650,8 @@ static Suite *make(void) {
   tcase_add_test(tc, study_arguments);
   tcase_add_test(tc, sweep_parameters);
   tcase_add_test(tc, band_helpers);
+  tcase_add_test(tc, link_limits);
+  tcase_add_test(tc, deck_hub_clamped);
   suite_add_tcase(s, tc);
   return s;
 }

@@ -10,6 +10,7 @@
 #include "fm_io.h"
 #include "fm_linkio.h"
 #include "fm_linkmodes.h"
+#include "fm_plot.h"
 #include "fm_simio.h"
 #include "fm_test.h"
 
@@ -17,7 +18,9 @@
 #include <stdint.h>
 #include <string.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -730,6 +733,96 @@ START_TEST(outset_signals) {
 }
 END_TEST
 
+/* PNG signature, width and height of path (0 when it is no PNG). */
+static int png_size(const char *path, uint32_t *w, uint32_t *h) {
+  unsigned char b[24];
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return 0;
+  size_t k = fread(b, 1, sizeof b, f);
+  fclose(f);
+  if (k != sizeof b || memcmp(b, "\x89PNG\r\n\x1a\n", 8) || memcmp(b + 12, "IHDR", 4))
+    return 0;
+  *w = (uint32_t)b[16] << 24 | (uint32_t)b[17] << 16 | (uint32_t)b[18] << 8 | b[19];
+  *h = (uint32_t)b[20] << 24 | (uint32_t)b[21] << 16 | (uint32_t)b[22] << 8 | b[23];
+  return 1;
+}
+
+/* fm_plot (fm_plot.h): an extension other than .png or .svg and a missing
+ * directory are refused by message; a plotting module named by
+ * FLEXMODAL_PLOT_MODULE that is no plotting module is passed over for the
+ * build's own; and a panel with points that cannot be drawn (NaN, x <= 0 on
+ * a log axis), a flat series and a single point is still drawn as a PNG of
+ * the size asked. */
+START_TEST(plot_edges) {
+  char dir[] = "/tmp/fm-plot-XXXXXX", png[64], bad[64], none[80], mod[64], want[160];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(png, sizeof png, "%s/p.png", dir);
+  snprintf(bad, sizeof bad, "%s/p.pdf", dir);
+  snprintf(none, sizeof none, "%s/missing/p.png", dir);
+  snprintf(mod, sizeof mod, "%s/not-a-module.so", dir);
+  put(mod, "not an ELF file\n");
+  setenv("FLEXMODAL_PLOT_MODULE", mod, 1);
+  const double x[4] = {1, 2, NAN, 4}, y[4] = {3, NAN, 1, 2}, fx[3] = {-1, 1, 10},
+               fy[3] = {2, 2, 2}, px[1] = {5}, py[1] = {7};
+  const fm_series s1[2] = {{"with gaps", 4, x, y, 0}, {"flat", 3, fx, fy, 1}};
+  const fm_series s2[1] = {{"one point", 1, px, py, 0}};
+  const fm_panel pan[2] = {{"log x, gaps and a flat line", "x", "y", 1, 0, 0, NULL, 2, s1},
+                           {"a single point", "x", "y", 0, 0, 0, NULL, 1, s2}};
+  fm_error e = {0};
+  ck_assert_int_eq(fm_plot(bad, pan, 2, 2, 640, 320, &e), FM_EINPUT);
+  snprintf(want, sizeof want, "%s: plots are .png or .svg", bad);
+  ck_assert_str_eq(e.msg, want);
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_plot(none, pan, 2, 2, 640, 320, &e), FM_ESYS);
+  snprintf(want, sizeof want, "%s: cannot write the plot: No such file or directory", none);
+  ck_assert_str_eq(e.msg, want);
+  memset(&e, 0, sizeof e);
+  ck_assert_msg(fm_plot(png, pan, 2, 2, 640, 320, &e) == FM_OK, "%s", e.msg);
+  uint32_t w = 0, h = 0;
+  ck_assert_msg(png_size(png, &w, &h) && w == 640 && h == 320, "p.png: %ux%u", w, h);
+  unsetenv("FLEXMODAL_PLOT_MODULE");
+  unlink(png);
+  unlink(mod);
+  ck_assert_msg(rmdir(dir) == 0, "a temporary was left in %s", dir);
+}
+END_TEST
+
+/* What cannot be an output at all: a name under a regular file (ENOTDIR) is
+ * FM_ESYS, a socket FM_EINPUT, both before anything is created. */
+START_TEST(outset_not_outputs) {
+  char dir[] = "/tmp/fm-outnot-XXXXXX", f[64], under[80], sock[64], want[200];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(f, sizeof f, "%s/file", dir);
+  snprintf(under, sizeof under, "%s/file/x.txt", dir);
+  snprintf(sock, sizeof sock, "%s/sock", dir);
+  put(f, "x");
+  fm_error e = {0};
+  fm_outset *s = fm_outset_new();
+  fm_outset_output(s, under, "-o");
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_ESYS);
+  snprintf(want, sizeof want, "%s: cannot create output: Not a directory", under);
+  ck_assert_str_eq(e.msg, want);
+  fm_outset_free(s);
+  int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+  ck_assert_int_ge(fd, 0);
+  struct sockaddr_un sa = {.sun_family = AF_UNIX};
+  snprintf(sa.sun_path, sizeof sa.sun_path, "%s", sock);
+  ck_assert_int_eq(bind(fd, (struct sockaddr *)&sa, sizeof sa), 0);
+  memset(&e, 0, sizeof e);
+  s = fm_outset_new();
+  fm_outset_output(s, sock, "--out");
+  ck_assert_int_eq(fm_outset_check(s, &e), FM_EINPUT);
+  snprintf(want, sizeof want, "%s (--out): refusing to write into a socket", sock);
+  ck_assert_str_eq(e.msg, want);
+  fm_outset_free(s);
+  close(fd);
+  unlink(sock);
+  unlink(f);
+  ck_assert_int_eq(rmdir(dir), 0);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("writers");
   TCase *tc = tcase_create("writers");
@@ -748,6 +841,8 @@ static Suite *make(void) {
   tcase_add_test(tc, outset_fifo_replaced);
   tcase_add_test(tc, outset_stdout_file_collides);
   tcase_add_test(tc, outset_signals);
+  tcase_add_test(tc, plot_edges);
+  tcase_add_test(tc, outset_not_outputs);
   suite_add_tcase(s, tc);
   return s;
 }
