@@ -6,15 +6,15 @@
  * truth. */
 #include "fm_analytic.h"
 #include "fm_exact.h"
-#include "fm_modal.h"
-#include "fm_study.h"
+#include "fm_fem.h"
 #include "fm_fit.h"
 #include "fm_io.h"
 #include "fm_linkfe.h"
 #include "fm_linkmodes.h"
+#include "fm_modal.h"
 #include "fm_motion.h"
 #include "fm_shift.h"
-#include "fm_fem.h"
+#include "fm_study.h"
 #include "fm_test.h"
 #include "fm_transient.h"
 
@@ -36,14 +36,15 @@ START_TEST(link_check_messages) {
   c[n].l.nseg = 0, c[n++].msg = "link: number of segments must be in 1..32 (got 0)";
   c[n].l.npts = -1, c[n++].msg = "link: number of points must be in 0..32 (got -1)";
   c[n].l.seg[0].ea = 0.0, c[n++].msg = "segment 1: EA must be > 0 or infinite (got 0 N)";
-  c[n].l.seg[0].elements = 0,
-  c[n++].msg = "segment 1: elements must be in 1..10000000 (got 0)";
+  c[n].l.seg[0].elements = 0, c[n++].msg = "segment 1: elements must be in 1..10000000 (got 0)";
   c[n].l.npts = 1, c[n].l.pts[0] = (fm_point){0.7, 0, 0, 0},
   c[n++].msg = "point 1: position must be in (0, L = 0.6] m (got 0.7)";
-  c[n].l.npts = 2, c[n].l.pts[0] = (fm_point){0.4, 0, 0, 0}, c[n].l.pts[1] = (fm_point){0.2, 0, 0, 0},
+  c[n].l.npts = 2, c[n].l.pts[0] = (fm_point){0.4, 0, 0, 0},
+  c[n].l.pts[1] = (fm_point){0.2, 0, 0, 0},
   c[n++].msg = "point 2: positions must be ordered (0.2 m after 0.4 m)";
   c[n].l.npts = 1, c[n].l.pts[0] = (fm_point){0.3, -1.0, 0, 0},
-  c[n++].msg = "point 1: mass, inertia and spring must be finite and >= 0 (got -1 kg, 0 kg m^2, 0 N/m)";
+  c[n++].msg =
+      "point 1: mass, inertia and spring must be finite and >= 0 (got -1 kg, 0 kg m^2, 0 N/m)";
   c[n].l.kt = -1.0, c[n++].msg = "hub stiffness kt must be >= 0 or infinite (got -1)";
   c[n].l.kt = 10.0, c[n].l.jm = NAN,
   c[n++].msg = "hub inertia jm must be finite and >= 0 (got nan)";
@@ -85,8 +86,7 @@ START_TEST(sim_opts_messages) {
   c[n].o.basis = 21, c[n++].msg = "'basis' must be 0 (full FE model) or 1..20 modes, got 21";
   c[n].o.resolve_modes = -2,
   c[n++].msg = "'resolve_modes' must be 0 (the default) or 1..20, got -2";
-  c[n].o.ray_b = NAN,
-  c[n++].msg = "Rayleigh coefficients 'alpha_m' and 'beta_k' must be >= 0";
+  c[n].o.ray_b = NAN, c[n++].msg = "Rayleigh coefficients 'alpha_m' and 'beta_k' must be >= 0";
   c[n].o.zeta = 1.0, c[n++].msg = "'ratio' (modal damping) must lie in [0, 1), got 1";
   c[n].o.t0 = -0.1, c[n++].msg = "'pretension' must be >= 0 N, got -0.1";
   c[n].o.t0 = 0.1, c[n].m = &none, c[n++].msg = "'pretension' needs cables ([cable] k and D)";
@@ -97,8 +97,7 @@ START_TEST(sim_opts_messages) {
   c[n].o.every = 0, c[n++].msg = "'every' must be >= 1";
   c[n].o.settle_tol = -1e-3, c[n++].msg = "'settle_tol' must be >= 0 m";
   c[n].o.motion.duration = 0.0, c[n++].msg = "motion 'duration' must be > 0 s";
-  c[n].o.motion.start = -1.0,
-  c[n++].msg = "motion 'angle' and 'start' (>= 0 s) must be finite";
+  c[n].o.motion.start = -1.0, c[n++].msg = "motion 'angle' and 'start' (>= 0 s) must be finite";
   for (int i = 0; i < n; i++) {
     fm_error e = {0};
     ck_assert_msg(fm_sim_opts_check(c[i].m, &c[i].o, &e) == FM_EINPUT, "case %d accepted: %s", i,
@@ -177,8 +176,11 @@ START_TEST(fit_other_unknowns) {
   const struct {
     fm_fit_param p;
     double v;
-  } c[] = {{FM_FIT_EX, 0.012}, {FM_FIT_EY, 0.006}, {FM_FIT_MP, 0.013},
-           {FM_FIT_JP, 2.9e-3}, {FM_FIT_K, 5200.0}};
+  } c[] = {{FM_FIT_EX, 0.012},
+           {FM_FIT_EY, 0.006},
+           {FM_FIT_MP, 0.013},
+           {FM_FIT_JP, 2.9e-3},
+           {FM_FIT_K, 5200.0}};
   for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
     fm_link t = start;
     fm_fit_param_set(&t, c[i].p, c[i].v);
@@ -231,8 +233,7 @@ START_TEST(fit_t0_near_critical_warned) {
   start.t0 = 0.2 * tc;
   fm_fit_result r;
   ck_assert_msg(fm_fit_link(&start, &p, &r, &e) == FM_OK, "%s", e.msg);
-  ck_assert_msg(fabs(r.est[0] / t.t0 - 1) < 1e-4, "t0 fitted %.8g vs truth %.8g N", r.est[0],
-                t.t0);
+  ck_assert_msg(fabs(r.est[0] / t.t0 - 1) < 1e-4, "t0 fitted %.8g vs truth %.8g N", r.est[0], t.t0);
   int found = 0;
   for (int i = 0; i < r.nwarn; i++)
     found |= strstr(r.warn[i], "% of the critical pre-tension") != NULL &&
@@ -275,7 +276,8 @@ START_TEST(deck_ranges_refused) {
        "mem.ini:14: 'initial_tip' = -2e100 is outside the range this tool computes with"},
       {"[simulate]\nt_end = 2\nresolve_modes = 401\n",
        "mem.ini:15: 'resolve_modes' must be at most 400"},
-      {"[simulate]\nt_end = 2\nevery = 2e9\n", "mem.ini:15: 'every' = 2e9 is too large: at most 100000"},
+      {"[simulate]\nt_end = 2\nevery = 2e9\n",
+       "mem.ini:15: 'every' = 2e9 is too large: at most 100000"},
       {"[motion]\nprofile = quintic\ntable = a\x01.csv\n",
        "mem.ini:15: 'table' = 'a\\x01.csv' has control characters or invalid UTF-8: not a file "
        "name this tool accepts"},
@@ -401,8 +403,8 @@ START_TEST(motion_tables) {
   for (int i = 0; i < 3; i++) {
     double a, ad, add;
     fm_motion_eval(&cp, t3[i], &a, &ad, &add);
-    ck_assert_msg(fabs(a - th[i]) < 1e-14, "copy at t = %g: %.17g, the table's point %g", t3[i],
-                  a, th[i]);
+    ck_assert_msg(fabs(a - th[i]) < 1e-14, "copy at t = %g: %.17g, the table's point %g", t3[i], a,
+                  th[i]);
   }
   ck_assert_double_eq_tol(fm_motion_final(&cp), 1.2, 1e-15);
   fm_motion_clear(&cp);
@@ -440,8 +442,8 @@ START_TEST(shift_inertia_counts) {
     fm_shift *f = fm_shift_new(s, w * w, &e);
     ck_assert_msg(f != NULL, "%s", e.msg);
     ck_assert_double_eq_tol(fm_shift_sigma(f), w * w, 1e-9 * w * w);
-    ck_assert_msg(fm_shift_inertia(f) == c[i].want, "%g Hz: %ld negative pivots, want %ld",
-                  c[i].hz, fm_shift_inertia(f), c[i].want);
+    ck_assert_msg(fm_shift_inertia(f) == c[i].want, "%g Hz: %ld negative pivots, want %ld", c[i].hz,
+                  fm_shift_inertia(f), c[i].want);
     fm_shift_free(f);
   }
   fm_system_free(s);
@@ -590,8 +592,7 @@ START_TEST(link_limits) {
   ck_assert_msg(fm_link_t0_critical(&stiff, &tc, &e) == FM_OK, "%s", e.msg);
   ck_assert_msg(isinf(tc), "EI = 1e4 N m^2 buckles at T0 = %g N", tc);
   fm_link t1 = fm_link_from_model(&m);
-  ck_assert_msg(fm_link_t0_critical(&t1, &tc, &e) == FM_OK && isfinite(tc) && tc > 0, "%s",
-                e.msg);
+  ck_assert_msg(fm_link_t0_critical(&t1, &tc, &e) == FM_OK && isfinite(tc) && tc > 0, "%s", e.msg);
   t1.t0 = 1.2 * tc;
   ck_assert_int_ne(fm_link_frequencies(&t1, 2, hz, &e), FM_OK);
   ck_assert_msg(strstr(e.msg, "the link is buckled") != NULL, "1.2 Tcr: %s", e.msg);

@@ -5,10 +5,15 @@
  * (-Wl,--wrap=...); allocations inside LAPACK, ARPACK and CHOLMOD are not. */
 #include "fm_io.h"
 #include "fm_run.h"
+#include "fm_study.h"
+#include "fm_table.h"
+#include "fm_transient.h"
 #include "fm_test.h"
 
+#include <dirent.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 void *__real_malloc(size_t);
 void *__real_calloc(size_t, size_t);
@@ -103,6 +108,177 @@ START_TEST(oom_deck) {
 }
 END_TEST
 
+/* simulate, on the full FE model and in a modal basis with modal damping:
+ * every allocation failing in turn ends in FM_ESYS with a message, or in
+ * the same run as without the failure (steps, peak and overshoot). */
+static void sim_sweep(int basis) {
+  fm_model m = fm_test_table1(1, 10);
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 1.5;
+  o.basis = basis;
+  o.zeta = basis ? 0.02 : 0.0;
+  fm_sim_result *ref = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_simulate(&m, &o, &ref, &e) == FM_OK, "%s", e.msg);
+  int k = 0;
+  for (;; k++) {
+    fm_sim_result *r = NULL;
+    memset(&e, 0, sizeof e);
+    countdown = k;
+    alloc_failed = 0;
+    fm_status st = fm_simulate(&m, &o, &r, &e);
+    countdown = -1;
+    if (st == FM_OK)
+      ck_assert_msg(r->nsteps == ref->nsteps && r->peak_move == ref->peak_move &&
+                        r->peak_free == ref->peak_free,
+                    "allocation %d failed: %ld steps, peaks %.17g %.17g; without the failure %ld, "
+                    "%.17g %.17g",
+                    k, r->nsteps, r->peak_move, r->peak_free, ref->nsteps, ref->peak_move,
+                    ref->peak_free);
+    else
+      ck_assert_msg(st == FM_ESYS && e.msg[0] && r == NULL,
+                    "allocation %d failed: status %d, message '%s'", k, st, e.msg);
+    fm_sim_result_free(r);
+    if (!alloc_failed)
+      break;
+  }
+  ck_assert_msg(k > 10, "only %d allocations seen", k);
+  fm_sim_result_free(ref);
+}
+
+START_TEST(oom_simulate_full) { sim_sweep(0); }
+END_TEST
+START_TEST(oom_simulate_modal) { sim_sweep(4); }
+END_TEST
+
+/* The convergence study: FM_ESYS, or the same frequencies as without the
+ * failure. */
+START_TEST(oom_converge) {
+  fm_model m = fm_test_table1(1, 8);
+  fm_converge_result *ref = NULL, *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_converge(&m, 4, 16, 3, 1e-6, NULL, NULL, &ref, &e) == FM_OK, "%s", e.msg);
+  for (int k = 0;; k++) {
+    memset(&e, 0, sizeof e);
+    countdown = k;
+    alloc_failed = 0;
+    fm_status st = fm_converge(&m, 4, 16, 3, 1e-6, NULL, NULL, &r, &e);
+    countdown = -1;
+    if (st == FM_OK) {
+      for (int i = 0; i < ref->nmeshes * ref->nmodes; i++)
+        ck_assert_msg(r->hz[i] == ref->hz[i], "allocation %d failed: hz[%d] %.17g, want %.17g", k,
+                      i, r->hz[i], ref->hz[i]);
+    } else
+      ck_assert_msg(st == FM_ESYS && e.msg[0] && r == NULL,
+                    "allocation %d failed: status %d, message '%s'", k, st, e.msg);
+    fm_converge_result_free(r);
+    r = NULL;
+    if (!alloc_failed)
+      break;
+  }
+  fm_converge_result_free(ref);
+}
+END_TEST
+
+/* A table from memory: FM_ESYS with "out of memory reading NAME", or the
+ * table's three rows. */
+START_TEST(oom_table) {
+  const char csv[] = "t,theta\n0,0\n0.5,45\n1,90\n";
+  for (int k = 0;; k++) {
+    fm_table *t = NULL;
+    fm_error e = {0};
+    countdown = k;
+    alloc_failed = 0;
+    fm_status st = fm_table_read_mem("tab.csv", csv, sizeof csv - 1, &t, &e);
+    countdown = -1;
+    if (st == FM_OK)
+      ck_assert_msg(t->nrows == 3 && t->ncols == 2 && t->data[5] == 90.0,
+                    "allocation %d failed: %ld rows, %d columns", k, t->nrows, t->ncols);
+    else
+      ck_assert_msg(st == FM_ESYS && strstr(e.msg, "out of memory reading tab.csv"),
+                    "allocation %d failed: status %d, message '%s'", k, st, e.msg);
+    fm_table_free(t);
+    if (!alloc_failed)
+      break;
+  }
+}
+END_TEST
+
+/* Names in directory d besides . and .. */
+static int entries(const char *d) {
+  DIR *dp = opendir(d);
+  int n = 0;
+  for (struct dirent *x; dp && (x = readdir(dp));)
+    n += strcmp(x->d_name, ".") && strcmp(x->d_name, "..");
+  if (dp)
+    closedir(dp);
+  return n;
+}
+
+static void put(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  ck_assert_ptr_nonnull(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+/* An output set of two files (one existing, one new behind a symlink) and an
+ * input: every allocation failing in turn ends in FM_ESYS "out of memory"
+ * with nothing created or replaced, or in both files landed; never a
+ * temporary left behind. */
+START_TEST(oom_outset) {
+  char dir[] = "/tmp/fm-oomset-XXXXXX", a[64], b[64], ln[64], in[64], buf[32];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(a, sizeof a, "%s/a.txt", dir);
+  snprintf(b, sizeof b, "%s/b.txt", dir);
+  snprintf(ln, sizeof ln, "%s/b-link", dir);
+  snprintf(in, sizeof in, "%s/deck.ini", dir);
+  ck_assert_int_eq(symlink("b.txt", ln), 0);
+  put(in, "[link]\n");
+  for (int k = 0;; k++) {
+    put(a, "old\n");
+    unlink(b);
+    fm_error e = {0};
+    countdown = k;
+    alloc_failed = 0;
+    fm_outset *s = fm_outset_new();
+    fm_outset_input(s, in, "deck");
+    int ia = fm_outset_output(s, a, "-o"), ib = fm_outset_output(s, ln, "--out");
+    fm_status st = fm_outset_check(s, &e);
+    if (!st)
+      st = fm_outset_text(s, ia, "new\n", &e);
+    if (!st)
+      st = fm_outset_text(s, ib, "new\n", &e);
+    if (!st)
+      st = fm_outset_commit(s, &e);
+    fm_outset_free(s);
+    countdown = -1;
+    FILE *f = fopen(a, "r");
+    ck_assert_ptr_nonnull(f);
+    buf[fread(buf, 1, sizeof buf - 1, f)] = '\0';
+    fclose(f);
+    if (st == FM_OK)
+      ck_assert_msg(!strcmp(buf, "new\n") && access(b, F_OK) == 0,
+                    "allocation %d failed, commit OK: a.txt '%s', b.txt %s", k, buf,
+                    access(b, F_OK) ? "missing" : "there");
+    else
+      ck_assert_msg(st == FM_ESYS && !strcmp(e.msg, "out of memory") && !strcmp(buf, "old\n") &&
+                        access(b, F_OK) != 0,
+                    "allocation %d failed: status %d '%s', a.txt '%s', b.txt %s", k, st, e.msg,
+                    buf, access(b, F_OK) ? "missing" : "there");
+    int n = entries(dir);
+    ck_assert_msg(n == 3 + (st == FM_OK), "allocation %d failed: %d entries in %s", k, n, dir);
+    if (!alloc_failed)
+      break;
+  }
+  unlink(a);
+  unlink(b);
+  unlink(ln);
+  unlink(in);
+  ck_assert_int_eq(rmdir(dir), 0);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("oom");
   TCase *t = tcase_create("core");
@@ -111,6 +287,11 @@ static Suite *suite(void) {
   tcase_add_test(t, oom_cascade);
   tcase_add_test(t, oom_slicing);
   tcase_add_test(t, oom_deck);
+  tcase_add_test(t, oom_simulate_full);
+  tcase_add_test(t, oom_simulate_modal);
+  tcase_add_test(t, oom_converge);
+  tcase_add_test(t, oom_table);
+  tcase_add_test(t, oom_outset);
   suite_add_tcase(s, t);
   return s;
 }

@@ -15,9 +15,9 @@
 #include "fm_test.h"
 
 #include <cjson/cJSON.h>
+#include <signal.h>
 #include <stdint.h>
 #include <string.h>
-#include <signal.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -95,8 +95,10 @@ START_TEST(fit_csv_and_text) {
   ck_assert_msg(fm_fit_link(&start, &p, &r, &err) == FM_OK, "%s", err.msg);
   char *csv = fm_render_fit(&r, "truth.ini", FM_FMT_CSV);
   ck_assert_ptr_nonnull(csv);
-  ck_assert_msg(!strncmp(csv, "kind,name,unit,estimate,se,se_prior,lo,hi,at_bound,mode,"
-                              "measured_hz,fe_hz,exact_hz,residual_sigma\n", 95),
+  ck_assert_msg(!strncmp(csv,
+                         "kind,name,unit,estimate,se,se_prior,lo,hi,at_bound,mode,"
+                         "measured_hz,fe_hz,exact_hz,residual_sigma\n",
+                         95),
                 "CSV header: %.120s", csv);
   ck_assert_int_eq(count_lines(csv), 1 + 2 + 3);
   const double want[2] = {0.3, 40.0};
@@ -167,9 +169,9 @@ START_TEST(fit_not_identifiable_rendered) {
   cJSON *root = cJSON_Parse(js);
   ck_assert_ptr_nonnull(root);
   ck_assert(cJSON_IsFalse(jget(root, "identifiable")));
-  ck_assert_msg(strstr(cJSON_GetStringValue(jget(root, "not_identifiable_because")),
-                       "fewer measurements"),
-                "reason: %s", cJSON_GetStringValue(jget(root, "not_identifiable_because")));
+  ck_assert_msg(
+      strstr(cJSON_GetStringValue(jget(root, "not_identifiable_because")), "fewer measurements"),
+      "reason: %s", cJSON_GetStringValue(jget(root, "not_identifiable_because")));
   ck_assert_ptr_null(cJSON_GetObjectItemCaseSensitive(root, "deck"));
   for (int j = 0; j < 2; j++) {
     char k[64];
@@ -271,7 +273,7 @@ START_TEST(gap_csv) {
   ck_assert_int_eq(count_lines(csv), rows + 1);
   const char *names[4] = {"steel_nocable", "steel_cable", "copper_nocable", "copper_cable"};
   const double f1[4] = {1.044648, 2.724224, 0.761520, 2.003453}; /* REFERENCE.md */
-  const double m1[4] = {1.28, 2.42, 0.87, 1.71};                  /* Sect. 6 */
+  const double m1[4] = {1.28, 2.42, 0.87, 1.71};                 /* Sect. 6 */
   int paper = 0, kts = 0;
   double last_kt_f1 = 0;
   for (char *save = NULL, *ln = strtok_r(csv, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
@@ -326,8 +328,8 @@ START_TEST(gap_csv) {
   fclose(f);
   uint32_t w = (uint32_t)h[16] << 24 | (uint32_t)h[17] << 16 | (uint32_t)h[18] << 8 | h[19];
   uint32_t ht = (uint32_t)h[20] << 24 | (uint32_t)h[21] << 16 | (uint32_t)h[22] << 8 | h[23];
-  ck_assert_msg(!memcmp(h, "\x89PNG\r\n\x1a\n", 8) && !memcmp(h + 12, "IHDR", 4),
-                "%s is not a PNG", png);
+  ck_assert_msg(!memcmp(h, "\x89PNG\r\n\x1a\n", 8) && !memcmp(h + 12, "IHDR", 4), "%s is not a PNG",
+                png);
   ck_assert_msg(w == 1400 && ht == 1000 && size > 10000, "gap.png %ux%u, %ld bytes", w, ht, size);
   unlink(png);
   rmdir(dir);
@@ -362,8 +364,8 @@ START_TEST(link_flexible_rigid_column) {
   for (int j = 0; j < 3; j++, ln = strchr(ln, '\n') + 1) {
     int mode, rigidf;
     double fe, ex, rd, res, rg;
-    ck_assert_int_eq(sscanf(ln, "%d,%d,%lf,%lf,%lf,%lf,%lf", &mode, &rigidf, &fe, &ex, &rd, &res, &rg),
-                     7);
+    ck_assert_int_eq(
+        sscanf(ln, "%d,%d,%lf,%lf,%lf,%lf,%lf", &mode, &rigidf, &fe, &ex, &rd, &res, &rg), 7);
     ck_assert_msg(fabs(rg / rhz[j] - 1) < 1e-11, "mode %d: rigid column %.12g, given %.12g", mode,
                   rg, rhz[j]);
     ck_assert_msg(fabs(fe / rg - 1) < 1e-6 && fabs(ex / rg - 1) < 1e-6,
@@ -552,8 +554,7 @@ START_TEST(simulate_held_damped) {
   ck_assert_ptr_nonnull(csv);
   ck_assert_int_eq(count_lines(csv), r->nout + 2);
   ck_assert_msg(isfinite(r->f_ident) && fabs(r->f_ident / 1.044648 - 1) < 3e-3,
-                "free vibration at %.7g Hz, the paper's link 1.044648 Hz (tol 0.3 %%)",
-                r->f_ident);
+                "free vibration at %.7g Hz, the paper's link 1.044648 Hz (tol 0.3 %%)", r->f_ident);
   free(txt);
   free(csv);
   fm_sim_result_free(r);
@@ -763,8 +764,8 @@ START_TEST(plot_edges) {
   snprintf(mod, sizeof mod, "%s/not-a-module.so", dir);
   put(mod, "not an ELF file\n");
   setenv("FLEXMODAL_PLOT_MODULE", mod, 1);
-  const double x[4] = {1, 2, NAN, 4}, y[4] = {3, NAN, 1, 2}, fx[3] = {-1, 1, 10},
-               fy[3] = {2, 2, 2}, px[1] = {5}, py[1] = {7};
+  const double x[4] = {1, 2, NAN, 4}, y[4] = {3, NAN, 1, 2}, fx[3] = {-1, 1, 10}, fy[3] = {2, 2, 2},
+               px[1] = {5}, py[1] = {7};
   const fm_series s1[2] = {{"with gaps", 4, x, y, 0}, {"flat", 3, fx, fy, 1}};
   const fm_series s2[1] = {{"one point", 1, px, py, 0}};
   const fm_panel pan[2] = {{"log x, gaps and a flat line", "x", "y", 1, 0, 0, NULL, 2, s1},
