@@ -15,8 +15,8 @@ char *fm_json_finish(cJSON *root);
 char *fm_memstream_finish(FILE *f, char **buf);
 
 /* The registry of live temporaries (outset.c) that a signal or exit removes:
- * track a name (0, or -1 when full or out of memory), untrack it once it is
- * renamed or removed. */
+ * track a name (0; EMFILE when the registry is full, ENOMEM when out of
+ * memory), untrack it once it is renamed or removed. */
 int fm_tmp_track(const char *path);
 void fm_tmp_untrack(const char *path);
 

@@ -57,7 +57,7 @@ static void restore_sigs(const sigset_t *old) {
 int fm_tmp_track(const char *path) {
   char *p = strdup(path);
   if (!p)
-    return -1;
+    return ENOMEM;
   sigset_t old;
   block_sigs(&old);
   int slot = -1;
@@ -69,7 +69,7 @@ int fm_tmp_track(const char *path) {
   restore_sigs(&old);
   if (slot < 0)
     free(p);
-  return slot < 0 ? -1 : 0;
+  return slot < 0 ? EMFILE : 0;
 }
 
 void fm_tmp_untrack(const char *path) {
@@ -420,8 +420,12 @@ static int make_tmp(const char *prefix, const char *suffix, char **name, fm_erro
     *name = NULL;
     return -1;
   }
-  if (fm_tmp_track(*name) != 0) {
-    fm_fail(err, FM_ESYS, "too many temporaries (at most %d)", FM_TMP_SLOTS);
+  int rc = fm_tmp_track(*name);
+  if (rc != 0) {
+    if (rc == ENOMEM)
+      fm_fail(err, FM_ESYS, "out of memory");
+    else
+      fm_fail(err, FM_ESYS, "too many temporaries (at most %d)", FM_TMP_SLOTS);
     close(fd);
     unlink(*name);
     free(*name);

@@ -68,9 +68,11 @@ fm_status fm_plot(const char *path, const fm_panel *panels, int npanels, int nco
   int fd = -1;
   for (unsigned k = 0; fd < 0 && k < 100; k++) {
     snprintf(tmp, len, "%s.tmp.%ld.%u%s", path, (long)getpid(), k, dot);
-    if (fm_tmp_track(tmp) != 0) { /* a signal or exit while drawing removes it */
+    int rc = fm_tmp_track(tmp); /* a signal or exit while drawing removes it */
+    if (rc != 0) {
       free(tmp);
-      return fm_fail(err, FM_ESYS, "out of memory");
+      return rc == ENOMEM ? fm_fail(err, FM_ESYS, "out of memory")
+                          : fm_fail(err, FM_ESYS, "too many temporaries");
     }
     fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0644);
     if (fd < 0)
