@@ -35,7 +35,8 @@ set_tests_properties(valgrind_decks PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(test_oom test_oom.c)
 target_link_libraries(test_oom PRIVATE flexmodal PkgConfig::CHECK)
 target_link_options(test_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
-                    -Wl,--wrap=posix_memalign)
+                    -Wl,--wrap=posix_memalign -Wl,--wrap=strdup -Wl,--wrap=strndup
+                    -Wl,--wrap=asprintf)
 add_test(NAME oom COMMAND test_oom)
 set_tests_properties(oom PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300;CK_FORK=no")
 

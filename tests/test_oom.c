@@ -3,6 +3,7 @@
  * memory, in a correct result), never in a crash, a leak (run under ASan) or
  * wrong numbers.  The library's malloc family is wrapped at link time
  * (-Wl,--wrap=...); allocations inside LAPACK, ARPACK and CHOLMOD are not. */
+#define _GNU_SOURCE /* vasprintf */
 #include "fm_io.h"
 #include "fm_run.h"
 #include "fm_study.h"
@@ -11,6 +12,7 @@
 #include "fm_test.h"
 
 #include <dirent.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -41,6 +43,23 @@ void *__wrap_calloc(size_t c, size_t n) { return fail_now() ? NULL : __real_call
 void *__wrap_realloc(void *p, size_t n) { return fail_now() ? NULL : __real_realloc(p, n); }
 int __wrap_posix_memalign(void **p, size_t a, size_t n) {
   return fail_now() ? 12 /* ENOMEM */ : __real_posix_memalign(p, a, n);
+}
+/* the C library's allocating string functions, as the library calls them */
+char *__real_strdup(const char *);
+char *__real_strndup(const char *, size_t);
+char *__wrap_strdup(const char *s);
+char *__wrap_strndup(const char *s, size_t n);
+int __wrap_asprintf(char **out, const char *fmt, ...);
+char *__wrap_strdup(const char *s) { return fail_now() ? NULL : __real_strdup(s); }
+char *__wrap_strndup(const char *s, size_t n) { return fail_now() ? NULL : __real_strndup(s, n); }
+int __wrap_asprintf(char **out, const char *fmt, ...) {
+  if (fail_now())
+    return -1;
+  va_list ap;
+  va_start(ap, fmt);
+  int r = vasprintf(out, fmt, ap);
+  va_end(ap);
+  return r;
 }
 
 /* Run one analysis with allocation k failing; return 1 once no allocation
