@@ -432,7 +432,7 @@ START_TEST(shift_inertia_counts) {
   fm_model m = fm_test_table1(1, 100);
   fm_error e = {0};
   fm_system *s = fm_system_new(&m, &e);
-  ck_assert_msg(s && fm_system_assemble(s, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(s != NULL, "%s", e.msg); /* fm_system_new assembles */
   const struct {
     double hz;
     long want;
@@ -499,7 +499,7 @@ START_TEST(study_arguments) {
   m.elements = 2;
   memset(&e, 0, sizeof e);
   fm_system *sys = fm_system_new(&m, &e);
-  ck_assert_msg(sys && fm_system_assemble(sys, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(sys != NULL, "%s", e.msg);
   double vx[16], lam[4];
   ck_assert_int_eq(fm_lanczos(sys, NULL, 4, 100, vx, lam, &e), FM_EINPUT);
   ck_assert_str_eq(e.msg, "sparse solver: 4 modes need more than 4 DOFs");
