@@ -1,7 +1,8 @@
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
-foreach(t element analytic fe deck solver failures study render identify transient exact link silent
-          fit outputs blas determinant trajectory linkflex)
+set(FM_SUITES element analytic fe deck solver failures study render identify transient exact link
+    silent fit outputs blas determinant trajectory linkflex writers inputs)
+foreach(t ${FM_SUITES})
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
   target_compile_definitions(test_${t} PRIVATE
@@ -20,6 +21,12 @@ add_test(NAME cli_outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
 
+# What fit, gap and modal print, against REFERENCE.md and Sect. 6, and the
+# messages of the inputs they refuse
+add_test(NAME cli_results
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/results.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
+
 add_test(NAME valgrind_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
@@ -29,18 +36,19 @@ set_tests_properties(valgrind_decks PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(test_oom test_oom.c)
 target_link_libraries(test_oom PRIVATE flexmodal PkgConfig::CHECK)
 target_link_options(test_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
-                    -Wl,--wrap=posix_memalign)
+                    -Wl,--wrap=posix_memalign -Wl,--wrap=strdup -Wl,--wrap=strndup
+                    -Wl,--wrap=asprintf)
 add_test(NAME oom COMMAND test_oom)
 set_tests_properties(oom PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300;CK_FORK=no")
 
 # the renderings are checked by parsing their JSON back
 target_link_libraries(test_outputs PRIVATE PkgConfig::CJSON)
+target_link_libraries(test_writers PRIVATE PkgConfig::CJSON)
 
 # One BLAS/LAPACK build in every binary the build makes, seen from outside by the
 # loader (each Check suite also checks its own process at start, tests/fm_test.h).
 set(FM_ALL_BINARIES $<TARGET_FILE:flexmodal-cli> $<TARGET_FILE:bench_roots> $<TARGET_FILE:test_oom>)
-foreach(t element analytic fe deck solver failures study render identify transient exact link silent
-          fit outputs blas determinant trajectory linkflex)
+foreach(t ${FM_SUITES})
   list(APPEND FM_ALL_BINARIES $<TARGET_FILE:test_${t}>)
 endforeach()
 add_test(NAME blas_once
