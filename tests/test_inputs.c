@@ -608,8 +608,7 @@ START_TEST(link_limits) {
   fm_linkfe *fe = fm_linkfe_new(&one, &e);
   ck_assert_msg(fe != NULL, "%s", e.msg);
   double lam[3];
-  const char *method = NULL;
-  ck_assert_int_eq(fm_linkfe_modes(fe, 3, lam, NULL, &method, &e), FM_EINPUT);
+  ck_assert_int_eq(fm_linkfe_modes(fe, 3, lam, NULL, NULL, &e), FM_EINPUT);
   ck_assert_str_eq(e.msg, "3 modes asked of a model with 2 DOFs");
   fm_linkfe_free(fe);
   fm_link big = fm_link_from_model(&m);
