@@ -36,25 +36,26 @@ struct fm_linkflex {
   double *rigid;  /* rigid rotation [n], or NULL */
   int m;          /* Woodbury columns */
   int dof[MAX_LOW];
-  double c[MAX_LOW * MAX_LOW];  /* C, row-major m x m */
-  double s[MAX_LOW * MAX_LOW];  /* LU of S = I + C U^T Z, column-major */
+  double c[MAX_LOW * MAX_LOW]; /* C, row-major m x m */
+  double s[MAX_LOW * MAX_LOW]; /* LU of S = I + C U^T Z, column-major */
   lapack_int piv[MAX_LOW];
   /* (Z = K_0^{-1} U is not kept: Z s is one more statics solve of the load U s) */
-  double comp;    /* compression N, N */
+  double comp; /* compression N, N */
   /* M is applied element by element; the rows of DOFs shared by several
    * nodes (the u of an axially rigid segment) are kept whole instead */
   int nshared;
-  int *sh_dof;    /* those DOFs [nshared] */
-  long *sh_rp;    /* their rows, CSR [nshared + 1] */
+  int *sh_dof; /* those DOFs [nshared] */
+  long *sh_rp; /* their rows, CSR [nshared + 1] */
   int *sh_ci;
   double *sh_v;
   unsigned char *is_shared; /* [n] */
-  int cg_steps;   /* statistics of the CG solves (written by solve) */
+  int cg_steps;             /* statistics of the CG solves (written by solve) */
   double cg_resid;
 };
 
-
-static double at(const double *x, int d) { return d >= 0 ? x[d] : 0.0; }
+static double at(const double *x, int d) {
+  return d >= 0 ? x[d] : 0.0;
+}
 
 /* x <- K_0^{-1} x.  work: 3 nel doubles. */
 static void flex_base(const fm_linkflex *f, double *x, double *work) {
@@ -125,14 +126,14 @@ static void geo_mv(const fm_linkflex *f, const double *x, double *y) {
   memset(y, 0, (size_t)f->n * sizeof *y);
   for (int e = 0; e < f->nel; e++) {
     double h = f->h[e], c = 1.0 / (30.0 * h), h2 = h * h;
-    const double g[16] = {36, 3 * h, -36, 3 * h, 3 * h, 4 * h2, -3 * h, -h2,
-                          -36, -3 * h, 36, -3 * h, 3 * h, -h2, -3 * h, 4 * h2};
+    const double g[16] = {36,  3 * h,  -36, 3 * h,  3 * h, 4 * h2, -3 * h, -h2,
+                          -36, -3 * h, 36,  -3 * h, 3 * h, -h2,    -3 * h, 4 * h2};
     int d[4] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1]};
     double v[4] = {at(x, d[0]), at(x, d[1]), at(x, d[2]), at(x, d[3])};
     for (int r = 0; r < 4; r++)
       if (d[r] >= 0)
-        y[d[r]] += c * (g[4 * r] * v[0] + g[4 * r + 1] * v[1] + g[4 * r + 2] * v[2] +
-                        g[4 * r + 3] * v[3]);
+        y[d[r]] +=
+            c * (g[4 * r] * v[0] + g[4 * r + 1] * v[1] + g[4 * r + 2] * v[2] + g[4 * r + 3] * v[3]);
   }
 }
 
@@ -194,10 +195,14 @@ void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
     mut->cg_resid = rel;
 }
 
-size_t fm_linkflex_work(const fm_linkflex *f) { return 3 * (size_t)f->nel + 4 * (size_t)f->n; }
+size_t fm_linkflex_work(const fm_linkflex *f) {
+  return 3 * (size_t)f->nel + 4 * (size_t)f->n;
+}
 /* (flex_lowrank: 3 nel + n; the CG adds r, p and g) */
 
-const double *fm_linkflex_rigid(const fm_linkflex *f) { return f->rigid; }
+const double *fm_linkflex_rigid(const fm_linkflex *f) {
+  return f->rigid;
+}
 
 void fm_linkflex_stats(const fm_linkflex *f, int *cg_steps, double *cg_resid) {
   *cg_steps = f->cg_steps;
@@ -245,8 +250,8 @@ void fm_linkflex_mass_rows(const fm_linkflex *f, const double *x, int ldx, int p
       double v[4] = {at(xc, d[0]), at(xc, d[1]), at(xc, d[2]), at(xc, d[3])};
       for (int r = 0; r < 4; r++)
         if (IN(d[r]))
-          yc[d[r]] += me[4 * r] * v[0] + me[4 * r + 1] * v[1] + me[4 * r + 2] * v[2] +
-                      me[4 * r + 3] * v[3];
+          yc[d[r]] +=
+              me[4 * r] * v[0] + me[4 * r + 1] * v[1] + me[4 * r + 2] * v[2] + me[4 * r + 3] * v[3];
       if (du[0] >= 0 || du[1] >= 0) {
         double ua = at(xc, du[0]), ub = at(xc, du[1]);
         if (IN(du[0]))
@@ -330,20 +335,20 @@ static fm_status shared_rows(fm_linkflex *f, fm_error *err) {
   long *cnt = calloc((size_t)ns, sizeof *cnt);
   if (!cnt)
     return fm_fail(err, FM_ESYS, "out of memory");
-  /* add v to row (shared DOF) d, column c */
-#define ADD(d, c, v)                                                                        \
-  do {                                                                                     \
-    int k_ = 0;                                                                            \
-    while (f->sh_dof[k_] != (d))                                                           \
-      k_++;                                                                                \
-    long q_ = (long)k_ * width, e_ = q_ + cnt[k_];                                         \
-    for (; q_ < e_ && f->sh_ci[q_] != (c); q_++)                                           \
-      ;                                                                                    \
-    if (q_ == e_) {                                                                        \
-      f->sh_ci[q_] = (c);                                                                  \
-      cnt[k_]++;                                                                           \
-    }                                                                                      \
-    f->sh_v[q_] += (v);                                                                    \
+    /* add v to row (shared DOF) d, column c */
+#define ADD(d, c, v)                                                                               \
+  do {                                                                                             \
+    int k_ = 0;                                                                                    \
+    while (f->sh_dof[k_] != (d))                                                                   \
+      k_++;                                                                                        \
+    long q_ = (long)k_ * width, e_ = q_ + cnt[k_];                                                 \
+    for (; q_ < e_ && f->sh_ci[q_] != (c); q_++)                                                   \
+      ;                                                                                            \
+    if (q_ == e_) {                                                                                \
+      f->sh_ci[q_] = (c);                                                                          \
+      cnt[k_]++;                                                                                   \
+    }                                                                                              \
+    f->sh_v[q_] += (v);                                                                            \
   } while (0)
   for (int e = 0; e < f->nel; e++) {
     const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
@@ -522,4 +527,6 @@ fail:
   return NULL;
 }
 
-int fm_linkflex_n(const fm_linkflex *f) { return f->n; }
+int fm_linkflex_n(const fm_linkflex *f) {
+  return f->n;
+}

@@ -67,7 +67,9 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
   fprintf(f, "flexmodal %s modal analysis%s%s (extended model)\n", FM_VERSION, path ? " of " : "",
           path ? path : "");
   describe(f, l, r);
-  fprintf(f, "mesh     %d elements, %d DOFs; solver %s, Rayleigh quotients in energy form\n\n",
+  fprintf(f,
+          "mesh     %d elements, %d DOFs; solver %s, eigenvalues refined on the statics "
+          "operator\n\n",
           r->nel, r->n, r->method);
   fprintf(f, "%4s  %16s  %16s  %10s  %8s\n", "mode", "FE [Hz]", "exact [Hz]", "rel. diff",
           "residual");

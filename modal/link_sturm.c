@@ -128,8 +128,8 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
   for (int i = 0; i < fe->n; i++)
     last[i] = 0;
   for (int e = 0; e < fe->nel; e++) {
-    const int d[6] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1],
-                      fe->dof_u[e], fe->dof_u[e + 1]};
+    const int d[6] = {fe->dof_w[e],     fe->dof_t[e], fe->dof_w[e + 1],
+                      fe->dof_t[e + 1], fe->dof_u[e], fe->dof_u[e + 1]};
     for (int r = 0; r < 6; r++)
       if (d[r] >= 0)
         last[d[r]] = e;

@@ -17,7 +17,6 @@ static fm_link base_link(long el) {
   return fm_link_from_model(&m);
 }
 
-
 /* Dense K (upper, column-major) of fe. */
 static double *dense_k(const fm_linkfe *fe) {
   int n = fe->n;
@@ -69,9 +68,14 @@ START_TEST(paper_link) {
 END_TEST
 
 START_TEST(each_feature) {
-  const char *what[] = {"segments", "point mass+spring", "point at the tip with spring",
-                        "compliant hub", "compliant hub + cable", "offset payload + EA",
-                        "pre-tension (compression)", "pre-tension + compliant hub",
+  const char *what[] = {"segments",
+                        "point mass+spring",
+                        "point at the tip with spring",
+                        "compliant hub",
+                        "compliant hub + cable",
+                        "offset payload + EA",
+                        "pre-tension (compression)",
+                        "pre-tension + compliant hub",
                         "ground spring, free hub"};
   for (int c = 0; c < 9; c++) {
     fm_link l = base_link(12);
@@ -152,7 +156,8 @@ START_TEST(free_hub) {
     const double *r = fm_linkflex_rigid(f);
     ck_assert_ptr_nonnull(r);
     int n = fe->n;
-    double *k = dense_k(fe), *x = malloc((size_t)n * sizeof *x), *ku = calloc((size_t)n, sizeof *ku);
+    double *k = dense_k(fe), *x = malloc((size_t)n * sizeof *x),
+           *ku = calloc((size_t)n, sizeof *ku);
     double *w = malloc(fm_linkflex_work(f) * sizeof *w), rf = 0.0, rr = 0.0;
     for (int i = 0; i < n; i++) {
       x[i] = cos(0.3 + 1.1 * i);
