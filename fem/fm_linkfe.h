@@ -62,6 +62,9 @@ void fm_linkfe_free(fm_linkfe *fe);
  * it loses nothing to K's conditioning (~N^4), which is what makes the
  * Rayleigh quotient of a dense solver's vector accurate on fine meshes. */
 double fm_linkfe_energy(const fm_linkfe *fe, const double *x);
+/* The same, and (geo not NULL) x^T G x, G the geometric stiffness of a unit
+ * compression (K = K_1 - N G), from the same pass. */
+double fm_linkfe_energy_geo(const fm_linkfe *fe, const double *x, double *geo);
 /* A scale of the lowest eigenvalues, EI / (m L^3) with the weakest EI and
  * the link's whole mass (segments, points, payload), rad^2/s^2 (for shifts
  * and thresholds). */

@@ -275,15 +275,22 @@ nomem:
 static double at(const double *x, int d) { return d >= 0 ? x[d] : 0.0; }
 
 double fm_linkfe_energy(const fm_linkfe *fe, const double *x) {
+  return fm_linkfe_energy_geo(fe, x, NULL);
+}
+
+double fm_linkfe_energy_geo(const fm_linkfe *fe, const double *x, double *geo) {
   const fm_link *l = &fe->link;
-  double sum = 0.0;
+  double sum = 0.0, g = 0.0;
   for (int e = 0; e < fe->nel; e++) {
     double h = fe->x[e + 1] - fe->x[e];
     double c = (at(x, fe->dof_w[e + 1]) - at(x, fe->dof_w[e])) / h;
     double p = at(x, fe->dof_t[e]) - c, q = at(x, fe->dof_t[e + 1]) - c;
     sum += fe->el_ei[e] / h * (3.0 * (p + q) * (p + q) + (p - q) * (p - q));
-    if (fe->compression != 0.0)
-      sum -= fe->compression * h * (c * c + (2.0 * p * p - p * q + 2.0 * q * q) / 15.0);
+    if (fe->compression != 0.0) {
+      double ge = h * (c * c + (2.0 * p * p - p * q + 2.0 * q * q) / 15.0);
+      sum -= fe->compression * ge;
+      g += ge;
+    }
     if (!isinf(fe->el_ea[e])) {
       double du = at(x, fe->dof_u[e + 1]) - at(x, fe->dof_u[e]);
       sum += fe->el_ea[e] / h * du * du;
@@ -304,6 +311,8 @@ double fm_linkfe_energy(const fm_linkfe *fe, const double *x) {
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++)
       sum += v[r] * kc[3 * r + c] * v[c];
+  if (geo)
+    *geo = g;
   return sum;
 }
 

@@ -137,25 +137,15 @@ static void geo_mv(const fm_linkflex *f, const double *x, double *y) {
   }
 }
 
-/* x^T G x from the element sums of squares (as fm_linkfe_energy). */
-static double geo_energy(const fm_linkflex *f, const double *x) {
-  const fm_linkfe *fe = f->fe;
-  ksum s = {0, 0};
-  for (int e = 0; e < f->nel; e++) {
-    double h = f->h[e];
-    double c = (at(x, fe->dof_w[e + 1]) - at(x, fe->dof_w[e])) / h;
-    double p = at(x, fe->dof_t[e]) - c, q = at(x, fe->dof_t[e + 1]) - c;
-    kadd(&s, h * (c * c + (2.0 * p * p - p * q + 2.0 * q * q) / 15.0));
-  }
-  return kval(&s);
-}
-
 /* x^T K x of the operator's K (the link's, plus the artificial root spring
- * of a free hub). */
-static double k_energy(const fm_linkflex *f, const double *x) {
-  double e = fm_linkfe_energy(f->fe, x);
+ * of a free hub) and, k1 not NULL, x^T K_1 x = x^T K x + N x^T G x, from one
+ * pass over the elements. */
+static double k_energy(const fm_linkflex *f, const double *x, double *k1) {
+  double g = 0.0, e = fm_linkfe_energy_geo(f->fe, x, k1 ? &g : NULL);
   if (f->rigid)
     e += f->k_art * x[f->root] * x[f->root];
+  if (k1)
+    *k1 = e + f->comp * g;
   return e;
 }
 
@@ -171,19 +161,23 @@ void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
   memcpy(r, x, bytes);
   memcpy(p, x, bytes);
   memset(x, 0, bytes);
-  double rr = k_energy(f, r) + f->comp * geo_energy(f, r), rr0 = rr;
+  double rr, rr0;
+  k_energy(f, r, &rr);
+  rr0 = rr;
   int it = 0;
   for (; it < CG_MAXIT && rr > 1e-32 * rr0 && rr > 0.0; it++) {
     geo_mv(f, p, g);
     flex_lowrank(f, g, base);
     for (int i = 0; i < f->n; i++) /* g <- B p = p - N A_1 G p */
       g[i] = p[i] - f->comp * g[i];
-    double pq = k_energy(f, p), alpha = rr / pq;
+    double pq = k_energy(f, p, NULL), alpha = rr / pq;
     for (int i = 0; i < f->n; i++) {
       x[i] += alpha * p[i];
       r[i] -= alpha * g[i];
     }
-    double rn = k_energy(f, r) + f->comp * geo_energy(f, r), beta = rn / rr;
+    double rn;
+    k_energy(f, r, &rn);
+    double beta = rn / rr;
     rr = rn;
     for (int i = 0; i < f->n; i++)
       p[i] = r[i] + beta * p[i];
