@@ -21,6 +21,7 @@ void fm_system_free(fm_system *s) {
 fm_status fm_system_assemble(fm_system *s, fm_error *err) {
   size_t n = (size_t)s->n;
   double *work = fm_alloc(n * sizeof(double));
+  free(s->vtip); /* a second call (after changing the system's data) replaces it */
   s->vtip = fm_calloc(n, sizeof(double));
   if (!work || !s->vtip) {
     free(work);
