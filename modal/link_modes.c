@@ -327,7 +327,8 @@ done:
 
 /* The scaled residual of each mode (fm_linkfe_info.resid). */
 static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const double *lambda,
-                           const double *x, int p, double *resid, fm_error *err) {
+                           const double *x, int p, int nr, const double *vec_est, double *resid,
+                           fm_error *err) {
   const size_t n = (size_t)fe->n;
   const double *r = fm_linkflex_rigid(f);
   double *y = malloc(n * sizeof *y), *z = malloc(n * sizeof *z), *mz = malloc(n * sizeof *mz);
@@ -339,18 +340,14 @@ static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const doub
     goto done;
   }
   link_op o = link_op_make(f, mr);
-  const double top = fabs(lambda[p - 1]);
-  double l1 = 0.0;
-  for (int j = 0; j < p && l1 == 0.0; j++)
-    if (fabs(lambda[j]) > 1e-8 * top)
-      l1 = lambda[j];
+  const double top = fabs(lambda[p - 1]), l1 = nr < p ? lambda[nr] : top;
   for (int j = 0; j < p; j++) {
     const double *xj = x + (size_t)j * n, l = lambda[j];
     fm_linkflex_mass_rows(f, xj, (int)n, 1, 0, (int)n, y, (int)n);
     double xmx = 0.0;
     for (size_t i = 0; i < n; i++)
       xmx += xj[i] * y[i];
-    if (fabs(l) <= 1e-8 * top) { /* a rigid mode: its energy against the top mode's */
+    if (j < nr) { /* the rigid mode: its energy against the top mode's */
       resid[j] = fabs(fm_linkfe_energy(fe, xj)) / (top * xmx * (double)n * DBL_EPSILON);
       continue;
     }
@@ -362,7 +359,12 @@ static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const doub
     double rmr = 0.0;
     for (size_t i = 0; i < n; i++)
       rmr += z[i] * mz[i];
+    /* the accuracy promised: the refinement's vector tolerance, or the bound it
+     * reported where it stopped at its round-off floor above that (as
+     * modal/checks.c: a payload with Gamma_p = 1e6 leaves mode 1 at 1e-9) */
     double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
+    if (vec_est && isfinite(vec_est[j]) && vec_est[j] < 1e-6)
+      unit = fmax(unit, vec_est[j]);
     resid[j] = sqrt(fabs(rmr) / xmx) * fabs(l) / unit;
   }
 done:
@@ -397,6 +399,7 @@ static int vectors(int n, int nr, int k, int from_coarse) {
  * refined to tol; est (q, may be NULL) their bounds.  *fout (may be NULL)
  * receives fe's operator. */
 static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x, double *lam,
+                       double *vec_est,
                        double *est, fm_linkfe_info *info, fm_linkflex **fout, fm_error *err) {
   const size_t n = (size_t)fe->n;
   fm_status st = FM_OK;
@@ -453,7 +456,7 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
       st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", qc, c->n);
       goto done;
     }
-    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, info, NULL, err)))
+    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, NULL, info, NULL, err)))
       goto done;
     for (int j = 0; j < q; j++)
       fm_linkfe_interp(c, xs + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
@@ -469,7 +472,7 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
   fm_solve_opts so = fm_solve_opts_default(k);
   so.tol = tol;
   int iters = 0, conv = 0;
-  if ((st = fm_refine(&op, x, lam, q, k, &so, est ? est : e2, NULL, NULL, &iters, &conv, err)))
+  if ((st = fm_refine(&op, x, lam, q, k, &so, est ? est : e2, vec_est, NULL, &iters, &conv, err)))
     goto done;
   if (est) { /* the top level */
     info->iterations = iters;
@@ -508,7 +511,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   fm_status st = FM_OK;
   fm_linkflex *f = NULL;
   fm_linkfe *listed = NULL;
-  double *xr = NULL, *lr = NULL, *est = NULL, *mr = NULL;
+  double *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL;
   if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
     const fm_linkfe *sm = fe;
     if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err)))
@@ -528,7 +531,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
       st = err->status;
       goto done;
     }
-    if (info->resid && (st = residuals(fe, f, lambda, xr, p, info->resid, err)))
+    if (info->resid && (st = residuals(fe, f, lambda, xr, p, fm_link_hub_mode(&fe->link), NULL, info->resid, err)))
       goto done;
     if (x)
       memcpy(x, xr, n * (size_t)p * sizeof *x);
@@ -537,11 +540,12 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   xr = fm_alloc(n * (size_t)q * sizeof *xr);
   lr = malloc((size_t)q * sizeof *lr);
   est = malloc((size_t)q * sizeof *est);
-  if (!xr || !lr || !est) {
+  vest = malloc((size_t)q * sizeof *vest);
+  if (!xr || !lr || !est || !vest) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
     goto done;
   }
-  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, est, info, &f, err)))
+  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, vest, est, info, &f, err)))
     goto done;
   const double *r = fm_linkflex_rigid(f);
   if (r) {
@@ -570,7 +574,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
     if (x)
       memcpy(x + (size_t)(nr + j) * n, xr + (size_t)j * n, n * sizeof *x);
   }
-  if (info->resid && (st = residuals(fe, f, lr, xr, k, info->resid + nr, err)))
+  if (info->resid && (st = residuals(fe, f, lr, xr, k, 0, vest, info->resid + nr, err)))
     goto done;
   info->next = q > k ? lr[k] : INFINITY;
 done:
@@ -578,6 +582,7 @@ done:
   fm_linkfe_free(listed);
   free(xr);
   free(lr);
+  free(vest);
   free(est);
   free(mr);
   return st;

@@ -2,6 +2,7 @@
  * compliance, payload offset, pre-tension, axial flexibility) against the
  * exact dynamic-stiffness solution, the paper's model in every limit, the
  * classical pinned-free link with hub inertia, and the buckling check. */
+#include "fm_analytic.h"
 #include "fm_exact.h"
 #include "fm_linkmodes.h"
 #include "fm_run.h"
@@ -614,6 +615,39 @@ START_TEST(fine_mesh_every_feature) {
 }
 END_TEST
 
+/* Issue 12: heavy payloads (Gamma_p, Mp up to 1e6, with and without
+ * cables) on the extended pipeline: the paper's link written as two
+ * segments, 2 x 2000 elements; mode 1 against the paper's determinant
+ * (Eq. 35, modal/analytic.c) to 1e-10. */
+START_TEST(heavy_payload_mode1) {
+  const double g[3] = {1e-6, 1e3, 1e6};
+  for (int c = 0; c < 2; c++)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        fm_model m = fm_test_table1(c, 2000);
+        m.mp = g[a] * m.rho * m.length;
+        m.jp = g[b] * m.rho * m.length * m.length * m.length;
+        fm_det_params dp = fm_det_params_of(&m);
+        double x[1];
+        fm_error e = {0};
+        ck_assert_msg(fm_det_roots(&dp, 1, x, &e) == FM_OK, "%s", e.msg);
+        double want = fm_det_hz(&m, x[0]);
+        fm_link l = fm_link_from_model(&m);
+        l.nseg = 2;
+        l.seg[1] = l.seg[0];
+        l.seg[0].length = l.seg[1].length = 0.3;
+        fm_link_result *r = run(&l, 3);
+        double d = fabs(r->fe_hz[0] - want) / want;
+        ck_assert_msg(d < 1e-10 && r->checks_ok,
+                      "cable %d Mp %g Gamma_p %g: FE %.12g, Eq. 35 %.12g (%.2g), checks %d "
+                      "(Sturm %ld, W-W %ld, residuals %.3g %.3g %.3g)",
+                      c, g[a], g[b], r->fe_hz[0], want, d, r->checks_ok, r->sturm_fe,
+                      r->ww_count, r->resid[0], r->resid[1], r->resid[2]);
+        fm_link_result_free(r);
+      }
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("link");
   TCase *tc = tcase_create("core");
@@ -630,6 +664,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, tc_closed_form);
   tcase_add_test(tc, axial_rod_tip_mass);
   tcase_add_test(tc, fine_mesh_every_feature);
+  tcase_add_test(tc, heavy_payload_mode1);
   suite_add_tcase(s, tc);
   return s;
 }
