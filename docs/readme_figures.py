@@ -659,7 +659,8 @@ def _(c):
     return (f"*Copper with cables:* T0 = {f['t0']['estimate']:.3f} ± {f['t0']['se_prior']:.2g} N "
             f"with kt = {f['kt']['estimate']:.0f} ± {f['kt']['se_prior']:.2g} N m/rad reproduces "
             f"{fit_row(s)['fe_f1']:.3f} / {fit_row(s)['fe_f2']:.3f} Hz (measured "
-            f"{s['measured_f1']:.3f} / {s['measured_f2']:.3f}; sum r^2 = {f['sum_r2']:.0e}). That "
+            f"{s['measured_f1']:.3f} / {s['measured_f2']:.3f}; sum r^2 "
+            f"{'below 1e-20' if f['sum_r2'] < 1e-20 else '= %.0e' % f['sum_r2']}). That "
             f"T0 is {100 * f['t0']['estimate'] / s['t0_crit']:.0f} % of the critical "
             f"{s['t0_crit']:.3g} N, and the kt is plausible for a small motor hub.")
 
@@ -715,7 +716,8 @@ def _(c):
                "--param", "kt", stdin=deck(0.05, 500))
     est = {p["name"]: p["estimate"] for p in r["parameters"]}
     err = max(abs(est["t0"] / 0.3 - 1), abs(est["kt"] / 40 - 1))
-    return f"{err:.0e}".replace("e-0", "e-")
+    # at round-off the last digit depends on the BLAS build (CI runs three)
+    return "better than 1e-12" if err < 1e-12 else f"{err:.0e}".replace("e-0", "e-")
 
 
 # ------------------------------------------------------------ measurements
