@@ -109,7 +109,10 @@ fm_status fm_link_frequencies(const fm_link *l, int p, double *hz, fm_error *err
   fm_status st = fm_link_check(l, err);
   if (st)
     return st;
-  fm_linkfe *fe = fm_linkfe_new(l, err);
+  long total = 0;
+  for (int s = 0; s < l->nseg; s++)
+    total += l->seg[s].elements;
+  fm_linkfe *fe = fm_linkfe_build(l, total <= 1000, err);
   if (!fe)
     return err->status;
   double *lam = malloc((size_t)p * sizeof(double));
@@ -117,7 +120,21 @@ fm_status fm_link_frequencies(const fm_link *l, int p, double *hz, fm_error *err
     fm_linkfe_free(fe);
     return fm_fail(err, FM_ESYS, "out of memory");
   }
-  st = fm_linkfe_modes(fe, p, lam, NULL, NULL, err);
+  /* buckled (a fit's trial pre-tension past the critical one): K itself has
+   * a negative eigenvalue, which the inertia of K - s M at a tiny negative s
+   * counts (a free hub's rigid rotation, at 0, is not counted) */
+  long neg = 0;
+  fm_error e2 = {0};
+  st = fm_linkfe_count(fe, -1e-9 * fm_linkfe_lambda_scale(fe), &neg, &e2);
+  if (st == FM_ESYS)
+    st = fm_fail(err, FM_ESYS, "%s", e2.msg);
+  else if (st || neg > 0)
+    st = fm_fail(err, FM_EINPUT,
+                 "the link is buckled: its static stiffness has %ld negative eigenvalue%s at "
+                 "T0 = %g N (compression %.6g N)",
+                 st ? 1L : neg, neg == 1 || st ? "" : "s", l->t0, fm_link_compression(l));
+  if (!st)
+    st = fm_linkfe_modes(fe, p, lam, NULL, NULL, err);
   for (int i = 0; !st && i < p; i++)
     hz[i] = sqrt(fmax(lam[i], 0.0)) / (2.0 * FM_PI);
   if (!st && lam[0] < -1e-9 * fabs(lam[p - 1]))

@@ -594,7 +594,7 @@ START_TEST(link_limits) {
   fm_link t1 = fm_link_from_model(&m);
   ck_assert_msg(fm_link_t0_critical(&t1, &tc, &e) == FM_OK && isfinite(tc) && tc > 0, "%s", e.msg);
   t1.t0 = 1.2 * tc;
-  ck_assert_int_ne(fm_link_frequencies(&t1, 2, hz, &e), FM_OK);
+  ck_assert_int_eq(fm_link_frequencies(&t1, 2, hz, &e), FM_EINPUT);
   ck_assert_msg(strstr(e.msg, "the link is buckled") != NULL, "1.2 Tcr: %s", e.msg);
   /* one clamped element: w and its slope at the tip, 2 DOFs */
   fm_link one = fm_link_from_model(&m);
