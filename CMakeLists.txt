@@ -76,7 +76,7 @@ set(FM_SOURCES
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c
-  modal/identify.c modal/fit.c modal/fit_link.c modal/gap.c
+  modal/identify.c modal/identify_pencil.c modal/pencil.c modal/stabilize.c modal/fit.c modal/fit_link.c modal/gap.c
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c

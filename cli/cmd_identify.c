@@ -11,30 +11,47 @@
 #include <string.h>
 
 static void help(void) {
-  puts("usage: flexmodal identify FILE.csv [--column NAME] [--time NAME] [--from T0] [--to T1]\n"
-       "                          [--peaks N] [--fmin F] [--fmax F] [--format text|json|csv]\n"
+  puts("usage: flexmodal identify FILE.csv [--column NAME[,NAME..]] [--time NAME] [--from T0]\n"
+       "                          [--to T1] [--peaks N] [--fmin F] [--fmax F]\n"
+       "                          [--method pencil|fft] [--trend offset|linear|quadratic]\n"
+       "                          [--order M] [--lags L] [--stab-freq TOL] [--stab-damp TOL]\n"
+       "                          [--stab-orders N] [--snr-min S] [--format text|json|csv]\n"
        "                          [-o FILE] [--plot FILE.png|FILE.svg] [--relax]\n"
        "\n"
-       "Dominant frequencies and damping ratios of a uniformly sampled signal in a CSV\n"
+       "Frequencies and damping ratios of the free decay in a uniformly sampled CSV\n"
        "table (a header of column names, then rows of numbers; '#' comments).  The\n"
-       "spectrum (Hann window, zero-padded FFT) gives the peaks; a Levenberg-Marquardt\n"
-       "fit of c + sum exp(-sigma t)(a cos wt + b sin wt) refines each frequency far\n"
-       "below the FFT bin and gives its damping ratio, with standard errors.\n"
+       "matrix pencil, swept over the model order, gives the poles; those stable\n"
+       "across orders (the stabilization diagram) start one least-squares fit of\n"
+       "trend + sum exp(-sigma t)(a cos wt + b sin wt), poles common to all columns,\n"
+       "which gives each frequency and damping ratio with standard errors.\n"
        "FILE '-' reads stdin.\n"
        "\n"
-       "  --column NAME      the signal (default: d_rtp, else the first non-time column)\n"
+       "  --column NAME      the signal(s): a name, repeated or comma-separated for\n"
+       "                     several sensors of one record (default: d_rtp, else the\n"
+       "                     first non-time column)\n"
        "  --time NAME        the time in s (default: a column t or time, else the first)\n"
        "  --from T0, --to T1 use the samples with T0 <= t <= T1 only (s)\n"
-       "  --peaks N          most components fitted, 1..16 (default 3)\n"
-       "  --fmin F, --fmax F band searched for peaks, Hz (default 0 .. Nyquist)\n"
+       "  --peaks N          most components reported, 1..16 (default 3)\n"
+       "  --fmin F, --fmax F band searched, Hz (default 0 .. Nyquist)\n"
+       "  --method M         pencil (default) or fft (spectral peaks start the fit)\n"
+       "  --trend T          fitted with the modes: offset, linear (default) or quadratic\n"
+       "  --order M          highest model order of the sweep, even, 4..120 (default 40)\n"
+       "  --lags L           pencil parameter, 8..n/2 (default min(n/3, 300), n after\n"
+       "                     decimation)\n"
+       "  --stab-freq TOL    frequency tolerance between orders, relative (default 1e-4)\n"
+       "  --stab-damp TOL    damping tolerance between orders, relative (default 2e-3)\n"
+       "  --stab-orders N    consecutive stable orders for a mode (default 5)\n"
+       "  --snr-min S        noise floor: least matched-filter SNR of a mode (default 10)\n"
        "  --format FMT       text (default), json or csv\n"
        "  -o, --output FILE  write there instead of stdout (all outputs land together or none)\n"
-       "  --plot FILE        the signal with the model, and the spectrum (.png or .svg)\n"
+       "  --plot FILE        signal and model, and the stabilization diagram over the\n"
+       "                     spectrum (.png or .svg)\n"
        "  --relax            report a failed fit but exit 0\n"
        "  -h, --help         this help\n"
        "\n"
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input (table, columns, sampling,\n"
-       "command line), 3 a numerical check failed (no peak, the fit did not converge).");
+       "command line), 3 a numerical check failed (no mode above the noise floor, no\n"
+       "stable pole, no peak, the fit did not converge).");
 }
 
 /* Column index by --NAME, or the default; -1 (message in err) if unknown. */
@@ -96,8 +113,33 @@ static fm_status select_rows(const fm_table *t, int ct, double from, double to, 
 }
 
 int fm_cmd_identify(int argc, char **argv) {
-  enum { O_COLUMN = 256, O_TIME, O_FROM, O_TO, O_PEAKS, O_FMIN, O_FMAX, O_RELAX };
+  enum {
+    O_COLUMN = 256,
+    O_TIME,
+    O_FROM,
+    O_TO,
+    O_PEAKS,
+    O_FMIN,
+    O_FMAX,
+    O_RELAX,
+    O_METHOD,
+    O_TREND,
+    O_ORDER,
+    O_LAGS,
+    O_SFREQ,
+    O_SDAMP,
+    O_SORDERS,
+    O_SNR
+  };
   static const struct option opts[] = {{"column", required_argument, 0, O_COLUMN},
+                                       {"method", required_argument, 0, O_METHOD},
+                                       {"trend", required_argument, 0, O_TREND},
+                                       {"order", required_argument, 0, O_ORDER},
+                                       {"lags", required_argument, 0, O_LAGS},
+                                       {"stab-freq", required_argument, 0, O_SFREQ},
+                                       {"stab-damp", required_argument, 0, O_SDAMP},
+                                       {"stab-orders", required_argument, 0, O_SORDERS},
+                                       {"snr-min", required_argument, 0, O_SNR},
                                        {"time", required_argument, 0, O_TIME},
                                        {"from", required_argument, 0, O_FROM},
                                        {"to", required_argument, 0, O_TO},
@@ -112,21 +154,87 @@ int fm_cmd_identify(int argc, char **argv) {
                                        {0, 0, 0, 0}};
   fm_cli_common co = {0};
   fm_identify_opts io = fm_identify_opts_default();
-  const char *column = NULL, *tname = NULL;
+  const char *tname = NULL;
+  char *colspec = NULL; /* --column values joined by commas */
   double from = -INFINITY, to = INFINITY;
-  long peaks = 0;
-  int relax = 0, c;
+  long peaks = 0, lv = 0;
+  int relax = 0, c, rc0 = FM_EINPUT;
   optind = 1;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
     int h = fm_cli_common_opt("identify", c, optarg, &co);
     if (h < 0)
-      return FM_EINPUT;
+      goto bad_opt;
     if (h)
       continue;
     switch (c) {
-    case O_COLUMN:
-      column = optarg;
+    case O_COLUMN: {
+      size_t had = colspec ? strlen(colspec) : 0;
+      char *ns = realloc(colspec, had + strlen(optarg) + 2);
+      if (!ns) {
+        free(colspec);
+        fputs("flexmodal identify: out of memory\n", stderr);
+        return FM_ESYS;
+      }
+      colspec = ns;
+      snprintf(colspec + had, strlen(optarg) + 2, "%s%s", had ? "," : "", optarg);
+      break;
+    }
+    case O_METHOD:
+      if (!strcmp(optarg, "pencil") || !strcmp(optarg, "fft"))
+        io.method = !strcmp(optarg, "fft") ? FM_ID_FFT : FM_ID_PENCIL;
+      else {
+        fprintf(stderr, "flexmodal identify: --method expects pencil or fft, got '%s'\n",
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
+        goto bad_opt;
+      }
+      break;
+    case O_TREND:
+      if (!strcmp(optarg, "offset") || !strcmp(optarg, "linear") || !strcmp(optarg, "quadratic"))
+        io.trend = !strcmp(optarg, "offset") ? 0 : !strcmp(optarg, "linear") ? 1 : 2;
+      else {
+        fprintf(stderr,
+                "flexmodal identify: --trend expects offset, linear or quadratic, got '%s'\n",
+                fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
+        goto bad_opt;
+      }
+      break;
+    case O_ORDER:
+      if (!fm_cli_long("identify", "--order", optarg, 4, FM_ID_MAXORDER, &lv))
+        goto bad_opt;
+      if (lv % 2) {
+        fprintf(stderr,
+                "flexmodal identify: --order expects an even order (poles come in "
+                "conjugate pairs), got '%ld'\n",
+                lv);
+        goto bad_opt;
+      }
+      io.max_order = (int)lv;
+      break;
+    case O_LAGS:
+      if (!fm_cli_long("identify", "--lags", optarg, 8, 100000, &lv))
+        goto bad_opt;
+      io.lags = (int)lv;
+      break;
+    case O_SFREQ:
+      if (!fm_cli_number("identify", "--stab-freq", optarg, 1e-12, 0.5,
+                         "a relative tolerance in 1e-12..0.5", &io.stab_freq))
+        goto bad_opt;
+      break;
+    case O_SDAMP:
+      if (!fm_cli_number("identify", "--stab-damp", optarg, 1e-12, 5.0,
+                         "a relative tolerance in 1e-12..5", &io.stab_damp))
+        goto bad_opt;
+      break;
+    case O_SORDERS:
+      if (!fm_cli_long("identify", "--stab-orders", optarg, 2, FM_ID_MAXORDER / 2, &lv))
+        goto bad_opt;
+      io.stab_orders = (int)lv;
+      break;
+    case O_SNR:
+      if (!fm_cli_number("identify", "--snr-min", optarg, 0.0, 1e6, "a number in 0..1e6",
+                         &io.snr_min))
+        goto bad_opt;
       break;
     case O_TIME:
       tname = optarg;
@@ -134,37 +242,37 @@ int fm_cmd_identify(int argc, char **argv) {
     case O_FROM:
       if (!fm_cli_number("identify", "--from", optarg, -INFINITY, INFINITY, "a finite number",
                          &from))
-        return FM_EINPUT;
+        goto bad_opt;
       break;
     case O_TO:
-      if (!fm_cli_number("identify", "--to", optarg, -INFINITY, INFINITY, "a finite number",
-                         &to))
-        return FM_EINPUT;
+      if (!fm_cli_number("identify", "--to", optarg, -INFINITY, INFINITY, "a finite number", &to))
+        goto bad_opt;
       break;
     case O_PEAKS:
       if (!fm_cli_long("identify", "--peaks", optarg, 1, 16, &peaks))
-        return FM_EINPUT;
+        goto bad_opt;
       io.max_peaks = (int)peaks;
       break;
     case O_FMIN:
       if (!fm_cli_number("identify", "--fmin", optarg, -INFINITY, INFINITY, "a finite number",
                          &io.fmin))
-        return FM_EINPUT;
+        goto bad_opt;
       if (io.fmin < 0.0) {
         fprintf(stderr, "flexmodal identify: --fmin expects a number >= 0, got '%s'\n",
                 fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, optarg));
-        return FM_EINPUT;
+        goto bad_opt;
       }
       break;
     case O_FMAX:
       if (!fm_cli_pos("identify", "--fmax", optarg, &io.fmax))
-        return FM_EINPUT;
+        goto bad_opt;
       break;
     case O_RELAX:
       relax = 1;
       break;
     default:
-      return fm_cli_opt_tail("identify", c, argv, optind, help);
+      rc0 = fm_cli_opt_tail("identify", c, argv, optind, help);
+      goto bad_opt;
     }
   }
   if (argc - optind != 1) {
@@ -174,15 +282,15 @@ int fm_cmd_identify(int argc, char **argv) {
               fm_quote((char[FM_QUOTE_SIZE]){0}, FM_QUOTE_SIZE, argv[optind + 1]));
     else
       fputs("flexmodal identify: which FILE.csv? (try 'flexmodal identify --help')\n", stderr);
-    return FM_EINPUT;
+    goto bad_opt;
   }
   if (!(from < to)) {
     fprintf(stderr, "flexmodal identify: --from %g must be below --to %g\n", from, to);
-    return FM_EINPUT;
+    goto bad_opt;
   }
   if (!(io.fmin < io.fmax)) {
     fprintf(stderr, "flexmodal identify: --fmin %g must be below --fmax %g\n", io.fmin, io.fmax);
-    return FM_EINPUT;
+    goto bad_opt;
   }
   co.deck = argv[optind];
 
@@ -191,53 +299,86 @@ int fm_cmd_identify(int argc, char **argv) {
   fm_identification *id = NULL;
   double *tv = NULL, *yv = NULL;
   char *text = NULL;
-  int rc = FM_OK;
+  int rc = FM_OK, ncol = 0, cy[FM_ID_MAXCH];
+  const char *cname[FM_ID_MAXCH];
   fm_cli_outset(&co);
   if (fm_table_read(co.deck, &t, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
-  int ct = 0, cy = -1;
+  int ct = 0;
   if (tname)
     ct = pick_column(t, tname, "time", &err);
   else if ((ct = fm_table_column(t, "t")) < 0 && (ct = fm_table_column(t, "time")) < 0)
     ct = 0;
   if (ct < 0)
     goto fail;
-  if (column)
-    cy = pick_column(t, column, "signal", &err);
-  else if ((cy = fm_table_column(t, "d_rtp")) < 0)
-    for (int i = 0; i < t->ncols && cy < 0; i++)
+  if (colspec) {
+    for (char *sv = NULL, *nm = strtok_r(colspec, ",", &sv); nm; nm = strtok_r(NULL, ",", &sv)) {
+      if (ncol == FM_ID_MAXCH) {
+        fm_fail(&err, FM_EINPUT, "%s: --column names more than %d signals", t->path, FM_ID_MAXCH);
+        goto fail;
+      }
+      if ((cy[ncol] = pick_column(t, nm, "signal", &err)) < 0)
+        goto fail;
+      for (int j = 0; j < ncol; j++)
+        if (cy[j] == cy[ncol]) {
+          fm_fail(&err, FM_EINPUT, "%s: --column names '%s' twice", t->path, t->names[cy[j]]);
+          goto fail;
+        }
+      if (cy[ncol] == ct) {
+        fm_fail(&err, FM_EINPUT, "%s: --column '%s' is the time column", t->path, t->names[ct]);
+        goto fail;
+      }
+      ncol++;
+    }
+    if (ncol == 0) {
+      fm_fail(&err, FM_EINPUT, "%s: --column names no column", t->path);
+      goto fail;
+    }
+  } else {
+    cy[0] = fm_table_column(t, "d_rtp");
+    for (int i = 0; i < t->ncols && cy[0] < 0; i++)
       if (i != ct)
-        cy = i;
-  if (column && cy < 0)
-    goto fail;
-  if (cy < 0 || cy == ct) {
-    fm_fail(&err, FM_EINPUT, "%s: %s, expected a signal column besides the time '%s'", t->path,
-            t->ncols == 1 ? "one column only" : "the signal column is the time column",
-            t->names[ct]);
-    goto fail;
+        cy[0] = i;
+    if (cy[0] < 0 || cy[0] == ct) {
+      fm_fail(&err, FM_EINPUT, "%s: %s, expected a signal column besides the time '%s'", t->path,
+              t->ncols == 1 ? "one column only" : "the signal column is the time column",
+              t->names[ct]);
+      goto fail;
+    }
+    ncol = 1;
   }
+  for (int j = 0; j < ncol; j++)
+    cname[j] = t->names[cy[j]];
   long r0 = 0, r1 = 0;
   double dt = 0.0;
   if (select_rows(t, ct, from, to, &r0, &r1, &dt, &err))
     goto fail;
   long n = r1 - r0;
   tv = malloc((size_t)n * sizeof *tv);
-  yv = malloc((size_t)n * sizeof *yv);
+  yv = malloc((size_t)n * (size_t)ncol * sizeof *yv);
   if (!tv || !yv) {
     fm_fail(&err, FM_ESYS, "out of memory");
     goto fail;
   }
+  const double *ych[FM_ID_MAXCH];
+  for (int j = 0; j < ncol; j++)
+    ych[j] = yv + (size_t)j * (size_t)n;
   for (long i = 0; i < n; i++) {
     tv[i] = fm_table_at(t, r0 + i, ct);
-    yv[i] = fm_table_at(t, r0 + i, cy);
+    for (int j = 0; j < ncol; j++)
+      yv[(size_t)j * (size_t)n + (size_t)i] = fm_table_at(t, r0 + i, cy[j]);
   }
   fm_error e2 = {0};
-  fm_status st = fm_identify(yv, n, dt, &io, &id, &e2);
+  fm_status st = fm_identify_multi(ych, ncol, n, dt, &io, &id, &e2);
   if (st) {
-    fm_fail(&err, st, "%s: column '%s': %s", t->path, t->names[cy], e2.msg);
+    if (ncol == 1)
+      fm_fail(&err, st, "%s: column '%s': %s", t->path, cname[0], e2.msg);
+    else
+      fm_fail(&err, st, "%s: columns %s..%s: %s", t->path, cname[0], cname[ncol - 1], e2.msg);
     goto fail;
   }
-  fm_ident_report rep = {t->path, t->names[cy], t->names[ct], tv[0], tv[n - 1], tv, yv, id};
+  fm_ident_report rep = {t->path, cname[0], t->names[ct], tv[0], tv[n - 1], tv,
+                         yv,      id,       ncol,         cname, ych};
   const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
   if (co.plot && (!fig || fm_plot_identify(&rep, fig, &err)))
     goto fail;
@@ -249,8 +390,8 @@ int fm_cmd_identify(int argc, char **argv) {
   if ((rc = fm_cli_emit(&co, text)))
     goto done;
   if (!id->fit_converged) {
-    fputs("flexmodal: warning: the fit did not converge: frequencies are the spectral peaks, "
-          "no damping\n",
+    fputs("flexmodal: warning: the fit did not converge: frequencies are the starting values "
+          "(spectral peaks or stable poles), no damping\n",
           stderr);
     fprintf(stderr, "flexmodal: %s\n",
             relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
@@ -270,5 +411,9 @@ done:
   fm_identification_free(id);
   fm_table_free(t);
   fm_outset_free(co.os);
+  free(colspec);
   return rc;
+bad_opt:
+  free(colspec);
+  return rc0;
 }

@@ -362,10 +362,12 @@ def _(c):
 @fig("simulate-identify-history")
 def _(c):
     """`flexmodal simulate --elements 40 --out H.csv`, then `flexmodal identify H.csv --from 1
-    --format json`: the component nearest simulate's f1."""
+    --peaks 5 --trend offset --format json` (simulate's own settings: five components, no
+    drift): the
+    component nearest simulate's f1."""
     h = os.path.join(c.tmp, "history.csv")
     s = c.json("simulate", "--elements", "40", "--out", h)["summary"]
-    comps = c.json("identify", h, "--from", "1")["components"]
+    comps = c.json("identify", h, "--from", "1", "--peaks", "5", "--trend", "offset")["components"]
     f = min((x["freq_hz"] for x in comps), key=lambda x: abs(x - s["identified_hz"]))
     return f"{abs(f / s['identified_hz'] - 1):.0e}".replace("e-0", "e-")
 
@@ -392,19 +394,8 @@ def damped(n, fs, fr, zeta, amp, phi):
     return y
 
 
-@fig("identify-tests")
-def _(c):
-    """`flexmodal identify FILE.csv --format json` on the two signals of tests/test_identify.c,
-    written here with the same formulas and the same xorshift64* / Box-Muller noise (the CSV
-    carries every double exactly)."""
-    n, fs = 5000, 500.0
-    fr, zeta = (2.7, 6.9), (0.02, 0.01)
-    y = damped(n, fs, fr, zeta, (1.0, 0.4), (0.3, -1.1))
-    mean = sum(y) / n
-    ss = 0.0
-    for v in y:
-        ss += (v - mean) * (v - mean)
-    noise = 0.05 * math.sqrt(ss / n)
+def xorshift_gauss():
+    """tests/test_identify.c's fixed-seed noise: xorshift64* uniforms through Box-Muller."""
     state = [0x9E3779B97F4A7C15]
     M = (1 << 64) - 1
 
@@ -421,6 +412,75 @@ def _(c):
         u2 = uniform()
         return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
+    return gauss
+
+
+def close_modes_csv(c, name):
+    """Issue 17's acceptance record as tests/test_identify.c builds it: modes 2.42 and 2.60 Hz
+    (1.8 / T apart), damping 1 % and 2 %, three sensors with their own residues, offset 0.5,
+    drift 0.03 /s, 2 % noise (the test's generator, sensor after sensor), 400 Hz, 10 s."""
+    n, fs = 4000, 400.0
+    amp = ((1.0, 0.8), (0.5, 0.9), (0.3, 0.4))
+    ph = ((0.3, 1.3), (-0.5, 2.0), (1.0, -1.0))
+    gauss = xorshift_gauss()
+    cols = []
+    for ch in range(3):
+        y = damped(n, fs, (2.42, 2.60), (0.01, 0.02), amp[ch], ph[ch])
+        noise = 0.02 * math.sqrt(sum(v * v for v in y) / n)
+        cols.append([v + 0.5 + 0.03 * i / fs + noise * gauss() for i, v in enumerate(y)])
+    p = os.path.join(c.tmp, name)
+    with open(p, "w") as f:
+        f.write("t,tip_acc,root_strain,hub_enc\n")
+        for i in range(n):
+            f.write(f"{i / fs!r},{cols[0][i]!r},{cols[1][i]!r},{cols[2][i]!r}\n")
+    return p
+
+
+@fig("identify-sample")
+def _(c):
+    """`flexmodal identify close.csv --column tip_acc,root_strain,hub_enc`: the text output on
+    issue 17's three-sensor record (written here as tests/test_identify.c writes it)."""
+    p = close_modes_csv(c, "close.csv")
+    out = c.run("identify", p, "--column", "tip_acc,root_strain,hub_enc")
+    out = out.replace(p, "close.csv")
+    return code("$ flexmodal identify close.csv --column tip_acc,root_strain,hub_enc\n" + out)
+
+
+@fig("identify-close")
+def _(c):
+    """`flexmodal identify close.csv --column tip_acc --format json` (the test's one-sensor
+    record) and `--column tip_acc,root_strain,hub_enc` (three sensors): errors against the
+    truth."""
+    p = close_modes_csv(c, "close.csv")
+    fr, zeta = (2.42, 2.60), (0.01, 0.02)
+    amp = ((1.0, 0.8), (0.5, 0.9), (0.3, 0.4))
+    one = sorted(c.json("identify", p, "--column", "tip_acc")["components"],
+                 key=lambda x: x["freq_hz"])
+    ef = [abs(one[k]["freq_hz"] / fr[k] - 1) for k in range(len(one))]
+    ez = [abs(one[k]["zeta"] / zeta[k] - 1) for k in range(len(one))]
+    three = sorted(c.json("identify", p, "--column", "tip_acc,root_strain,hub_enc")["components"],
+                   key=lambda x: x["freq_hz"])
+    er = max(abs(three[k]["residues"][ch]["amplitude"] / amp[ch][k] - 1)
+             for k in range(len(three)) for ch in range(3))
+    return (f"{len(one)} components, f to {ef[0]:.1e} and {ef[1]:.1e} (tolerance 1e-3), zeta to "
+            f"{ez[0]:.1e} and {ez[1]:.1e} relative (tolerance 0.1); the three sensors together: "
+            f"{len(three)} poles, every residue amplitude within {er:.1e} (tolerance 0.05)")
+
+
+@fig("identify-tests")
+def _(c):
+    """`flexmodal identify FILE.csv --format json` on the two signals of tests/test_identify.c,
+    written here with the same formulas and the same xorshift64* / Box-Muller noise (the CSV
+    carries every double exactly)."""
+    n, fs = 5000, 500.0
+    fr, zeta = (2.7, 6.9), (0.02, 0.01)
+    y = damped(n, fs, fr, zeta, (1.0, 0.4), (0.3, -1.1))
+    mean = sum(y) / n
+    ss = 0.0
+    for v in y:
+        ss += (v - mean) * (v - mean)
+    noise = 0.05 * math.sqrt(ss / n)
+    gauss = xorshift_gauss()
     y = [v + noise * gauss() for v in y]
     p = os.path.join(c.tmp, "two_modes.csv")
     write_signal(p, fs, y)
@@ -434,7 +494,8 @@ def _(c):
     p = os.path.join(c.tmp, "sinusoid.csv")
     write_signal(p, fs2, y)
     s = c.json("identify", p)["components"][0]
-    efit, efft = abs(s["freq_hz"] - f) / f, abs(s["freq_fft_hz"] - f) / f
+    sf = c.json("identify", p, "--method", "fft")["components"][0]
+    efit, efft = abs(s["freq_hz"] - f) / f, abs(sf["freq_fft_hz"] - f) / f
     ebin = abs(round(f / b) * b - f) / f
     return (f"f to {ef[0]:.1e} and {ef[1]:.1e} (tolerance 1e-3), zeta to {ez[0]:.1e} and "
             f"{ez[1]:.1e} relative (tolerance 0.05). A noiseless sinusoid between FFT bins: the "

@@ -16,8 +16,11 @@ typedef struct {
   const char *column;      /* signal column */
   const char *time_column; /* time column */
   double t0, t1;           /* s, time of the first and last sample used */
-  const double *t, *y;     /* the samples used [id->nsamples]: s, signal units */
+  const double *t, *y;     /* the samples used [id->nsamples]: s, signal units (channel 0) */
   const fm_identification *id;
+  int ncol;                   /* channels (id->nch) */
+  const char *const *columns; /* their names [ncol] */
+  const double *const *ys;    /* their samples [ncol][id->nsamples] */
 } fm_ident_report;
 
 char *fm_render_identify(const fm_ident_report *r, fm_format fmt);

@@ -17,13 +17,38 @@ static void num_or_null(cJSON *o, const char *k, double v) {
     cJSON_AddNullToObject(o, k);
 }
 
+static const char *trend_name(int d) {
+  return d == 0 ? "offset" : d == 1 ? "linear" : "quadratic";
+}
+
+/* Trend coefficient j of channel c in physical units: offset, per s, per s^2. */
+static double trend_si(const fm_identification *id, int c, int j) {
+  double T = (double)id->nsamples / id->fs;
+  return id->trend_coef[c][j] / pow(T, j);
+}
+
+static int nstable(const fm_identification *id) {
+  int n = 0;
+  for (int i = 0; i < id->npoles; i++)
+    n += id->poles[i].stable == 2;
+  return n;
+}
+
+static const char *col_name(const fm_ident_report *r, int c) {
+  return r->columns && c < r->ncol ? r->columns[c] : r->column;
+}
+
 static char *render_json(const fm_ident_report *r) {
   const fm_identification *id = r->id;
+  const int pencil = id->method == FM_ID_PENCIL;
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
   cJSON_AddStringToObject(root, "command", "identify");
   cJSON_AddStringToObject(root, "file", r->file);
   cJSON_AddStringToObject(root, "column", r->column);
+  cJSON *cols = cJSON_AddArrayToObject(root, "columns");
+  for (int c = 0; c < id->nch; c++)
+    cJSON_AddItemToArray(cols, cJSON_CreateString(col_name(r, c)));
   cJSON_AddStringToObject(root, "time_column", r->time_column);
   cJSON_AddStringToObject(root, "status", id->fit_converged ? "ok" : "check_failed");
   cJSON *s = cJSON_AddObjectToObject(root, "signal");
@@ -39,6 +64,31 @@ static char *render_json(const fm_ident_report *r) {
   cJSON_AddNumberToObject(sp, "fft_points", 2.0 * (id->nspec - 1));
   cJSON_AddNumberToObject(sp, "bin_hz", id->bin);
   cJSON_AddNumberToObject(sp, "resolution_hz", id->resolution);
+  cJSON *m = cJSON_AddObjectToObject(root, "method");
+  cJSON_AddStringToObject(m, "name", pencil ? "pencil" : "fft");
+  if (pencil) {
+    cJSON_AddNumberToObject(m, "lags", id->lags);
+    cJSON_AddNumberToObject(m, "decimation", id->decimation);
+    cJSON_AddNumberToObject(m, "max_order", id->max_order);
+    cJSON_AddNumberToObject(m, "stab_freq", id->opts.stab_freq);
+    cJSON_AddNumberToObject(m, "stab_damp", id->opts.stab_damp);
+    cJSON_AddNumberToObject(m, "stab_orders", id->opts.stab_orders);
+    cJSON_AddNumberToObject(m, "snr_min", id->opts.snr_min);
+    cJSON_AddNumberToObject(m, "stable_poles", nstable(id));
+    cJSON_AddNumberToObject(m, "below_noise_floor", id->nbelow);
+  }
+  cJSON *tr = cJSON_AddObjectToObject(root, "trend");
+  cJSON_AddStringToObject(tr, "model", trend_name(id->trend));
+  cJSON *tc = cJSON_AddArrayToObject(tr, "channels");
+  for (int c = 0; c < id->nch; c++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "column", col_name(r, c));
+    num_or_null(o, "offset", trend_si(id, c, 0));
+    num_or_null(o, "drift_per_s", id->trend >= 1 ? trend_si(id, c, 1) : 0.0);
+    num_or_null(o, "quadratic_per_s2", id->trend >= 2 ? trend_si(id, c, 2) : 0.0);
+    num_or_null(o, "rms_resid", id->rms_resid_ch[c]);
+    cJSON_AddItemToArray(tc, o);
+  }
   cJSON *f = cJSON_AddObjectToObject(root, "fit");
   cJSON_AddBoolToObject(f, "converged", id->fit_converged);
   cJSON_AddNumberToObject(f, "iterations", id->iterations);
@@ -49,48 +99,132 @@ static char *render_json(const fm_ident_report *r) {
     const fm_component *c = &id->comp[k];
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "component", k + 1);
-    cJSON_AddNumberToObject(o, "freq_fft_hz", c->freq_fft);
-    cJSON_AddNumberToObject(o, "amp_fft", c->amp_fft);
+    cJSON_AddNumberToObject(o, pencil ? "freq_start_hz" : "freq_fft_hz", c->freq_fft);
+    if (!pencil)
+      cJSON_AddNumberToObject(o, "amp_fft", c->amp_fft);
     num_or_null(o, "freq_hz", c->freq);
     num_or_null(o, "freq_se_hz", c->freq_se);
     num_or_null(o, "zeta", c->zeta);
     num_or_null(o, "zeta_se", c->zeta_se);
     num_or_null(o, "sigma", id->fit_converged ? c->sigma : NAN);
     num_or_null(o, "amplitude", c->amplitude);
+    if (pencil) {
+      num_or_null(o, "snr", c->snr);
+      cJSON_AddNumberToObject(o, "stable_orders", c->stable_orders);
+    }
+    cJSON *res = cJSON_AddArrayToObject(o, "residues");
+    for (int ch = 0; ch < id->nch; ch++) {
+      cJSON *q = cJSON_CreateObject();
+      cJSON_AddStringToObject(q, "column", col_name(r, ch));
+      num_or_null(q, "amplitude", c->res_amp[ch]);
+      num_or_null(q, "amplitude_se", c->res_amp_se[ch]);
+      num_or_null(q, "phase_rad", c->res_phase[ch]);
+      num_or_null(q, "phase_se_rad", c->res_phase_se[ch]);
+      cJSON_AddItemToArray(res, q);
+    }
     cJSON_AddItemToArray(arr, o);
+  }
+  cJSON *stab = cJSON_AddArrayToObject(root, "stabilization");
+  for (int i = 0; i < id->npoles; i++) {
+    const fm_pole *p = &id->poles[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "order", p->order);
+    num_or_null(o, "freq_hz", p->freq);
+    num_or_null(o, "zeta", p->zeta);
+    cJSON_AddStringToObject(o, "status",
+                            p->real          ? "real"
+                            : p->stable == 2 ? "stable"
+                            : p->stable == 1 ? "freq"
+                                             : "new");
+    cJSON_AddItemToArray(stab, o);
   }
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");
   if (!id->fit_converged)
     cJSON_AddItemToArray(w, cJSON_CreateString("the fit did not converge: frequencies are the "
-                                               "spectral peaks, no damping"));
+                                               "starting values, no damping"));
   return fm_json_finish(root);
 }
 
 static void render_text(FILE *f, const fm_ident_report *r) {
   const fm_identification *id = r->id;
+  const int pencil = id->method == FM_ID_PENCIL;
   double T = (double)id->nsamples / id->fs;
-  fprintf(f, "flexmodal %s identify %s: column %s against %s\n", FM_VERSION, r->file, r->column,
-          r->time_column);
+  fprintf(f, "flexmodal %s identify %s: column%s ", FM_VERSION, r->file, id->nch > 1 ? "s" : "");
+  for (int c = 0; c < id->nch; c++)
+    fprintf(f, "%s%s", c ? ", " : "", col_name(r, c));
+  fprintf(f, " against %s\n", r->time_column);
   fprintf(f, "samples   %ld at %.6g Hz (dt = %.6g s), t = %.6g .. %.6g s (record %.6g s)\n",
           id->nsamples, id->fs, 1.0 / id->fs, r->t0, r->t1, T);
   fprintf(f, "spectrum  Hann window, %d-point FFT: bin %.4g Hz, resolution 1/T = %.4g Hz\n",
           2 * (id->nspec - 1), id->bin, id->resolution);
+  if (pencil) {
+    fprintf(f, "method    matrix pencil, %d channel%s stacked, L = %d lags", id->nch,
+            id->nch > 1 ? "s" : "", id->lags);
+    if (id->decimation > 1)
+      fprintf(f, " (record low-passed and decimated by %d)", id->decimation);
+    fprintf(f, ", orders 2..%d\n", id->max_order);
+    fprintf(f,
+            "stable    f within %.3g %%, zeta within %.3g %% + %.3g, over %d orders: %d stable "
+            "poles\n",
+            100.0 * id->opts.stab_freq, 100.0 * id->opts.stab_damp, id->opts.stab_freq,
+            id->opts.stab_orders, nstable(id));
+    fprintf(f,
+            "noise     floor: matched-filter SNR >= %.3g; %d stable pole%s below it not "
+            "reported\n",
+            id->opts.snr_min, id->nbelow, id->nbelow == 1 ? "" : "s");
+  } else
+    fprintf(f, "method    spectral peaks, then the fit\n");
+  fprintf(f, "trend     %s fitted jointly with the modes (a real pole at 0 Hz is no mode):",
+          id->trend == 0   ? "offset"
+          : id->trend == 1 ? "offset + linear drift"
+                           : "offset + linear + quadratic drift");
+  for (int c = 0; c < id->nch; c++) {
+    fprintf(f, "%s %s %.6g", c ? ";" : "", col_name(r, c), trend_si(id, c, 0));
+    if (id->trend >= 1)
+      fprintf(f, " %+.4g/s", trend_si(id, c, 1));
+    if (id->trend >= 2)
+      fprintf(f, " %+.4g/s^2", trend_si(id, c, 2));
+  }
+  fputc('\n', f);
   if (id->fit_converged)
     fprintf(f,
             "fit       converged in %d iterations: residual rms %.4g (signal rms %.4g: %.2g %%)\n",
             id->iterations, id->rms_resid, id->rms_signal, 100.0 * id->rms_resid / id->rms_signal);
   else
-    fprintf(f, "fit       DID NOT CONVERGE: frequencies are the spectral peaks, no damping\n");
-  fprintf(f, "\n%4s  %12s  %16s  %10s  %12s  %10s  %12s\n", "comp", "f_fft [Hz]", "f fit [Hz]",
-          "+- se", "zeta", "+- se", "amplitude");
+    fprintf(f, "fit       DID NOT CONVERGE: frequencies are the starting values, no damping\n");
+  fprintf(f, "\n%4s  %12s  %16s  %10s  %12s  %10s  %12s", "comp",
+          pencil ? "f pole [Hz]" : "f_fft [Hz]", "f fit [Hz]", "+- se", "zeta", "+- se",
+          "amplitude");
+  if (pencil)
+    fprintf(f, "  %8s  %6s", "SNR", "stable");
+  fputc('\n', f);
   for (int k = 0; k < id->ncomp; k++) {
     const fm_component *c = &id->comp[k];
     if (id->fit_converged)
-      fprintf(f, "%4d  %12.6g  %16.10g  %10.2e  %12.6g  %10.2e  %12.6g\n", k + 1, c->freq_fft,
+      fprintf(f, "%4d  %12.6g  %16.10g  %10.2e  %12.6g  %10.2e  %12.6g", k + 1, c->freq_fft,
               c->freq, c->freq_se, c->zeta, c->zeta_se, c->amplitude);
     else
-      fprintf(f, "%4d  %12.6g  %16s  %10s  %12s  %10s  %12.6g\n", k + 1, c->freq_fft, "-", "-", "-",
-              "-", c->amp_fft);
+      fprintf(f, "%4d  %12.6g  %16s  %10s  %12s  %10s  %12.6g", k + 1, c->freq_fft, "-", "-", "-",
+              "-", pencil ? c->amplitude : c->amp_fft);
+    if (pencil)
+      fprintf(f, "  %8.3g  %6d", c->snr, c->stable_orders);
+    fputc('\n', f);
+  }
+  if (id->nch > 1 && id->ncomp > 0) {
+    fprintf(f,
+            "\nresidues: amplitude (column units) and phase (deg) of A exp(-sigma t) cos(w t + "
+            "phase)\n%4s",
+            "comp");
+    for (int c = 0; c < id->nch; c++)
+      fprintf(f, "  %24.24s", col_name(r, c));
+    fputc('\n', f);
+    for (int k = 0; k < id->ncomp; k++) {
+      fprintf(f, "%4d", k + 1);
+      for (int c = 0; c < id->nch; c++)
+        fprintf(f, "  %12.6g %+8.2f deg", id->comp[k].res_amp[c],
+                id->comp[k].res_phase[c] * 180.0 / FM_PI);
+      fputc('\n', f);
+    }
   }
   fprintf(f, "\nstatus: %s\n", id->fit_converged ? "ok" : "fit did not converge");
 }
@@ -106,12 +240,20 @@ char *fm_render_identify(const fm_ident_report *r, fm_format fmt) {
   if (fmt == FM_FMT_CSV) {
     const fm_identification *id = r->id;
     fprintf(f, "component,freq_fft_hz,amp_fft,freq_hz,freq_se_hz,zeta,zeta_se,sigma,amplitude,"
-               "converged\n");
+               "converged,snr,stable_orders");
+    for (int c = 0; c < id->nch; c++)
+      fprintf(f, ",amp_%d,amp_se_%d,phase_rad_%d,phase_se_rad_%d", c + 1, c + 1, c + 1, c + 1);
+    fputc('\n', f);
     for (int k = 0; k < id->ncomp; k++) {
       const fm_component *c = &id->comp[k];
-      fprintf(f, "%d,%.17g,%.6g,%.17g,%.3e,%.10g,%.3e,%.10g,%.10g,%d\n", k + 1, c->freq_fft,
+      fprintf(f, "%d,%.17g,%.6g,%.17g,%.3e,%.10g,%.3e,%.10g,%.10g,%d,%.4g,%d", k + 1, c->freq_fft,
               c->amp_fft, c->freq, c->freq_se, c->zeta, c->zeta_se,
-              id->fit_converged ? c->sigma : NAN, c->amplitude, id->fit_converged);
+              id->fit_converged ? c->sigma : NAN, c->amplitude, id->fit_converged, c->snr,
+              c->stable_orders);
+      for (int ch = 0; ch < id->nch; ch++)
+        fprintf(f, ",%.10g,%.3e,%.10g,%.3e", c->res_amp[ch], c->res_amp_se[ch], c->res_phase[ch],
+                c->res_phase_se[ch]);
+      fputc('\n', f);
     }
   } else
     render_text(f, r);

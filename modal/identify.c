@@ -1,6 +1,7 @@
 /*
- * identify.c -- fm_identify (fm_identify.h): the spectrum, its peaks, and
- * the hand-over to the damped-sinusoid fit (fit.c).
+ * identify.c -- fm_identify (fm_identify.h): the checks, the spectrum, its
+ * peaks, and the hand-over to the damped-sinusoid fit (fit.c) for the FFT
+ * method; the pencil method is identify_pencil.c.
  *
  * Spectrum: the mean removed, a Hann window, zero padding to 4x the next
  * power of two (FFTW r2c), magnitude scaled so that a sinusoid of amplitude
@@ -24,7 +25,7 @@
 #include <string.h>
 
 fm_identify_opts fm_identify_opts_default(void) {
-  return (fm_identify_opts){3, 0.01, 0.0, INFINITY};
+  return (fm_identify_opts){3, 0.01, 0.0, INFINITY, FM_ID_PENCIL, 1, 40, 0, 1e-4, 2e-3, 5, 10.0};
 }
 
 void fm_identification_free(fm_identification *id) {
@@ -32,17 +33,56 @@ void fm_identification_free(fm_identification *id) {
     return;
   free(id->spec_f);
   free(id->spec_mag);
+  free(id->poles);
   free(id);
 }
 
-double fm_identify_model(const fm_identification *id, double t) {
-  double y = id->offset;
+double fm_identify_model_ch(const fm_identification *id, int ch, double t) {
+  double T = (double)id->nsamples / id->fs, u = t / T;
+  double y = id->trend_coef[ch][0] + u * (id->trend_coef[ch][1] + u * id->trend_coef[ch][2]);
   for (int k = 0; k < id->ncomp; k++) {
     const fm_component *c = &id->comp[k];
     double w = 2.0 * FM_PI * c->freq;
-    y += exp(-c->sigma * t) * (c->a * cos(w * t) + c->b * sin(w * t));
+    y += c->res_amp[ch] * exp(-c->sigma * t) * cos(w * t + c->res_phase[ch]);
   }
   return y;
+}
+
+double fm_identify_model(const fm_identification *id, double t) {
+  return fm_identify_model_ch(id, 0, t);
+}
+
+void fm_ident_take_fit(fm_identification *id, const fm_fit_result *r, int K, const double *wch) {
+  id->fit_converged = r->converged;
+  id->iterations = r->iterations;
+  id->ncomp = K;
+  for (int c = 0; c < id->nch; c++) {
+    double w = wch ? wch[c] : 1.0;
+    for (int d = 0; d < 3; d++)
+      id->trend_coef[c][d] = r->trend[c][d] / w;
+    id->rms_resid_ch[c] = r->rms_resid[c] / w;
+  }
+  id->offset = id->trend_coef[0][0];
+  id->rms_resid = id->rms_resid_ch[0];
+  for (int k = 0; k < K; k++) {
+    fm_component *c = &id->comp[k];
+    double s = r->sigma[k], w = r->omega[k];
+    for (int ch = 0; ch < id->nch; ch++) {
+      double wc = wch ? wch[ch] : 1.0, a = r->a[ch][k] / wc, b = r->b[ch][k] / wc;
+      c->res_amp[ch] = hypot(a, b);
+      c->res_phase[ch] = atan2(-b, a);
+      c->res_amp_se[ch] = r->amp_se[ch][k] / wc;
+      c->res_phase_se[ch] = r->phase_se[ch][k];
+    }
+    c->a = r->a[0][k] / (wch ? wch[0] : 1.0);
+    c->b = r->b[0][k] / (wch ? wch[0] : 1.0);
+    c->amplitude = hypot(c->a, c->b);
+    c->sigma = r->converged ? s : 0.0;
+    c->freq = r->converged ? w / (2.0 * FM_PI) : c->freq_fft;
+    c->zeta = r->converged ? s / sqrt(s * s + w * w) : NAN;
+    c->freq_se = r->omega_se[k] / (2.0 * FM_PI);
+    c->zeta_se = r->zeta_se[k];
+  }
 }
 
 typedef struct {
@@ -60,18 +100,45 @@ static int by_mag(const void *pa, const void *pb) {
  * later stage works on the scaled signal, so that no sum of squares under-
  * or overflows (a record of amplitude 1e-200 or 1e200 is a record like any
  * other), and the scaling by a power of two is exact. */
-static fm_status check(const double *y, long n, double dt, const fm_identify_opts *o, double *scale,
-                       double *mean, double *rms, fm_error *err) {
-  if (!y || n < 16)
-    return fm_fail(err, FM_EINPUT, "%ld samples, identify needs at least 16", y ? n : 0L);
-  if (!(dt > 0.0) || !isfinite(dt))
-    return fm_fail(err, FM_EINPUT, "sampling interval dt = %g s, expected a finite dt > 0", dt);
+static fm_status check_opts(long n, const fm_identify_opts *o, int nch, fm_error *err) {
   if (o->max_peaks < 1 || o->max_peaks > FM_FIT_MAXK)
     return fm_fail(err, FM_EINPUT, "max_peaks = %d, expected 1..%d", o->max_peaks, FM_FIT_MAXK);
   if (!(o->min_rel >= 0.0 && o->min_rel < 1.0))
     return fm_fail(err, FM_EINPUT, "min_rel = %g, expected 0 <= min_rel < 1", o->min_rel);
   if (!(o->fmin >= 0.0) || !isfinite(o->fmin) || !(o->fmax > o->fmin))
     return fm_fail(err, FM_EINPUT, "band %g .. %g Hz, expected 0 <= fmin < fmax", o->fmin, o->fmax);
+  if (o->method != FM_ID_PENCIL && o->method != FM_ID_FFT)
+    return fm_fail(err, FM_EINPUT, "method %d, expected pencil (%d) or fft (%d)", o->method,
+                   FM_ID_PENCIL, FM_ID_FFT);
+  if (o->method == FM_ID_FFT && nch != 1)
+    return fm_fail(err, FM_EINPUT, "%d channels: the FFT method identifies one", nch);
+  if (o->trend < 0 || o->trend > 2)
+    return fm_fail(err, FM_EINPUT, "trend degree %d, expected 0, 1 or 2", o->trend);
+  if (o->max_order < 4 || o->max_order > FM_ID_MAXORDER || o->max_order % 2)
+    return fm_fail(err, FM_EINPUT, "max_order = %d, expected an even order 4..%d", o->max_order,
+                   FM_ID_MAXORDER);
+  if (o->lags != 0 && (o->lags < 8 || o->lags > n / 2))
+    return fm_fail(err, FM_EINPUT, "lags = %d, expected 0 (automatic) or 8..%ld (n / 2)", o->lags,
+                   n / 2);
+  if (!(o->stab_freq > 0.0 && o->stab_freq < 1.0) || !(o->stab_damp > 0.0 && o->stab_damp < 10.0))
+    return fm_fail(err, FM_EINPUT,
+                   "stabilization tolerances %g (frequency), %g (damping), expected 0 < tol < 1 "
+                   "and 0 < tol < 10",
+                   o->stab_freq, o->stab_damp);
+  if (o->stab_orders < 2 || o->stab_orders > o->max_order / 2)
+    return fm_fail(err, FM_EINPUT, "stab_orders = %d, expected 2..%d (max_order / 2)",
+                   o->stab_orders, o->max_order / 2);
+  if (!(o->snr_min >= 0.0) || !isfinite(o->snr_min))
+    return fm_fail(err, FM_EINPUT, "snr_min = %g, expected a finite number >= 0", o->snr_min);
+  return FM_OK;
+}
+
+static fm_status check(const double *y, long n, double dt, double *scale, double *mean, double *rms,
+                       fm_error *err) {
+  if (!y || n < 16)
+    return fm_fail(err, FM_EINPUT, "%ld samples, identify needs at least 16", y ? n : 0L);
+  if (!(dt > 0.0) || !isfinite(dt))
+    return fm_fail(err, FM_EINPUT, "sampling interval dt = %g s, expected a finite dt > 0", dt);
   double amax = 0.0;
   for (long i = 0; i < n; i++) {
     if (!isfinite(y[i]))
@@ -100,9 +167,10 @@ static fm_status check(const double *y, long n, double dt, const fm_identify_opt
   return FM_OK;
 }
 
-/* The windowed, padded magnitude spectrum into id->spec_*. */
-static fm_status spectrum(const double *y, long n, double mean, fm_identification *id,
-                          fm_error *err) {
+/* The windowed, padded magnitude spectrum into id->spec_*: of the one
+ * channel, or the mean over channels of each one's spectrum times wch[c]. */
+static fm_status spectrum(const double *const *y, int C, long n, const double *mean,
+                          const double *wch, fm_identification *id, fm_error *err) {
   long p2 = 1;
   while (p2 < n)
     p2 *= 2;
@@ -113,25 +181,27 @@ static fm_status spectrum(const double *y, long n, double mean, fm_identificatio
   fftw_complex *out = fftw_malloc((size_t)(N / 2 + 1) * sizeof *out);
   id->nspec = (int)(N / 2 + 1);
   id->spec_f = malloc((size_t)id->nspec * sizeof *id->spec_f);
-  id->spec_mag = malloc((size_t)id->nspec * sizeof *id->spec_mag);
+  id->spec_mag = calloc((size_t)id->nspec, sizeof *id->spec_mag);
   fftw_plan plan = in && out ? fftw_plan_dft_r2c_1d((int)N, in, out, FFTW_ESTIMATE) : NULL;
   fm_status st = FM_OK;
   if (!plan || !id->spec_f || !id->spec_mag) {
     st = fm_fail(err, FM_ESYS, "out of memory for a %ld-point FFT", N);
     goto done;
   }
-  double wsum = 0.0;
-  for (long i = 0; i < n; i++) {
-    double w = 0.5 - 0.5 * cos(2.0 * FM_PI * (double)i / (double)(n - 1));
-    in[i] = (y[i] - mean) * w;
-    wsum += w;
-  }
-  memset(in + n, 0, (size_t)(N - n) * sizeof *in);
-  fftw_execute(plan);
   id->bin = id->fs / (double)N;
-  for (long k = 0; k < N / 2 + 1; k++) {
-    id->spec_f[k] = (double)k * id->bin;
-    id->spec_mag[k] = 2.0 * hypot(out[k][0], out[k][1]) / wsum;
+  for (int c = 0; c < C; c++) {
+    double wsum = 0.0;
+    for (long i = 0; i < n; i++) {
+      double w = 0.5 - 0.5 * cos(2.0 * FM_PI * (double)i / (double)(n - 1));
+      in[i] = (y[c][i] - mean[c]) * w;
+      wsum += w;
+    }
+    memset(in + n, 0, (size_t)(N - n) * sizeof *in);
+    fftw_execute(plan);
+    for (long k = 0; k < N / 2 + 1; k++) {
+      id->spec_f[k] = (double)k * id->bin;
+      id->spec_mag[k] += 2.0 * hypot(out[k][0], out[k][1]) / wsum * wch[c] / (double)C;
+    }
   }
 done:
   if (plan)
@@ -210,8 +280,9 @@ static int by_amplitude(const void *pa, const void *pb) {
   return (a->amplitude < b->amplitude) - (a->amplitude > b->amplitude);
 }
 
-/* The fit, started from the peaks; the components sorted by amplitude. */
-static fm_status fit(const double *y, fm_identification *id, fm_error *err) {
+/* The FFT method's fit, started from the peaks; the components sorted by
+ * amplitude. */
+static fm_status fit(const double *y, int trend, fm_identification *id, fm_error *err) {
   const int K = id->ncomp;
   double w0[FM_FIT_MAXK], nb[FM_FIT_MAXK];
   for (int k = 0; k < K; k++) {
@@ -225,24 +296,9 @@ static fm_status fit(const double *y, fm_identification *id, fm_error *err) {
   fm_fit_result *r = malloc(sizeof *r);
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");
-  fm_status st = fm_fit_damped(y, id->nsamples, 1.0 / id->fs, K, w0, nb, r, err);
+  fm_status st = fm_fit_damped(&y, 1, id->nsamples, 1.0 / id->fs, K, trend, w0, NULL, nb, r, err);
   if (!st) {
-    id->fit_converged = r->converged;
-    id->offset = r->offset;
-    id->rms_resid = r->rms_resid;
-    id->iterations = r->iterations;
-    for (int k = 0; k < K; k++) {
-      fm_component *c = &id->comp[k];
-      double s = r->sigma[k], w = r->omega[k];
-      c->a = r->a[k];
-      c->b = r->b[k];
-      c->amplitude = hypot(c->a, c->b);
-      c->sigma = r->converged ? s : 0.0;
-      c->freq = r->converged ? w / (2.0 * FM_PI) : c->freq_fft;
-      c->zeta = r->converged ? s / sqrt(s * s + w * w) : NAN;
-      c->freq_se = r->omega_se[k] / (2.0 * FM_PI);
-      c->zeta_se = r->zeta_se[k];
-    }
+    fm_ident_take_fit(id, r, K, NULL);
     if (r->converged)
       qsort(id->comp, (size_t)K, sizeof id->comp[0], by_amplitude);
   }
@@ -252,46 +308,86 @@ static fm_status fit(const double *y, fm_identification *id, fm_error *err) {
 
 fm_status fm_identify(const double *y, long n, double dt, const fm_identify_opts *opts,
                       fm_identification **out, fm_error *err) {
+  return fm_identify_multi(&y, 1, n, dt, opts, out, err);
+}
+
+fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
+                            const fm_identify_opts *opts, fm_identification **out, fm_error *err) {
   *out = NULL;
   fm_identify_opts o = opts ? *opts : fm_identify_opts_default();
-  double scale = 1.0, mean = 0.0, rms = 0.0;
-  fm_status st = check(y, n, dt, &o, &scale, &mean, &rms, err);
+  if (!y || nch < 1 || nch > FM_ID_MAXCH)
+    return fm_fail(err, FM_EINPUT, "%d channels, expected 1..%d", y ? nch : 0, FM_ID_MAXCH);
+  double scale[FM_ID_MAXCH], mean[FM_ID_MAXCH], rms[FM_ID_MAXCH], wch[FM_ID_MAXCH];
+  fm_status st = check_opts(n, &o, nch, err);
+  for (int c = 0; c < nch && !st; c++) {
+    fm_error e1 = {0};
+    if ((st = check(y[c], n, dt, &scale[c], &mean[c], &rms[c], &e1))) {
+      if (nch > 1)
+        fm_fail(err, st, "channel %d: %s", c + 1, e1.msg);
+      else
+        fm_fail(err, st, "%s", e1.msg);
+    }
+    wch[c] = nch > 1 ? 1.0 / rms[c] : 1.0;
+  }
   if (st)
     return st;
   fm_identification *id = calloc(1, sizeof *id);
-  double *ys = malloc((size_t)n * sizeof *ys);
-  if (!id || !ys) {
+  double *buf = malloc((size_t)n * (size_t)nch * sizeof *buf);
+  if (!id || !buf) {
     free(id);
-    free(ys);
+    free(buf);
     return fm_fail(err, FM_ESYS, "out of memory");
   }
-  for (long i = 0; i < n; i++)
-    ys[i] = y[i] * scale;
+  const double *ys[FM_ID_MAXCH];
+  for (int c = 0; c < nch; c++) {
+    for (long i = 0; i < n; i++)
+      buf[(size_t)c * (size_t)n + (size_t)i] = y[c][i] * scale[c];
+    ys[c] = buf + (size_t)c * (size_t)n;
+  }
+  id->method = o.method;
+  id->opts = o;
+  id->nch = nch;
+  id->trend = o.trend;
   id->fs = 1.0 / dt;
   id->nsamples = n;
   id->resolution = 1.0 / ((double)n * dt);
-  id->rms_signal = rms;
+  id->rms_signal = rms[0];
   id->rms_resid = NAN;
-  if (!(st = spectrum(ys, n, mean, id, err)) && !(st = peaks(id, &o, err)))
-    st = fit(ys, id, err);
-  free(ys);
+  if (!(st = spectrum(ys, nch, n, mean, wch, id, err))) {
+    if (o.method == FM_ID_FFT) {
+      if (!(st = peaks(id, &o, err)))
+        st = fit(ys[0], o.trend, id, err);
+    } else
+      st = fm_ident_pencil(ys, nch, n, dt, &o, id, err);
+  }
+  free(buf);
   if (st) {
     fm_identification_free(id);
     return st;
   }
   /* back to signal units: everything proportional to the signal */
-  id->rms_signal /= scale;
-  id->rms_resid /= scale;
-  id->offset /= scale;
+  id->rms_signal /= scale[0];
+  id->rms_resid /= scale[0];
+  id->offset /= scale[0];
+  for (int c = 0; c < nch; c++) {
+    id->rms_resid_ch[c] /= scale[c];
+    for (int d = 0; d < 3; d++)
+      id->trend_coef[c][d] /= scale[c];
+  }
   for (int k = 0; k < id->ncomp; k++) {
     fm_component *c = &id->comp[k];
-    c->amp_fft /= scale;
-    c->amplitude /= scale;
-    c->a /= scale;
-    c->b /= scale;
+    c->amp_fft /= nch == 1 ? scale[0] : 1.0;
+    c->amplitude /= scale[0];
+    c->a /= scale[0];
+    c->b /= scale[0];
+    for (int ch = 0; ch < nch; ch++) {
+      c->res_amp[ch] /= scale[ch];
+      c->res_amp_se[ch] /= scale[ch];
+    }
   }
-  for (int k = 0; k < id->nspec; k++)
-    id->spec_mag[k] /= scale;
+  if (nch == 1)
+    for (int k = 0; k < id->nspec; k++)
+      id->spec_mag[k] /= scale[0];
   *out = id;
   return FM_OK;
 }

@@ -1,30 +1,69 @@
-/* identify_internal.h -- the damped-sinusoid fit behind fm_identify
- * (modal/fit.c), shared with modal/identify.c only; not installed. */
+/* identify_internal.h -- the stages behind fm_identify, shared by modal/identify*.c,
+ * modal/fit.c, modal/pencil.c and modal/stabilize.c only; not installed. */
 #ifndef FM_IDENTIFY_INTERNAL_H
 #define FM_IDENTIFY_INTERNAL_H
 
 #include "fm_base.h"
+#include "fm_identify.h"
 
 #define FM_FIT_MAXK 16
+#define FM_FIT_MAXCH FM_ID_MAXCH
 
 typedef struct {
   int converged;  /* 1: Levenberg-Marquardt converged with every frequency in its neighbourhood */
   int iterations; /* LM iterations taken */
-  double a[FM_FIT_MAXK], b[FM_FIT_MAXK]; /* cos, sin amplitudes at t = 0, signal units */
-  double sigma[FM_FIT_MAXK];             /* decay rates, 1/s */
-  double omega[FM_FIT_MAXK];             /* damped angular frequencies, rad/s */
+  double sigma[FM_FIT_MAXK];                          /* decay rates, 1/s (common) */
+  double omega[FM_FIT_MAXK];                          /* damped angular frequencies, rad/s */
   double omega_se[FM_FIT_MAXK], zeta_se[FM_FIT_MAXK]; /* standard errors (NAN if unknown) */
-  double offset;                                      /* c, signal units */
-  double rms_resid;                                   /* rms of y - model, signal units */
+  double sigma_se[FM_FIT_MAXK];                       /* 1/s */
+  /* per channel: cos, sin amplitudes at t = 0 (channel units), their standard
+   * errors propagated to the amplitude hypot(a, b) and the phase atan2(-b, a) (rad) */
+  double a[FM_FIT_MAXCH][FM_FIT_MAXK], b[FM_FIT_MAXCH][FM_FIT_MAXK];
+  double amp_se[FM_FIT_MAXCH][FM_FIT_MAXK], phase_se[FM_FIT_MAXCH][FM_FIT_MAXK];
+  double trend[FM_FIT_MAXCH][3];  /* c_j of sum_j c_j (t / T)^j, T = n dt, channel units */
+  double rms_resid[FM_FIT_MAXCH]; /* rms of y - model per channel */
+  double s2; /* ssr / (C n - p): the residual variance over all channels (of the linear
+                start when not converged) */
 } fm_fit_result;
 
-/* Fit y_i = c + sum_k exp(-sigma_k t_i)(a_k cos w_k t_i + b_k sin w_k t_i),
- * t_i = i dt, to y[0..n-1], K components started at omega0[k] (rad/s) with
- * a, b, c from a linear least-squares fit at sigma = 0.  A frequency leaving
- * omega0[k] +- nbhd[k] (rad/s) counts as a failure.  On failure to converge
- * the result holds the linear start (sigma = 0, omega = omega0, converged =
- * 0) and FM_OK is returned; FM_ESYS only when out of memory. */
-fm_status fm_fit_damped(const double *y, long n, double dt, int K, const double *omega0,
-                        const double *nbhd, fm_fit_result *res, fm_error *err);
+/* Fit, in every channel c < C,
+ *   y_c(t_i) = sum_{j<=D} c_cj (t_i/T)^j + sum_k exp(-sigma_k t_i)(a_ck cos w_k t_i + b_ck sin w_k
+ * t_i), t_i = i dt, T = n dt, with the K poles (sigma_k, w_k) common to all channels, to
+ * y[c][0..n-1]; D is the trend's degree, 0..2.  Started at omega0[k] (rad/s) and sigma0[k] (1/s;
+ * NULL: 0), with the linear parameters from a linear least-squares fit there.  A frequency leaving
+ * omega0[k] +- nbhd[k] (rad/s) counts as a failure.  On failure to converge the result holds the
+ * linear start (converged = 0, standard errors NAN) and FM_OK is returned; FM_ESYS only when out of
+ * memory. */
+fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K, int D,
+                        const double *omega0, const double *sigma0, const double *nbhd,
+                        fm_fit_result *res, fm_error *err);
+
+/* Matrix pencil poles of the C channels y[c][0..n-1] (dt s apart) for every
+ * model order M = 2, 4, .., max_order (poles, conjugates counted): one block
+ * Hankel matrix of all channels (rows of L + 1 lags stacked), its right
+ * singular vectors (QR folded in blocks, then dgesdd), and for each M the
+ * eigenvalues (dgeev) of pinv(V1) V2, V1, V2 the first M singular vectors
+ * less their last and first row.  Poles with Im s >= 0 only, s = ln(z)/dt.
+ * *out (malloc'd, caller frees) holds *np poles; sv[0..nsv-1] the singular
+ * values (relative to the largest) when not NULL. */
+
+fm_status fm_pencil_poles(const double *const *y, int C, long n, double dt, int max_order, int lags,
+                          fm_pole **out, int *np, double *sv, int *nsv, fm_error *err);
+
+/* Marks stable / run / prev of the poles (sorted by order) by the criteria of
+ * o (stab_freq, stab_damp), and returns in phys[0..*nphys-1] (at most maxp)
+ * the indices of the poles taken as physical: the last pole of each chain of
+ * at least o->stab_orders consecutive stable orders, one per mode (chains
+ * whose ends lie within 10 stab_freq of a longer one are the same mode). */
+fm_status fm_stabilize(fm_pole *p, int np, const fm_identify_opts *o, double fmin, double fmax,
+                       int *phys, int *nphys, int maxp, fm_error *err);
+
+/* The fit into id->comp[0..K-1] (freq, zeta, se, residues), trend, rms;
+ * wch[c] (NULL: 1) is the weight channel c was multiplied by for the fit. */
+void fm_ident_take_fit(fm_identification *id, const fm_fit_result *r, int K, const double *wch);
+
+/* The pencil method (identify_pencil.c) on the scaled channels ys[c]. */
+fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
+                          const fm_identify_opts *o, fm_identification *id, fm_error *err);
 
 #endif

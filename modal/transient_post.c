@@ -127,8 +127,12 @@ fm_status fm_sim_summarize(const fm_model *m, const fm_sim_opts *o, fm_sim_resul
     fm_sim_warn(r, "no vibration after the move: nothing to identify");
     return FM_OK;
   }
+  /* the pencil method as `identify` runs it, the five strongest
+   * components, with an offset only: d_rtp is measured in the frame that
+   * turns with the hub, where a simulation has no sensor drift to model */
   fm_identify_opts io = fm_identify_opts_default();
   io.max_peaks = 5;
+  io.trend = 0;
   fm_error e2 = {0};
   fm_status st = fm_identify(d + kf, nfree, tdt, &io, &r->id, &e2);
   if (st == FM_ESYS)

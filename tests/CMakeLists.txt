@@ -7,7 +7,10 @@ foreach(t element analytic fe deck solver failures study render identify transie
   target_compile_definitions(test_${t} PRIVATE
     FM_MESHES="${CMAKE_SOURCE_DIR}/meshes" FM_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME ${t} COMMAND test_${t})
-  set_tests_properties(${t} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=120")
+  # one BLAS thread, as the command runs it (cli/main.c): the identification's
+  # small dense SVDs and QRs only lose to thread start-up and, under ctest -j2,
+  # to two suites' threads contending for two cores
+  set_tests_properties(${t} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=120;OPENBLAS_NUM_THREADS=1")
 endforeach()
 
 add_test(NAME cli_bad_input

@@ -97,9 +97,12 @@ START_TEST(sinusoid_between_bins) {
   damped(y, N, fs, 1, &f, &z, &a, &phi);
   for (int i = 0; i < N; i++)
     y[i] += 0.75; /* an offset the model's c must take */
+  /* the FFT method: its peak is what this test checks beside the fit */
+  fm_identify_opts fo = fm_identify_opts_default();
+  fo.method = FM_ID_FFT;
   fm_identification *id = NULL;
   fm_error e = {0};
-  ck_assert_msg(fm_identify(y, N, 1.0 / fs, NULL, &id, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(fm_identify(y, N, 1.0 / fs, &fo, &id, &e) == FM_OK, "%s", e.msg);
   ck_assert_msg(fabs(id->bin - bin) < 1e-15, "bin %.17g, want %.17g", id->bin, bin);
   ck_assert_msg(id->fit_converged && id->ncomp == 1, "converged %d, %d components, want 1",
                 id->fit_converged, id->ncomp);
@@ -142,6 +145,18 @@ START_TEST(sinusoid_between_bins) {
                 c->amplitude, a);
   ck_assert_msg(fabs(id->offset - 0.75) < 1e-12, "offset %.15f, want 0.75 within 1e-12",
                 id->offset);
+  /* the pencil method's fit reaches the same least-squares optimum */
+  fm_identification *ip = NULL;
+  ck_assert_msg(fm_identify(y, N, 1.0 / fs, NULL, &ip, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(ip->fit_converged && ip->ncomp == 1, "pencil: converged %d, %d components",
+                ip->fit_converged, ip->ncomp);
+  double ep = fabs(ip->comp[0].freq - f) / f;
+  ck_assert_msg(ep < 2e-13, "pencil: fit f %.15f vs %.15f Hz, rel %.2e > tol 2e-13",
+                ip->comp[0].freq, f, ep);
+  ck_assert_msg(fabs(ip->offset - 0.75) < 1e-12 && fabs(ip->trend_coef[0][1]) < 1e-12,
+                "pencil: offset %.15f (want 0.75), drift %.3e (want 0), tol 1e-12", ip->offset,
+                ip->trend_coef[0][1]);
+  fm_identification_free(ip);
   fm_identification_free(id);
 }
 END_TEST
@@ -166,7 +181,8 @@ START_TEST(standard_errors_monte_carlo) {
     fm_identification *id = NULL;
     fm_error e = {0};
     ck_assert_msg(fm_identify(y, N, 1.0 / fs, &o, &id, &e) == FM_OK, "%s", e.msg);
-    ck_assert(id->fit_converged && id->ncomp == 1);
+    ck_assert_msg(id->fit_converged && id->ncomp == 1, "record %d: converged %d, %d components",
+                  r, id->fit_converged, id->ncomp);
     const fm_component *c = &id->comp[0];
     sf += c->freq;
     sf2 += c->freq * c->freq;
@@ -205,13 +221,278 @@ START_TEST(identify_refuses) {
     y[i] = sin(2.0 * FM_PI * 5.0 * i * 0.01);
   fm_identify_opts o = fm_identify_opts_default();
   o.fmin = 30.0; /* the band holds nothing but side lobes below min_rel */
+  o.method = FM_ID_FFT;
   fm_error e3 = {0};
   ck_assert_int_eq(fm_identify(y, 64, 0.01, &o, &id, &e3), FM_ENUM);
   ck_assert_msg(strstr(e3.msg, "no spectral peak"), "%s", e3.msg);
+  o.method = FM_ID_PENCIL; /* nor a pole */
+  fm_error e5 = {0};
+  ck_assert_int_eq(fm_identify(y, 64, 0.01, &o, &id, &e5), FM_ENUM);
+  ck_assert_msg(strstr(e5.msg, "no mode: no pole between 30 and 50 Hz"), "%s", e5.msg);
   y[10] = NAN;
   fm_error e4 = {0};
   ck_assert_int_eq(fm_identify(y, 64, 0.01, NULL, &id, &e4), FM_EINPUT);
   ck_assert_msg(strstr(e4.msg, "sample 11 is not finite"), "%s", e4.msg);
+}
+END_TEST
+
+/* ------------------------------------------- the pencil method (issue 17) */
+
+/* The acceptance signal of issue 17: two modes 0.18 Hz = 1.8 / T apart
+ * (2.42 and 2.60 Hz in a 10 s record at 400 Hz), damping 1 % and 2 %, in
+ * channel c with residues amp[c][k], phase ph[c][k], on an offset 0.5 and a
+ * drift 0.03 /s, plus Gaussian noise of 2 % of the decay's rms (fixed seed). */
+enum { CM_N = 4000 };
+static const double CM_FS = 400.0, CM_F[2] = {2.42, 2.60}, CM_Z[2] = {0.01, 0.02};
+static const double CM_AMP[3][2] = {{1.0, 0.8}, {0.5, 0.9}, {0.3, 0.4}};
+static const double CM_PH[3][2] = {{0.3, 1.3}, {-0.5, 2.0}, {1.0, -1.0}};
+
+static void close_modes(double *y, int c, double noise_rel) {
+  static double clean[CM_N];
+  damped(clean, CM_N, CM_FS, 2, CM_F, CM_Z, CM_AMP[c], CM_PH[c]);
+  double ss = 0.0;
+  for (int i = 0; i < CM_N; i++)
+    ss += clean[i] * clean[i];
+  double noise = noise_rel * sqrt(ss / CM_N);
+  for (int i = 0; i < CM_N; i++)
+    y[i] = clean[i] + 0.5 + 0.03 * i / CM_FS + noise * gauss();
+}
+
+/* Acceptance: both frequencies within 0.1 %, both damping ratios within
+ * 10 %, nothing else reported, the drift found. */
+START_TEST(close_modes_with_drift) {
+  static double y[CM_N];
+  close_modes(y, 0, 0.02);
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, NULL, &id, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(id->fit_converged, "fit did not converge");
+  ck_assert_msg(id->ncomp == 2, "%d components, want exactly 2 (2.42 and 2.60 Hz)", id->ncomp);
+  for (int k = 0; k < 2; k++) {
+    const fm_component *c = &id->comp[k];
+    int j = fabs(c->freq - CM_F[0]) < fabs(c->freq - CM_F[1]) ? 0 : 1;
+    double ef = fabs(c->freq - CM_F[j]) / CM_F[j], ez = fabs(c->zeta - CM_Z[j]) / CM_Z[j];
+    printf("close modes: f %.6f vs %.2f (rel %.2e, se %.1e), zeta %.6f vs %.2f (rel %.2e, se "
+           "%.1e), stable over %d orders, SNR %.3g\n",
+           c->freq, CM_F[j], ef, c->freq_se, c->zeta, CM_Z[j], ez, c->zeta_se, c->stable_orders,
+           c->snr);
+    ck_assert_msg(ef < 1e-3, "mode %d: f %.6f vs %.2f Hz, rel %.2e > tol 1e-3", j + 1, c->freq,
+                  CM_F[j], ef);
+    ck_assert_msg(ez < 0.1, "mode %d: zeta %.6f vs %.2f, rel %.2e > tol 0.1", j + 1, c->zeta,
+                  CM_Z[j], ez);
+    ck_assert_msg(c->stable_orders >= 5, "mode %d: stable over %d orders, want >= 5", j + 1,
+                  c->stable_orders);
+  }
+  ck_assert_msg(fabs(id->comp[0].freq - id->comp[1].freq) > 0.1, "the two modes merged");
+  double T = CM_N / CM_FS, drift = id->trend_coef[0][1] / T;
+  ck_assert_msg(id->trend == 1 && fabs(id->offset - 0.5) < 5e-3 && fabs(drift - 0.03) < 1e-3,
+                "trend %d: offset %.5f (want 0.5 within 5e-3), drift %.5f /s (want 0.03 within "
+                "1e-3)",
+                id->trend, id->offset, drift);
+  /* no real pole is a mode, and the diagram has the two modes stable */
+  int st2[2] = {0, 0};
+  for (int i = 0; i < id->npoles; i++) {
+    const fm_pole *p = &id->poles[i];
+    ck_assert_msg(!(p->real && p->stable), "real pole at order %d marked stable", p->order);
+    for (int j = 0; j < 2; j++)
+      st2[j] += p->stable == 2 && fabs(p->freq / CM_F[j] - 1) < 1e-3;
+  }
+  ck_assert_msg(st2[0] >= 5 && st2[1] >= 5, "stable poles near the modes: %d, %d (want >= 5)",
+                st2[0], st2[1]);
+  fm_identification_free(id);
+  /* the FFT method on the same record cannot separate them: the reason for the pencil */
+  fm_identify_opts fo = fm_identify_opts_default();
+  fo.method = FM_ID_FFT;
+  fo.fmin = 1.0;
+  fm_identification *iff = NULL;
+  fm_error ef = {0};
+  fm_status sf = fm_identify(y, CM_N, 1.0 / CM_FS, &fo, &iff, &ef);
+  int both = 0;
+  for (int k = 0; sf == FM_OK && iff->fit_converged && k < iff->ncomp; k++)
+    for (int j = 0; j < 2; j++)
+      both += fabs(iff->comp[k].freq / CM_F[j] - 1) < 1e-3;
+  printf("close modes, FFT method: status %d, %d of 2 modes within 0.1 %%\n", sf, both);
+  fm_identification_free(iff);
+}
+END_TEST
+
+/* Acceptance: three sensors, the same two poles, different residues: one
+ * set of poles, three residue columns, each amplitude within 5 % and each
+ * phase within 0.05 rad. */
+START_TEST(three_sensors) {
+  static double y[3][CM_N];
+  for (int c = 0; c < 3; c++)
+    close_modes(y[c], c, 0.02);
+  const double *yc[3] = {y[0], y[1], y[2]};
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify_multi(yc, 3, CM_N, 1.0 / CM_FS, NULL, &id, &e) == FM_OK, "%s",
+                e.msg);
+  ck_assert_msg(id->fit_converged && id->nch == 3, "converged %d, %d channels", id->fit_converged,
+                id->nch);
+  ck_assert_msg(id->ncomp == 2, "%d components, want one set of 2 poles", id->ncomp);
+  for (int k = 0; k < 2; k++) {
+    const fm_component *c = &id->comp[k];
+    int j = fabs(c->freq - CM_F[0]) < fabs(c->freq - CM_F[1]) ? 0 : 1;
+    double ef = fabs(c->freq - CM_F[j]) / CM_F[j], ez = fabs(c->zeta - CM_Z[j]) / CM_Z[j];
+    ck_assert_msg(ef < 1e-3 && ez < 0.1, "mode %d: f %.6f (rel %.2e, tol 1e-3), zeta %.6f (rel "
+                  "%.2e, tol 0.1)", j + 1, c->freq, ef, c->zeta, ez);
+    for (int ch = 0; ch < 3; ch++) {
+      double ea = fabs(c->res_amp[ch] - CM_AMP[ch][j]) / CM_AMP[ch][j];
+      double dp = remainder(c->res_phase[ch] - CM_PH[ch][j], 2.0 * FM_PI);
+      printf("sensor %d, mode %d: residue %.5f vs %.2f (rel %.2e, se %.1e), phase %.4f vs %.2f "
+             "rad (diff %.1e, se %.1e)\n",
+             ch + 1, j + 1, c->res_amp[ch], CM_AMP[ch][j], ea, c->res_amp_se[ch],
+             c->res_phase[ch], CM_PH[ch][j], dp, c->res_phase_se[ch]);
+      ck_assert_msg(ea < 0.05, "sensor %d, mode %d: residue %.5f vs %.2f, rel %.2e > tol 0.05",
+                    ch + 1, j + 1, c->res_amp[ch], CM_AMP[ch][j], ea);
+      ck_assert_msg(fabs(dp) < 0.05, "sensor %d, mode %d: phase %.4f vs %.2f rad, diff %.2e > "
+                    "tol 0.05", ch + 1, j + 1, c->res_phase[ch], CM_PH[ch][j], dp);
+      ck_assert_msg(fabs(id->trend_coef[ch][0] - 0.5) < 0.01,
+                    "sensor %d: offset %.5f, want 0.5 within 0.01", ch + 1, id->trend_coef[ch][0]);
+    }
+  }
+  fm_identification_free(id);
+}
+END_TEST
+
+/* Acceptance: honest standard errors.  200 records of the close-modes
+ * signal with fresh noise; the truth must fall within +-2 se of each of f1,
+ * f2, zeta1, zeta2 at close to the normal 95.4 %: the binomial sd over 200
+ * records is 1.5 %, and the rate must lie in [0.90, 0.99] (-3.6 sd, +2.4
+ * sd).  The same for +-1 se (68.3 %, sd 3.3 %): [0.58, 0.79]. */
+START_TEST(standard_errors_coverage) {
+  enum { R = 200 };
+  static double y[CM_N];
+  int in2[4] = {0}, in1[4] = {0}, ok = 0;
+  for (int r = 0; r < R; r++) {
+    close_modes(y, 0, 0.02);
+    fm_identification *id = NULL;
+    fm_error e = {0};
+    ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, NULL, &id, &e) == FM_OK, "record %d: %s", r,
+                  e.msg);
+    ck_assert_msg(id->fit_converged && id->ncomp == 2, "record %d: converged %d, %d components",
+                  r, id->fit_converged, id->ncomp);
+    for (int k = 0; k < 2; k++) {
+      const fm_component *c = &id->comp[k];
+      int j = fabs(c->freq - CM_F[0]) < fabs(c->freq - CM_F[1]) ? 0 : 1;
+      double zf = fabs(c->freq - CM_F[j]) / c->freq_se, zz = fabs(c->zeta - CM_Z[j]) / c->zeta_se;
+      in2[2 * j] += zf <= 2.0;
+      in2[2 * j + 1] += zz <= 2.0;
+      in1[2 * j] += zf <= 1.0;
+      in1[2 * j + 1] += zz <= 1.0;
+    }
+    ok++;
+    fm_identification_free(id);
+  }
+  const char *name[4] = {"f1", "zeta1", "f2", "zeta2"};
+  for (int q = 0; q < 4; q++) {
+    double p2 = (double)in2[q] / ok, p1 = (double)in1[q] / ok;
+    printf("coverage over %d records: %s within 2 se %.3f (normal 0.954), within 1 se %.3f "
+           "(0.683)\n",
+           ok, name[q], p2, p1);
+    ck_assert_msg(p2 >= 0.90 && p2 <= 0.99, "%s: truth within 2 se in %.3f of %d records, want "
+                  "0.90 .. 0.99 (normal 0.954)", name[q], p2, ok);
+    ck_assert_msg(p1 >= 0.58 && p1 <= 0.79, "%s: truth within 1 se in %.3f of %d records, want "
+                  "0.58 .. 0.79 (normal 0.683)", name[q], p1, ok);
+  }
+}
+END_TEST
+
+/* Pure noise: no mode (FM_ENUM, and the message says so); and with the
+ * noise floor at 0 the stabilization alone still finds no mode in 1..190 Hz
+ * over 8 orders. */
+START_TEST(pure_noise_no_mode) {
+  static double y[CM_N];
+  for (int i = 0; i < CM_N; i++)
+    y[i] = gauss();
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_identify(y, CM_N, 1.0 / CM_FS, NULL, &id, &e), FM_ENUM);
+  ck_assert_msg(!id && strstr(e.msg, "no mode: "), "%s", e.msg);
+  printf("pure noise: %s\n", e.msg);
+  fm_identify_opts o = fm_identify_opts_default();
+  o.snr_min = 0.0;
+  o.stab_orders = 8;
+  o.fmin = 1.0;
+  o.fmax = 190.0;
+  fm_error e2 = {0};
+  ck_assert_int_eq(fm_identify(y, CM_N, 1.0 / CM_FS, &o, &id, &e2), FM_ENUM);
+  ck_assert_msg(strstr(e2.msg, "no mode: no pole between 1 and 190 Hz is stable over 8"), "%s",
+                e2.msg);
+}
+END_TEST
+
+/* A quadratic drift, and the options refused at the API edge. */
+START_TEST(pencil_trend_and_options) {
+  static double y[CM_N];
+  close_modes(y, 1, 0.0);
+  for (int i = 0; i < CM_N; i++) {
+    double t = i / CM_FS;
+    y[i] += 0.004 * t * t;
+  }
+  fm_identify_opts o = fm_identify_opts_default();
+  o.trend = 2;
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, &o, &id, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(id->fit_converged && id->ncomp == 2, "quadratic: converged %d, %d components",
+                id->fit_converged, id->ncomp);
+  double T = CM_N / CM_FS;
+  for (int k = 0; k < 2; k++) {
+    int j = fabs(id->comp[k].freq - CM_F[0]) < fabs(id->comp[k].freq - CM_F[1]) ? 0 : 1;
+    double ef = fabs(id->comp[k].freq / CM_F[j] - 1);
+    ck_assert_msg(ef < 1e-9, "noiseless, quadratic trend: f %.12f vs %.2f, rel %.2e > 1e-9",
+                  id->comp[k].freq, CM_F[j], ef);
+  }
+  ck_assert_msg(fabs(id->trend_coef[0][2] / (T * T) - 0.004) < 1e-9 &&
+                    fabs(id->trend_coef[0][1] / T - 0.03) < 1e-9,
+                "quadratic %.6g /s^2 (want 0.004), drift %.6g /s (want 0.03), tol 1e-9",
+                id->trend_coef[0][2] / (T * T), id->trend_coef[0][1] / T);
+  /* the model reproduces the record */
+  double worst = 0.0;
+  for (int i = 0; i < CM_N; i += 7)
+    worst = fmax(worst, fabs(fm_identify_model(id, i / CM_FS) - y[i]));
+  ck_assert_msg(worst < 1e-8, "model vs noiseless record: %.2e > 1e-8", worst);
+  fm_identification_free(id);
+  static const struct {
+    int field;
+    double v;
+    const char *words;
+  } BADO[] = {{0, 3, "trend degree 3"},      {1, 5, "max_order = 5"},
+              {1, 200, "max_order = 200"},    {2, 4, "lags = 4"},
+              {3, 0, "stabilization tol"},    {4, 20, "stabilization tol"},
+              {5, 1, "stab_orders = 1"},      {6, -1, "snr_min = -1"},
+              {7, 9, "method 9"}};
+  for (size_t i = 0; i < sizeof BADO / sizeof BADO[0]; i++) {
+    fm_identify_opts b = fm_identify_opts_default();
+    switch (BADO[i].field) {
+    case 0: b.trend = (int)BADO[i].v; break;
+    case 1: b.max_order = (int)BADO[i].v; break;
+    case 2: b.lags = (int)BADO[i].v; break;
+    case 3: b.stab_freq = BADO[i].v; break;
+    case 4: b.stab_damp = BADO[i].v; break;
+    case 5: b.stab_orders = (int)BADO[i].v; break;
+    case 6: b.snr_min = BADO[i].v; break;
+    default: b.method = (int)BADO[i].v; break;
+    }
+    fm_error eb = {0};
+    ck_assert_int_eq(fm_identify(y, CM_N, 1.0 / CM_FS, &b, &id, &eb), FM_EINPUT);
+    ck_assert_msg(strstr(eb.msg, BADO[i].words), "case %zu: '%s', want '%s'", i, eb.msg,
+                  BADO[i].words);
+  }
+  const double *two[2] = {y, y};
+  fm_identify_opts f = fm_identify_opts_default();
+  f.method = FM_ID_FFT;
+  fm_error e3 = {0}, e4 = {0}, e5 = {0};
+  ck_assert_int_eq(fm_identify_multi(two, 2, CM_N, 1.0 / CM_FS, &f, &id, &e3), FM_EINPUT);
+  ck_assert_msg(strstr(e3.msg, "the FFT method identifies one"), "%s", e3.msg);
+  ck_assert_int_eq(fm_identify_multi(two, 0, CM_N, 1.0 / CM_FS, NULL, &id, &e4), FM_EINPUT);
+  ck_assert_msg(strstr(e4.msg, "0 channels, expected 1..16"), "%s", e4.msg);
+  static double flat[CM_N];
+  const double *wf[2] = {y, flat};
+  ck_assert_int_eq(fm_identify_multi(wf, 2, CM_N, 1.0 / CM_FS, NULL, &id, &e5), FM_EINPUT);
+  ck_assert_msg(strstr(e5.msg, "channel 2: the signal is constant"), "%s", e5.msg);
 }
 END_TEST
 
@@ -325,10 +606,18 @@ static Suite *suite(void) {
   tcase_add_test(t, sinusoid_between_bins);
   tcase_add_test(t, standard_errors_monte_carlo);
   tcase_add_test(t, identify_refuses);
+  tcase_add_test(t, close_modes_with_drift);
+  tcase_add_test(t, three_sensors);
+  tcase_add_test(t, pure_noise_no_mode);
+  tcase_add_test(t, pencil_trend_and_options);
   tcase_add_test(t, table_good);
   tcase_add_loop_test(t, table_bad, 0, (int)(sizeof BAD / sizeof BAD[0]));
   tcase_add_test(t, table_limits);
   suite_add_tcase(s, t);
+  TCase *mc = tcase_create("coverage"); /* 200 identifications: its own, longer timeout */
+  tcase_set_timeout(mc, 900);
+  tcase_add_test(mc, standard_errors_coverage);
+  suite_add_tcase(s, mc);
   return s;
 }
 FM_RUN_SUITE(suite)

@@ -294,6 +294,7 @@ static refsum ref_run(const fm_model *m, int centrifugal, double t0, double w0, 
   }
   fm_identify_opts io = fm_identify_opts_default();
   io.max_peaks = 5;
+  io.trend = 0; /* as fm_sim_summarize identifies d_rtp */
   fm_identification *id = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_identify(d + kf, nsteps + 1 - kf, dt, &io, &id, &e) == FM_OK, "%s", e.msg);
@@ -346,13 +347,13 @@ typedef struct {
 static const readme_row ROWS[] = {
     {"steel_cable", 0, 2.724518, 2.724224, 1.1e-04, 3.406, 0.560, 139, 2.11, 2e-4, 2e-2, 2e-4,
      1e-5},
-    {"steel_nocable", 0, 1.044645, 1.044648, -2.8e-06, 391.9, 391.9, 0, 0, 5e-5, 5e-5, 0, 2e-7},
-    {"copper_cable", 0, 2.003706, 2.003453, 1.3e-04, 3.263, 1.115, 123, 2.02, 1e-4, 5e-2, 1e-4,
+    {"steel_nocable", 0, 1.044645, 1.044648, -2.9e-06, 391.9, 391.9, 0, 0, 5e-5, 5e-5, 0, 2e-7},
+    {"copper_cable", 0, 2.003707, 2.003453, 1.3e-04, 3.263, 1.115, 123, 2.02, 1e-4, 5e-2, 1e-4,
      6e-6},
-    {"copper_nocable", 0, 0.761520, 0.761520, -2.4e-07, 359.3, 612.2, 0, 0, 1e-4, 1e-4, 0, 2e-7},
-    {"aluminium_cable", 0, 1.592423, 1.592301, 7.7e-05, 3.677, 1.682, 108, 2.27, 3e-3, 1.5e-2, 3e-3,
+    {"copper_nocable", 0, 0.761520, 0.761520, 8.7e-07, 359.3, 612.2, 0, 0, 1e-4, 1e-4, 0, 2e-7},
+    {"aluminium_cable", 0, 1.592424, 1.592301, 7.7e-05, 3.677, 1.682, 108, 2.27, 3e-3, 1.5e-2, 3e-3,
      5e-5},
-    {"aluminium_nocable", 0, 0.603126, 0.603128, -2.9e-06, 465.2, 758.3, 0, 0, 1e-4, 1e-4, 0, 2e-7},
+    {"aluminium_nocable", 0, 0.603126, 0.603128, -2.7e-06, 465.2, 758.3, 0, 0, 1e-4, 1e-4, 0, 2e-7},
     {"steel_nocable", 1, NAN, 1.044648, NAN, 379.5, NAN, 0, 0, 5e-5, 5e-5, 0, 2e-7},
     {"steel_cable", 1, NAN, 2.724224, NAN, 3.405, 0.582, -1, NAN, 2e-4, 2e-2, 2e-4, 1e-5},
 };

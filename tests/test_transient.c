@@ -358,6 +358,7 @@ START_TEST(identify_reads_history) {
     y[k] = fm_table_at(t, k0 + k, cd);
   fm_identify_opts io = fm_identify_opts_default();
   io.max_peaks = 5;
+  io.trend = 0; /* as fm_sim_summarize identifies d_rtp */
   fm_identification *id = NULL;
   ck_assert_msg(fm_identify(y, n, r->dt, &io, &id, &e) == FM_OK, "%s", e.msg);
   double best = INFINITY;

@@ -643,6 +643,22 @@ expect "identify: --fmin abc" 2 "--fmin expects a finite number, got 'abc'" iden
 expect "identify: --format xml" 2 "--format expects text, json or csv, got 'xml'" identify "$SIG" --format xml
 expect "identify: unknown option" 2 "flexmodal identify: unknown option '--frobnicate'" identify "$SIG" --frobnicate
 expect "identify: --plot .jpg" 2 "--plot expects a .png or .svg file" identify "$SIG" --plot x.jpg
+# the pencil method's options (issue 17)
+expect "identify: --method svd" 2 "--method expects pencil or fft, got 'svd'" identify "$SIG" --method svd
+expect "identify: --trend cubic" 2 "--trend expects offset, linear or quadratic, got 'cubic'" identify "$SIG" --trend cubic
+expect "identify: --order 7 (odd)" 2 "--order expects an even order (poles come in conjugate pairs), got '7'" identify "$SIG" --order 7
+expect "identify: --order 200" 2 "--order expects a whole number in 4..120, got '200'" identify "$SIG" --order 200
+expect "identify: --lags 2" 2 "--lags expects a whole number in 8..100000, got '2'" identify "$SIG" --lags 2
+expect "identify: --lags beyond n/2" 2 "column 'd_rtp': lags = 5000, expected 0 (automatic) or 8..400 (n / 2)" identify "$SIG" --lags 5000
+expect "identify: --stab-freq 0" 2 "--stab-freq expects a relative tolerance in 1e-12..0.5, got '0'" identify "$SIG" --stab-freq 0
+expect "identify: --stab-damp x" 2 "--stab-damp expects a relative tolerance in 1e-12..5, got 'x'" identify "$SIG" --stab-damp x
+expect "identify: --stab-orders 1" 2 "--stab-orders expects a whole number in 2..60, got '1'" identify "$SIG" --stab-orders 1
+expect "identify: --stab-orders above order/2" 2 "stab_orders = 30, expected 2..20 (max_order / 2)" identify "$SIG" --stab-orders 30
+expect "identify: --snr-min -1" 2 "--snr-min expects a number in 0..1e6, got '-1'" identify "$SIG" --snr-min -1
+expect "identify: --column twice" 2 "--column names 'd_rtp' twice" identify "$SIG" --column d_rtp,d_rtp
+expect "identify: --column the time" 2 "--column 't' is the time column" identify "$SIG" --column d_rtp,t
+expect "identify: --column empty list" 2 "--column names no column" identify "$SIG" --column ,
+expect "identify: --method fft with two columns" 2 "2 channels: the FFT method identifies one" identify "$SIG" --column d_rtp,theta --method fft
 OUTF=$WORK/identify-out.txt
 idbad "bad table with -o leaves no output" 40 "field 3 ('d_rtp') is not a number" "$WORK/identify_nonnum.csv" -o "$OUTF"
 OUTF=$WORK/identify-out.png
@@ -653,7 +669,15 @@ why_rc 2
 grep -qF "refusing to overwrite an input file" "$WORK/err" || add_why "stderr lacks \"refusing to overwrite\""
 if [ -n "$WHY" ]; then fail "identify: -o is the input table" "$WHY; stderr: $(said)"; else pass "identify: -o is the input table"; fi
 expect "identify: no peak in --fmin..--fmax (exit 3)" 3 "no spectral peak between" \
+  identify "$SIG" --fmin 40 --fmax 90 --method fft
+expect "identify: no stable pole in --fmin..--fmax (exit 3)" 3 "no mode: no pole between 40 and 90 Hz is stable" \
   identify "$SIG" --fmin 40 --fmax 90
+# pure Gaussian noise (400 Hz, 10 s): no mode, exit 3, and the message says so
+awk 'BEGIN { srand(17); print "t,y"; for (i = 0; i < 4000; i++) { u = rand(); v = rand();
+  printf "%.4f,%.9g\n", i / 400, sqrt(-2 * log(1 - u)) * cos(6.283185307 * v) } }' >"$WORK/noise.csv"
+expect "identify: pure noise reports no mode (exit 3)" 3 "column 'y': no mode: " identify "$WORK/noise.csv"
+expect "identify: pure noise, --snr-min 0 still no stable pole in 1 .. 190 Hz (exit 3)" 3 "no mode: " \
+  identify "$WORK/noise.csv" --fmin 1 --fmax 190 --snr-min 0 --stab-orders 8
 run identify "$SIG" --fmin 40 --fmax 90 --relax
 if [ "$RC" -eq 0 ] && grep -qF "(--relax: exit 0)" "$WORK/err"; then pass "identify: --relax turns exit 3 into 0"
 else fail "identify: --relax turns exit 3 into 0" "exit $RC; stderr: $(said)"; fi
@@ -945,7 +969,7 @@ for sc in 1e-200 1e200; do
     printf "%.6f,%.17g\n", t, s * exp(-0.2 * t) * cos(2 * 3.141592653589793 * 2.7 * t) } }' \
     >"$WORK/scaled.csv"
   run identify "$WORK/scaled.csv" --format csv
-  if [ "$RC" -eq 0 ] && grep -q ",2\.7000" "$WORK/out"; then pass "identify: a damped sine of amplitude $sc (2.7 Hz)"
+  if [ "$RC" -eq 0 ] && grep -Eq ",(2\.7000|2\.69999999)" "$WORK/out"; then pass "identify: a damped sine of amplitude $sc (2.7 Hz)"
   else fail "identify: a damped sine of amplitude $sc (2.7 Hz)" "exit $RC; stderr: $(said); out: $(head -3 "$WORK/out" | tr '\n' '|')"; fi
 done
 
