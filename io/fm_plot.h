@@ -17,8 +17,11 @@ typedef struct {
   const char *label; /* legend text */
   int n;             /* points */
   const double *x, *y;
-  int dashed;        /* 1: dashed line (guides), 0: solid with markers */
+  int dashed;        /* 1: dashed line (guides), 0: solid with markers; FM_SCATTER_DOT,
+                        _RING, _DISC: no line, that glyph at every point (a scatter) */
 } fm_series;
+
+enum { FM_SCATTER_DOT = 2, FM_SCATTER_RING = 3, FM_SCATTER_DISC = 4 };
 
 typedef struct {
   const char *title, *xlabel, *ylabel;

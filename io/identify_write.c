@@ -285,10 +285,25 @@ static int envelope(const double *x, const double *y, long n, int buckets, doubl
   return m;
 }
 
+/* The stabilization diagram's points of one status (0 new, 1 stable in
+ * frequency, 2 stable; real poles are not drawn) up to ftop Hz into x, y
+ * (order); returns the count. */
+static int diagram(const fm_identification *id, int status, double ftop, double *x, double *y) {
+  int m = 0;
+  for (int i = 0; i < id->npoles; i++) {
+    const fm_pole *p = &id->poles[i];
+    if (!p->real && p->stable == status && p->freq <= ftop) {
+      x[m] = p->freq;
+      y[m++] = p->order;
+    }
+  }
+  return m;
+}
+
 fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error *err) {
   enum { BUCKETS = 1500 };
   const fm_identification *id = r->id;
-  const int K = id->ncomp;
+  const int K = id->ncomp, pencil = id->method == FM_ID_PENCIL && id->npoles > 0;
   long n = id->nsamples;
   /* spectrum shown up to 2.5 x the highest component (whole decades of log y) */
   double ftop = 0.0, mtop = 0.0;
@@ -300,18 +315,18 @@ fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error 
     ns++;
   for (long i = 0; i < ns; i++)
     mtop = fmax(mtop, id->spec_mag[i]);
-  size_t cap = 2 * BUCKETS + 2;
-  double *buf = malloc((size_t)(6 * cap + 4 * (size_t)K) * sizeof *buf);
+  size_t cap = 2 * BUCKETS + 2, np = (size_t)id->npoles;
+  double *buf = malloc((6 * cap + 4 * (size_t)K + 2 * np) * sizeof *buf);
   double *model = malloc((size_t)n * sizeof *model), *mag = malloc((size_t)ns * sizeof *mag);
-  fm_series *s = calloc((size_t)K + 3, sizeof *s);
-  char(*lab)[48] = malloc(((size_t)K + 3) * sizeof *lab);
+  fm_series *s = calloc((size_t)K + 6, sizeof *s);
+  char(*lab)[48] = malloc(((size_t)K + 6) * sizeof *lab);
   fm_status st = FM_OK;
   if (!buf || !model || !mag || !s || !lab) {
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto done;
   }
   double *tx = buf, *ty = tx + cap, *mx = ty + cap, *my = mx + cap, *fx = my + cap, *fy = fx + cap,
-         *vl = fy + cap;
+         *vl = fy + cap, *px = vl + 4 * K, *py = px + np;
   for (long i = 0; i < n; i++)
     model[i] = fm_identify_model(id, r->t[i] - r->t0);
   double mlow = mtop;
@@ -327,23 +342,46 @@ fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error 
   snprintf(lab[1], sizeof lab[1], "%s",
            id->fit_converged ? "fitted model" : "no fit (linear start)");
   s[1] = (fm_series){lab[1], nm, mx, my, 1};
-  snprintf(lab[2], sizeof lab[2], "|FFT| (Hann)");
+  /* the spectrum: as it is, or on the diagram's order axis (log, scaled) */
+  double ytop = pencil ? id->max_order + 2.0 : mtop, ylow = pencil ? 0.0 : mlow;
+  if (pencil) {
+    double l0 = log10(mlow), l1 = log10(mtop);
+    for (int i = 0; i < nf; i++)
+      fy[i] = l1 > l0 ? id->max_order * (log10(fy[i]) - l0) / (l1 - l0) : 0.0;
+  }
+  snprintf(lab[2], sizeof lab[2], pencil ? "|FFT| (log, scaled)" : "|FFT| (Hann)");
   s[2] = (fm_series){lab[2], nf, fx, fy, 0};
+  int ns2 = 3;
+  if (pencil) { /* the poles by status: new, stable in frequency, stable */
+    static const int style[3] = {FM_SCATTER_DOT, FM_SCATTER_RING, FM_SCATTER_DISC};
+    static const char *const what[3] = {"pole (new)", "stable in f", "stable in f and zeta"};
+    double *x = px, *y = py;
+    for (int stt = 0; stt < 3; stt++) {
+      int m = diagram(id, stt, ftop, x, y);
+      snprintf(lab[ns2], sizeof lab[ns2], "%s", what[stt]);
+      s[ns2] = (fm_series){lab[ns2], m, x, y, style[stt]};
+      ns2++;
+      x += m;
+      y += m;
+    }
+  }
   for (int k = 0; k < K; k++) {
     const fm_component *c = &id->comp[k];
     double fk = id->fit_converged ? c->freq : c->freq_fft;
     double *x = vl + 4 * k, *y = x + 2;
     x[0] = x[1] = fk;
-    y[0] = mlow;
-    y[1] = mtop;
-    snprintf(lab[3 + k], sizeof lab[3 + k], "f%d = %.5g Hz", k + 1, fk);
-    s[3 + k] = (fm_series){lab[3 + k], 2, x, y, 1};
+    y[0] = ylow;
+    y[1] = ytop;
+    snprintf(lab[ns2 + k], sizeof lab[ns2 + k], "f%d = %.5g Hz", k + 1, fk);
+    s[ns2 + k] = (fm_series){lab[ns2 + k], 2, x, y, 1};
   }
   char ylab[96];
   snprintf(ylab, sizeof ylab, "%s", r->column);
-  fm_panel p[2] = {{"Signal and fitted model", "time t [s]", ylab, 0, 0, 0, NULL, 2, s},
-                   {"Spectrum and identified frequencies", "frequency f [Hz]",
-                    "|FFT| (amplitude units)", 0, 1, 0, NULL, K + 1, s + 2}};
+  fm_panel p[2] = {
+      {"Signal and fitted model", "time t [s]", ylab, 0, 0, 0, NULL, 2, s},
+      {pencil ? "Stabilization diagram over the spectrum" : "Spectrum and identified frequencies",
+       "frequency f [Hz]", pencil ? "model order (poles)" : "|FFT| (amplitude units)", 0, !pencil,
+       0, NULL, ns2 - 2 + K, s + 2}};
   st = fm_plot(path, p, 2, 1, 1000, 900, err);
 done:
   free(buf);

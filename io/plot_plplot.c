@@ -11,8 +11,8 @@
 #include <string.h>
 
 /* A colour-blind-safe palette (Okabe-Ito), indices 2..9 of cmap0. */
-static const int PALETTE[8][3] = {{0, 114, 178},  {213, 94, 0},  {0, 158, 115}, {204, 121, 167},
-                                  {230, 159, 0},  {86, 180, 233}, {0, 0, 0},     {240, 228, 66}};
+static const int PALETTE[8][3] = {{0, 114, 178}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
+                                  {230, 159, 0}, {86, 180, 233}, {0, 0, 0},     {240, 228, 66}};
 
 static void range(const fm_panel *p, double *x0, double *x1, double *y0, double *y1) {
   *x0 = *y0 = INFINITY;
@@ -129,6 +129,18 @@ static void panel(const fm_panel *p) {
       ys[m] = p->logy ? log10(y) : y;
       m++;
     }
+    if (se->dashed >= FM_SCATTER_DOT && se->dashed <= FM_SCATTER_DISC) {
+      /* a scatter: the glyph at every point, and in the legend */
+      static const char *const glyph[3] = {"\u00b7", "\u25cb", "\u25cf"}; /* dot, ring, disc */
+      sym[s] = glyph[se->dashed - FM_SCATTER_DOT];
+      sty[s] = 1;
+      wid[s] = 1.0;
+      plstring(m, xs, ys, sym[s]);
+      opt[s] = PL_LEGEND_SYMBOL;
+      free(xs);
+      free(ys);
+      continue;
+    }
     pllsty(sty[s]);
     plwidth(wid[s]);
     plline(m, xs, ys);
@@ -146,9 +158,9 @@ static void panel(const fm_panel *p) {
   }
   plwidth(1.0);
   PLFLT lw, lh;
-  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.02, 0.0,
-           0.05, 0, 1, 1, 0, 0, nl, opt, 0.6, 0.7, 2.0, 0.0, col,
-           text, col, pat, scl, wid, col, sty, wid, col, scl, sym_n, sym);
+  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.02, 0.0, 0.05,
+           0, 1, 1, 0, 0, nl, opt, 0.6, 0.7, 2.0, 0.0, col, text, col, pat, scl, wid, col, sty, wid,
+           col, scl, sym_n, sym);
 done:
   free(opt);
   free(col);

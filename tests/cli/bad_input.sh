@@ -694,6 +694,12 @@ expect_ok "control: identify - (stdin) --format csv" identify - --format csv
 IN=$SIG
 expect_ok "control: identify --format json" identify - --format json --from 0.5 --to 3
 expect_ok "control: identify --help" identify --help
+run identify "$SIG" --plot "$WORK/stab.png"
+why_rc 0
+[ "$(head -c 4 "$WORK/stab.png" | od -An -c | tr -d ' ')" = "211PNG" ] || add_why "no PNG written"
+[ "$(wc -c <"$WORK/stab.png")" -gt 20000 ] || add_why "PNG of $(wc -c <"$WORK/stab.png") bytes, want a figure (> 20000)"
+if [ -n "$WHY" ]; then fail "control: identify --plot draws the stabilization diagram" "$WHY; stderr: $(said)"
+else pass "control: identify --plot draws the stabilization diagram"; fi
 
 # ------------------------------------------------------------- simulate
 # sdeck NAME TEXT: the good deck plus TEXT, as $WORK/sim_NAME.ini (the good
