@@ -245,9 +245,10 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
     memcpy(s, ranked, (size_t)K * sizeof *s);
     if (K == 0) {
       st = fm_fail(err, FM_ENUM,
-                   "no mode: the %d stable pole%s %s under the noise floor (matched-filter "
-                   "SNR below %g)",
-                   nphys, nphys == 1 ? "" : "s", nphys == 1 ? "is" : "are", o->snr_min);
+                   "no mode: %d of the %d stable pole%s under the noise floor (matched-filter "
+                   "SNR below %g)%s",
+                   id->nbelow, nphys, nphys == 1 ? " is" : "s are", o->snr_min,
+                   id->nbelow < nphys ? ", the fit of the others did not converge" : "");
       goto done;
     }
   }
