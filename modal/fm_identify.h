@@ -53,7 +53,8 @@ typedef struct {
   int trend;          /* degree of the trend polynomial fitted jointly, 0..2 (default 1) */
   int max_order;      /* highest model order of the pencil sweep, poles, even, 4..
                          FM_ID_MAXORDER (default 40) */
-  int lags;           /* pencil parameter L (Hankel columns - 1); 0: min(n / 3, 300) */
+  int lags;           /* pencil parameter L (Hankel columns - 1); 0: min(n / 3, 300), n the
+                         samples after the decimation (identify_pencil.c) */
   double stab_freq;   /* frequency tolerance between orders, relative (default 1e-4) */
   double stab_damp;   /* damping tolerance between orders, relative (default 2e-3) */
   int stab_orders;    /* consecutive stable orders for a physical pole (default 5) */

@@ -4,6 +4,7 @@
  * message for every class of bad input. */
 #include "fm_identify.h"
 #include "fm_table.h"
+#include "identify_internal.h" /* fm_stabilize, on hand-made poles */
 #include "fm_test.h"
 
 #include <stdint.h>
@@ -496,6 +497,54 @@ START_TEST(pencil_trend_and_options) {
 }
 END_TEST
 
+/* The stabilization rules on hand-made poles, orders 2..16: a 5 Hz pole
+ * moving 1e-5 (relative) per order is stable from order 4 on (7 links); a
+ * 9 Hz pole whose damping jumps by 1 % every order is stable in frequency
+ * only; a 12 Hz chain broken at order 10 restarts (run 2 at order 16, under
+ * stab_orders 5: not physical); a real pole is never compared; a second 5 Hz
+ * chain 2e-4 away is the same mode (within 10 stab_freq) and dropped. */
+START_TEST(stabilization_rules) {
+  fm_pole p[64];
+  int np = 0;
+  for (int M = 2; M <= 16; M += 2) {
+    double j = M / 2.0;
+    p[np++] = (fm_pole){M, 5.0 * (1 + 1e-5 * j), 0.1, 0.01 * (1 + 1e-4 * j), 0, 0, 0, -1};
+    p[np++] = (fm_pole){M, 9.0, 0.2, 0.02 * (1 + 0.01 * j), 0, 0, 0, -1};
+    p[np++] = (fm_pole){M, M == 10 ? 12.5 : 12.0, 0.1, 0.005, 0, 0, 0, -1};
+    p[np++] = (fm_pole){M, 0.0, 0.3, 1.0, 1, 0, 0, -1};
+    if (M >= 8)
+      p[np++] = (fm_pole){M, 5.001, 0.1, 0.01, 0, 0, 0, -1};
+  }
+  fm_identify_opts o = fm_identify_opts_default();
+  int phys[8], nphys = 0;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_stabilize(p, np, &o, 0.0, 100.0, phys, &nphys, 8, &e), FM_OK);
+  int run5 = -1, st9 = -1, run12 = -1, realst = 0;
+  for (int i = 0; i < np; i++) {
+    if (p[i].order != 16)
+      continue;
+    if (p[i].real)
+      realst += p[i].stable;
+    else if (fabs(p[i].freq - 5.0) < 1e-3)
+      run5 = p[i].run;
+    else if (p[i].freq == 9.0)
+      st9 = p[i].stable;
+    else if (p[i].freq == 12.0)
+      run12 = p[i].run;
+  }
+  ck_assert_msg(run5 == 7 && st9 == 1 && run12 == 2 && realst == 0,
+                "order 16: 5 Hz run %d (want 7), 9 Hz stable %d (want 1: frequency only), 12 Hz "
+                "run %d (want 2), real pole stable %d (want 0)",
+                run5, st9, run12, realst);
+  ck_assert_msg(nphys == 1 && fabs(p[phys[0]].freq - 5.0) < 1e-3 && p[phys[0]].order == 16,
+                "%d physical poles (want 1: 5 Hz at order 16), first %.4f Hz order %d", nphys,
+                nphys ? p[phys[0]].freq : NAN, nphys ? p[phys[0]].order : 0);
+  /* outside the band: none */
+  ck_assert_int_eq(fm_stabilize(p, np, &o, 6.0, 100.0, phys, &nphys, 8, &e), FM_OK);
+  ck_assert_msg(nphys == 0, "%d physical poles in 6..100 Hz, want 0", nphys);
+}
+END_TEST
+
 /* ------------------------------------------------------------- table */
 
 START_TEST(table_good) {
@@ -610,6 +659,7 @@ static Suite *suite(void) {
   tcase_add_test(t, three_sensors);
   tcase_add_test(t, pure_noise_no_mode);
   tcase_add_test(t, pencil_trend_and_options);
+  tcase_add_test(t, stabilization_rules);
   tcase_add_test(t, table_good);
   tcase_add_loop_test(t, table_bad, 0, (int)(sizeof BAD / sizeof BAD[0]));
   tcase_add_test(t, table_limits);
