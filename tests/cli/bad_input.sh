@@ -694,6 +694,31 @@ expect_ok "control: identify - (stdin) --format csv" identify - --format csv
 IN=$SIG
 expect_ok "control: identify --format json" identify - --format json --from 0.5 --to 3
 expect_ok "control: identify --help" identify --help
+# two sensors of one decay: one set of poles, a residue per column, in every format
+awk 'BEGIN { print "t,tip,root"; for (i = 0; i < 2000; i++) { t = i / 200; e = exp(-0.5 * t);
+  printf "%.4f,%.9g,%.9g\n", t, e * cos(31.4159265 * t) + 0.01 * t * t, -0.25 * e * cos(31.4159265 * t + 0.5) + 2 } }' \
+  >"$WORK/two.csv"
+run identify "$WORK/two.csv" --column tip,root --trend quadratic --format json
+why_rc 0
+grep -q '"columns":\s*\[\s*"tip",\s*"root"\s*\]' "$WORK/out" || add_why "no columns [tip, root] in the JSON"
+grep -q '"model":\s*"quadratic"' "$WORK/out" || add_why "no quadratic trend model in the JSON"
+[ "$(grep -c '"phase_se_rad"' "$WORK/out")" -eq 2 ] || add_why "not 2 residues in the JSON"
+grep -q '"stabilization"' "$WORK/out" || add_why "no stabilization diagram in the JSON"
+if [ -n "$WHY" ]; then fail "control: identify two columns --format json" "$WHY; stderr: $(said)"
+else pass "control: identify two columns --format json"; fi
+run identify "$WORK/two.csv" --column tip --column root --format csv
+why_rc 0
+head -1 "$WORK/out" | grep -q ',amp_2,amp_se_2,phase_rad_2,phase_se_rad_2$' || add_why "CSV header lacks column 2's residue"
+grep -q '^1,4\.99999' "$WORK/out" || add_why "no 5 Hz component in the CSV"
+if [ -n "$WHY" ]; then fail "control: identify two columns --format csv" "$WHY; stderr: $(said)"
+else pass "control: identify two columns --format csv"; fi
+run identify "$WORK/two.csv" --column tip,root --trend offset --order 20 --lags 60 --stab-freq 1e-3 --stab-damp 0.01 --stab-orders 4 --snr-min 5
+why_rc 0
+grep -q '^residues: amplitude' "$WORK/out" || add_why "no residue table in the text"
+grep -q 'L = 60 lags' "$WORK/out" || add_why "--lags 60 not used"
+grep -q 'f within 0.1 %, zeta within 1 % + 0.001, over 4 orders' "$WORK/out" || add_why "the criteria are not the options'"
+if [ -n "$WHY" ]; then fail "control: identify two columns, every pencil option" "$WHY; stderr: $(said)"
+else pass "control: identify two columns, every pencil option"; fi
 run identify "$SIG" --plot "$WORK/stab.png"
 why_rc 0
 [ "$(head -c 4 "$WORK/stab.png" | od -An -c | tr -d ' ')" = "211PNG" ] || add_why "no PNG written"
