@@ -184,7 +184,7 @@ static void std_errors(const fitter *F, const double *x, const double *R, double
   }
 }
 
-/* The LM iterations from x; 1 when converged. */
+/* The LM iterations from x; 1 when converged, 0 when not, -2 out of memory. */
 static int iterate(fitter *F, double *x, double *R, double *A, double *rhs, double *xn, double *D,
                    int *iters) {
   const int p = F->p, q = p + 1;
@@ -218,8 +218,9 @@ static int iterate(fitter *F, double *x, double *R, double *A, double *rhs, doub
         rhs[j] = R[(size_t)p * (size_t)q + (size_t)j];
         rhs[p + j] = 0.0;
       }
-      if (lsq(m2, p, A, rhs) != 0)
-        return 0;
+      int info = lsq(m2, p, A, rhs);
+      if (info != 0)
+        return info == -2 ? -2 : 0;
       double dx = 0.0, xx = 0.0, lin2 = 0.0;
       for (int i = 0; i < p; i++) {
         double rd = 0.0; /* (R d)_i */
@@ -303,8 +304,12 @@ fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K,
     goto done;
   }
   memcpy(x0, x, (size_t)p * sizeof *x);
-  int ok = lin == 0 && iterate(&F, x, R, A, rhs, xn, Dg, &res->iterations) &&
-           plausible(&F, x, omega0, nbhd);
+  int it = lin == 0 ? iterate(&F, x, R, A, rhs, xn, Dg, &res->iterations) : 0;
+  if (it == -2) {
+    st = fm_fail(err, FM_ESYS, "out of memory in the Levenberg-Marquardt step");
+    goto done;
+  }
+  int ok = it == 1 && plausible(&F, x, omega0, nbhd);
   double ssr = NAN, ssc[FM_FIT_MAXCH];
   if (ok) {
     ssr = sweep(&F, x, R, ssc);

@@ -44,11 +44,10 @@ fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K,
  * singular vectors (QR folded in blocks, then dgesdd), and for each M the
  * eigenvalues (dgeev) of pinv(V1) V2, V1, V2 the first M singular vectors
  * less their last and first row.  Poles with Im s >= 0 only, s = ln(z)/dt.
- * *out (malloc'd, caller frees) holds *np poles; sv[0..nsv-1] the singular
- * values (relative to the largest) when not NULL. */
+ * *out (malloc'd, caller frees) holds *np poles, by order. */
 
 fm_status fm_pencil_poles(const double *const *y, int C, long n, double dt, int max_order, int lags,
-                          fm_pole **out, int *np, double *sv, int *nsv, fm_error *err);
+                          fm_pole **out, int *np, fm_error *err);
 
 /* Marks stable / run / prev of the poles (sorted by order) by the criteria of
  * o (stab_freq, stab_damp), and returns in phys[0..*nphys-1] (at most maxp)

@@ -197,7 +197,7 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   id->decimation = rd;
   id->max_order = o->max_order < L - 1 ? o->max_order : (L - 1) - (L - 1) % 2;
   if ((st = fm_pencil_poles((const double *const *)z, C, nz, dt * rd, o->max_order, L, &id->poles,
-                            &id->npoles, NULL, NULL, err)))
+                            &id->npoles, err)))
     goto done;
   int phys[FM_FIT_MAXK], nphys = 0;
   if ((st = fm_stabilize(id->poles, id->npoles, o, o->fmin, fmin(o->fmax, fnyq), phys, &nphys,

@@ -69,7 +69,7 @@ static int order_poles(const double *VT, int q, int M, double dt, double *V1, do
 }
 
 fm_status fm_pencil_poles(const double *const *y, int C, long n, double dt, int max_order, int lags,
-                          fm_pole **out, int *np, double *sv, int *nsv, fm_error *err) {
+                          fm_pole **out, int *np, fm_error *err) {
   *out = NULL;
   *np = 0;
   const int q = lags + 1, nb = q < 32 ? q : 32;
@@ -99,12 +99,6 @@ fm_status fm_pencil_poles(const double *const *y, int C, long n, double dt, int 
       st = fm_fail(err, FM_ENUM, "the pencil's eigenvalues at order %d failed", M);
       goto done;
     }
-  if (sv && nsv) {
-    int m = *nsv < q ? *nsv : q;
-    for (int i = 0; i < m; i++)
-      sv[i] = s[0] > 0.0 ? s[i] / s[0] : 0.0;
-    *nsv = m;
-  }
   *out = p;
   p = NULL;
 done:

@@ -3,6 +3,7 @@
  * memory, in a correct result), never in a crash, a leak (run under ASan) or
  * wrong numbers.  The library's malloc family is wrapped at link time
  * (-Wl,--wrap=...); allocations inside LAPACK, ARPACK and CHOLMOD are not. */
+#include "fm_identify.h"
 #include "fm_io.h"
 #include "fm_run.h"
 #include "fm_test.h"
@@ -87,6 +88,47 @@ END_TEST
 START_TEST(oom_slicing) { sweep(fm_test_table1(1, 200), 160); }
 END_TEST
 
+/* The identification (issue 17's pencil, two channels, and the FFT method):
+ * every allocation failing in turn ends in FM_ESYS or in the right modes. */
+START_TEST(oom_identify) {
+  enum { N = 1200 };
+  static double y[2][N];
+  for (int i = 0; i < N; i++) {
+    double t = i / 200.0, e = exp(-0.3 * t);
+    y[0][i] = e * cos(2 * FM_PI * 4.0 * t) + 0.5 * exp(-0.5 * t) * cos(2 * FM_PI * 11.0 * t) + 0.1;
+    y[1][i] = -0.5 * e * cos(2 * FM_PI * 4.0 * t + 1) + exp(-0.5 * t) * sin(2 * FM_PI * 11.0 * t);
+  }
+  const double *yc[2] = {y[0], y[1]};
+  for (int method = 0; method < 2; method++) {
+    fm_identify_opts o = fm_identify_opts_default();
+    o.method = method ? FM_ID_FFT : FM_ID_PENCIL;
+    int done = 0;
+    for (int k = 0; !done && k < 5000; k++) {
+      fm_identification *id = NULL;
+      fm_error e = {0};
+      countdown = k;
+      alloc_failed = 0;
+      fm_status st = fm_identify_multi(yc, method ? 1 : 2, N, 1.0 / 200.0, &o, &id, &e);
+      countdown = -1;
+      if (st == FM_OK) {
+        ck_assert_msg(id->fit_converged && id->ncomp == 2, "allocation %d failed: converged %d, "
+                      "%d components", k, id->fit_converged, id->ncomp);
+        for (int c = 0; c < 2; c++) {
+          double f = id->comp[c].freq, want = f < 7.0 ? 4.0 : 11.0;
+          ck_assert_msg(fabs(f - want) < 1e-9 * want, "allocation %d failed: f %.12g, want %g", k,
+                        f, want);
+        }
+      } else
+        ck_assert_msg(st == FM_ESYS && e.msg[0] && !id, "allocation %d failed: status %d, '%s'", k,
+                      st, e.msg);
+      fm_identification_free(id);
+      done = !alloc_failed;
+    }
+    ck_assert_msg(done, "method %d: still failing after 5000 allocations", method);
+  }
+}
+END_TEST
+
 START_TEST(oom_deck) {
   const char deck[] = "[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n[cable]\nk = 1\nD = 1\n";
   for (int k = 0;; k++) {
@@ -111,6 +153,7 @@ static Suite *suite(void) {
   tcase_add_test(t, oom_cascade);
   tcase_add_test(t, oom_slicing);
   tcase_add_test(t, oom_deck);
+  tcase_add_test(t, oom_identify);
   suite_add_tcase(s, t);
   return s;
 }
