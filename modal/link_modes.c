@@ -4,7 +4,11 @@
  */
 #include "fm_linkmodes.h"
 
+#include "fm_linkflex.h"
+#include "fm_modal.h"
+
 #include <arpack/arpack.h>
+#include <float.h>
 #include <cholmod.h>
 #include <float.h>
 #include <lapacke.h>
@@ -42,40 +46,6 @@ static void start(cholmod_common *c, int ldl) {
   }
 }
 
-/* Negative pivots of the LDL^T of K - s M: eigenvalues below s. */
-fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err) {
-  cholmod_common c;
-  start(&c, 1);
-  fm_status st = FM_OK;
-  cholmod_sparse *a = pencil(fe, 1.0, -s, &c);
-  cholmod_factor *l = a ? cholmod_analyze(a, &c) : NULL;
-  if (!a || !l) {
-    st = fm_fail(err, FM_ESYS, "out of memory factoring K - s M (%d DOFs)", fe->n);
-    goto done;
-  }
-  if (!cholmod_factorize(a, l, &c) || c.status < CHOLMOD_OK || l->is_super) {
-    st = fm_fail(err, FM_ENUM, "LDL^T of K - s M failed (s = %.6g, CHOLMOD status %d)", s,
-                 c.status);
-    goto done;
-  }
-  const int *lp = l->p;
-  const double *lx = l->x;
-  long neg = 0;
-  for (int j = 0; j < fe->n; j++) {
-    if (lx[lp[j]] == 0.0 || !isfinite(lx[lp[j]])) {
-      st = fm_fail(err, FM_ENUM, "K - s M is singular at s = %.6g (an eigenvalue there)", s);
-      goto done;
-    }
-    neg += lx[lp[j]] < 0.0;
-  }
-  *count = neg;
-done:
-  cholmod_free_factor(&l, &c);
-  cholmod_free_sparse(&a, &c);
-  cholmod_finish(&c);
-  return st;
-}
-
 /* ---- eigen solvers ---------------------------------------------------- */
 
 /* The lowest p modes as the largest of the inverted pencil
@@ -84,6 +54,16 @@ done:
  * Asking dsygvx for the dominant mu rather than the smallest lambda keeps the
  * lowest modes clear of K's conditioning: (K, M) directly gave errors growing
  * like eps ||K|| / lambda_1 (2e-4 on 400 elements), this pencil 2e-9. */
+/* x^T M x from the coordinate list. */
+static double list_mass_energy(const fm_linkfe *fe, const double *x) {
+  double sum = 0.0;
+  for (long q = 0; q < fe->nz; q++) {
+    double a = fe->mv[q] * x[fe->ri[q]] * x[fe->ci[q]];
+    sum += fe->ri[q] == fe->ci[q] ? a : 2.0 * a;
+  }
+  return sum;
+}
+
 static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                              fm_error *err) {
   const int n = fe->n;
@@ -117,7 +97,7 @@ static fm_status dense_modes(const fm_linkfe *fe, int p, double *lambda, double 
       const double *zs = z + (size_t)src * (size_t)n;
       double *xj = x + (size_t)j * (size_t)n;
       memcpy(xj, zs, (size_t)n * sizeof(double));
-      double m = fm_linkfe_mass_energy(fe, xj);
+      double m = list_mass_energy(fe, xj);
       for (int i = 0; i < n; i++)
         xj[i] /= sqrt(m);
     }
@@ -234,26 +214,371 @@ done:
   return st;
 }
 
-fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
-                          const char **method, fm_error *err) {
-  if (p < 1 || p > fe->n)
-    return fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", p, fe->n);
+/* The start: the lowest p pairs of fe by dsygvx or ARPACK on the assembled
+ * matrices (accurate where fe is small). */
+static fm_status start_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
+                             const char **method, fm_error *err) {
   int dense = fe->n <= FM_LINK_DENSE_MAX || p >= fe->n - 1;
   if (method)
     *method = dense ? "dense-dsygvx" : "sparse-arpack-cholmod";
-  double *v = x ? x : malloc((size_t)fe->n * (size_t)p * sizeof(double));
-  if (!v)
-    return fm_fail(err, FM_ESYS, "out of memory for %d modes", p);
-  fm_status st = dense ? dense_modes(fe, p, lambda, v, err) : sparse_modes(fe, p, lambda, v, err);
-  /* Rayleigh quotients in energy form: what is left of the solver's error is
-   * the square of its vectors' */
-  for (int j = 0; !st && j < p; j++) {
-    const double *xj = v + (size_t)j * (size_t)fe->n;
-    double xm = fm_linkfe_mass_energy(fe, xj);
-    if (xm > 0.0)
-      lambda[j] = fm_linkfe_energy(fe, xj) / xm;
+  return dense ? dense_modes(fe, p, lambda, x, err) : sparse_modes(fe, p, lambda, x, err);
+}
+
+/* The refinement's operator: M and K^{-1} of the link (fm_linkflex), in the
+ * M-orthogonal complement of a free hub's rigid rotation. */
+typedef struct {
+  const fm_linkflex *f;
+  const double *r; /* rigid rotation, or NULL */
+  double *mr;      /* M r */
+  double rmr;      /* r^T M r */
+} link_op;
+
+static void op_mass_rows(const void *ctx, const double *x, int ldx, int p, int r0, int r1,
+                         double *y, int ldy) {
+  const link_op *o = ctx;
+  fm_linkflex_mass_rows(o->f, x, ldx, p, r0, r1, y, ldy);
+}
+
+/* The operator of f; mr: n doubles for M r when f has a rigid rotation. */
+static link_op link_op_make(const fm_linkflex *f, double *mr) {
+  const double *r = fm_linkflex_rigid(f);
+  link_op o = {f, r, mr, 0.0};
+  if (r) {
+    const int n = fm_linkflex_n(f);
+    fm_linkflex_mass_rows(f, r, n, 1, 0, n, mr, n);
+    for (int i = 0; i < n; i++)
+      o.rmr += r[i] * mr[i];
   }
-  if (!x)
-    free(v);
+  return o;
+}
+
+/* x <- M-orthogonal projection of x off r. */
+static void deflate(const link_op *o, double *x, int n) {
+  if (!o->r)
+    return;
+  double a = 0.0;
+  for (int i = 0; i < n; i++)
+    a += o->mr[i] * x[i];
+  a /= o->rmr;
+  for (int i = 0; i < n; i++)
+    x[i] -= a * o->r[i];
+}
+
+static void op_solve(const void *ctx, double *x, double *work) {
+  const link_op *o = ctx;
+  fm_linkflex_solve(o->f, x, work);
+  deflate(o, x, fm_linkflex_n(o->f));
+}
+
+static int guards(int k);
+
+/* The start without a factorization: p - nr shapes w = sin((j - 1/2) pi x / L)
+ * (j = 1, 2, ...; their slopes on theta, a ramp on u), refined on the
+ * statics operator of fe until converged; column 0 is the rigid rotation
+ * when nr = 1. */
+static fm_status smooth_start(const fm_linkfe *fe, int p, int nr, double *lam, double *x,
+                              fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  fm_linkflex *f = fm_linkflex_new(fe, err);
+  if (!f)
+    return err->status;
+  const double *r = fm_linkflex_rigid(f), len = fe->x[fe->nnodes - 1];
+  const int k = p - nr;
+  double *mr = r ? malloc(n * sizeof *mr) : NULL, *est = malloc((size_t)p * sizeof *est);
+  fm_status st = FM_OK;
+  if ((r && !mr) || !est) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the start");
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  double *xe = x + (size_t)nr * n;
+  for (int j = 0; j < k; j++) {
+    double *c = xe + (size_t)j * n, a = (j + 0.5) * FM_PI / len;
+    memset(c, 0, n * sizeof *c);
+    if (fe->dof_t[0] >= 0)
+      c[fe->dof_t[0]] = a;
+    for (int q = 1; q < fe->nnodes; q++) {
+      c[fe->dof_w[q]] = sin(a * fe->x[q]);
+      c[fe->dof_t[q]] = a * cos(a * fe->x[q]);
+      if (fe->dof_u[q] >= 0)
+        c[fe->dof_u[q]] = (j % 3 == 2) * fe->x[q] / len;
+    }
+    deflate(&o, c, (int)n);
+    lam[nr + j] = 1.0;
+  }
+  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
+  int kk = k - guards(1) > 0 ? k - guards(1) : k, iters, conv;
+  fm_solve_opts so = fm_solve_opts_default(kk);
+  so.maxit = 500;
+  so.tol = 1e-10; /* the start's job: the refinement on the mesh does the rest */
+  if ((st = fm_refine(&op, xe, lam + nr, k, kk, &so, est, NULL, NULL, &iters, &conv, err)))
+    goto done;
+  if (r) {
+    lam[0] = 0.0;
+    for (size_t i = 0; i < n; i++)
+      x[i] = r[i] / sqrt(o.rmr);
+  }
+done:
+  free(mr);
+  free(est);
+  fm_linkflex_free(f);
+  return st;
+}
+
+/* The scaled residual of each mode (fm_linkfe_info.resid). */
+static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const double *lambda,
+                           const double *x, int p, double *resid, fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  const double *r = fm_linkflex_rigid(f);
+  double *y = malloc(n * sizeof *y), *z = malloc(n * sizeof *z), *mz = malloc(n * sizeof *mz);
+  double *mr = r ? malloc(n * sizeof *mr) : NULL;
+  double *work = malloc(fm_linkflex_work(f) * sizeof *work);
+  fm_status st = FM_OK;
+  if (!y || !z || !mz || !work || (r && !mr)) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the residuals (%d DOFs)", fe->n);
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  const double top = fabs(lambda[p - 1]);
+  double l1 = 0.0;
+  for (int j = 0; j < p && l1 == 0.0; j++)
+    if (fabs(lambda[j]) > 1e-8 * top)
+      l1 = lambda[j];
+  for (int j = 0; j < p; j++) {
+    const double *xj = x + (size_t)j * n, l = lambda[j];
+    fm_linkflex_mass_rows(f, xj, (int)n, 1, 0, (int)n, y, (int)n);
+    double xmx = 0.0;
+    for (size_t i = 0; i < n; i++)
+      xmx += xj[i] * y[i];
+    if (fabs(l) <= 1e-8 * top) { /* a rigid mode: its energy against the top mode's */
+      resid[j] = fabs(fm_linkfe_energy(fe, xj)) / (top * xmx * (double)n * DBL_EPSILON);
+      continue;
+    }
+    memcpy(z, y, n * sizeof *z);
+    op_solve(&o, z, work);
+    for (size_t i = 0; i < n; i++)
+      z[i] -= xj[i] / l;
+    fm_linkflex_mass_rows(f, z, (int)n, 1, 0, (int)n, mz, (int)n);
+    double rmr = 0.0;
+    for (size_t i = 0; i < n; i++)
+      rmr += z[i] * mz[i];
+    double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
+    resid[j] = sqrt(fabs(rmr) / xmx) * fabs(l) / unit;
+  }
+done:
+  free(y);
+  free(z);
+  free(mz);
+  free(mr);
+  free(work);
+  return st;
+}
+
+/* Vectors refined beside the k wanted: mode k converges like
+ * (lambda_k / lambda_{q+1}) per sweep.  On large meshes started from the
+ * interpolated modes of a coarser one, two guards only (the modes are
+ * already close; the guards' job left is the gap in the error bound): that
+ * is most of the memory there (as modal/modes.c's FM_LEAN_N). */
+static int guards(int k) { return k / 2 > 4 ? k / 2 : 4; }
+#define LEAN_N 200000
+static int vectors(int n, int nr, int k, int from_coarse) {
+  int q = from_coarse && n >= LEAN_N ? k + 2 : k + guards(k);
+  return q > n - nr - 1 ? n - nr - 1 : q;
+}
+
+/* Meshes of at most START_ELEMENTS x 2 elements start from a solver on the
+ * assembled matrices; finer ones from their coarsening (N/2), recursively,
+ * each level's modes interpolated onto the next and refined there: one or
+ * two sweeps a level, so the whole cascade costs about twice the finest
+ * level (as the paper path's, modal/modes.c). */
+#define START_ELEMENTS 300
+
+/* The q lowest elastic pairs of fe into x (n x q) and lam, the first k
+ * refined to tol; est (q, may be NULL) their bounds.  *fout (may be NULL)
+ * receives fe's operator. */
+static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x, double *lam,
+                       double *est, fm_linkfe_info *info, fm_linkflex **fout, fm_error *err) {
+  const size_t n = (size_t)fe->n;
+  fm_status st = FM_OK;
+  fm_linkflex *f = fm_linkflex_new(fe, err);
+  if (!f)
+    return err->status;
+  const double *r = fm_linkflex_rigid(f);
+  const int nr = r ? 1 : 0;
+  fm_linkfe *c = NULL, *listed = NULL;
+  double *xs = NULL, *ls = NULL, *mr = r ? malloc(n * sizeof *mr) : NULL;
+  double *e2 = malloc((size_t)q * sizeof *e2);
+  if ((r && !mr) || !e2) {
+    st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
+    goto done;
+  }
+  link_op o = link_op_make(f, mr);
+  const int small = fe->nel <= 2 * START_ELEMENTS || fe->n <= FM_LINK_DENSE_MAX;
+  if (small) { /* start here, on the assembled matrices */
+    const fm_linkfe *sm = fe;
+    if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err))) {
+      st = err->status;
+      goto done;
+    }
+    const int ps = q + nr;
+    xs = malloc(n * (size_t)ps * sizeof *xs);
+    ls = malloc((size_t)ps * sizeof *ls);
+    if (!xs || !ls) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", ps, fe->n);
+      goto done;
+    }
+    if ((st = start_modes(sm, ps, ls, xs, &info->start, err)) == FM_ENUM) {
+      /* a factorization the mesh defeats (an element 1e-7 m long: K's
+       * entries EI/h^3 ~ 1e20): subspace iteration on its statics operator
+       * from smooth shapes instead */
+      memset(err, 0, sizeof *err);
+      st = smooth_start(sm, ps, nr, ls, xs, err);
+      info->start = "statics-subspace";
+    }
+    if (st)
+      goto done;
+    info->start_elements = fe->nel;
+    memcpy(x, xs + (size_t)nr * n, n * (size_t)q * sizeof *x);
+    memcpy(lam, ls + nr, (size_t)q * sizeof *lam);
+  } else { /* start from the coarsening */
+    long half = fe->nel / 2;
+    if (!(c = fm_linkfe_coarse(fe, half, 0, err))) {
+      st = err->status;
+      goto done;
+    }
+    const int qc = vectors(c->n, nr, k, c->nel > 2 * START_ELEMENTS);
+    xs = fm_alloc((size_t)c->n * (size_t)qc * sizeof *xs);
+    ls = malloc((size_t)qc * sizeof *ls);
+    if (!xs || !ls || qc < q) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", qc, c->n);
+      goto done;
+    }
+    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, info, NULL, err)))
+      goto done;
+    for (int j = 0; j < q; j++)
+      fm_linkfe_interp(c, xs + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
+    memcpy(lam, ls, (size_t)q * sizeof *lam);
+    free(xs);
+    xs = NULL;
+    fm_linkfe_free(c);
+    c = NULL;
+  }
+  for (int j = 0; j < q; j++)
+    deflate(&o, x + (size_t)j * n, (int)n);
+  fm_op op = {fe->n, &o, op_mass_rows, op_solve, fm_linkflex_work(f)};
+  fm_solve_opts so = fm_solve_opts_default(k);
+  so.tol = tol;
+  int iters = 0, conv = 0;
+  if ((st = fm_refine(&op, x, lam, q, k, &so, est ? est : e2, NULL, NULL, &iters, &conv, err)))
+    goto done;
+  if (est) { /* the top level */
+    info->iterations = iters;
+    info->converged = conv;
+    fm_linkflex_stats(f, &info->cg_steps, &info->cg_resid);
+  }
+done:
+  if (fout && !st)
+    *fout = f;
+  else
+    fm_linkflex_free(f);
+  fm_linkfe_free(c);
+  fm_linkfe_free(listed);
+  free(xs);
+  free(ls);
+  free(mr);
+  free(e2);
+  return st;
+}
+
+fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
+                          fm_linkfe_info *info, fm_error *err) {
+  if (p < 1 || p > fe->n)
+    return fm_fail(err, FM_EINPUT, "%d modes asked of a model with %d DOFs", p, fe->n);
+  fm_linkfe_info dummy = {0};
+  if (!info)
+    info = &dummy;
+  double *want_est = info->est, *want_resid = info->resid;
+  memset(info, 0, sizeof *info);
+  info->est = want_est;
+  info->resid = want_resid;
+  info->next = INFINITY;
+  const size_t n = (size_t)fe->n;
+  const int nr = fm_link_hub_mode(&fe->link), k = p - nr;
+  const int q = vectors(fe->n, nr, k, fe->nel > 2 * START_ELEMENTS);
+  fm_status st = FM_OK;
+  fm_linkflex *f = NULL;
+  fm_linkfe *listed = NULL;
+  double *xr = NULL, *lr = NULL, *est = NULL, *mr = NULL;
+  if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
+    const fm_linkfe *sm = fe;
+    if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err)))
+      return err->status;
+    xr = malloc(n * (size_t)p * sizeof *xr);
+    if (!xr) {
+      st = fm_fail(err, FM_ESYS, "out of memory for %d modes", p);
+      goto done;
+    }
+    if ((st = start_modes(sm, p, lambda, xr, &info->start, err)))
+      goto done;
+    info->converged = 1;
+    info->start_elements = fe->nel;
+    for (int j = 0; info->est && j < p; j++)
+      info->est[j] = fm_roundoff_floor(fe->n);
+    if (!(f = fm_linkflex_new(fe, err))) {
+      st = err->status;
+      goto done;
+    }
+    if (info->resid && (st = residuals(fe, f, lambda, xr, p, info->resid, err)))
+      goto done;
+    if (x)
+      memcpy(x, xr, n * (size_t)p * sizeof *x);
+    goto done;
+  }
+  xr = fm_alloc(n * (size_t)q * sizeof *xr);
+  lr = malloc((size_t)q * sizeof *lr);
+  est = malloc((size_t)q * sizeof *est);
+  if (!xr || !lr || !est) {
+    st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
+    goto done;
+  }
+  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, est, info, &f, err)))
+    goto done;
+  const double *r = fm_linkflex_rigid(f);
+  if (r) {
+    if (!(mr = malloc(n * sizeof *mr))) {
+      st = fm_fail(err, FM_ESYS, "out of memory");
+      goto done;
+    }
+    link_op o = link_op_make(f, mr);
+    /* the hub mode: rigid when free, else kt / J to first order in kt
+     * (the rest of K adds nothing on r: the cables and the compression
+     * cancel on a rigid rotation) */
+    lambda[0] = fe->link.kt > 0.0 ? fe->link.kt / o.rmr : 0.0;
+    if (x)
+      for (size_t i = 0; i < n; i++)
+        x[i] = r[i] / sqrt(o.rmr);
+    if (info->est)
+      info->est[0] = 0.0;
+    if (info->resid) /* K r = 0: its energy against the top mode's */
+      info->resid[0] =
+          fabs(fm_linkfe_energy(fe, r)) / (lr[k - 1] * o.rmr * (double)n * DBL_EPSILON);
+  }
+  for (int j = 0; j < k; j++) {
+    lambda[nr + j] = lr[j];
+    if (info->est)
+      info->est[nr + j] = est[j];
+    if (x)
+      memcpy(x + (size_t)(nr + j) * n, xr + (size_t)j * n, n * sizeof *x);
+  }
+  if (info->resid && (st = residuals(fe, f, lr, xr, k, info->resid + nr, err)))
+    goto done;
+  info->next = q > k ? lr[k] : INFINITY;
+done:
+  fm_linkflex_free(f);
+  fm_linkfe_free(listed);
+  free(xr);
+  free(lr);
+  free(est);
+  free(mr);
   return st;
 }
