@@ -17,13 +17,38 @@ static void num_or_null(cJSON *o, const char *k, double v) {
     cJSON_AddNullToObject(o, k);
 }
 
+static const char *trend_name(int d) {
+  return d == 0 ? "offset" : d == 1 ? "linear" : "quadratic";
+}
+
+/* Trend coefficient j of channel c in physical units: offset, per s, per s^2. */
+static double trend_si(const fm_identification *id, int c, int j) {
+  double T = (double)id->nsamples / id->fs;
+  return id->trend_coef[c][j] / pow(T, j);
+}
+
+static int nstable(const fm_identification *id) {
+  int n = 0;
+  for (int i = 0; i < id->npoles; i++)
+    n += id->poles[i].stable == 2;
+  return n;
+}
+
+static const char *col_name(const fm_ident_report *r, int c) {
+  return r->columns && c < r->ncol ? r->columns[c] : r->column;
+}
+
 static char *render_json(const fm_ident_report *r) {
   const fm_identification *id = r->id;
+  const int pencil = id->method == FM_ID_PENCIL;
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
   cJSON_AddStringToObject(root, "command", "identify");
   cJSON_AddStringToObject(root, "file", r->file);
   cJSON_AddStringToObject(root, "column", r->column);
+  cJSON *cols = cJSON_AddArrayToObject(root, "columns");
+  for (int c = 0; c < id->nch; c++)
+    cJSON_AddItemToArray(cols, cJSON_CreateString(col_name(r, c)));
   cJSON_AddStringToObject(root, "time_column", r->time_column);
   cJSON_AddStringToObject(root, "status", id->fit_converged ? "ok" : "check_failed");
   cJSON *s = cJSON_AddObjectToObject(root, "signal");
@@ -39,6 +64,31 @@ static char *render_json(const fm_ident_report *r) {
   cJSON_AddNumberToObject(sp, "fft_points", 2.0 * (id->nspec - 1));
   cJSON_AddNumberToObject(sp, "bin_hz", id->bin);
   cJSON_AddNumberToObject(sp, "resolution_hz", id->resolution);
+  cJSON *m = cJSON_AddObjectToObject(root, "method");
+  cJSON_AddStringToObject(m, "name", pencil ? "pencil" : "fft");
+  if (pencil) {
+    cJSON_AddNumberToObject(m, "lags", id->lags);
+    cJSON_AddNumberToObject(m, "decimation", id->decimation);
+    cJSON_AddNumberToObject(m, "max_order", id->max_order);
+    cJSON_AddNumberToObject(m, "stab_freq", id->opts.stab_freq);
+    cJSON_AddNumberToObject(m, "stab_damp", id->opts.stab_damp);
+    cJSON_AddNumberToObject(m, "stab_orders", id->opts.stab_orders);
+    cJSON_AddNumberToObject(m, "snr_min", id->opts.snr_min);
+    cJSON_AddNumberToObject(m, "stable_poles", nstable(id));
+    cJSON_AddNumberToObject(m, "below_noise_floor", id->nbelow);
+  }
+  cJSON *tr = cJSON_AddObjectToObject(root, "trend");
+  cJSON_AddStringToObject(tr, "model", trend_name(id->trend));
+  cJSON *tc = cJSON_AddArrayToObject(tr, "channels");
+  for (int c = 0; c < id->nch; c++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "column", col_name(r, c));
+    num_or_null(o, "offset", trend_si(id, c, 0));
+    num_or_null(o, "drift_per_s", id->trend >= 1 ? trend_si(id, c, 1) : 0.0);
+    num_or_null(o, "quadratic_per_s2", id->trend >= 2 ? trend_si(id, c, 2) : 0.0);
+    num_or_null(o, "rms_resid", id->rms_resid_ch[c]);
+    cJSON_AddItemToArray(tc, o);
+  }
   cJSON *f = cJSON_AddObjectToObject(root, "fit");
   cJSON_AddBoolToObject(f, "converged", id->fit_converged);
   cJSON_AddNumberToObject(f, "iterations", id->iterations);
@@ -49,48 +99,132 @@ static char *render_json(const fm_ident_report *r) {
     const fm_component *c = &id->comp[k];
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "component", k + 1);
-    cJSON_AddNumberToObject(o, "freq_fft_hz", c->freq_fft);
-    cJSON_AddNumberToObject(o, "amp_fft", c->amp_fft);
+    cJSON_AddNumberToObject(o, pencil ? "freq_start_hz" : "freq_fft_hz", c->freq_fft);
+    if (!pencil)
+      cJSON_AddNumberToObject(o, "amp_fft", c->amp_fft);
     num_or_null(o, "freq_hz", c->freq);
     num_or_null(o, "freq_se_hz", c->freq_se);
     num_or_null(o, "zeta", c->zeta);
     num_or_null(o, "zeta_se", c->zeta_se);
     num_or_null(o, "sigma", id->fit_converged ? c->sigma : NAN);
     num_or_null(o, "amplitude", c->amplitude);
+    if (pencil) {
+      num_or_null(o, "snr", c->snr);
+      cJSON_AddNumberToObject(o, "stable_orders", c->stable_orders);
+    }
+    cJSON *res = cJSON_AddArrayToObject(o, "residues");
+    for (int ch = 0; ch < id->nch; ch++) {
+      cJSON *q = cJSON_CreateObject();
+      cJSON_AddStringToObject(q, "column", col_name(r, ch));
+      num_or_null(q, "amplitude", c->res_amp[ch]);
+      num_or_null(q, "amplitude_se", c->res_amp_se[ch]);
+      num_or_null(q, "phase_rad", c->res_phase[ch]);
+      num_or_null(q, "phase_se_rad", c->res_phase_se[ch]);
+      cJSON_AddItemToArray(res, q);
+    }
     cJSON_AddItemToArray(arr, o);
+  }
+  cJSON *stab = cJSON_AddArrayToObject(root, "stabilization");
+  for (int i = 0; i < id->npoles; i++) {
+    const fm_pole *p = &id->poles[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "order", p->order);
+    num_or_null(o, "freq_hz", p->freq);
+    num_or_null(o, "zeta", p->zeta);
+    cJSON_AddStringToObject(o, "status",
+                            p->real          ? "real"
+                            : p->stable == 2 ? "stable"
+                            : p->stable == 1 ? "freq"
+                                             : "new");
+    cJSON_AddItemToArray(stab, o);
   }
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");
   if (!id->fit_converged)
     cJSON_AddItemToArray(w, cJSON_CreateString("the fit did not converge: frequencies are the "
-                                               "spectral peaks, no damping"));
+                                               "starting values, no damping"));
   return fm_json_finish(root);
 }
 
 static void render_text(FILE *f, const fm_ident_report *r) {
   const fm_identification *id = r->id;
+  const int pencil = id->method == FM_ID_PENCIL;
   double T = (double)id->nsamples / id->fs;
-  fprintf(f, "flexmodal %s identify %s: column %s against %s\n", FM_VERSION, r->file, r->column,
-          r->time_column);
+  fprintf(f, "flexmodal %s identify %s: column%s ", FM_VERSION, r->file, id->nch > 1 ? "s" : "");
+  for (int c = 0; c < id->nch; c++)
+    fprintf(f, "%s%s", c ? ", " : "", col_name(r, c));
+  fprintf(f, " against %s\n", r->time_column);
   fprintf(f, "samples   %ld at %.6g Hz (dt = %.6g s), t = %.6g .. %.6g s (record %.6g s)\n",
           id->nsamples, id->fs, 1.0 / id->fs, r->t0, r->t1, T);
   fprintf(f, "spectrum  Hann window, %d-point FFT: bin %.4g Hz, resolution 1/T = %.4g Hz\n",
           2 * (id->nspec - 1), id->bin, id->resolution);
+  if (pencil) {
+    fprintf(f, "method    matrix pencil, %d channel%s stacked, L = %d lags", id->nch,
+            id->nch > 1 ? "s" : "", id->lags);
+    if (id->decimation > 1)
+      fprintf(f, " (record low-passed and decimated by %d)", id->decimation);
+    fprintf(f, ", orders 2..%d\n", id->max_order);
+    fprintf(f,
+            "stable    f within %.3g %%, zeta within %.3g %% + %.3g, over %d orders: %d stable "
+            "poles\n",
+            100.0 * id->opts.stab_freq, 100.0 * id->opts.stab_damp, id->opts.stab_freq,
+            id->opts.stab_orders, nstable(id));
+    fprintf(f,
+            "noise     floor: matched-filter SNR >= %.3g; %d stable pole%s below it not "
+            "reported\n",
+            id->opts.snr_min, id->nbelow, id->nbelow == 1 ? "" : "s");
+  } else
+    fprintf(f, "method    spectral peaks, then the fit\n");
+  fprintf(f, "trend     %s fitted jointly with the modes (a real pole at 0 Hz is no mode):",
+          id->trend == 0   ? "offset"
+          : id->trend == 1 ? "offset + linear drift"
+                           : "offset + linear + quadratic drift");
+  for (int c = 0; c < id->nch; c++) {
+    fprintf(f, "%s %s %.6g", c ? ";" : "", col_name(r, c), trend_si(id, c, 0));
+    if (id->trend >= 1)
+      fprintf(f, " %+.4g/s", trend_si(id, c, 1));
+    if (id->trend >= 2)
+      fprintf(f, " %+.4g/s^2", trend_si(id, c, 2));
+  }
+  fputc('\n', f);
   if (id->fit_converged)
     fprintf(f,
             "fit       converged in %d iterations: residual rms %.4g (signal rms %.4g: %.2g %%)\n",
             id->iterations, id->rms_resid, id->rms_signal, 100.0 * id->rms_resid / id->rms_signal);
   else
-    fprintf(f, "fit       DID NOT CONVERGE: frequencies are the spectral peaks, no damping\n");
-  fprintf(f, "\n%4s  %12s  %16s  %10s  %12s  %10s  %12s\n", "comp", "f_fft [Hz]", "f fit [Hz]",
-          "+- se", "zeta", "+- se", "amplitude");
+    fprintf(f, "fit       DID NOT CONVERGE: frequencies are the starting values, no damping\n");
+  fprintf(f, "\n%4s  %12s  %16s  %10s  %12s  %10s  %12s", "comp",
+          pencil ? "f pole [Hz]" : "f_fft [Hz]", "f fit [Hz]", "+- se", "zeta", "+- se",
+          "amplitude");
+  if (pencil)
+    fprintf(f, "  %8s  %6s", "SNR", "stable");
+  fputc('\n', f);
   for (int k = 0; k < id->ncomp; k++) {
     const fm_component *c = &id->comp[k];
     if (id->fit_converged)
-      fprintf(f, "%4d  %12.6g  %16.10g  %10.2e  %12.6g  %10.2e  %12.6g\n", k + 1, c->freq_fft,
+      fprintf(f, "%4d  %12.6g  %16.10g  %10.2e  %12.6g  %10.2e  %12.6g", k + 1, c->freq_fft,
               c->freq, c->freq_se, c->zeta, c->zeta_se, c->amplitude);
     else
-      fprintf(f, "%4d  %12.6g  %16s  %10s  %12s  %10s  %12.6g\n", k + 1, c->freq_fft, "-", "-", "-",
-              "-", c->amp_fft);
+      fprintf(f, "%4d  %12.6g  %16s  %10s  %12s  %10s  %12.6g", k + 1, c->freq_fft, "-", "-", "-",
+              "-", pencil ? c->amplitude : c->amp_fft);
+    if (pencil)
+      fprintf(f, "  %8.3g  %6d", c->snr, c->stable_orders);
+    fputc('\n', f);
+  }
+  if (id->nch > 1 && id->ncomp > 0) {
+    fprintf(f,
+            "\nresidues: amplitude (column units) and phase (deg) of A exp(-sigma t) cos(w t + "
+            "phase)\n%4s",
+            "comp");
+    for (int c = 0; c < id->nch; c++)
+      fprintf(f, "  %24.24s", col_name(r, c));
+    fputc('\n', f);
+    for (int k = 0; k < id->ncomp; k++) {
+      fprintf(f, "%4d", k + 1);
+      for (int c = 0; c < id->nch; c++)
+        fprintf(f, "  %12.6g %+8.2f deg", id->comp[k].res_amp[c],
+                id->comp[k].res_phase[c] * 180.0 / FM_PI);
+      fputc('\n', f);
+    }
   }
   fprintf(f, "\nstatus: %s\n", id->fit_converged ? "ok" : "fit did not converge");
 }
@@ -106,12 +240,20 @@ char *fm_render_identify(const fm_ident_report *r, fm_format fmt) {
   if (fmt == FM_FMT_CSV) {
     const fm_identification *id = r->id;
     fprintf(f, "component,freq_fft_hz,amp_fft,freq_hz,freq_se_hz,zeta,zeta_se,sigma,amplitude,"
-               "converged\n");
+               "converged,snr,stable_orders");
+    for (int c = 0; c < id->nch; c++)
+      fprintf(f, ",amp_%d,amp_se_%d,phase_rad_%d,phase_se_rad_%d", c + 1, c + 1, c + 1, c + 1);
+    fputc('\n', f);
     for (int k = 0; k < id->ncomp; k++) {
       const fm_component *c = &id->comp[k];
-      fprintf(f, "%d,%.17g,%.6g,%.17g,%.3e,%.10g,%.3e,%.10g,%.10g,%d\n", k + 1, c->freq_fft,
+      fprintf(f, "%d,%.17g,%.6g,%.17g,%.3e,%.10g,%.3e,%.10g,%.10g,%d,%.4g,%d", k + 1, c->freq_fft,
               c->amp_fft, c->freq, c->freq_se, c->zeta, c->zeta_se,
-              id->fit_converged ? c->sigma : NAN, c->amplitude, id->fit_converged);
+              id->fit_converged ? c->sigma : NAN, c->amplitude, id->fit_converged, c->snr,
+              c->stable_orders);
+      for (int ch = 0; ch < id->nch; ch++)
+        fprintf(f, ",%.10g,%.3e,%.10g,%.3e", c->res_amp[ch], c->res_amp_se[ch], c->res_phase[ch],
+                c->res_phase_se[ch]);
+      fputc('\n', f);
     }
   } else
     render_text(f, r);
@@ -143,10 +285,25 @@ static int envelope(const double *x, const double *y, long n, int buckets, doubl
   return m;
 }
 
+/* The stabilization diagram's points of one status (0 new, 1 stable in
+ * frequency, 2 stable; real poles are not drawn) up to ftop Hz into x, y
+ * (order); returns the count. */
+static int diagram(const fm_identification *id, int status, double ftop, double *x, double *y) {
+  int m = 0;
+  for (int i = 0; i < id->npoles; i++) {
+    const fm_pole *p = &id->poles[i];
+    if (!p->real && p->stable == status && p->freq <= ftop) {
+      x[m] = p->freq;
+      y[m++] = p->order;
+    }
+  }
+  return m;
+}
+
 fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error *err) {
   enum { BUCKETS = 1500 };
   const fm_identification *id = r->id;
-  const int K = id->ncomp;
+  const int K = id->ncomp, pencil = id->method == FM_ID_PENCIL && id->npoles > 0;
   long n = id->nsamples;
   /* spectrum shown up to 2.5 x the highest component (whole decades of log y) */
   double ftop = 0.0, mtop = 0.0;
@@ -158,18 +315,18 @@ fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error 
     ns++;
   for (long i = 0; i < ns; i++)
     mtop = fmax(mtop, id->spec_mag[i]);
-  size_t cap = 2 * BUCKETS + 2;
-  double *buf = malloc((size_t)(6 * cap + 4 * (size_t)K) * sizeof *buf);
+  size_t cap = 2 * BUCKETS + 2, np = (size_t)id->npoles;
+  double *buf = malloc((6 * cap + 4 * (size_t)K + 2 * np) * sizeof *buf);
   double *model = malloc((size_t)n * sizeof *model), *mag = malloc((size_t)ns * sizeof *mag);
-  fm_series *s = calloc((size_t)K + 3, sizeof *s);
-  char(*lab)[48] = malloc(((size_t)K + 3) * sizeof *lab);
+  fm_series *s = calloc((size_t)K + 6, sizeof *s);
+  char(*lab)[48] = malloc(((size_t)K + 6) * sizeof *lab);
   fm_status st = FM_OK;
   if (!buf || !model || !mag || !s || !lab) {
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto done;
   }
   double *tx = buf, *ty = tx + cap, *mx = ty + cap, *my = mx + cap, *fx = my + cap, *fy = fx + cap,
-         *vl = fy + cap;
+         *vl = fy + cap, *px = vl + 4 * K, *py = px + np;
   for (long i = 0; i < n; i++)
     model[i] = fm_identify_model(id, r->t[i] - r->t0);
   double mlow = mtop;
@@ -185,23 +342,46 @@ fm_status fm_plot_identify(const fm_ident_report *r, const char *path, fm_error 
   snprintf(lab[1], sizeof lab[1], "%s",
            id->fit_converged ? "fitted model" : "no fit (linear start)");
   s[1] = (fm_series){lab[1], nm, mx, my, 1};
-  snprintf(lab[2], sizeof lab[2], "|FFT| (Hann)");
+  /* the spectrum: as it is, or on the diagram's order axis (log, scaled) */
+  double ytop = pencil ? id->max_order + 2.0 : mtop, ylow = pencil ? 0.0 : mlow;
+  if (pencil) {
+    double l0 = log10(mlow), l1 = log10(mtop);
+    for (int i = 0; i < nf; i++)
+      fy[i] = l1 > l0 ? id->max_order * (log10(fy[i]) - l0) / (l1 - l0) : 0.0;
+  }
+  snprintf(lab[2], sizeof lab[2], pencil ? "|FFT| (log, scaled)" : "|FFT| (Hann)");
   s[2] = (fm_series){lab[2], nf, fx, fy, 0};
+  int ns2 = 3;
+  if (pencil) { /* the poles by status: new, stable in frequency, stable */
+    static const int style[3] = {FM_SCATTER_DOT, FM_SCATTER_RING, FM_SCATTER_DISC};
+    static const char *const what[3] = {"pole (new)", "stable in f", "stable in f and zeta"};
+    double *x = px, *y = py;
+    for (int stt = 0; stt < 3; stt++) {
+      int m = diagram(id, stt, ftop, x, y);
+      snprintf(lab[ns2], sizeof lab[ns2], "%s", what[stt]);
+      s[ns2] = (fm_series){lab[ns2], m, x, y, style[stt]};
+      ns2++;
+      x += m;
+      y += m;
+    }
+  }
   for (int k = 0; k < K; k++) {
     const fm_component *c = &id->comp[k];
     double fk = id->fit_converged ? c->freq : c->freq_fft;
     double *x = vl + 4 * k, *y = x + 2;
     x[0] = x[1] = fk;
-    y[0] = mlow;
-    y[1] = mtop;
-    snprintf(lab[3 + k], sizeof lab[3 + k], "f%d = %.5g Hz", k + 1, fk);
-    s[3 + k] = (fm_series){lab[3 + k], 2, x, y, 1};
+    y[0] = ylow;
+    y[1] = ytop;
+    snprintf(lab[ns2 + k], sizeof lab[ns2 + k], "f%d = %.5g Hz", k + 1, fk);
+    s[ns2 + k] = (fm_series){lab[ns2 + k], 2, x, y, 1};
   }
   char ylab[96];
   snprintf(ylab, sizeof ylab, "%s", r->column);
-  fm_panel p[2] = {{"Signal and fitted model", "time t [s]", ylab, 0, 0, 0, NULL, 2, s},
-                   {"Spectrum and identified frequencies", "frequency f [Hz]",
-                    "|FFT| (amplitude units)", 0, 1, 0, NULL, K + 1, s + 2}};
+  fm_panel p[2] = {
+      {"Signal and fitted model", "time t [s]", ylab, 0, 0, 0, NULL, 2, s},
+      {pencil ? "Stabilization diagram over the spectrum" : "Spectrum and identified frequencies",
+       "frequency f [Hz]", pencil ? "model order (poles)" : "|FFT| (amplitude units)", 0, !pencil,
+       0, NULL, ns2 - 2 + K, s + 2}};
   st = fm_plot(path, p, 2, 1, 1000, 900, err);
 done:
   free(buf);
