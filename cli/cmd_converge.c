@@ -12,9 +12,11 @@ static void help(void) {
        "                          [--no-cable] [--format text|json|csv] [--plot FILE] [-o FILE]\n"
        "\n"
        "The first K frequencies on meshes N0, 2 N0, 4 N0, ... <= N1 elements, each one's\n"
-       "relative error against the frequency determinant, the observed order of\n"
-       "convergence between successive meshes (4 for cubic Hermite elements), where\n"
-       "round-off takes over, and the mesh that meets --tol (default: the deck's).\n"
+       "relative error against the frequency determinant (an extended deck: the exact\n"
+       "dynamic-stiffness solution, with N0 spread over the segments as the deck's counts\n"
+       "and every segment doubled per mesh), the observed order of convergence between\n"
+       "successive meshes (4 for cubic Hermite elements), where round-off takes over,\n"
+       "and the mesh that meets --tol (default: the deck's).\n"
        "\n"
        "  --from N0 (default 4)  --to N1 (default 4096)  --modes K (default 5)\n"
        "  --plot FILE.png|FILE.svg   log-log error against elements, with an O(h^4) guide\n"
@@ -74,20 +76,29 @@ int fm_cmd_converge(int argc, char **argv) {
   char *text = NULL;
   int rc = FM_OK;
   fm_cli_outset(&co);
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "converge", 0, &err) ||
-      fm_cli_outputs_check(&co, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  if (nocable)
+  if (nocable) {
     deck.model.has_cable = 0;
+    deck.link.has_cable = 0;
+    deck.link.t0 = 0.0;
+  }
   int k = co.modes ? (int)co.modes : 5;
+  double tl = tol > 0 ? tol : deck.model.tol;
   fm_cli_progress pg;
   fm_cli_progress_init(&pg, "converge");
-  fm_status st = fm_converge(&deck.model, n0, n1, k, tol > 0 ? tol : deck.model.tol,
-                             fm_cli_progress_cb, &pg, &r, &err);
+  /* an extended deck through the extended link's pipeline against the exact
+   * dynamic stiffness; the paper's deck through its own, against Eq. 35 */
+  fm_status st = deck.extended ? fm_converge_link(&deck.link, n0, n1, k, tl, fm_cli_progress_cb,
+                                                  &pg, &r, &err)
+                               : fm_converge(&deck.model, n0, n1, k, tl, fm_cli_progress_cb,
+                                             &pg, &r, &err);
   fm_cli_progress_end(&pg);
-  if (st)
+  if (st) {
+    fm_deck_locate(&deck, &err);
     goto fail;
+  }
   const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
   if (co.plot && (!fig || fm_plot_converge(r, fig, &err)))
     goto fail;

@@ -26,6 +26,12 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     cJSON_AddStringToObject(root, "command", "converge");
     if (deck)
       cJSON_AddStringToObject(root, "deck", deck);
+    cJSON_AddStringToObject(root, "reference", r->reference);
+    if (r->seg0) {
+      cJSON *sg = cJSON_AddArrayToObject(root, "first_mesh_segment_elements");
+      for (int s = 0; s < r->nseg; s++)
+        cJSON_AddItemToArray(sg, cJSON_CreateNumber((double)r->seg0[s]));
+    }
     cJSON *ex = cJSON_AddArrayToObject(root, "exact_hz");
     for (int j = 0; j < k; j++)
       cJSON_AddItemToArray(ex, cJSON_CreateNumber(r->exact_hz[j]));
@@ -68,8 +74,16 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
   }
   fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
           deck ? deck : "");
-  fprintf(f, "relative error |FE - exact| / exact per mode (exact: frequency determinant), "
-             "observed order log2(e_N/2 / e_N)\n\n%10s", "elements");
+  fprintf(f, "relative error |FE - exact| / exact per mode (exact: %s), "
+             "observed order log2(e_N/2 / e_N)\n",
+          r->reference);
+  if (r->seg0 && r->nseg > 1) {
+    fprintf(f, "elements: all %d segments together; the first mesh has ", r->nseg);
+    for (int s = 0; s < r->nseg; s++)
+      fprintf(f, "%s%ld", s ? " + " : "", r->seg0[s]);
+    fprintf(f, ", each further one doubles every segment\n");
+  }
+  fprintf(f, "\n%10s", "elements");
   for (int j = 0; j < k; j++)
     fprintf(f, "   mode %d error  order", j + 1);
   fprintf(f, "\n");
@@ -78,8 +92,9 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     fprintf(f, "%10ld", r->elements[i]);
     for (int j = 0; j < k; j++) {
       size_t q = (size_t)i * (size_t)k + (size_t)j;
-      any_round |= r->roundoff[q];
-      if (isfinite(r->order[q]))
+      if (!(r->exact_hz[j] > 0.0))
+        fprintf(f, "   %10s  %6s", "rigid", "-");
+      else if ((any_round |= r->roundoff[q], isfinite(r->order[q])))
         fprintf(f, "   %10.2e%c %6.2f", r->err[q], r->roundoff[q] ? '*' : ' ', r->order[q]);
       else
         fprintf(f, "   %10.2e%c %6s", r->err[q], r->roundoff[q] ? '*' : ' ', "-");
@@ -119,15 +134,20 @@ fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_err
   }
   /* O(h^4) guide a decade under mode 1, and the solver's round-off floor */
   double *g = y + (size_t)k * (size_t)nm, *fl = g + nm;
+  int j0 = 0; /* the first elastic mode (a free hub's mode 1 is rigid) */
+  while (j0 + 1 < k && !(r->exact_hz[j0] > 0.0))
+    j0++;
   for (int i = 0; i < nm; i++) {
-    g[i] = 0.1 * r->err[0] * pow(x[0] / x[i], 4.0);
-    fl[i] = r->floor[(size_t)i * (size_t)k];
+    g[i] = 0.1 * r->err[j0] * pow(x[0] / x[i], 4.0);
+    fl[i] = r->floor[(size_t)i * (size_t)k + (size_t)j0];
   }
   snprintf(lab[k], sizeof lab[k], "O(h#u4#d) guide");
   s[k] = (fm_series){lab[k], nm, x, g, 1};
   snprintf(lab[k + 1], sizeof lab[k + 1], "round-off floor");
   s[k + 1] = (fm_series){lab[k + 1], nm, x, fl, 1};
-  fm_panel p = {"Mesh convergence against the frequency determinant", "elements N",
+  char title[96];
+  snprintf(title, sizeof title, "Mesh convergence against the %s", r->reference);
+  fm_panel p = {title, "elements N",
                 "relative error of the frequency", 1, 1, 0, NULL, k + 2, s};
   st = fm_plot(path, &p, 1, 1, 900, 650, err);
 done:

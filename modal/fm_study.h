@@ -7,6 +7,7 @@
 #define FM_STUDY_H
 
 #include "fm_base.h"
+#include "fm_link.h"
 #include "fm_modal.h"
 #include "fm_model.h"
 #include "fm_run.h"
@@ -16,8 +17,8 @@ typedef void (*fm_progress_fn)(void *ctx, int done, int total);
 
 typedef struct {
   int nmeshes, nmodes;
-  long *elements;   /* meshes, doubling [nmeshes] */
-  double *exact_hz; /* determinant [nmodes] */
+  long *elements;   /* meshes, doubling [nmeshes]: all segments together */
+  double *exact_hz; /* the reference [nmodes] (0: a rigid-body mode) */
   double *hz;       /* FE, row per mesh [nmeshes * nmodes] */
   double *err;      /* |FE - exact| / exact [nmeshes * nmodes] */
   double *est;      /* the run's own error estimate (NAN: none) [nmeshes * nmodes] */
@@ -29,12 +30,43 @@ typedef struct {
   long predicted;   /* smallest N the O(h^4) law predicts for tol, from the finest
                        mesh still dominated by discretization (0: none) */
   double tol;
+  const char *reference; /* what exact_hz is: "frequency determinant" (the paper's
+                            model) or "dynamic stiffness" (fm_exact.h) */
+  int nseg;              /* segments of the link (1: the paper's model) */
+  long *seg0;            /* elements of each segment on the first mesh [nseg] (NULL: one
+                            segment); mesh i has seg0[s] 2^i */
 } fm_converge_result;
 
-/* Modes 1..nmodes on meshes n0, 2 n0, ... <= n1 elements. */
+/* Modes 1..nmodes on meshes n0, 2 n0, ... <= n1 elements of the paper's
+ * model, against the frequency determinant. */
 fm_status fm_converge(const fm_model *m, long n0, long n1, int nmodes, double tol,
                       fm_progress_fn progress, void *ctx, fm_converge_result **out,
                       fm_error *err);
+
+/* The same study of an extended link (fm_link.h) through its FE pipeline
+ * (fm_linkfe_new, fm_linkfe_modes) against the exact dynamic-stiffness
+ * frequencies (fm_exact_modes, computed once).  The first mesh spreads about
+ * n0 elements over the segments in proportion to l's own counts (at least 1
+ * each; a point inside an element adds a node, not counted); every further
+ * mesh doubles each segment's count, while the total stays <= n1, so h halves
+ * everywhere and the observed order is meaningful.  A rigid-body mode (a free
+ * hub) has exact 0, error 0, no order.  est is NAN (no Richardson estimate);
+ * floor is the refinement's round-off bound, halved to frequency.  FM_EINPUT
+ * for a bad range or more modes than the first mesh has DOFs; the link's
+ * own failures (fm_link_check, a buckled link: FM_ENUM from fm_exact_modes)
+ * as they come. */
+fm_status fm_converge_link(const fm_link *l, long n0, long n1, int nmodes, double tol,
+                           fm_progress_fn progress, void *ctx, fm_converge_result **out,
+                           fm_error *err);
+
+/* A zeroed result for nmeshes x nmodes (reference "frequency determinant",
+ * one segment), NULL when out of memory; the study fills elements,
+ * exact_hz, hz, est and floor, then calls fm_converge_finish. */
+fm_converge_result *fm_converge_result_new(int nmeshes, int nmodes, double tol);
+/* err, roundoff, order, recommended and predicted from the filled data
+ * (every study's one rule: round-off within 2x of the floor; the O(h^4) law
+ * from the finest mesh still dominated by discretization). */
+void fm_converge_finish(fm_converge_result *r);
 void fm_converge_result_free(fm_converge_result *r);
 
 typedef enum {

@@ -18,7 +18,70 @@ void fm_converge_result_free(fm_converge_result *r) {
   free(r->floor);
   free(r->order);
   free(r->roundoff);
+  free(r->seg0);
   free(r);
+}
+
+fm_converge_result *fm_converge_result_new(int nmeshes, int nmodes, double tol) {
+  fm_converge_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return NULL;
+  size_t t = (size_t)nmeshes * (size_t)nmodes;
+  r->nmeshes = nmeshes;
+  r->nmodes = nmodes;
+  r->tol = tol;
+  r->reference = "frequency determinant";
+  r->nseg = 1;
+  r->elements = calloc((size_t)nmeshes, sizeof(long));
+  r->exact_hz = calloc((size_t)nmodes, sizeof(double));
+  r->hz = calloc(t, sizeof(double));
+  r->err = calloc(t, sizeof(double));
+  r->est = calloc(t, sizeof(double));
+  r->floor = calloc(t, sizeof(double));
+  r->order = calloc(t, sizeof(double));
+  r->roundoff = calloc(t, sizeof(int));
+  if (!r->elements || !r->exact_hz || !r->hz || !r->err || !r->est || !r->floor || !r->order ||
+      !r->roundoff) {
+    fm_converge_result_free(r);
+    return NULL;
+  }
+  return r;
+}
+
+void fm_converge_finish(fm_converge_result *r) {
+  const int nm = r->nmeshes, nmodes = r->nmodes;
+  for (int i = 0; i < nm; i++)
+    for (int j = 0; j < nmodes; j++) {
+      size_t q = (size_t)i * (size_t)nmodes + (size_t)j;
+      /* a rigid-body mode (exact 0) has nothing to converge */
+      r->err[q] = r->exact_hz[j] > 0.0 ? fabs(r->hz[q] - r->exact_hz[j]) / r->exact_hz[j] : 0.0;
+      /* at the round-off level: within 2x of the solver's floor */
+      r->roundoff[q] = r->exact_hz[j] > 0.0 ? r->err[q] <= 2.0 * r->floor[q] : 1;
+      r->order[q] = NAN;
+      if (i > 0 && !r->roundoff[q] && !r->roundoff[q - (size_t)nmodes] && r->err[q] > 0)
+        r->order[q] = log2(r->err[q - (size_t)nmodes] / r->err[q]);
+    }
+  r->recommended = r->predicted = 0;
+  for (int i = 0; i < nm && !r->recommended; i++) {
+    int ok = 1;
+    for (int j = 0; j < nmodes; j++)
+      ok &= r->err[(size_t)i * (size_t)nmodes + (size_t)j] <= r->tol;
+    if (ok)
+      r->recommended = r->elements[i];
+  }
+  for (int i = nm - 1; i >= 0 && !r->predicted; i--) {
+    double need = 0.0;
+    int usable = 1;
+    for (int j = 0; j < nmodes; j++) {
+      size_t q = (size_t)i * (size_t)nmodes + (size_t)j;
+      if (!(r->exact_hz[j] > 0.0))
+        continue;
+      usable &= !r->roundoff[q];
+      need = fmax(need, (double)r->elements[i] * pow(r->err[q] / r->tol, 0.25));
+    }
+    if (usable && need > 0.0)
+      r->predicted = (long)ceil(need);
+  }
 }
 
 fm_status fm_converge(const fm_model *m, long n0, long n1, int nmodes, double tol,
@@ -34,27 +97,10 @@ fm_status fm_converge(const fm_model *m, long n0, long n1, int nmodes, double to
   int nm = 0;
   for (long n = n0; n <= n1; n *= 2)
     nm++;
-  fm_converge_result *r = calloc(1, sizeof *r);
+  fm_converge_result *r = fm_converge_result_new(nm, nmodes, tol);
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");
-  size_t t = (size_t)nm * (size_t)nmodes;
-  r->nmeshes = nm;
-  r->nmodes = nmodes;
-  r->tol = tol;
-  r->elements = calloc((size_t)nm, sizeof(long));
-  r->exact_hz = calloc((size_t)nmodes, sizeof(double));
-  r->hz = calloc(t, sizeof(double));
-  r->err = calloc(t, sizeof(double));
-  r->est = calloc(t, sizeof(double));
-  r->floor = calloc(t, sizeof(double));
-  r->order = calloc(t, sizeof(double));
-  r->roundoff = calloc(t, sizeof(int));
   fm_status st = FM_OK;
-  if (!r->elements || !r->exact_hz || !r->hz || !r->err || !r->est || !r->floor || !r->order ||
-      !r->roundoff) {
-    st = fm_fail(err, FM_ESYS, "out of memory");
-    goto fail;
-  }
   long n = n0;
   for (int i = 0; i < nm; i++, n *= 2) {
     fm_model mi = *m;
@@ -70,38 +116,14 @@ fm_status fm_converge(const fm_model *m, long n0, long n1, int nmodes, double to
       size_t q = (size_t)i * (size_t)nmodes + (size_t)j;
       r->exact_hz[j] = res->an_hz[j];
       r->hz[q] = res->fe_hz[j];
-      r->err[q] = fabs(res->rel_diff[j]);
       r->est[q] = res->err_total[j];
       r->floor[q] = res->err_solver[j];
-      /* at the round-off level: within 2x of the solver's floor */
-      r->roundoff[q] = r->err[q] <= 2.0 * r->floor[q];
-      r->order[q] = NAN;
-      if (i > 0 && !r->roundoff[q] && !r->roundoff[q - (size_t)nmodes] && r->err[q] > 0)
-        r->order[q] = log2(r->err[q - (size_t)nmodes] / r->err[q]);
     }
     fm_modal_result_free(res);
     if (progress)
       progress(ctx, i + 1, nm);
   }
-  /* recommendations */
-  for (int i = 0; i < nm && !r->recommended; i++) {
-    int ok = 1;
-    for (int j = 0; j < nmodes; j++)
-      ok &= r->err[(size_t)i * (size_t)nmodes + (size_t)j] <= tol;
-    if (ok)
-      r->recommended = r->elements[i];
-  }
-  for (int i = nm - 1; i >= 0 && !r->predicted; i--) {
-    double need = 0.0;
-    int usable = 1;
-    for (int j = 0; j < nmodes; j++) {
-      size_t q = (size_t)i * (size_t)nmodes + (size_t)j;
-      usable &= !r->roundoff[q];
-      need = fmax(need, (double)r->elements[i] * pow(r->err[q] / tol, 0.25));
-    }
-    if (usable)
-      r->predicted = (long)ceil(need);
-  }
+  fm_converge_finish(r);
   *out = r;
   return FM_OK;
 fail:

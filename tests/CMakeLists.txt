@@ -1,7 +1,7 @@
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
 foreach(t element analytic fe deck solver failures study render identify transient exact link silent
-          fit outputs blas determinant trajectory linkflex)
+          fit outputs blas determinant trajectory linkflex study_link)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
   target_compile_definitions(test_${t} PRIVATE
@@ -40,7 +40,7 @@ target_link_libraries(test_outputs PRIVATE PkgConfig::CJSON)
 # loader (each Check suite also checks its own process at start, tests/fm_test.h).
 set(FM_ALL_BINARIES $<TARGET_FILE:flexmodal-cli> $<TARGET_FILE:bench_roots> $<TARGET_FILE:test_oom>)
 foreach(t element analytic fe deck solver failures study render identify transient exact link silent
-          fit outputs blas determinant trajectory linkflex)
+          fit outputs blas determinant trajectory linkflex study_link)
   list(APPEND FM_ALL_BINARIES $<TARGET_FILE:test_${t}>)
 endforeach()
 add_test(NAME blas_once

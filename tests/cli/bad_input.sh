@@ -786,11 +786,18 @@ expect_ok "control: simulate --help" simulate --help
 
 # commands that handle the paper's model only refuse extended decks at the feature's line
 SL=$(grep -n '^\[segment\]' "$MESHES/stepped_link.ini" | sed -n 2p | cut -d: -f1)
-for c in converge sweep shapes simulate; do
+for c in sweep shapes simulate; do
   expect "$c refuses a stepped link" 2 \
     "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
     $c "$MESHES/stepped_link.ini" $( [ $c = sweep ] && echo --param Mp )
 done
+# every study takes every deck: converge on the extended link's pipeline
+for d in stepped_link steel_cable_rig; do
+  expect_ok "converge takes $d.ini" converge "$MESHES/$d.ini" --to 512
+done
+expect "converge: first mesh above --to on a stepped link" 2 \
+  "the first mesh has 3 elements (at least one per segment, 3 segments), above --to 2" \
+  converge "$MESHES/stepped_link.ini" --from 1 --to 2
 # the extended model once stopped at 20,000 elements (round-off of K); its
 # statics operator has no such limit: 30,000 elements run clean
 expect_ok "extended model at 30000 elements, no limit, no warning" \
