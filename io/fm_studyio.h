@@ -13,11 +13,19 @@
 char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_format fmt);
 fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_error *err);
 
-/* A sweep of one parameter: values [nv], frequencies row per value. */
+/* A sweep of one parameter: values [nv], frequencies row per value.  A
+ * sweep of the paper's model fills the first six fields; one of an extended
+ * link (fm_sweep_link) names its quantity in lp and fills status and t0_crit:
+ * an_hz is then the exact dynamic stiffness ("exact_hz" in JSON and CSV,
+ * with a status per value: ok, buckled, check_failed). */
 typedef struct {
   fm_param param;
   int nv, nmodes;
   double *values, *fe_hz, *an_hz;
+  const fm_lparam *lp; /* NULL: the paper's sweep of param */
+  int *status;         /* [nv] FM_SWEEP_* (with lp) */
+  double *t0_crit;     /* [nv] critical pre-tension, N (with lp; NAN: no cables) */
+  int logx;            /* 1: geometric values, a log axis in the figure */
 } fm_sweep_data;
 char *fm_render_sweep(const fm_sweep_data *s, int ns, const char *deck, fm_format fmt);
 /* One panel per swept parameter, modes 1..min(3, nmodes) (the paper's Fig. 12). */

@@ -160,6 +160,15 @@ done:
 
 /* --------------------------------------------------------------- sweep */
 
+static const char *sweep_name(const fm_sweep_data *s) {
+  return s->lp ? s->lp->name : fm_param_name(s->param);
+}
+
+static const char *sweep_status(const fm_sweep_data *s, int i) {
+  static const char *const NAME[3] = {"ok", "buckled", "check_failed"};
+  return s->status ? NAME[s->status[i]] : "ok";
+}
+
 char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_format fmt) {
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject(), *arr = cJSON_AddArrayToObject(root, "sweeps");
@@ -170,14 +179,20 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
     for (int q = 0; q < ns; q++) {
       const fm_sweep_data *s = &sw[q];
       cJSON *o = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(o, "points");
-      cJSON_AddStringToObject(o, "param", fm_param_name(s->param));
+      cJSON_AddStringToObject(o, "param", sweep_name(s));
       for (int i = 0; i < s->nv; i++) {
         cJSON *pt = cJSON_CreateObject(), *fe = cJSON_AddArrayToObject(pt, "fe_hz");
-        cJSON *an = cJSON_AddArrayToObject(pt, "analytic_hz");
+        cJSON *an = cJSON_AddArrayToObject(pt, s->lp ? "exact_hz" : "analytic_hz");
         cJSON_AddNumberToObject(pt, "value", s->values[i]);
+        if (s->lp) {
+          cJSON_AddStringToObject(pt, "status", sweep_status(s, i));
+          num_or_null(pt, "critical_pretension", s->t0_crit[i]);
+        }
         for (int j = 0; j < s->nmodes; j++) {
-          cJSON_AddItemToArray(fe, cJSON_CreateNumber(s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
-          cJSON_AddItemToArray(an, cJSON_CreateNumber(s->an_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
+          double vf = s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j];
+          double va = s->an_hz[(size_t)i * (size_t)s->nmodes + (size_t)j];
+          cJSON_AddItemToArray(fe, isfinite(vf) ? cJSON_CreateNumber(vf) : cJSON_CreateNull());
+          cJSON_AddItemToArray(an, isfinite(va) ? cJSON_CreateNumber(va) : cJSON_CreateNull());
         }
         cJSON_AddItemToArray(pts, pt);
       }
@@ -190,32 +205,53 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
+  int ext = ns > 0 && sw[0].lp;
   if (fmt == FM_FMT_CSV)
-    fprintf(f, "param,value,mode,fe_hz,analytic_hz\n");
+    fprintf(f, ext ? "param,value,mode,fe_hz,exact_hz,status\n" : "param,value,mode,fe_hz,analytic_hz\n");
+  else if (ext)
+    fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz, beside the exact dynamic stiffness "
+               "in JSON and CSV; the others at the deck's values)\n",
+            FM_VERSION, deck ? " of " : "", deck ? deck : "");
   else
     fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz; the others at the deck's values)\n",
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
   for (int q = 0; q < ns; q++) {
     const fm_sweep_data *s = &sw[q];
     if (fmt != FM_FMT_CSV) {
-      fprintf(f, "\n%14s", fm_param_name(s->param));
+      int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
+      fprintf(f, "\n%*s", wn, sweep_name(s));
       for (int j = 0; j < s->nmodes; j++)
         fprintf(f, "  %12s%d", "mode ", j + 1);
       fprintf(f, "\n");
     }
     for (int i = 0; i < s->nv; i++) {
+      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
       if (fmt != FM_FMT_CSV)
-        fprintf(f, "%14.6g", s->values[i]);
+        fprintf(f, "%*.6g", (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14,
+                s->values[i]);
+      if (buckled && fmt == FM_FMT_CSV) {
+        for (int j = 0; j < s->nmodes; j++)
+          fprintf(f, "%s,%.10g,%d,,,buckled\n", sweep_name(s), s->values[i], j + 1);
+        continue;
+      }
+      if (buckled) {
+        fprintf(f, "  buckled: the pre-tension is above the critical %.6g N\n", s->t0_crit[i]);
+        continue;
+      }
       for (int j = 0; j < s->nmodes; j++) {
         size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
-        if (fmt == FM_FMT_CSV)
+        if (fmt == FM_FMT_CSV && s->lp)
+          fprintf(f, "%s,%.10g,%d,%.12g,%.12g,%s\n", sweep_name(s), s->values[i], j + 1,
+                  s->fe_hz[o], s->an_hz[o], sweep_status(s, i));
+        else if (fmt == FM_FMT_CSV)
           fprintf(f, "%s,%.10g,%d,%.12g,%.12g\n", fm_param_name(s->param), s->values[i], j + 1,
                   s->fe_hz[o], s->an_hz[o]);
         else
           fprintf(f, "  %13.6g", s->fe_hz[o]);
       }
       if (fmt != FM_FMT_CSV)
-        fprintf(f, "\n");
+        fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
+                                ? "  (check failed)" : "");
     }
   }
   return fm_memstream_finish(f, &buf);
@@ -224,7 +260,7 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
 fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_error *err) {
   fm_panel *p = calloc((size_t)ns, sizeof *p);
   fm_series *s = calloc((size_t)ns * 3, sizeof *s);
-  char titles[FM_NPARAM][48];
+  char titles[FM_NPARAM][64];
   double *y = NULL;
   size_t tot = 0;
   for (int q = 0; q < ns; q++)
@@ -246,9 +282,9 @@ fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_er
       s[3 * q + j] = (fm_series){LAB[j], d->nv, d->values, y + off, 0};
       off += (size_t)d->nv;
     }
-    snprintf(titles[q], sizeof titles[q], "sweep of %s", fm_param_name(d->param));
-    p[q] = (fm_panel){titles[q], fm_param_label(d->param), "natural frequency [Hz]", 0, 0, 0, NULL,
-                      km, s + 3 * q};
+    snprintf(titles[q], sizeof titles[q], "sweep of %s", sweep_name(d));
+    p[q] = (fm_panel){titles[q], d->lp ? d->lp->label : fm_param_label(d->param),
+                      "natural frequency [Hz]", d->logx, 0, 0, NULL, km, s + 3 * q};
   }
   st = fm_plot(path, p, ns, ns < 3 ? ns : 3, ns > 1 ? 1600 : 800, 600, err);
 done:

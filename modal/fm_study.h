@@ -94,6 +94,58 @@ fm_status fm_sweep(const fm_model *m, fm_param p, const double *values, int nv, 
                    fm_progress_fn progress, void *ctx, double *fe_hz, double *an_hz,
                    fm_error *err);
 
+/* A quantity of an extended link (fm_link.h) to sweep, named as in the deck
+ * (README, "sweep"): section.key or section[I].key for the repeated
+ * [point] and [segment] (I from 1), case-insensitive; link.KEY is
+ * segment[1].KEY of a one-segment link.  The paper's short names (Mp,
+ * Gamma_p, K, mp, Jp, k, D, EI, rho, L; case-sensitive, Mp is not mp) are
+ * accepted too; those of the uniform link (Mp, Gamma_p, K, EI, rho, L) only
+ * when the link has one segment, with rho L the link's mass. */
+typedef enum {
+  FM_LP_KT, FM_LP_JM,                                   /* [hub] */
+  FM_LP_T0, FM_LP_K, FM_LP_D,                           /* [cable] */
+  FM_LP_MP, FM_LP_JP, FM_LP_EX, FM_LP_EY,               /* [payload] */
+  FM_LP_PT_X, FM_LP_PT_MASS, FM_LP_PT_INERTIA, FM_LP_PT_K, /* [point] I */
+  FM_LP_SEG_LENGTH, FM_LP_SEG_EI, FM_LP_SEG_RHO, FM_LP_SEG_EA, /* [segment] I */
+  FM_LP_MPND, FM_LP_GAMMA, FM_LP_KND,                   /* Eq. 39 */
+  FM_NLPARAM
+} fm_lparam_kind;
+
+typedef struct {
+  fm_lparam_kind kind;
+  int index;      /* 0-based [point] or [segment] */
+  char name[40];  /* canonical spelling, e.g. "point[1].mass" */
+  char label[64]; /* axis label with unit */
+} fm_lparam;
+
+/* Parse name for the link l: FM_EINPUT naming every valid name on an unknown
+ * one, the count on an index beyond the deck's sections, the reason on a
+ * quantity l does not have (a cable quantity without [cable], hub.jm of a
+ * clamped hub, Mp of a stepped link). */
+fm_status fm_lparam_parse(const char *name, const fm_link *l, fm_lparam *p, fm_error *err);
+/* The quantity's value in l (SI; hub.kt INFINITY when clamped). */
+double fm_lparam_get(const fm_link *l, const fm_lparam *p);
+/* l with the quantity set to v (cable.k = 0 or K = 0 removes the cables),
+ * checked (fm_link_check); FM_EINPUT "NAME = V: why" otherwise. */
+fm_status fm_lparam_set(const fm_link *l, const fm_lparam *p, double v, fm_link *out,
+                        fm_error *err);
+
+/* Row status of a link sweep. */
+enum { FM_SWEEP_OK = 0, FM_SWEEP_BUCKLED = 1, FM_SWEEP_CHECK_FAILED = 2 };
+
+/* The link l with p at each of values[nv]: every value checked first
+ * (FM_EINPUT on the first bad one, nothing run), then each run by
+ * fm_run_link.  fe_hz, ex_hz [nv * nmodes] (Hz, row per value: FE and exact
+ * dynamic stiffness; NAN in a buckled row), status [nv] (FM_SWEEP_*:
+ * buckled when the value puts the pre-tension above the critical one;
+ * check failed when a count or residual check fails or FE and exact differ
+ * by more than tol), t0_crit [nv] (N, the critical pre-tension; NAN without
+ * cables). */
+fm_status fm_sweep_link(const fm_link *l, const fm_lparam *p, const double *values, int nv,
+                        int nmodes, double tol, fm_progress_fn progress, void *ctx,
+                        double *fe_hz, double *ex_hz, int *status, double *t0_crit,
+                        fm_error *err);
+
 /* Participation of each returned mode in a rigid rotation of the hub (the
  * motor's motion): with r the rotation's nodal field (w = s, w' = 1, the
  * clamped root's slope included) and x_j M-normalised, gamma_j = x_j^T (M r)

@@ -149,7 +149,7 @@ START_TEST(sweep_renderings) {
   for (int q = 0; q < 2; q++) {
     fm_error e = {0};
     ck_assert_int_eq(fm_sweep(&m, ps[q], vals[q], 4, 3, NULL, NULL, fe[q], an[q], &e), FM_OK);
-    sw[q] = (fm_sweep_data){ps[q], 4, 3, vals[q], fe[q], an[q]};
+    sw[q] = (fm_sweep_data){.param = ps[q], .nv = 4, .nmodes = 3, .values = vals[q], .fe_hz = fe[q], .an_hz = an[q]};
   }
   /* K = 0 removes the cables: the no-cable steel link, Table 2 */
   ck_assert_msg(fabs(fe[0][0] - 1.044648) < 1e-5, "K = 0: %.6f Hz, want 1.044648", fe[0][0]);

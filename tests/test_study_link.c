@@ -2,6 +2,7 @@
  * the extended link's one pipeline, against independent references: the
  * exact dynamic-stiffness frequencies of the same link (fm_exact_modes) and of
  * its limit links, the paper's determinant (fm_analytic.h), fm_run_link. */
+#include "fm_analytic.h"
 #include "fm_exact.h"
 #include "fm_io.h"
 #include "fm_linkmodes.h"
@@ -88,12 +89,149 @@ START_TEST(converge_free_hub) {
 }
 END_TEST
 
+/* hub.kt from 1e-2 to 1e8 on the Table 1 link with cables: at 1e8 the
+ * clamped link of the paper's determinant (Eq. 35), at 1e-2 the free hub's
+ * elastic modes (fm_exact_modes on the kt = 0 link) above a hub mode
+ * sqrt(kt/J)/(2 pi), J = rho L^3/3 + mp L^2 + Jp the rigid inertia. */
+START_TEST(sweep_hub_kt_limits) {
+  fm_model m = fm_test_table1(1, 100);
+  fm_link l = fm_link_from_model(&m);
+  fm_lparam p;
+  fm_error e = {0};
+  ck_assert_msg(fm_lparam_parse("HUB.KT", &l, &p, &e) == FM_OK, "%s", e.msg);
+  ck_assert_str_eq(p.name, "hub.kt");
+  double v[3] = {1e-2, 1e8, 1e10}, fe[9], ex[9], tc[3];
+  int stt[3];
+  ck_assert_msg(fm_sweep_link(&l, &p, v, 3, 3, 1e-6, NULL, NULL, fe, ex, stt, tc, &e) == FM_OK,
+                "%s", e.msg);
+  for (int i = 0; i < 3; i++)
+    ck_assert_int_eq(stt[i], FM_SWEEP_OK);
+  /* clamped limit: the determinant, approached as 1/kt (1e-6 at 1e8, 1e-8
+   * at 1e10: the root's compliance over the link's own, EI/L ~ 0.3 N m) */
+  fm_det_params dp = fm_det_params_of(&m);
+  double x[3];
+  ck_assert_int_eq(fm_det_roots(&dp, 3, x, &e), FM_OK);
+  for (int j = 0; j < 3; j++) {
+    double det = fm_det_hz(&m, x[j]);
+    for (int i = 1; i < 3; i++) {
+      double tol = i == 1 ? 1e-6 : 1e-8, rel = fabs(ex[3 * i + j] - det) / det;
+      ck_assert_msg(rel < tol, "kt = %g, mode %d: exact %.10g vs determinant %.10g, rel %.2e > %g",
+                    v[i], j + 1, ex[3 * i + j], det, rel, tol);
+      rel = fabs(fe[3 * i + j] - det) / det;
+      ck_assert_msg(rel < 1e-6, "kt = %g, mode %d: FE %.10g vs determinant %.10g, rel %.2e > 1e-6",
+                    v[i], j + 1, fe[3 * i + j], det, rel);
+    }
+  }
+  /* free limit */
+  fm_link fl = l;
+  fl.kt = 0.0;
+  double om[3];
+  int nr = 0;
+  ck_assert_int_eq(fm_exact_modes(&fl, 3, om, &nr, &e), FM_OK);
+  ck_assert_int_eq(nr, 1);
+  for (int j = 1; j < 3; j++) {
+    double fr = om[j] / (2.0 * FM_PI);
+    ck_assert_msg(fabs(fe[j] - fr) < 1e-3 * fr,
+                  "kt = 1e-2, mode %d: FE %.8g vs free hub %.8g, rel %.2e > 1e-3", j + 1, fe[j],
+                  fr, fabs(fe[j] - fr) / fr);
+  }
+  double L = m.length, J = m.rho * L * L * L / 3.0 + m.mp * L * L + m.jp;
+  double fh = sqrt(1e-2 / J) / (2.0 * FM_PI);
+  ck_assert_msg(fabs(fe[0] - fh) < 1e-3 * fh,
+                "kt = 1e-2, mode 1: FE %.8g vs sqrt(kt/J)/(2 pi) %.8g, rel %.2e > 1e-3", fe[0], fh,
+                fabs(fe[0] - fh) / fh);
+}
+END_TEST
+
+/* cable.pretension: every row is fm_run_link's answer for that T0; a T0
+ * above the critical one is a buckled row, not a failure. */
+START_TEST(sweep_pretension_rows) {
+  fm_model m = fm_test_table1(1, 60);
+  fm_link l = fm_link_from_model(&m);
+  fm_lparam p;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_lparam_parse("cable.Pretension", &l, &p, &e), FM_OK);
+  double v[4] = {0.0, 1.0, 4.0, 6.0}, fe[12], ex[12], tc[4];
+  int stt[4];
+  ck_assert_msg(fm_sweep_link(&l, &p, v, 4, 3, 1e-6, NULL, NULL, fe, ex, stt, tc, &e) == FM_OK,
+                "%s", e.msg);
+  for (int i = 0; i < 4; i++) {
+    fm_link li = l;
+    li.t0 = v[i];
+    fm_link_result *r = NULL;
+    fm_error e2 = {0};
+    fm_status st = fm_run_link(&li, 3, &r, &e2);
+    if (i == 3) {
+      ck_assert_msg(st == FM_EINPUT && stt[i] == FM_SWEEP_BUCKLED,
+                    "T0 = 6 N: fm_run_link %d (%s), sweep row status %d", st, e2.msg, stt[i]);
+      ck_assert_msg(fabs(tc[i] - 5.005) < 1e-3, "critical T0 %.6g, expected 5.005 N", tc[i]);
+      ck_assert(isnan(fe[3 * i]) && isnan(ex[3 * i]));
+      continue;
+    }
+    ck_assert_msg(st == FM_OK, "T0 = %g: %s", v[i], e2.msg);
+    ck_assert_int_eq(stt[i], FM_SWEEP_OK);
+    for (int j = 0; j < 3; j++) {
+      ck_assert_msg(fe[3 * i + j] == r->fe_hz[j] && ex[3 * i + j] == r->ex_hz[j],
+                    "T0 = %g, mode %d: sweep %.12g / %.12g, fm_run_link %.12g / %.12g", v[i],
+                    j + 1, fe[3 * i + j], ex[3 * i + j], r->fe_hz[j], r->ex_hz[j]);
+      ck_assert_msg(fabs(fe[3 * i + j] - ex[3 * i + j]) < 1e-6 * ex[3 * i + j],
+                    "T0 = %g, mode %d: FE %.10g vs exact %.10g", v[i], j + 1, fe[3 * i + j],
+                    ex[3 * i + j]);
+    }
+    fm_link_result_free(r);
+  }
+  /* mode 1 falls with T0 (the compression), mode 2 rises (both cables taut) */
+  ck_assert(fe[3] < fe[0] && fe[6] < fe[3] && fe[4] > fe[1]);
+}
+END_TEST
+
+/* Names: the deck's spelling in any case, indices checked against the deck,
+ * quantities the deck lacks refused with the reason; values checked first. */
+START_TEST(sweep_names) {
+  fm_deck d = read_deck("stepped_link.ini");
+  fm_lparam p;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_lparam_parse("Segment[2].ei", &d.link, &p, &e), FM_OK);
+  ck_assert_str_eq(p.name, "segment[2].EI");
+  ck_assert(fm_lparam_get(&d.link, &p) == 0.3);
+  ck_assert_int_eq(fm_lparam_parse("point[1].K", &d.link, &p, &e), FM_OK);
+  ck_assert(fm_lparam_get(&d.link, &p) == 50.0);
+  static const struct {
+    const char *name, *msg;
+  } BAD[] = {{"segment[4].EI", "'segment[4].EI': the deck has 3 [segment] sections"},
+             {"point[0].mass", "unknown parameter 'point[0].mass'"},
+             {"hub.jm", "needs a hub that turns"},
+             {"Mp", "'Mp' is defined for a uniform link, and this deck has 3 segments"},
+             {"link.EI", "this deck has 3 segments; name one: segment[1..3].EI"},
+             {"payload.mas", "unknown parameter 'payload.mas': expected Mp, Gamma_p"},
+             {"hub", "unknown parameter 'hub'"}};
+  for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
+    memset(&e, 0, sizeof e);
+    ck_assert_msg(fm_lparam_parse(BAD[i].name, &d.link, &p, &e) == FM_EINPUT && strstr(e.msg, BAD[i].msg),
+                  "%s: got '%s', want '%s'", BAD[i].name, e.msg, BAD[i].msg);
+  }
+  /* a value outside the physics stops the sweep before any run */
+  ck_assert_int_eq(fm_lparam_parse("segment[1].length", &d.link, &p, &e), FM_OK);
+  double v[2] = {0.2, -0.1}, fe[2], ex[2], tc[2];
+  int stt[2];
+  memset(&e, 0, sizeof e);
+  ck_assert_int_eq(fm_sweep_link(&d.link, &p, v, 2, 1, 1e-6, NULL, NULL, fe, ex, stt, tc, &e),
+                   FM_EINPUT);
+  ck_assert_msg(strstr(e.msg, "segment[1].length = -0.1: segment 1"), "%s", e.msg);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("study_link");
   TCase *c = tcase_create("converge");
   tcase_add_test(c, converge_stepped_link);
   tcase_add_test(c, converge_free_hub);
   suite_add_tcase(s, c);
+  TCase *w = tcase_create("sweep");
+  tcase_add_test(w, sweep_hub_kt_limits);
+  tcase_add_test(w, sweep_pretension_rows);
+  tcase_add_test(w, sweep_names);
+  suite_add_tcase(s, w);
   return s;
 }
 

@@ -786,10 +786,10 @@ expect_ok "control: simulate --help" simulate --help
 
 # commands that handle the paper's model only refuse extended decks at the feature's line
 SL=$(grep -n '^\[segment\]' "$MESHES/stepped_link.ini" | sed -n 2p | cut -d: -f1)
-for c in sweep shapes simulate; do
+for c in shapes simulate; do
   expect "$c refuses a stepped link" 2 \
     "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
-    $c "$MESHES/stepped_link.ini" $( [ $c = sweep ] && echo --param Mp )
+    $c "$MESHES/stepped_link.ini"
 done
 # every study takes every deck: converge on the extended link's pipeline
 for d in stepped_link steel_cable_rig; do
@@ -798,6 +798,35 @@ done
 expect "converge: first mesh above --to on a stepped link" 2 \
   "the first mesh has 3 elements (at least one per segment, 3 segments), above --to 2" \
   converge "$MESHES/stepped_link.ini" --from 1 --to 2
+# sweep: any deck quantity by name, on any deck
+for d in stepped_link steel_cable_rig; do
+  expect_ok "sweep takes $d.ini" sweep "$MESHES/$d.ini" --param payload.mass --steps 3
+done
+expect_ok "sweep: a buckling pre-tension is a row, not a failure" \
+  sweep --param cable.pretension --from 0 --to 6 --steps 3
+grep -q 'buckled: the pre-tension is above the critical 5.0051 N' "$WORK/out" ||
+  fail "sweep: the buckled row says so" "stdout: $(head -c 300 "$WORK/out")"
+expect "sweep: unknown deck quantity" 2 \
+  "flexmodal sweep: unknown parameter 'hub.foo': expected Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L, hub.kt" \
+  sweep --param hub.foo
+expect "sweep: index beyond the deck's segments" 2 \
+  "flexmodal sweep: 'segment[4].EI': the deck has 3 [segment] sections" \
+  sweep "$MESHES/stepped_link.ini" --param 'segment[4].EI'
+expect "sweep: Mp of a stepped link" 2 \
+  "flexmodal sweep: 'Mp' is defined for a uniform link, and this deck has 3 segments" \
+  sweep "$MESHES/stepped_link.ini" --param Mp
+expect "sweep: hub.jm of a clamped hub" 2 \
+  "flexmodal sweep: sweeping hub.jm needs a hub that turns ([hub] kt or type = free)" \
+  sweep --param hub.jm --from 0 --to 1
+expect "sweep: a point swept beyond the tip" 2 \
+  "flexmodal: point[1].x = 0.7: point 1: position must be in (0, L = 0.6] m (got 0.7)" \
+  sweep "$MESHES/stepped_link.ini" --param 'point[1].x' --from 0.1 --to 0.7 --steps 3
+expect "sweep: a negative hub spring" 2 \
+  "flexmodal: hub.kt = -1: hub stiffness kt must be >= 0 or infinite (got -1)" \
+  sweep "$MESHES/steel_cable_rig.ini" --param hub.kt --from -1 --to 1
+expect "sweep: no default range for a clamped hub's kt" 2 \
+  "flexmodal: hub.kt is infinite (a clamped hub) in the deck, which gives no default range: give --from and --to" \
+  sweep --param hub.kt
 # the extended model once stopped at 20,000 elements (round-off of K); its
 # statics operator has no such limit: 30,000 elements run clean
 expect_ok "extended model at 30000 elements, no limit, no warning" \
