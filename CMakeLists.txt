@@ -75,7 +75,7 @@ set(FM_SOURCES
   fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link_flex.c fem/link.c fem/text.c
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
-  modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c modal/study_link.c modal/sweep_link.c
+  modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c modal/study_link.c modal/sweep_link.c modal/shapes.c
   modal/identify.c modal/fit.c modal/fit_link.c modal/gap.c
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_sturm.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c

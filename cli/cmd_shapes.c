@@ -26,7 +26,12 @@ static void help(void) {
        "\n"
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input, 3 a numerical check failed\n"
        "(FE and analytic differ beyond [analysis] tolerance, solver, residual, Sturm), as\n"
-       "for modal: the result is still written.");
+       "for modal: the result is still written.\n"
+       "\n"
+       "An extended deck runs the extended link (its FE vectors beside the exact\n"
+       "dynamic-stiffness frequencies): the shapes add u when the link is axially\n"
+       "flexible, and node 0's slope is the hub rotation theta_0 when the hub turns;\n"
+       "--elements sets every segment's count.");
 }
 
 int fm_cmd_shapes(int argc, char **argv) {
@@ -69,7 +74,8 @@ int fm_cmd_shapes(int argc, char **argv) {
   fm_error err = {0};
   fm_deck deck;
   fm_modal_result *r = NULL;
-  double *pos = NULL, *gamma = NULL, *meff = NULL;
+  fm_link_result *lr = NULL;
+  fm_shapes *sh = NULL;
   char *text = NULL, *files[3] = {NULL, NULL, NULL};
   int rc = FM_OK, id_file[3] = {-1, -1, -1};
   static const char *const NAME[3] = {"shapes.csv", "shapes.json", "shapes.vtk"};
@@ -90,34 +96,38 @@ int fm_cmd_shapes(int argc, char **argv) {
       id_file[i] = fm_outset_output(co.os, files[i], "--out");
     }
   }
-  if (fm_deck_read(co.deck, &deck, &err) || fm_deck_paper_only(&deck, "shapes", 0, &err) ||
-      fm_cli_outputs_check(&co, &err))
+  if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  fm_model m = deck.model;
-  if (co.modes)
-    m.modes = (int)co.modes;
-  if (elements)
-    m.elements = elements;
-  fm_solve_opts o = fm_solve_opts_default(m.modes);
-  if (fm_run_modal(&m, &o, &r, &err))
-    goto fail;
-  pos = malloc(((size_t)r->sys->nel + 1) * sizeof *pos);
-  gamma = malloc((size_t)r->nmodes * sizeof *gamma);
-  meff = malloc((size_t)r->nmodes * sizeof *meff);
-  if (!pos || !gamma || !meff) {
-    fm_fail(&err, FM_ESYS, "out of memory");
-    goto fail;
+  if (deck.extended) { /* the extended link's pipeline, against the dynamic stiffness */
+    fm_link l = deck.link;
+    if (elements)
+      for (int i = 0; i < l.nseg; i++)
+        l.seg[i].elements = elements;
+    if (fm_shapes_link(&l, co.modes ? (int)co.modes : deck.model.modes, &sh, &lr, &err)) {
+      fm_deck_locate(&deck, &err);
+      goto fail;
+    }
+  } else {
+    fm_model m = deck.model;
+    if (co.modes)
+      m.modes = (int)co.modes;
+    if (elements)
+      m.elements = elements;
+    fm_solve_opts o = fm_solve_opts_default(m.modes);
+    if (fm_run_modal(&m, &o, &r, &err))
+      goto fail;
+    if (!(sh = fm_shapes_of_modal(r))) {
+      fm_fail(&err, FM_ESYS, "out of memory");
+      goto fail;
+    }
   }
-  fm_node_positions(r->sys, pos);
-  fm_shapes sh = {r, pos, gamma, meff, 0.0};
-  fm_hub_participation(r->sys, r->modes, gamma, meff, &sh.total);
   const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
-  if (co.plot && (!fig || fm_plot_shapes(&sh, fig, &err)))
+  if (co.plot && (!fig || fm_plot_shapes(sh, fig, &err)))
     goto fail;
   if (outdir) {
-    char *body[3] = {fm_render_shapes(&sh, deck.path, FM_FMT_CSV),
-                     fm_render_shapes(&sh, deck.path, FM_FMT_JSON), fm_render_vtk(&sh)};
+    char *body[3] = {fm_render_shapes(sh, deck.path, FM_FMT_CSV),
+                     fm_render_shapes(sh, deck.path, FM_FMT_JSON), fm_render_vtk(sh)};
     for (int i = 0; i < 3 && !err.status; i++)
       if (!body[i])
         fm_fail(&err, FM_ESYS, "out of memory");
@@ -128,17 +138,20 @@ int fm_cmd_shapes(int argc, char **argv) {
     if (err.status)
       goto fail;
   }
-  text = fm_render_shapes(&sh, deck.path, (fm_format)co.format);
+  text = fm_render_shapes(sh, deck.path, (fm_format)co.format);
   if (!text) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the result");
     goto fail;
   }
   rc = fm_cli_emit(&co, text);
-  for (int i = 0; i < r->nwarn; i++)
-    fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
+  int nwarn = r ? r->nwarn : lr->nwarn;
+  for (int i = 0; i < nwarn; i++)
+    fprintf(stderr, "flexmodal: warning: %s\n", r ? r->warn[i] : lr->warn[i]);
   /* the exit policy of modal: every check the result reports, the FE-analytic
-   * tolerance included, decides the exit status */
-  if (!rc && !(r->tol_ok && r->checks_ok)) {
+   * (or FE-exact) tolerance included, decides the exit status */
+  int ok = r ? r->tol_ok && r->checks_ok
+             : lr->checks_ok && lr->max_rel_diff <= deck.model.tol;
+  if (!rc && !ok) {
     fprintf(stderr, "flexmodal: %s\n",
             relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
     rc = relax ? FM_OK : FM_ENUM;
@@ -150,9 +163,8 @@ done:
   free(text);
   for (int i = 0; i < 3; i++)
     free(files[i]);
-  free(pos);
-  free(gamma);
-  free(meff);
+  fm_shapes_free(sh);
+  fm_link_result_free(lr);
   fm_modal_result_free(r);
   fm_outset_free(co.os);
   return rc;

@@ -1,5 +1,7 @@
-/* deck_guard.c -- refuse decks beyond the paper's model in the commands that
- * handle only that model (fm_io.h, fm_deck_paper_only). */
+/* deck_guard.c -- refuse decks beyond the paper's model in a command that
+ * handles only that model (fm_io.h, fm_deck_paper_only; today `simulate`:
+ * `converge`, `sweep` and `shapes` take every deck), and put a library
+ * error about the model at its deck line (fm_deck_locate). */
 #include "fm_io.h"
 
 #include <math.h>

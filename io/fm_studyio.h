@@ -31,14 +31,10 @@ char *fm_render_sweep(const fm_sweep_data *s, int ns, const char *deck, fm_forma
 /* One panel per swept parameter, modes 1..min(3, nmodes) (the paper's Fig. 12). */
 fm_status fm_plot_sweep(const fm_sweep_data *s, int ns, const char *path, fm_error *err);
 
-/* Mode shapes: positions [nel+1] (m), the modes (M-normalised), their
- * participation in a hub rotation. */
-typedef struct {
-  const fm_modal_result *res;
-  const double *pos;
-  const double *gamma, *meff;
-  double total; /* rigid rotary inertia about the hub, kg m^2 */
-} fm_shapes;
+/* Mode shapes (fm_study.h): text (a summary per mode), JSON (with the
+ * shapes) or CSV (the shapes: s, then w, slope and, with axial DOFs, u per
+ * mode).  Extended shapes (exact dynamic stiffness beside FE) add the exact
+ * frequency and, when the hub turns, its rotation to the summary. */
 char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt);
 /* Legacy-VTK polydata: the link's nodes as points along x, one vector
  * point-data array per mode (deflection along y) and one scalar of slopes. */

@@ -296,41 +296,52 @@ done:
 
 /* -------------------------------------------------------------- shapes */
 
+#define W(s, j, i) ((s)->w[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+#define T(s, j, i) ((s)->slope[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+#define U(s, j, i) ((s)->u[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+
 char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
+  const int k = sh->nmodes, nn = sh->nnodes;
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
     cJSON_AddStringToObject(root, "command", "shapes");
     if (deck)
       cJSON_AddStringToObject(root, "deck", deck);
+    if (sh->extended) {
+      cJSON_AddStringToObject(root, "model_kind", "extended");
+      cJSON_AddBoolToObject(root, "hub_turns", sh->hub);
+    }
     cJSON_AddStringToObject(root, "normalisation", "x^T M x = 1 (kg^-1/2 units)");
     cJSON_AddNumberToObject(root, "hub_rigid_inertia", sh->total);
     cJSON *pos = cJSON_AddArrayToObject(root, "positions");
-    for (int i = 0; i <= ne; i++)
+    for (int i = 0; i < nn; i++)
       cJSON_AddItemToArray(pos, cJSON_CreateNumber(sh->pos[i]));
     cJSON *modes = cJSON_AddArrayToObject(root, "modes");
     double cum = 0.0;
     for (int j = 0; j < k; j++) {
-      const double *x = r->modes->x + (size_t)j * n;
       cJSON *o = cJSON_CreateObject(), *w = cJSON_AddArrayToObject(o, "w");
       cJSON *t = cJSON_AddArrayToObject(o, "slope");
+      cJSON *u = sh->u ? cJSON_AddArrayToObject(o, "u") : NULL;
       cJSON_AddNumberToObject(o, "mode", j + 1);
-      cJSON_AddNumberToObject(o, "fe_hz", r->fe_hz[j]);
+      cJSON_AddNumberToObject(o, "fe_hz", sh->fe_hz[j]);
+      if (sh->extended) {
+        cJSON_AddNumberToObject(o, "exact_hz", sh->exact_hz[j]);
+        if (sh->hub)
+          cJSON_AddNumberToObject(o, "hub_rotation", T(sh, j, 0));
+      }
       cJSON_AddNumberToObject(o, "modal_mass", 1.0);
-      cJSON_AddNumberToObject(o, "modal_stiffness", r->modes->lambda[j]);
+      cJSON_AddNumberToObject(o, "modal_stiffness", sh->lambda[j]);
       cJSON_AddNumberToObject(o, "participation", sh->gamma[j]);
       cJSON_AddNumberToObject(o, "effective_inertia", sh->meff[j]);
       cum += sh->meff[j] / sh->total;
       cJSON_AddNumberToObject(o, "effective_fraction", sh->meff[j] / sh->total);
       cJSON_AddNumberToObject(o, "cumulative_fraction", cum);
-      cJSON_AddItemToArray(w, cJSON_CreateNumber(0.0));
-      cJSON_AddItemToArray(t, cJSON_CreateNumber(0.0));
-      for (int i = 0; i < ne; i++) {
-        cJSON_AddItemToArray(w, cJSON_CreateNumber(x[2 * i]));
-        cJSON_AddItemToArray(t, cJSON_CreateNumber(x[2 * i + 1]));
+      for (int i = 0; i < nn; i++) {
+        cJSON_AddItemToArray(w, cJSON_CreateNumber(W(sh, j, i)));
+        cJSON_AddItemToArray(t, cJSON_CreateNumber(T(sh, j, i)));
+        if (u)
+          cJSON_AddItemToArray(u, cJSON_CreateNumber(U(sh, j, i)));
       }
       cJSON_AddItemToArray(modes, o);
     }
@@ -343,39 +354,53 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
     return NULL;
   if (fmt == FM_FMT_CSV) {
     fprintf(f, "s");
-    for (int j = 0; j < k; j++)
+    for (int j = 0; j < k; j++) {
       fprintf(f, ",w%d,slope%d", j + 1, j + 1);
+      if (sh->u)
+        fprintf(f, ",u%d", j + 1);
+    }
     fprintf(f, "\n");
-    for (int i = 0; i <= ne; i++) {
+    for (int i = 0; i < nn; i++) {
       fprintf(f, "%.10g", sh->pos[i]);
       for (int j = 0; j < k; j++) {
-        const double *x = r->modes->x + (size_t)j * n;
-        fprintf(f, ",%.10g,%.10g", i ? x[2 * i - 2] : 0.0, i ? x[2 * i - 1] : 0.0);
+        fprintf(f, ",%.10g,%.10g", W(sh, j, i), T(sh, j, i));
+        if (sh->u)
+          fprintf(f, ",%.10g", U(sh, j, i));
       }
       fprintf(f, "\n");
     }
     return fm_memstream_finish(f, &buf);
   }
-  fprintf(f, "flexmodal %s mode shapes%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "");
+  fprintf(f, "flexmodal %s mode shapes%s%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "",
+          sh->extended ? " (extended model)" : "");
   fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
-             "r: w = s, w' = 1\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
-          sh->total);
-  fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w", "gamma [kg^1/2 m]",
-          "eff. [%]", "cum. [%]");
+             "r: w = s, w' = 1%s\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
+          sh->hub ? ", theta_0 = 1" : "", sh->total);
+  if (sh->extended) {
+    fprintf(f, "%4s  %14s  %14s  %14s", "mode", "FE [Hz]", "exact [Hz]", "tip w");
+    if (sh->hub)
+      fprintf(f, "  %14s", "hub theta_0");
+    fprintf(f, "  %16s  %10s  %10s\n", "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
+  } else
+    fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w",
+            "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
   double cum = 0.0;
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
     cum += sh->meff[j] / sh->total;
-    fprintf(f, "%4d  %14.8g  %14.6g  %16.6g  %10.4f  %10.4f\n", j + 1, r->fe_hz[j], x[n - 2],
-            sh->gamma[j], 100.0 * sh->meff[j] / sh->total, 100.0 * cum);
+    fprintf(f, "%4d  %14.8g", j + 1, sh->fe_hz[j]);
+    if (sh->extended)
+      fprintf(f, "  %14.8g", sh->exact_hz[j]);
+    fprintf(f, "  %14.6g", W(sh, j, nn - 1));
+    if (sh->extended && sh->hub)
+      fprintf(f, "  %14.6g", T(sh, j, 0));
+    fprintf(f, "  %16.6g  %10.4f  %10.4f\n", sh->gamma[j], 100.0 * sh->meff[j] / sh->total,
+            100.0 * cum);
   }
   return fm_memstream_finish(f, &buf);
 }
 
 char *fm_render_vtk(const fm_shapes *sh) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
+  const int k = sh->nmodes, nn = sh->nnodes;
   char *buf = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&buf, &len);
@@ -383,33 +408,32 @@ char *fm_render_vtk(const fm_shapes *sh) {
     return NULL;
   fprintf(f, "# vtk DataFile Version 3.0\nflexmodal %s mode shapes (M-normalised)\nASCII\n"
              "DATASET POLYDATA\nPOINTS %d double\n",
-          FM_VERSION, ne + 1);
-  for (int i = 0; i <= ne; i++)
+          FM_VERSION, nn);
+  for (int i = 0; i < nn; i++)
     fprintf(f, "%.10g 0 0\n", sh->pos[i]);
-  fprintf(f, "LINES 1 %d\n%d", ne + 2, ne + 1);
-  for (int i = 0; i <= ne; i++)
+  fprintf(f, "LINES 1 %d\n%d", nn + 1, nn);
+  for (int i = 0; i < nn; i++)
     fprintf(f, " %d", i);
-  fprintf(f, "\nPOINT_DATA %d\n", ne + 1);
+  fprintf(f, "\nPOINT_DATA %d\n", nn);
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
-    fprintf(f, "VECTORS mode%d_%.4gHz double\n", j + 1, r->fe_hz[j]);
-    for (int i = 0; i <= ne; i++)
-      fprintf(f, "0 %.10g 0\n", i ? x[2 * i - 2] : 0.0);
+    fprintf(f, "VECTORS mode%d_%.4gHz double\n", j + 1, sh->fe_hz[j]);
+    for (int i = 0; i < nn; i++)
+      if (sh->u)
+        fprintf(f, "%.10g %.10g 0\n", U(sh, j, i), W(sh, j, i));
+      else
+        fprintf(f, "0 %.10g 0\n", W(sh, j, i));
   }
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
     fprintf(f, "SCALARS slope%d double 1\nLOOKUP_TABLE default\n", j + 1);
-    for (int i = 0; i <= ne; i++)
-      fprintf(f, "%.10g\n", i ? x[2 * i - 1] : 0.0);
+    for (int i = 0; i < nn; i++)
+      fprintf(f, "%.10g\n", T(sh, j, i));
   }
   return fm_memstream_finish(f, &buf);
 }
 
 fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes < 8 ? r->nmodes : 8, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
-  double *y = malloc((size_t)k * (size_t)(ne + 1) * sizeof *y);
+  const int k = sh->nmodes < 8 ? sh->nmodes : 8, nn = sh->nnodes;
+  double *y = malloc((size_t)k * (size_t)nn * sizeof *y);
   fm_series *s = calloc((size_t)k, sizeof *s);
   char(*lab)[40] = malloc((size_t)k * sizeof *lab);
   fm_status st = FM_OK;
@@ -418,17 +442,15 @@ fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {
     goto done;
   }
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
-    double *yj = y + (size_t)j * (size_t)(ne + 1), peak = 0.0;
-    yj[0] = 0.0;
-    for (int i = 1; i <= ne; i++) {
-      yj[i] = x[2 * i - 2];
+    double *yj = y + (size_t)j * (size_t)nn, peak = 0.0;
+    for (int i = 0; i < nn; i++) {
+      yj[i] = W(sh, j, i);
       peak = fabs(yj[i]) > fabs(peak) ? yj[i] : peak;
     }
-    for (int i = 0; i <= ne; i++) /* unit peak, positive: shapes read better */
-      yj[i] /= peak;
-    snprintf(lab[j], sizeof lab[j], "mode %d, %.4g Hz", j + 1, r->fe_hz[j]);
-    s[j] = (fm_series){lab[j], ne + 1, sh->pos, yj, 0};
+    for (int i = 0; i < nn; i++) /* unit peak, positive: shapes read better */
+      yj[i] = peak != 0.0 ? yj[i] / peak : 0.0;
+    snprintf(lab[j], sizeof lab[j], "mode %d, %.4g Hz", j + 1, sh->fe_hz[j]);
+    s[j] = (fm_series){lab[j], nn, sh->pos, yj, 0};
   }
   fm_panel p = {"Mode shapes (deflection, scaled to unit peak)", "position along the link s [m]",
                 "deflection w / max|w|", 0, 0, 0, NULL, k, s};
@@ -439,6 +461,10 @@ done:
   free(lab);
   return st;
 }
+
+#undef W
+#undef T
+#undef U
 
 /* ---------------------------------------------------- validation plots */
 

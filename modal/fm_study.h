@@ -8,6 +8,7 @@
 
 #include "fm_base.h"
 #include "fm_link.h"
+#include "fm_linkmodes.h"
 #include "fm_modal.h"
 #include "fm_model.h"
 #include "fm_run.h"
@@ -159,5 +160,40 @@ void fm_hub_participation(const fm_system *s, const fm_modes *md, double *gamma,
 
 /* Node positions s_i (m) of the system, i = 0..nel (0 is the hub). */
 void fm_node_positions(const fm_system *s, double *pos);
+
+/* Mode shapes at the nodes, one representation for the paper's model and
+ * the extended link (the writers take only this).  Owns every array. */
+typedef struct {
+  int nnodes, nmodes;
+  double *pos;      /* node positions from the hub, m [nnodes] (node 0: the root) */
+  double *w;        /* deflection, row per mode [nmodes * nnodes] (root 0) */
+  double *slope;    /* rotation w' [nmodes * nnodes]; node 0: the hub rotation theta_0
+                       (0 when clamped) */
+  double *u;        /* axial displacement [nmodes * nnodes], NULL without axial DOFs */
+  int hub;          /* 1: the hub turns (compliant or free), slope[., 0] is a DOF */
+  int extended;     /* 1: the extended link's (exact_hz from the dynamic stiffness) */
+  double *fe_hz;    /* [nmodes] */
+  double *exact_hz; /* the paper's determinant, or the exact dynamic stiffness [nmodes] */
+  double *lambda;   /* omega^2, rad^2/s^2, the modal stiffness (modal mass 1) [nmodes] */
+  double *gamma;    /* participation in a rigid hub rotation, kg^1/2 m [nmodes] */
+  double *meff;     /* effective rotary inertia gamma^2, kg m^2 [nmodes] */
+  double total;     /* rigid rotary inertia about the hub r^T M r, kg m^2 */
+} fm_shapes;
+
+/* Zeroed shapes (u only when axial); NULL when out of memory. */
+fm_shapes *fm_shapes_new(int nnodes, int nmodes, int axial);
+void fm_shapes_free(fm_shapes *s);
+/* The paper model's modes of a run (M-normalised), with fm_hub_participation;
+ * NULL when out of memory. */
+fm_shapes *fm_shapes_of_modal(const fm_modal_result *r);
+/* The extended link's: fm_run_link (its checks, the exact frequencies, the
+ * buckling refusal: res, owned by the caller) and the vectors of the same
+ * solve (fm_linkfe_modes, M-orthonormal: x^T M x = 1, x^T K x = omega^2),
+ * read at the nodes through the mesh's DOF maps.  Participation: gamma_j =
+ * x_j^T M r with r the rigid rotation of hub and link (theta_0 = 1, w = x,
+ * w' = 1, u = 0), a clamped root's coupling included; total = r^T M r, jm
+ * and the payload's offset included.  Failures as fm_run_link's. */
+fm_status fm_shapes_link(const fm_link *l, int nmodes, fm_shapes **out, fm_link_result **res,
+                         fm_error *err);
 
 #endif

@@ -200,12 +200,10 @@ START_TEST(shapes_renderings) {
   fm_modal_result *r = NULL;
   fm_error e = {0};
   ck_assert_int_eq(fm_run_modal(&m, &o, &r, &e), FM_OK);
-  double pos[21], g[5], me[5];
-  fm_node_positions(r->sys, pos);
-  fm_shapes sh = {r, pos, g, me, 0};
-  fm_hub_participation(r->sys, r->modes, g, me, &sh.total);
-  char *t = fm_render_shapes(&sh, "d.ini", FM_FMT_TEXT), *j = fm_render_shapes(&sh, NULL, FM_FMT_JSON);
-  char *c = fm_render_shapes(&sh, NULL, FM_FMT_CSV), *v = fm_render_vtk(&sh);
+  fm_shapes *sh = fm_shapes_of_modal(r);
+  ck_assert(sh && sh->nnodes == 21 && sh->nmodes == 4);
+  char *t = fm_render_shapes(sh, "d.ini", FM_FMT_TEXT), *j = fm_render_shapes(sh, NULL, FM_FMT_JSON);
+  char *c = fm_render_shapes(sh, NULL, FM_FMT_CSV), *v = fm_render_vtk(sh);
   ck_assert(t && j && c && v);
   ck_assert_int_eq(count_lines(c), 1 + 21);
   {
@@ -249,13 +247,14 @@ START_TEST(shapes_renderings) {
   ck_assert(strstr(v, "POINTS 21 double") && strstr(v, "POINT_DATA 21") &&
             strstr(v, "VECTORS mode4_") && strstr(v, "SCALARS slope1"));
   ck_assert(strstr(j, "\"effective_inertia\"") && strstr(j, "\"positions\""));
-  ck_assert_int_eq(fm_plot_shapes(&sh, tmp("shapes.svg"), &e), FM_OK);
+  ck_assert_int_eq(fm_plot_shapes(sh, tmp("shapes.svg"), &e), FM_OK);
   ck_assert(file_size(tmp("shapes.svg")) > 10000);
   unlink(tmp("shapes.svg"));
   free(t);
   free(j);
   free(c);
   free(v);
+  fm_shapes_free(sh);
   fm_modal_result_free(r);
 }
 END_TEST

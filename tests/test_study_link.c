@@ -221,6 +221,115 @@ START_TEST(sweep_names) {
 }
 END_TEST
 
+/* x^T M y of two shapes of a link without axial DOFs or offsets, from the
+ * nodal values alone: int rho w_x w_y over the Hermite interpolants (5-point
+ * Gauss, exact for their degree 6), the points' masses and inertias, the
+ * payload's mp and Jp at the tip. */
+static double shape_mass(const fm_link *l, const fm_shapes *sh, int a, int b) {
+  static const double gx[5] = {0.046910077030668, 0.230765344947158, 0.5, 0.769234655052842,
+                               0.953089922969332};
+  static const double gw[5] = {0.118463442528095, 0.239314335249683, 0.284444444444444,
+                               0.239314335249683, 0.118463442528095};
+  const int nn = sh->nnodes;
+  const double *wa = sh->w + (size_t)a * (size_t)nn, *ta = sh->slope + (size_t)a * (size_t)nn;
+  const double *wb = sh->w + (size_t)b * (size_t)nn, *tb = sh->slope + (size_t)b * (size_t)nn;
+  double m = 0.0;
+  for (int i = 0; i + 1 < nn; i++) {
+    double x0 = sh->pos[i], h = sh->pos[i + 1] - x0, mid = x0 + 0.5 * h, rho = 0.0, edge = 0.0;
+    for (int sg = 0; sg < l->nseg; sg++) { /* the segment holding the element */
+      if (mid >= edge && mid < edge + l->seg[sg].length)
+        rho = l->seg[sg].rho;
+      edge += l->seg[sg].length;
+    }
+    for (int g = 0; g < 5; g++) {
+      double t = gx[g], t2 = t * t, t3 = t2 * t;
+      double n1 = 1 - 3 * t2 + 2 * t3, n2 = h * (t - 2 * t2 + t3), n3 = 3 * t2 - 2 * t3,
+             n4 = h * (t3 - t2);
+      double va = n1 * wa[i] + n2 * ta[i] + n3 * wa[i + 1] + n4 * ta[i + 1];
+      double vb = n1 * wb[i] + n2 * tb[i] + n3 * wb[i + 1] + n4 * tb[i + 1];
+      m += gw[g] * h * rho * va * vb;
+    }
+  }
+  for (int p = 0; p < l->npts; p++)
+    for (int i = 0; i < nn; i++)
+      if (fabs(sh->pos[i] - l->pts[p].x) < 1e-12)
+        m += l->pts[p].mass * wa[i] * wb[i] + l->pts[p].inertia * ta[i] * tb[i];
+  return m + l->mp * wa[nn - 1] * wb[nn - 1] + l->jp * ta[nn - 1] * tb[nn - 1];
+}
+
+/* Shapes of meshes/stepped_link.ini: M-orthonormal as read back from the
+ * nodal values, frequencies on the exact ones, omega^2 the modal
+ * stiffness, and the rigid inertia about the hub in closed form. */
+START_TEST(shapes_stepped_link) {
+  fm_deck d = read_deck("stepped_link.ini");
+  fm_shapes *sh = NULL;
+  fm_link_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_shapes_link(&d.link, 5, &sh, &r, &e) == FM_OK, "%s", e.msg);
+  ck_assert(sh->extended && !sh->hub && !sh->u);
+  ck_assert_int_eq(sh->nnodes, 301);
+  double om[5];
+  int nr = 0;
+  ck_assert_int_eq(fm_exact_modes(&d.link, 5, om, &nr, &e), FM_OK);
+  for (int j = 0; j < 5; j++) {
+    double ex = om[j] / (2.0 * FM_PI), rel = fabs(sh->fe_hz[j] - ex) / ex;
+    ck_assert_msg(rel < 1e-8, "mode %d: FE %.12g vs exact %.12g, rel %.2e > 1e-8", j + 1,
+                  sh->fe_hz[j], ex, rel);
+    double w2 = pow(2.0 * FM_PI * sh->fe_hz[j], 2);
+    ck_assert_msg(fabs(sh->lambda[j] - w2) < 1e-12 * w2, "mode %d: modal stiffness %.15g vs "
+                  "omega^2 %.15g", j + 1, sh->lambda[j], w2);
+    for (int k = 0; k <= j; k++) {
+      double mjk = shape_mass(&d.link, sh, j, k), want = j == k ? 1.0 : 0.0;
+      ck_assert_msg(fabs(mjk - want) < 1e-10, "modes %d, %d: x^T M x = %.3e from the nodal "
+                    "shapes, want %g (tol 1e-10)", j + 1, k + 1, mjk, want);
+    }
+    ck_assert(sh->w[(size_t)j * 301] == 0.0 && sh->slope[(size_t)j * 301] == 0.0);
+  }
+  /* sum over segments of rho (b^3 - a^3)/3, the point's m x^2, mp L^2 + Jp */
+  double tot = (0.164 * 0.008 + 0.2 * (0.064 - 0.008) + 0.12 * (0.216 - 0.064)) / 3.0 +
+               0.005 * 0.09 + 0.01 * 0.36 + 3.537e-3;
+  ck_assert_msg(fabs(sh->total - tot) < 1e-12 * tot, "rigid inertia %.15g, closed form %.15g",
+                sh->total, tot);
+  double cum = 0.0;
+  for (int j = 0; j < 5; j++)
+    cum += sh->meff[j];
+  ck_assert_msg(cum < sh->total && cum > 0.99 * sh->total,
+                "modes 1-5 take %.4f of the hub's inertia, want 0.99 .. 1", cum / sh->total);
+  fm_shapes_free(sh);
+  fm_link_result_free(r);
+}
+END_TEST
+
+/* The rig deck: axial u in the shapes, node 0's slope the hub rotation; a
+ * free hub's rigid mode takes the whole hub inertia (gamma^2 = r^T M r). */
+START_TEST(shapes_rig_and_free_hub) {
+  fm_deck d = read_deck("steel_cable_rig.ini");
+  fm_shapes *sh = NULL;
+  fm_link_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_shapes_link(&d.link, 3, &sh, &r, &e) == FM_OK, "%s", e.msg);
+  ck_assert(sh->u && sh->hub);
+  for (int j = 0; j < 3; j++)
+    ck_assert_msg(fabs(sh->slope[(size_t)j * (size_t)sh->nnodes]) > 1e-3,
+                  "mode %d: hub rotation %g", j + 1, sh->slope[(size_t)j * (size_t)sh->nnodes]);
+  double tot = 0.164 * 0.216 / 3.0 + 0.01 * (0.36 + 0.005 * 0.005) + 3.537e-3 + 1e-4;
+  ck_assert_msg(fabs(sh->total - tot) < 1e-12 * tot, "rig: rigid inertia %.15g, closed form "
+                "%.15g (jm and the offset included)", sh->total, tot);
+  fm_shapes_free(sh);
+  fm_link_result_free(r);
+  fm_model m = fm_test_table1(1, 50);
+  fm_link l = fm_link_from_model(&m);
+  l.kt = 0.0;
+  l.jm = 1e-4;
+  ck_assert_msg(fm_shapes_link(&l, 2, &sh, &r, &e) == FM_OK, "%s", e.msg);
+  ck_assert(sh->fe_hz[0] == 0.0 && sh->lambda[0] == 0.0);
+  ck_assert_msg(fabs(sh->meff[0] - sh->total) < 1e-12 * sh->total,
+                "rigid mode: effective inertia %.15g, the hub's %.15g", sh->meff[0], sh->total);
+  fm_shapes_free(sh);
+  fm_link_result_free(r);
+}
+END_TEST
+
 static Suite *make(void) {
   Suite *s = suite_create("study_link");
   TCase *c = tcase_create("converge");
@@ -232,6 +341,10 @@ static Suite *make(void) {
   tcase_add_test(w, sweep_pretension_rows);
   tcase_add_test(w, sweep_names);
   suite_add_tcase(s, w);
+  TCase *h = tcase_create("shapes");
+  tcase_add_test(h, shapes_stepped_link);
+  tcase_add_test(h, shapes_rig_and_free_hub);
+  suite_add_tcase(s, h);
   return s;
 }
 

@@ -786,11 +786,19 @@ expect_ok "control: simulate --help" simulate --help
 
 # commands that handle the paper's model only refuse extended decks at the feature's line
 SL=$(grep -n '^\[segment\]' "$MESHES/stepped_link.ini" | sed -n 2p | cut -d: -f1)
-for c in shapes simulate; do
-  expect "$c refuses a stepped link" 2 \
-    "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal $c\` handles the paper's model only, and this deck has several [segment]s" \
-    $c "$MESHES/stepped_link.ini"
+expect "simulate refuses a stepped link" 2 \
+  "flexmodal: $MESHES/stepped_link.ini:$SL: \`flexmodal simulate\` handles the paper's model only, and this deck has several [segment]s" \
+  simulate "$MESHES/stepped_link.ini"
+# shapes of every deck: the extended link's vectors, u and the hub rotation in the CSV
+for d in stepped_link steel_cable_rig; do
+  expect_ok "shapes takes $d.ini" shapes "$MESHES/$d.ini"
 done
+expect_ok "shapes of the rig: u and the hub rotation" shapes "$MESHES/steel_cable_rig.ini" --modes 2 --format csv
+head -1 "$WORK/out" | grep -qx 's,w1,slope1,u1,w2,slope2,u2' ||
+  fail "shapes of the rig: CSV columns" "header: $(head -1 "$WORK/out")"
+expect "shapes: more modes than an extended mesh has" 2 \
+  "flexmodal: 40 modes asked of a model with 34 DOFs" \
+  shapes "$MESHES/steel_cable_rig.ini" --elements 11 --modes 40
 # every study takes every deck: converge on the extended link's pipeline
 for d in stepped_link steel_cable_rig; do
   expect_ok "converge takes $d.ini" converge "$MESHES/$d.ini" --to 512
