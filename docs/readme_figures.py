@@ -208,6 +208,40 @@ def _(c):
     return f"{100 * d['modes'][1]['effective_fraction']:.0f} %"
 
 
+@fig("converge-stepped")
+def _(c):
+    """`flexmodal converge meshes/stepped_link.ini`, verbatim."""
+    return code("$ ./build/flexmodal converge meshes/stepped_link.ini\n" +
+                c.run("converge", "meshes/stepped_link.ini"))
+
+
+@fig("sweep-kt")
+def _(c):
+    """`flexmodal sweep --param hub.kt --from 1e-2 --to 1e8 --steps 6 --log --format json`
+    on the bundled deck, beside its limits: `modal -` on the same link with `[hub] type =
+    free` (jm = 0) and `modal` (the clamped hub, FE beside the determinant)."""
+    pts = c.json("sweep", "--param", "hub.kt", "--from", "1e-2", "--to", "1e8", "--steps", "6",
+                 "--log")["sweeps"][0]["points"]
+    rows = [[f"{p['value']:g}"] + [f"{f:.6f}" for f in p["fe_hz"]] +
+            [f"{max(abs(a - b) / b for a, b in zip(p['fe_hz'], p['exact_hz'])):.1e}"]
+            for p in pts]
+    free = c.deck("steel_cable") + "\n[hub]\ntype = free\njm = 0\n"
+    fm = c.json("modal", "-", "--modes", "4", stdin=free)["modes"]
+    rows.append(["0 (free hub; exact)", "rigid"] +
+                [f"{m['exact_hz']:.6f}" for m in fm[1:3]] + [""])
+    cm = c.json("modal", "--modes", "3")["modes"]
+    rows.append(["clamped (determinant)"] + [f"{m['analytic_hz']:.6f}" for m in cm] + [""])
+    return md_table(["kt [N m/rad]", "f1 [Hz]", "f2 [Hz]", "f3 [Hz]", "FE vs exact"],
+                    ["---:", "---:", "---:", "---:", "---:"], rows)
+
+
+@fig("shapes-rig")
+def _(c):
+    """`flexmodal shapes meshes/steel_cable_rig.ini --modes 3`, verbatim."""
+    return code("$ ./build/flexmodal shapes meshes/steel_cable_rig.ini --modes 3\n" +
+                c.run("shapes", "meshes/steel_cable_rig.ini", "--modes", "3"))
+
+
 @fig("validate-prose")
 def _(c):
     """`flexmodal validate --format json`: Eq. 36 and the paper's relative errors."""

@@ -91,8 +91,8 @@ static void mass_mv(const fm_linkfe *fe, const double *x, double *y) {
  * fe's is clamped: the same nodes and M, plus theta_0), so that a clamped
  * root's coupling to the free DOFs counts as in the paper's
  * fm_hub_participation. */
-static fm_status participation(const fm_link *l, const fm_linkfe *fe, const double *x,
-                               fm_shapes *s, fm_error *err) {
+static fm_status participation(const fm_link *l, const fm_linkfe *fe, const double *x, fm_shapes *s,
+                               fm_error *err) {
   fm_linkfe *aux = NULL;
   const fm_linkfe *h = fe;
   if (isinf(l->kt)) {

@@ -79,8 +79,8 @@ fm_status fm_converge_link(const fm_link *l, long n0, long n1, int nmodes, doubl
       goto done;
     }
     if (nmodes > fe->n) {
-      st = fm_fail(err, FM_EINPUT, "modes must be in 1..%d for a first mesh of %ld elements",
-                   fe->n, tot);
+      st = fm_fail(err, FM_EINPUT, "modes must be in 1..%d for a first mesh of %ld elements", fe->n,
+                   tot);
       goto done;
     }
     fm_linkfe_info info = {.est = est};

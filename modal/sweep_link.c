@@ -49,15 +49,15 @@ static const struct {
 static const struct {
   const char *name;
   fm_lparam_kind kind;
-} LEGACY[] = {{"Mp", FM_LP_MPND}, {"Gamma_p", FM_LP_GAMMA}, {"K", FM_LP_KND},
-              {"mp", FM_LP_MP},   {"Jp", FM_LP_JP},         {"k", FM_LP_K},
-              {"D", FM_LP_D},     {"EI", FM_LP_SEG_EI},     {"rho", FM_LP_SEG_RHO},
+} LEGACY[] = {{"Mp", FM_LP_MPND},     {"Gamma_p", FM_LP_GAMMA}, {"K", FM_LP_KND},
+              {"mp", FM_LP_MP},       {"Jp", FM_LP_JP},         {"k", FM_LP_K},
+              {"D", FM_LP_D},         {"EI", FM_LP_SEG_EI},     {"rho", FM_LP_SEG_RHO},
               {"L", FM_LP_SEG_LENGTH}};
 
-#define VALID                                                                                  \
-  "Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L, hub.kt, hub.jm, cable.pretension, cable.k, "      \
-  "cable.D, payload.mass, payload.inertia, payload.offset_x, payload.offset_y, "               \
-  "point[I].x, point[I].mass, point[I].inertia, point[I].k, segment[I].length, "               \
+#define VALID                                                                                      \
+  "Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L, hub.kt, hub.jm, cable.pretension, cable.k, "          \
+  "cable.D, payload.mass, payload.inertia, payload.offset_x, payload.offset_y, "                   \
+  "point[I].x, point[I].mass, point[I].inertia, point[I].k, segment[I].length, "                   \
   "segment[I].EI, segment[I].rho, segment[I].EA, link.length, link.EI, link.rho, link.EA"
 
 static fm_status unknown(const char *name, fm_error *err) {
@@ -82,7 +82,8 @@ fm_status fm_lparam_parse(const char *name, const fm_link *l, fm_lparam *p, fm_e
                      "'%s' is defined for a uniform link, and this deck has %d segments: sweep "
                      "%s instead (payload.mass, payload.inertia, cable.k for Mp, Gamma_p, K)",
                      fm_quote(q, sizeof q, name), l->nseg,
-                     p->kind <= FM_LP_SEG_EA ? "segment[I].EI, .rho or .length" : "the physical input");
+                     p->kind <= FM_LP_SEG_EA ? "segment[I].EI, .rho or .length"
+                                             : "the physical input");
     }
     goto check;
   }
@@ -123,8 +124,8 @@ fm_status fm_lparam_parse(const char *name, const fm_link *l, fm_lparam *p, fm_e
     int have = p->kind <= FM_LP_PT_K ? l->npts : l->nseg;
     if (idx > have) {
       char q[FM_QUOTE_SIZE];
-      return fm_fail(err, FM_EINPUT, "'%s': the deck has %d [%s] section%s", fm_quote(q, sizeof q, name),
-                     have, Q[p->kind].section, have == 1 ? "" : "s");
+      return fm_fail(err, FM_EINPUT, "'%s': the deck has %d [%s] section%s",
+                     fm_quote(q, sizeof q, name), have, Q[p->kind].section, have == 1 ? "" : "s");
     }
     p->index = (int)idx - 1;
   }
@@ -145,34 +146,57 @@ check:
   return FM_OK;
 }
 
-static double rho_l(const fm_link *l) { return l->seg[0].rho * fm_link_length(l); }
+static double rho_l(const fm_link *l) {
+  return l->seg[0].rho * fm_link_length(l);
+}
 
 double fm_lparam_get(const fm_link *l, const fm_lparam *p) {
   const double len = fm_link_length(l), l3 = len * len * len;
   const fm_point *pt = &l->pts[p->index];
   const fm_segment *sg = &l->seg[p->index];
   switch (p->kind) {
-  case FM_LP_KT: return l->kt;
-  case FM_LP_JM: return l->jm;
-  case FM_LP_T0: return l->has_cable ? l->t0 : 0.0;
-  case FM_LP_K: return l->has_cable ? l->k : 0.0;
-  case FM_LP_D: return l->has_cable ? l->d : 0.0;
-  case FM_LP_MP: return l->mp;
-  case FM_LP_JP: return l->jp;
-  case FM_LP_EX: return l->ex;
-  case FM_LP_EY: return l->ey;
-  case FM_LP_PT_X: return pt->x;
-  case FM_LP_PT_MASS: return pt->mass;
-  case FM_LP_PT_INERTIA: return pt->inertia;
-  case FM_LP_PT_K: return pt->k;
-  case FM_LP_SEG_LENGTH: return sg->length;
-  case FM_LP_SEG_EI: return sg->ei;
-  case FM_LP_SEG_RHO: return sg->rho;
-  case FM_LP_SEG_EA: return sg->ea;
-  case FM_LP_MPND: return l->mp / rho_l(l);
-  case FM_LP_GAMMA: return l->jp / (rho_l(l) * len * len);
-  case FM_LP_KND: return l->has_cable ? l->k * l3 / l->seg[0].ei : 0.0;
-  default: return NAN;
+  case FM_LP_KT:
+    return l->kt;
+  case FM_LP_JM:
+    return l->jm;
+  case FM_LP_T0:
+    return l->has_cable ? l->t0 : 0.0;
+  case FM_LP_K:
+    return l->has_cable ? l->k : 0.0;
+  case FM_LP_D:
+    return l->has_cable ? l->d : 0.0;
+  case FM_LP_MP:
+    return l->mp;
+  case FM_LP_JP:
+    return l->jp;
+  case FM_LP_EX:
+    return l->ex;
+  case FM_LP_EY:
+    return l->ey;
+  case FM_LP_PT_X:
+    return pt->x;
+  case FM_LP_PT_MASS:
+    return pt->mass;
+  case FM_LP_PT_INERTIA:
+    return pt->inertia;
+  case FM_LP_PT_K:
+    return pt->k;
+  case FM_LP_SEG_LENGTH:
+    return sg->length;
+  case FM_LP_SEG_EI:
+    return sg->ei;
+  case FM_LP_SEG_RHO:
+    return sg->rho;
+  case FM_LP_SEG_EA:
+    return sg->ea;
+  case FM_LP_MPND:
+    return l->mp / rho_l(l);
+  case FM_LP_GAMMA:
+    return l->jp / (rho_l(l) * len * len);
+  case FM_LP_KND:
+    return l->has_cable ? l->k * l3 / l->seg[0].ei : 0.0;
+  default:
+    return NAN;
   }
 }
 
@@ -185,9 +209,15 @@ fm_status fm_lparam_set(const fm_link *l, const fm_lparam *p, double v, fm_link 
   if (!isfinite(v))
     return fm_fail(err, FM_EINPUT, "%s = %g: must be finite", p->name, v);
   switch (p->kind) {
-  case FM_LP_KT: out->kt = v; break;
-  case FM_LP_JM: out->jm = v; break;
-  case FM_LP_T0: out->t0 = v; break;
+  case FM_LP_KT:
+    out->kt = v;
+    break;
+  case FM_LP_JM:
+    out->jm = v;
+    break;
+  case FM_LP_T0:
+    out->t0 = v;
+    break;
   case FM_LP_K:
   case FM_LP_KND: /* 0: no cables, as in the paper's sweep of K */
     out->k = p->kind == FM_LP_K ? v : v * l->seg[0].ei / l3;
@@ -195,22 +225,53 @@ fm_status fm_lparam_set(const fm_link *l, const fm_lparam *p, double v, fm_link 
     if (!out->has_cable)
       out->t0 = 0.0;
     break;
-  case FM_LP_D: out->d = v; break;
-  case FM_LP_MP: out->mp = v; break;
-  case FM_LP_JP: out->jp = v; break;
-  case FM_LP_EX: out->ex = v; break;
-  case FM_LP_EY: out->ey = v; break;
-  case FM_LP_PT_X: pt->x = v; break;
-  case FM_LP_PT_MASS: pt->mass = v; break;
-  case FM_LP_PT_INERTIA: pt->inertia = v; break;
-  case FM_LP_PT_K: pt->k = v; break;
-  case FM_LP_SEG_LENGTH: sg->length = v; break;
-  case FM_LP_SEG_EI: sg->ei = v; break;
-  case FM_LP_SEG_RHO: sg->rho = v; break;
-  case FM_LP_SEG_EA: sg->ea = v; break;
-  case FM_LP_MPND: out->mp = v * rho_l(l); break;
-  case FM_LP_GAMMA: out->jp = v * rho_l(l) * len * len; break;
-  default: return fm_fail(err, FM_EINPUT, "unknown parameter");
+  case FM_LP_D:
+    out->d = v;
+    break;
+  case FM_LP_MP:
+    out->mp = v;
+    break;
+  case FM_LP_JP:
+    out->jp = v;
+    break;
+  case FM_LP_EX:
+    out->ex = v;
+    break;
+  case FM_LP_EY:
+    out->ey = v;
+    break;
+  case FM_LP_PT_X:
+    pt->x = v;
+    break;
+  case FM_LP_PT_MASS:
+    pt->mass = v;
+    break;
+  case FM_LP_PT_INERTIA:
+    pt->inertia = v;
+    break;
+  case FM_LP_PT_K:
+    pt->k = v;
+    break;
+  case FM_LP_SEG_LENGTH:
+    sg->length = v;
+    break;
+  case FM_LP_SEG_EI:
+    sg->ei = v;
+    break;
+  case FM_LP_SEG_RHO:
+    sg->rho = v;
+    break;
+  case FM_LP_SEG_EA:
+    sg->ea = v;
+    break;
+  case FM_LP_MPND:
+    out->mp = v * rho_l(l);
+    break;
+  case FM_LP_GAMMA:
+    out->jp = v * rho_l(l) * len * len;
+    break;
+  default:
+    return fm_fail(err, FM_EINPUT, "unknown parameter");
   }
   fm_error e2 = {0};
   if (fm_link_check(out, &e2))
@@ -223,9 +284,8 @@ fm_status fm_lparam_set(const fm_link *l, const fm_lparam *p, double v, fm_link 
 }
 
 fm_status fm_sweep_link(const fm_link *l, const fm_lparam *p, const double *values, int nv,
-                        int nmodes, double tol, fm_progress_fn progress, void *ctx,
-                        double *fe_hz, double *ex_hz, int *status, double *t0_crit,
-                        fm_error *err) {
+                        int nmodes, double tol, fm_progress_fn progress, void *ctx, double *fe_hz,
+                        double *ex_hz, int *status, double *t0_crit, fm_error *err) {
   fm_link li;
   fm_status st;
   for (int i = 0; i < nv; i++) /* every value checked before any work */

@@ -132,8 +132,8 @@ START_TEST(sweep_hub_kt_limits) {
   for (int j = 1; j < 3; j++) {
     double fr = om[j] / (2.0 * FM_PI);
     ck_assert_msg(fabs(fe[j] - fr) < 1e-3 * fr,
-                  "kt = 1e-2, mode %d: FE %.8g vs free hub %.8g, rel %.2e > 1e-3", j + 1, fe[j],
-                  fr, fabs(fe[j] - fr) / fr);
+                  "kt = 1e-2, mode %d: FE %.8g vs free hub %.8g, rel %.2e > 1e-3", j + 1, fe[j], fr,
+                  fabs(fe[j] - fr) / fr);
   }
   double L = m.length, J = m.rho * L * L * L / 3.0 + m.mp * L * L + m.jp;
   double fh = sqrt(1e-2 / J) / (2.0 * FM_PI);
@@ -172,8 +172,8 @@ START_TEST(sweep_pretension_rows) {
     ck_assert_int_eq(stt[i], FM_SWEEP_OK);
     for (int j = 0; j < 3; j++) {
       ck_assert_msg(fe[3 * i + j] == r->fe_hz[j] && ex[3 * i + j] == r->ex_hz[j],
-                    "T0 = %g, mode %d: sweep %.12g / %.12g, fm_run_link %.12g / %.12g", v[i],
-                    j + 1, fe[3 * i + j], ex[3 * i + j], r->fe_hz[j], r->ex_hz[j]);
+                    "T0 = %g, mode %d: sweep %.12g / %.12g, fm_run_link %.12g / %.12g", v[i], j + 1,
+                    fe[3 * i + j], ex[3 * i + j], r->fe_hz[j], r->ex_hz[j]);
       ck_assert_msg(fabs(fe[3 * i + j] - ex[3 * i + j]) < 1e-6 * ex[3 * i + j],
                     "T0 = %g, mode %d: FE %.10g vs exact %.10g", v[i], j + 1, fe[3 * i + j],
                     ex[3 * i + j]);
@@ -207,7 +207,8 @@ START_TEST(sweep_names) {
              {"hub", "unknown parameter 'hub'"}};
   for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
     memset(&e, 0, sizeof e);
-    ck_assert_msg(fm_lparam_parse(BAD[i].name, &d.link, &p, &e) == FM_EINPUT && strstr(e.msg, BAD[i].msg),
+    ck_assert_msg(fm_lparam_parse(BAD[i].name, &d.link, &p, &e) == FM_EINPUT &&
+                      strstr(e.msg, BAD[i].msg),
                   "%s: got '%s', want '%s'", BAD[i].name, e.msg, BAD[i].msg);
   }
   /* a value outside the physics stops the sweep before any run */
@@ -276,12 +277,16 @@ START_TEST(shapes_stepped_link) {
     ck_assert_msg(rel < 1e-8, "mode %d: FE %.12g vs exact %.12g, rel %.2e > 1e-8", j + 1,
                   sh->fe_hz[j], ex, rel);
     double w2 = pow(2.0 * FM_PI * sh->fe_hz[j], 2);
-    ck_assert_msg(fabs(sh->lambda[j] - w2) < 1e-12 * w2, "mode %d: modal stiffness %.15g vs "
-                  "omega^2 %.15g", j + 1, sh->lambda[j], w2);
+    ck_assert_msg(fabs(sh->lambda[j] - w2) < 1e-12 * w2,
+                  "mode %d: modal stiffness %.15g vs "
+                  "omega^2 %.15g",
+                  j + 1, sh->lambda[j], w2);
     for (int k = 0; k <= j; k++) {
       double mjk = shape_mass(&d.link, sh, j, k), want = j == k ? 1.0 : 0.0;
-      ck_assert_msg(fabs(mjk - want) < 1e-10, "modes %d, %d: x^T M x = %.3e from the nodal "
-                    "shapes, want %g (tol 1e-10)", j + 1, k + 1, mjk, want);
+      ck_assert_msg(fabs(mjk - want) < 1e-10,
+                    "modes %d, %d: x^T M x = %.3e from the nodal "
+                    "shapes, want %g (tol 1e-10)",
+                    j + 1, k + 1, mjk, want);
     }
     ck_assert(sh->w[(size_t)j * 301] == 0.0 && sh->slope[(size_t)j * 301] == 0.0);
   }
@@ -313,8 +318,10 @@ START_TEST(shapes_rig_and_free_hub) {
     ck_assert_msg(fabs(sh->slope[(size_t)j * (size_t)sh->nnodes]) > 1e-3,
                   "mode %d: hub rotation %g", j + 1, sh->slope[(size_t)j * (size_t)sh->nnodes]);
   double tot = 0.164 * 0.216 / 3.0 + 0.01 * (0.36 + 0.005 * 0.005) + 3.537e-3 + 1e-4;
-  ck_assert_msg(fabs(sh->total - tot) < 1e-12 * tot, "rig: rigid inertia %.15g, closed form "
-                "%.15g (jm and the offset included)", sh->total, tot);
+  ck_assert_msg(fabs(sh->total - tot) < 1e-12 * tot,
+                "rig: rigid inertia %.15g, closed form "
+                "%.15g (jm and the offset included)",
+                sh->total, tot);
   fm_shapes_free(sh);
   fm_link_result_free(r);
   fm_model m = fm_test_table1(1, 50);
