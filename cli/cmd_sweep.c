@@ -122,7 +122,8 @@ int fm_cmd_sweep(int argc, char **argv) {
   if (!fm_cli_deck_arg("sweep", argc, argv, optind, &co))
     return FM_EINPUT;
   if (!params) {
-    fputs("flexmodal sweep: --param is required (Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L)\n",
+    fputs("flexmodal sweep: --param is required (Mp, Gamma_p, K, mp, Jp, k, D, EI, rho, L, "
+          "or a deck quantity: hub.kt, cable.pretension, point[I].mass, segment[I].EI, ...)\n",
           stderr);
     return FM_EINPUT;
   }

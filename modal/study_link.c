@@ -13,6 +13,7 @@
 #include "fm_linkmodes.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 /* First-mesh counts: about n0 in all, spread as l's own counts, >= 1 each. */
@@ -52,6 +53,16 @@ fm_status fm_converge_link(const fm_link *l, long n0, long n1, int nmodes, doubl
   int nm = 0;
   for (long t = tot0; t <= n1; t *= 2)
     nm++;
+  /* the finest mesh must fit before the coarse ones run (fm_linkfe_new checks
+   * each mesh again, with its solve) */
+  fm_link fine = *l;
+  long nfine = 0;
+  for (int s = 0; s < l->nseg; s++)
+    nfine += fine.seg[s].elements = c0[s] << (nm - 1);
+  char what[64];
+  snprintf(what, sizeof what, "%ld elements (the study's finest mesh)", nfine);
+  if ((st = fm_memory_check(fm_linkfe_bytes(&fine), what, err)))
+    return st;
   fm_converge_result *r = fm_converge_result_new(nm, nmodes, tol);
   double *om = malloc((size_t)nmodes * sizeof *om), *lam = malloc((size_t)nmodes * sizeof *lam);
   double *est = malloc((size_t)nmodes * sizeof *est);
