@@ -26,6 +26,12 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     cJSON_AddStringToObject(root, "command", "converge");
     if (deck)
       cJSON_AddStringToObject(root, "deck", deck);
+    cJSON_AddStringToObject(root, "reference", r->reference);
+    if (r->seg0) {
+      cJSON *sg = cJSON_AddArrayToObject(root, "first_mesh_segment_elements");
+      for (int s = 0; s < r->nseg; s++)
+        cJSON_AddItemToArray(sg, cJSON_CreateNumber((double)r->seg0[s]));
+    }
     cJSON *ex = cJSON_AddArrayToObject(root, "exact_hz");
     for (int j = 0; j < k; j++)
       cJSON_AddItemToArray(ex, cJSON_CreateNumber(r->exact_hz[j]));
@@ -68,8 +74,16 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
   }
   fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
           deck ? deck : "");
-  fprintf(f, "relative error |FE - exact| / exact per mode (exact: frequency determinant), "
-             "observed order log2(e_N/2 / e_N)\n\n%10s", "elements");
+  fprintf(f, "relative error |FE - exact| / exact per mode (exact: %s), "
+             "observed order log2(e_N/2 / e_N)\n",
+          r->reference);
+  if (r->seg0 && r->nseg > 1) {
+    fprintf(f, "elements: all %d segments together; the first mesh has ", r->nseg);
+    for (int s = 0; s < r->nseg; s++)
+      fprintf(f, "%s%ld", s ? " + " : "", r->seg0[s]);
+    fprintf(f, ", each further one doubles every segment\n");
+  }
+  fprintf(f, "\n%10s", "elements");
   for (int j = 0; j < k; j++)
     fprintf(f, "   mode %d error  order", j + 1);
   fprintf(f, "\n");
@@ -78,8 +92,9 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
     fprintf(f, "%10ld", r->elements[i]);
     for (int j = 0; j < k; j++) {
       size_t q = (size_t)i * (size_t)k + (size_t)j;
-      any_round |= r->roundoff[q];
-      if (isfinite(r->order[q]))
+      if (!(r->exact_hz[j] > 0.0))
+        fprintf(f, "   %10s  %6s", "rigid", "-");
+      else if ((any_round |= r->roundoff[q], isfinite(r->order[q])))
         fprintf(f, "   %10.2e%c %6.2f", r->err[q], r->roundoff[q] ? '*' : ' ', r->order[q]);
       else
         fprintf(f, "   %10.2e%c %6s", r->err[q], r->roundoff[q] ? '*' : ' ', "-");
@@ -119,15 +134,20 @@ fm_status fm_plot_converge(const fm_converge_result *r, const char *path, fm_err
   }
   /* O(h^4) guide a decade under mode 1, and the solver's round-off floor */
   double *g = y + (size_t)k * (size_t)nm, *fl = g + nm;
+  int j0 = 0; /* the first elastic mode (a free hub's mode 1 is rigid) */
+  while (j0 + 1 < k && !(r->exact_hz[j0] > 0.0))
+    j0++;
   for (int i = 0; i < nm; i++) {
-    g[i] = 0.1 * r->err[0] * pow(x[0] / x[i], 4.0);
-    fl[i] = r->floor[(size_t)i * (size_t)k];
+    g[i] = 0.1 * r->err[j0] * pow(x[0] / x[i], 4.0);
+    fl[i] = r->floor[(size_t)i * (size_t)k + (size_t)j0];
   }
   snprintf(lab[k], sizeof lab[k], "O(h#u4#d) guide");
   s[k] = (fm_series){lab[k], nm, x, g, 1};
   snprintf(lab[k + 1], sizeof lab[k + 1], "round-off floor");
   s[k + 1] = (fm_series){lab[k + 1], nm, x, fl, 1};
-  fm_panel p = {"Mesh convergence against the frequency determinant", "elements N",
+  char title[96];
+  snprintf(title, sizeof title, "Mesh convergence against the %s", r->reference);
+  fm_panel p = {title, "elements N",
                 "relative error of the frequency", 1, 1, 0, NULL, k + 2, s};
   st = fm_plot(path, &p, 1, 1, 900, 650, err);
 done:
@@ -140,6 +160,15 @@ done:
 
 /* --------------------------------------------------------------- sweep */
 
+static const char *sweep_name(const fm_sweep_data *s) {
+  return s->lp ? s->lp->name : fm_param_name(s->param);
+}
+
+static const char *sweep_status(const fm_sweep_data *s, int i) {
+  static const char *const NAME[3] = {"ok", "buckled", "check_failed"};
+  return s->status ? NAME[s->status[i]] : "ok";
+}
+
 char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_format fmt) {
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject(), *arr = cJSON_AddArrayToObject(root, "sweeps");
@@ -150,14 +179,20 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
     for (int q = 0; q < ns; q++) {
       const fm_sweep_data *s = &sw[q];
       cJSON *o = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(o, "points");
-      cJSON_AddStringToObject(o, "param", fm_param_name(s->param));
+      cJSON_AddStringToObject(o, "param", sweep_name(s));
       for (int i = 0; i < s->nv; i++) {
         cJSON *pt = cJSON_CreateObject(), *fe = cJSON_AddArrayToObject(pt, "fe_hz");
-        cJSON *an = cJSON_AddArrayToObject(pt, "analytic_hz");
+        cJSON *an = cJSON_AddArrayToObject(pt, s->lp ? "exact_hz" : "analytic_hz");
         cJSON_AddNumberToObject(pt, "value", s->values[i]);
+        if (s->lp) {
+          cJSON_AddStringToObject(pt, "status", sweep_status(s, i));
+          num_or_null(pt, "critical_pretension", s->t0_crit[i]);
+        }
         for (int j = 0; j < s->nmodes; j++) {
-          cJSON_AddItemToArray(fe, cJSON_CreateNumber(s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
-          cJSON_AddItemToArray(an, cJSON_CreateNumber(s->an_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]));
+          double vf = s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j];
+          double va = s->an_hz[(size_t)i * (size_t)s->nmodes + (size_t)j];
+          cJSON_AddItemToArray(fe, isfinite(vf) ? cJSON_CreateNumber(vf) : cJSON_CreateNull());
+          cJSON_AddItemToArray(an, isfinite(va) ? cJSON_CreateNumber(va) : cJSON_CreateNull());
         }
         cJSON_AddItemToArray(pts, pt);
       }
@@ -170,32 +205,53 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
+  int ext = ns > 0 && sw[0].lp;
   if (fmt == FM_FMT_CSV)
-    fprintf(f, "param,value,mode,fe_hz,analytic_hz\n");
+    fprintf(f, ext ? "param,value,mode,fe_hz,exact_hz,status\n" : "param,value,mode,fe_hz,analytic_hz\n");
+  else if (ext)
+    fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz, beside the exact dynamic stiffness "
+               "in JSON and CSV; the others at the deck's values)\n",
+            FM_VERSION, deck ? " of " : "", deck ? deck : "");
   else
     fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz; the others at the deck's values)\n",
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
   for (int q = 0; q < ns; q++) {
     const fm_sweep_data *s = &sw[q];
     if (fmt != FM_FMT_CSV) {
-      fprintf(f, "\n%14s", fm_param_name(s->param));
+      int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
+      fprintf(f, "\n%*s", wn, sweep_name(s));
       for (int j = 0; j < s->nmodes; j++)
         fprintf(f, "  %12s%d", "mode ", j + 1);
       fprintf(f, "\n");
     }
     for (int i = 0; i < s->nv; i++) {
+      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
       if (fmt != FM_FMT_CSV)
-        fprintf(f, "%14.6g", s->values[i]);
+        fprintf(f, "%*.6g", (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14,
+                s->values[i]);
+      if (buckled && fmt == FM_FMT_CSV) {
+        for (int j = 0; j < s->nmodes; j++)
+          fprintf(f, "%s,%.10g,%d,,,buckled\n", sweep_name(s), s->values[i], j + 1);
+        continue;
+      }
+      if (buckled) {
+        fprintf(f, "  buckled: the pre-tension is above the critical %.6g N\n", s->t0_crit[i]);
+        continue;
+      }
       for (int j = 0; j < s->nmodes; j++) {
         size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
-        if (fmt == FM_FMT_CSV)
+        if (fmt == FM_FMT_CSV && s->lp)
+          fprintf(f, "%s,%.10g,%d,%.12g,%.12g,%s\n", sweep_name(s), s->values[i], j + 1,
+                  s->fe_hz[o], s->an_hz[o], sweep_status(s, i));
+        else if (fmt == FM_FMT_CSV)
           fprintf(f, "%s,%.10g,%d,%.12g,%.12g\n", fm_param_name(s->param), s->values[i], j + 1,
                   s->fe_hz[o], s->an_hz[o]);
         else
           fprintf(f, "  %13.6g", s->fe_hz[o]);
       }
       if (fmt != FM_FMT_CSV)
-        fprintf(f, "\n");
+        fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
+                                ? "  (check failed)" : "");
     }
   }
   return fm_memstream_finish(f, &buf);
@@ -204,7 +260,7 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
 fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_error *err) {
   fm_panel *p = calloc((size_t)ns, sizeof *p);
   fm_series *s = calloc((size_t)ns * 3, sizeof *s);
-  char titles[FM_NPARAM][48];
+  char titles[FM_NPARAM][64];
   double *y = NULL;
   size_t tot = 0;
   for (int q = 0; q < ns; q++)
@@ -226,9 +282,9 @@ fm_status fm_plot_sweep(const fm_sweep_data *sw, int ns, const char *path, fm_er
       s[3 * q + j] = (fm_series){LAB[j], d->nv, d->values, y + off, 0};
       off += (size_t)d->nv;
     }
-    snprintf(titles[q], sizeof titles[q], "sweep of %s", fm_param_name(d->param));
-    p[q] = (fm_panel){titles[q], fm_param_label(d->param), "natural frequency [Hz]", 0, 0, 0, NULL,
-                      km, s + 3 * q};
+    snprintf(titles[q], sizeof titles[q], "sweep of %s", sweep_name(d));
+    p[q] = (fm_panel){titles[q], d->lp ? d->lp->label : fm_param_label(d->param),
+                      "natural frequency [Hz]", d->logx, 0, 0, NULL, km, s + 3 * q};
   }
   st = fm_plot(path, p, ns, ns < 3 ? ns : 3, ns > 1 ? 1600 : 800, 600, err);
 done:
@@ -240,41 +296,52 @@ done:
 
 /* -------------------------------------------------------------- shapes */
 
+#define W(s, j, i) ((s)->w[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+#define T(s, j, i) ((s)->slope[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+#define U(s, j, i) ((s)->u[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
+
 char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
+  const int k = sh->nmodes, nn = sh->nnodes;
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
     cJSON_AddStringToObject(root, "command", "shapes");
     if (deck)
       cJSON_AddStringToObject(root, "deck", deck);
+    if (sh->extended) {
+      cJSON_AddStringToObject(root, "model_kind", "extended");
+      cJSON_AddBoolToObject(root, "hub_turns", sh->hub);
+    }
     cJSON_AddStringToObject(root, "normalisation", "x^T M x = 1 (kg^-1/2 units)");
     cJSON_AddNumberToObject(root, "hub_rigid_inertia", sh->total);
     cJSON *pos = cJSON_AddArrayToObject(root, "positions");
-    for (int i = 0; i <= ne; i++)
+    for (int i = 0; i < nn; i++)
       cJSON_AddItemToArray(pos, cJSON_CreateNumber(sh->pos[i]));
     cJSON *modes = cJSON_AddArrayToObject(root, "modes");
     double cum = 0.0;
     for (int j = 0; j < k; j++) {
-      const double *x = r->modes->x + (size_t)j * n;
       cJSON *o = cJSON_CreateObject(), *w = cJSON_AddArrayToObject(o, "w");
       cJSON *t = cJSON_AddArrayToObject(o, "slope");
+      cJSON *u = sh->u ? cJSON_AddArrayToObject(o, "u") : NULL;
       cJSON_AddNumberToObject(o, "mode", j + 1);
-      cJSON_AddNumberToObject(o, "fe_hz", r->fe_hz[j]);
+      cJSON_AddNumberToObject(o, "fe_hz", sh->fe_hz[j]);
+      if (sh->extended) {
+        cJSON_AddNumberToObject(o, "exact_hz", sh->exact_hz[j]);
+        if (sh->hub)
+          cJSON_AddNumberToObject(o, "hub_rotation", T(sh, j, 0));
+      }
       cJSON_AddNumberToObject(o, "modal_mass", 1.0);
-      cJSON_AddNumberToObject(o, "modal_stiffness", r->modes->lambda[j]);
+      cJSON_AddNumberToObject(o, "modal_stiffness", sh->lambda[j]);
       cJSON_AddNumberToObject(o, "participation", sh->gamma[j]);
       cJSON_AddNumberToObject(o, "effective_inertia", sh->meff[j]);
       cum += sh->meff[j] / sh->total;
       cJSON_AddNumberToObject(o, "effective_fraction", sh->meff[j] / sh->total);
       cJSON_AddNumberToObject(o, "cumulative_fraction", cum);
-      cJSON_AddItemToArray(w, cJSON_CreateNumber(0.0));
-      cJSON_AddItemToArray(t, cJSON_CreateNumber(0.0));
-      for (int i = 0; i < ne; i++) {
-        cJSON_AddItemToArray(w, cJSON_CreateNumber(x[2 * i]));
-        cJSON_AddItemToArray(t, cJSON_CreateNumber(x[2 * i + 1]));
+      for (int i = 0; i < nn; i++) {
+        cJSON_AddItemToArray(w, cJSON_CreateNumber(W(sh, j, i)));
+        cJSON_AddItemToArray(t, cJSON_CreateNumber(T(sh, j, i)));
+        if (u)
+          cJSON_AddItemToArray(u, cJSON_CreateNumber(U(sh, j, i)));
       }
       cJSON_AddItemToArray(modes, o);
     }
@@ -287,39 +354,53 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
     return NULL;
   if (fmt == FM_FMT_CSV) {
     fprintf(f, "s");
-    for (int j = 0; j < k; j++)
+    for (int j = 0; j < k; j++) {
       fprintf(f, ",w%d,slope%d", j + 1, j + 1);
+      if (sh->u)
+        fprintf(f, ",u%d", j + 1);
+    }
     fprintf(f, "\n");
-    for (int i = 0; i <= ne; i++) {
+    for (int i = 0; i < nn; i++) {
       fprintf(f, "%.10g", sh->pos[i]);
       for (int j = 0; j < k; j++) {
-        const double *x = r->modes->x + (size_t)j * n;
-        fprintf(f, ",%.10g,%.10g", i ? x[2 * i - 2] : 0.0, i ? x[2 * i - 1] : 0.0);
+        fprintf(f, ",%.10g,%.10g", W(sh, j, i), T(sh, j, i));
+        if (sh->u)
+          fprintf(f, ",%.10g", U(sh, j, i));
       }
       fprintf(f, "\n");
     }
     return fm_memstream_finish(f, &buf);
   }
-  fprintf(f, "flexmodal %s mode shapes%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "");
+  fprintf(f, "flexmodal %s mode shapes%s%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "",
+          sh->extended ? " (extended model)" : "");
   fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
-             "r: w = s, w' = 1\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
-          sh->total);
-  fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w", "gamma [kg^1/2 m]",
-          "eff. [%]", "cum. [%]");
+             "r: w = s, w' = 1%s\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
+          sh->hub ? ", theta_0 = 1" : "", sh->total);
+  if (sh->extended) {
+    fprintf(f, "%4s  %14s  %14s  %14s", "mode", "FE [Hz]", "exact [Hz]", "tip w");
+    if (sh->hub)
+      fprintf(f, "  %14s", "hub theta_0");
+    fprintf(f, "  %16s  %10s  %10s\n", "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
+  } else
+    fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w",
+            "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
   double cum = 0.0;
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
     cum += sh->meff[j] / sh->total;
-    fprintf(f, "%4d  %14.8g  %14.6g  %16.6g  %10.4f  %10.4f\n", j + 1, r->fe_hz[j], x[n - 2],
-            sh->gamma[j], 100.0 * sh->meff[j] / sh->total, 100.0 * cum);
+    fprintf(f, "%4d  %14.8g", j + 1, sh->fe_hz[j]);
+    if (sh->extended)
+      fprintf(f, "  %14.8g", sh->exact_hz[j]);
+    fprintf(f, "  %14.6g", W(sh, j, nn - 1));
+    if (sh->extended && sh->hub)
+      fprintf(f, "  %14.6g", T(sh, j, 0));
+    fprintf(f, "  %16.6g  %10.4f  %10.4f\n", sh->gamma[j], 100.0 * sh->meff[j] / sh->total,
+            100.0 * cum);
   }
   return fm_memstream_finish(f, &buf);
 }
 
 char *fm_render_vtk(const fm_shapes *sh) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
+  const int k = sh->nmodes, nn = sh->nnodes;
   char *buf = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&buf, &len);
@@ -327,33 +408,32 @@ char *fm_render_vtk(const fm_shapes *sh) {
     return NULL;
   fprintf(f, "# vtk DataFile Version 3.0\nflexmodal %s mode shapes (M-normalised)\nASCII\n"
              "DATASET POLYDATA\nPOINTS %d double\n",
-          FM_VERSION, ne + 1);
-  for (int i = 0; i <= ne; i++)
+          FM_VERSION, nn);
+  for (int i = 0; i < nn; i++)
     fprintf(f, "%.10g 0 0\n", sh->pos[i]);
-  fprintf(f, "LINES 1 %d\n%d", ne + 2, ne + 1);
-  for (int i = 0; i <= ne; i++)
+  fprintf(f, "LINES 1 %d\n%d", nn + 1, nn);
+  for (int i = 0; i < nn; i++)
     fprintf(f, " %d", i);
-  fprintf(f, "\nPOINT_DATA %d\n", ne + 1);
+  fprintf(f, "\nPOINT_DATA %d\n", nn);
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
-    fprintf(f, "VECTORS mode%d_%.4gHz double\n", j + 1, r->fe_hz[j]);
-    for (int i = 0; i <= ne; i++)
-      fprintf(f, "0 %.10g 0\n", i ? x[2 * i - 2] : 0.0);
+    fprintf(f, "VECTORS mode%d_%.4gHz double\n", j + 1, sh->fe_hz[j]);
+    for (int i = 0; i < nn; i++)
+      if (sh->u)
+        fprintf(f, "%.10g %.10g 0\n", U(sh, j, i), W(sh, j, i));
+      else
+        fprintf(f, "0 %.10g 0\n", W(sh, j, i));
   }
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
     fprintf(f, "SCALARS slope%d double 1\nLOOKUP_TABLE default\n", j + 1);
-    for (int i = 0; i <= ne; i++)
-      fprintf(f, "%.10g\n", i ? x[2 * i - 1] : 0.0);
+    for (int i = 0; i < nn; i++)
+      fprintf(f, "%.10g\n", T(sh, j, i));
   }
   return fm_memstream_finish(f, &buf);
 }
 
 fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {
-  const fm_modal_result *r = sh->res;
-  const int k = r->nmodes < 8 ? r->nmodes : 8, ne = r->sys->nel;
-  const size_t n = (size_t)r->sys->n;
-  double *y = malloc((size_t)k * (size_t)(ne + 1) * sizeof *y);
+  const int k = sh->nmodes < 8 ? sh->nmodes : 8, nn = sh->nnodes;
+  double *y = malloc((size_t)k * (size_t)nn * sizeof *y);
   fm_series *s = calloc((size_t)k, sizeof *s);
   char(*lab)[40] = malloc((size_t)k * sizeof *lab);
   fm_status st = FM_OK;
@@ -362,17 +442,15 @@ fm_status fm_plot_shapes(const fm_shapes *sh, const char *path, fm_error *err) {
     goto done;
   }
   for (int j = 0; j < k; j++) {
-    const double *x = r->modes->x + (size_t)j * n;
-    double *yj = y + (size_t)j * (size_t)(ne + 1), peak = 0.0;
-    yj[0] = 0.0;
-    for (int i = 1; i <= ne; i++) {
-      yj[i] = x[2 * i - 2];
+    double *yj = y + (size_t)j * (size_t)nn, peak = 0.0;
+    for (int i = 0; i < nn; i++) {
+      yj[i] = W(sh, j, i);
       peak = fabs(yj[i]) > fabs(peak) ? yj[i] : peak;
     }
-    for (int i = 0; i <= ne; i++) /* unit peak, positive: shapes read better */
-      yj[i] /= peak;
-    snprintf(lab[j], sizeof lab[j], "mode %d, %.4g Hz", j + 1, r->fe_hz[j]);
-    s[j] = (fm_series){lab[j], ne + 1, sh->pos, yj, 0};
+    for (int i = 0; i < nn; i++) /* unit peak, positive: shapes read better */
+      yj[i] = peak != 0.0 ? yj[i] / peak : 0.0;
+    snprintf(lab[j], sizeof lab[j], "mode %d, %.4g Hz", j + 1, sh->fe_hz[j]);
+    s[j] = (fm_series){lab[j], nn, sh->pos, yj, 0};
   }
   fm_panel p = {"Mode shapes (deflection, scaled to unit peak)", "position along the link s [m]",
                 "deflection w / max|w|", 0, 0, 0, NULL, k, s};
@@ -383,6 +461,10 @@ done:
   free(lab);
   return st;
 }
+
+#undef W
+#undef T
+#undef U
 
 /* ---------------------------------------------------- validation plots */
 
