@@ -75,6 +75,38 @@ fm_status fm_converge_link(const fm_link *l, long n0, long n1, int nmodes, doubl
   r->nseg = l->nseg;
   for (int s = 0; s < l->nseg; s++)
     r->seg0[s] = c0[s];
+  /* before the exact solution (which would look for all nmodes first): the
+   * first mesh must hold the modes, and the pre-tension must not buckle the
+   * link (bad input, as modal refuses it) */
+  {
+    fm_link l0 = *l;
+    for (int s = 0; s < l->nseg; s++)
+      l0.seg[s].elements = c0[s];
+    if (!(fe = fm_linkfe_build(&l0, 0, err))) {
+      st = err->status;
+      goto done;
+    }
+    int n0dof = fe->n;
+    fm_linkfe_free(fe);
+    fe = NULL;
+    if (nmodes > n0dof) {
+      st = fm_fail(err, FM_EINPUT, "modes must be in 1..%d for a first mesh of %ld elements",
+                   n0dof, tot0);
+      goto done;
+    }
+    if (l->has_cable && l->t0 > 0.0) {
+      double tc = INFINITY;
+      if ((st = fm_link_t0_critical(l, &tc, err)))
+        goto done;
+      if (!(l->t0 < tc)) {
+        st = fm_fail(err, FM_EINPUT,
+                     "pre-tension T0 = %g N buckles the link: the critical pre-tension is "
+                     "T0 = %.6g N",
+                     l->t0, tc);
+        goto done;
+      }
+    }
+  }
   int nrigid = 0;
   if ((st = fm_exact_modes(l, nmodes, om, &nrigid, err)))
     goto done;

@@ -135,7 +135,8 @@ fm_status fm_lparam_parse(const char *name, const fm_link *l, fm_lparam *p, fm_e
   else
     snprintf(p->name, sizeof p->name, "%s.%s", Q[p->kind].section, Q[p->kind].key);
 check:
-  if ((p->kind == FM_LP_T0 || p->kind == FM_LP_K || p->kind == FM_LP_D) && !l->has_cable)
+  if ((p->kind == FM_LP_T0 || p->kind == FM_LP_K || p->kind == FM_LP_D || p->kind == FM_LP_KND) &&
+      !l->has_cable)
     return fm_fail(err, FM_EINPUT, "sweeping %s needs a deck with a [cable] section", p->name);
   if (p->kind == FM_LP_JM && isinf(l->kt))
     return fm_fail(err, FM_EINPUT,
@@ -252,9 +253,24 @@ fm_status fm_lparam_set(const fm_link *l, const fm_lparam *p, double v, fm_link 
   case FM_LP_PT_K:
     pt->k = v;
     break;
-  case FM_LP_SEG_LENGTH:
+  case FM_LP_SEG_LENGTH: {
+    /* the points go with the link: those on segment I stretch with it, those
+     * beyond it move by the change (a point keeps its segment and its place
+     * in it) */
+    double a = 0.0;
+    for (int s = 0; s < p->index; s++)
+      a += l->seg[s].length;
+    double b = a + sg->length, old = sg->length;
     sg->length = v;
+    for (int q = 0; q < out->npts; q++) {
+      double x = l->pts[q].x;
+      if (x > b * (1.0 + 1e-12))
+        out->pts[q].x = x + (v - old);
+      else if (x > a)
+        out->pts[q].x = a + (x - a) * v / old;
+    }
     break;
+  }
   case FM_LP_SEG_EI:
     sg->ei = v;
     break;

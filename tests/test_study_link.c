@@ -222,6 +222,49 @@ START_TEST(sweep_names) {
 }
 END_TEST
 
+/* Indexed quantities land where they should: fm_lparam_set against the
+ * link edited by hand (segment[2].EI, point[1].x), and a segment's length
+ * carries the points with it: the deck's point at x = 0.3 (the middle of
+ * segment 2, which runs 0.2..0.4) moves to 0.3 + (0.35 - 0.2) = 0.45 when
+ * segment 1 grows to 0.35 m, and to 0.2 + 0.1 * 0.3/0.2 = 0.35 when segment
+ * 2 grows to 0.3 m; the frequencies then equal fm_run_link's on that link. */
+START_TEST(sweep_indexed_by_hand) {
+  fm_deck d = read_deck("stepped_link.ini");
+  fm_lparam p;
+  fm_link out, hand;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_lparam_parse("segment[2].EI", &d.link, &p, &e), FM_OK);
+  ck_assert_int_eq(fm_lparam_set(&d.link, &p, 0.45, &out, &e), FM_OK);
+  hand = d.link;
+  hand.seg[1].ei = 0.45;
+  ck_assert(memcmp(&out, &hand, sizeof out) == 0);
+  ck_assert_int_eq(fm_lparam_parse("point[1].x", &d.link, &p, &e), FM_OK);
+  ck_assert_int_eq(fm_lparam_set(&d.link, &p, 0.25, &out, &e), FM_OK);
+  hand = d.link;
+  hand.pts[0].x = 0.25;
+  ck_assert(memcmp(&out, &hand, sizeof out) == 0);
+  ck_assert_int_eq(fm_lparam_parse("segment[1].length", &d.link, &p, &e), FM_OK);
+  ck_assert_int_eq(fm_lparam_set(&d.link, &p, 0.35, &out, &e), FM_OK);
+  ck_assert_msg(fabs(out.pts[0].x - 0.45) < 1e-15, "point at %.17g", out.pts[0].x);
+  ck_assert_int_eq(fm_lparam_parse("segment[2].length", &d.link, &p, &e), FM_OK);
+  ck_assert_int_eq(fm_lparam_set(&d.link, &p, 0.3, &out, &e), FM_OK);
+  ck_assert_msg(fabs(out.pts[0].x - 0.35) < 1e-15, "point at %.17g", out.pts[0].x);
+  double v[1] = {0.3}, fe[3], ex[3], tc[1];
+  int stt[1];
+  ck_assert_int_eq(fm_sweep_link(&d.link, &p, v, 1, 3, 1e-6, NULL, NULL, fe, ex, stt, tc, &e),
+                   FM_OK);
+  hand = d.link;
+  hand.seg[1].length = 0.3;
+  hand.pts[0].x = 0.35;
+  fm_link_result *r = NULL;
+  ck_assert_int_eq(fm_run_link(&hand, 3, &r, &e), FM_OK);
+  for (int j = 0; j < 3; j++)
+    ck_assert_msg(fabs(fe[j] - r->fe_hz[j]) <= 1e-12 * r->fe_hz[j], "mode %d: %.15g vs %.15g",
+                  j + 1, fe[j], r->fe_hz[j]);
+  fm_link_result_free(r);
+}
+END_TEST
+
 /* x^T M y of two shapes of a link without axial DOFs or offsets, from the
  * nodal values alone: int rho w_x w_y over the Hermite interpolants (5-point
  * Gauss, exact for their degree 6), the points' masses and inertias, the
@@ -347,6 +390,7 @@ static Suite *make(void) {
   tcase_add_test(w, sweep_hub_kt_limits);
   tcase_add_test(w, sweep_pretension_rows);
   tcase_add_test(w, sweep_names);
+  tcase_add_test(w, sweep_indexed_by_hand);
   suite_add_tcase(s, w);
   TCase *h = tcase_create("shapes");
   tcase_add_test(h, shapes_stepped_link);

@@ -415,6 +415,16 @@ expect "sweep, --log from 0" 2 "--log needs 0 < from < to" sweep --param Mp --fr
 expect "sweep, negative payload mass" 2 "mp = -1" sweep --param mp --from -1 --to 1
 expect "converge, --to below --from" 2 "is below --from" converge --from 64 --to 8
 expect "converge, more modes than the first mesh has" 2 "modes must be in 1..2" converge --from 1 --modes 5
+expect "converge, extended deck, more modes than the first mesh has (refused before the exact solution)" 2 \
+  "flexmodal: modes must be in 1..8 for a first mesh of 3 elements" \
+  converge "$MESHES/stepped_link.ini" --from 3 --to 3 --modes 2000
+sed 's/^pretension = 0.3 /pretension = 5.2 /' "$MESHES/steel_cable_rig.ini" >"$WORK/buckled_rig.ini"
+expect "converge, pre-tension that buckles the link: bad input, as modal says" 2 \
+  "buckles the link" converge "$WORK/buckled_rig.ini" --from 10 --to 20
+printf '[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\n' >"$WORK/nocable_link.ini"
+expect "sweep K on a deck without cables" 2 \
+  "flexmodal: sweeping K needs a deck with a [cable] section" \
+  sweep "$WORK/nocable_link.ini" --param K --from 1 --to 10
 expect "--plot into a missing directory" 1 "/nonexistent/x.png: cannot create output" converge --to 16 --plot /nonexistent/x.png
 expect "--plot with a bad extension" 2 "--plot expects a .png or .svg file" converge --plot out.jpg
 expect "shapes, --out not a directory" 2 "--out needs an existing directory" shapes --out /nonexistent
