@@ -36,8 +36,8 @@ static void help(void) {
        "  --method M         pencil (default) or fft (spectral peaks start the fit)\n"
        "  --trend T          fitted with the modes: offset, linear (default) or quadratic\n"
        "  --order M          highest model order of the sweep, even, 4..120 (default 40)\n"
-       "  --lags L           pencil parameter, 8..n/2 (default min(n/3, 300), n after\n"
-       "                     decimation)\n"
+       "  --lags L           pencil parameter, 8..min(n/2, 2000) (default min(n/3, 300), n\n"
+       "                     after decimation)\n"
        "  --stab-freq TOL    frequency tolerance between orders, relative (default 1e-4)\n"
        "  --stab-damp TOL    damping tolerance between orders, relative (default 2e-3)\n"
        "  --stab-orders N    consecutive stable orders for a mode (default 5)\n"
@@ -212,7 +212,9 @@ int fm_cmd_identify(int argc, char **argv) {
       io.max_order = (int)lv;
       break;
     case O_LAGS:
-      if (!fm_cli_long("identify", "--lags", optarg, 8, 100000, &lv))
+      /* the pencil's SVD is O(L^3) time and O(L^2) memory: 2000 lags is
+       * about 10 s and 200 MB, far beyond what separates modes */
+      if (!fm_cli_long("identify", "--lags", optarg, 8, 2000, &lv))
         goto bad_opt;
       io.lags = (int)lv;
       break;

@@ -139,17 +139,23 @@ static fm_status check(const double *y, long n, double dt, double *scale, double
     return fm_fail(err, FM_EINPUT, "%ld samples, identify needs at least 16", y ? n : 0L);
   if (!(dt > 0.0) || !isfinite(dt))
     return fm_fail(err, FM_EINPUT, "sampling interval dt = %g s, expected a finite dt > 0", dt);
-  double amax = 0.0;
+  double amax = 0.0, ymin = INFINITY, ymax = -INFINITY;
   for (long i = 0; i < n; i++) {
     if (!isfinite(y[i]))
       return fm_fail(err, FM_EINPUT, "sample %ld is not finite (%g)", i + 1, y[i]);
     amax = fmax(amax, fabs(y[i]));
+    ymin = fmin(ymin, y[i]);
+    ymax = fmax(ymax, y[i]);
   }
-  if (amax == 0.0)
-    return fm_fail(err, FM_EINPUT, "the signal is constant (0): nothing to identify");
+  /* exactly constant: the mean's rounding (about n eps of it) must not pass
+   * for a signal */
+  if (ymax == ymin)
+    return fm_fail(err, FM_EINPUT, "the signal is constant (%g): nothing to identify", ymin);
   int ex;
   frexp(amax, &ex);
-  *scale = ldexp(1.0, -ex);
+  /* a power of two that brings the largest sample near 1 (2^1022 at most:
+   * a subnormal signal stays below 1 rather than overflow the scale) */
+  *scale = ldexp(1.0, ex < -1021 ? 1022 : -ex);
   double s = 0.0;
   for (long i = 0; i < n; i++)
     s += y[i] * *scale;

@@ -110,6 +110,9 @@ static double snr(const fm_fit_result *r, int C, long n, double dt, int k) {
       double u = exp(-r->sigma[k] * t) * (r->a[c][k] * cos(w * t) + r->b[c][k] * sin(w * t));
       e += u * u;
     }
+  /* a failed start (non-finite amplitudes or residual) ranks weakest */
+  if (!isfinite(e) || !isfinite(r->s2))
+    return 0.0;
   return r->s2 > 0.0 ? sqrt(e / r->s2) : INFINITY;
 }
 

@@ -639,6 +639,13 @@ expect "identify: unknown --time" 2 "no time column 'clock'; the columns are: t,
   identify "$SIG" --time clock
 expect "identify: a constant column" 2 "column 'theta': the signal is constant" \
   identify "$SIG" --column theta
+awk 'BEGIN { print "t,y"; for (i = 0; i < 4000; i++) printf "%.6f,0.3\n", i / 400 }' \
+  >"$WORK/identify_const03.csv"
+expect "identify: a constant 0.3 (the mean's rounding is no signal)" 2 \
+  "column 'y': the signal is constant (0.3): nothing to identify" identify "$WORK/identify_const03.csv"
+expect "identify: --lags beyond 2000 (an O(L^3) SVD)" 2 \
+  "flexmodal identify: --lags expects a whole number in 8..2000, got '20000'" \
+  identify "$SIG" --lags 20000
 expect "identify: --from beyond the end" 2 "--from 20 s is beyond the end of the record (t = 0 .. 3.995 s)" \
   identify "$SIG" --from 20
 expect "identify: --from above --to" 2 "--from 2 must be below --to 1" identify "$SIG" --from 2 --to 1
@@ -658,8 +665,8 @@ expect "identify: --method svd" 2 "--method expects pencil or fft, got 'svd'" id
 expect "identify: --trend cubic" 2 "--trend expects offset, linear or quadratic, got 'cubic'" identify "$SIG" --trend cubic
 expect "identify: --order 7 (odd)" 2 "--order expects an even order (poles come in conjugate pairs), got '7'" identify "$SIG" --order 7
 expect "identify: --order 200" 2 "--order expects a whole number in 4..120, got '200'" identify "$SIG" --order 200
-expect "identify: --lags 2" 2 "--lags expects a whole number in 8..100000, got '2'" identify "$SIG" --lags 2
-expect "identify: --lags beyond n/2" 2 "column 'd_rtp': lags = 5000, expected 0 (automatic) or 8..400 (n / 2)" identify "$SIG" --lags 5000
+expect "identify: --lags 2" 2 "--lags expects a whole number in 8..2000, got '2'" identify "$SIG" --lags 2
+expect "identify: --lags beyond n/2" 2 "column 'd_rtp': lags = 1000, expected 0 (automatic) or 8..400 (n / 2)" identify "$SIG" --lags 1000
 expect "identify: --stab-freq 0" 2 "--stab-freq expects a relative tolerance in 1e-12..0.5, got '0'" identify "$SIG" --stab-freq 0
 expect "identify: --stab-damp x" 2 "--stab-damp expects a relative tolerance in 1e-12..5, got 'x'" identify "$SIG" --stab-damp x
 expect "identify: --stab-orders 1" 2 "--stab-orders expects a whole number in 2..60, got '1'" identify "$SIG" --stab-orders 1
