@@ -2,20 +2,22 @@
  * fm_linkmodes.h -- modes of the extended link's FE model (fm_linkfe.h),
  * checked against the exact dynamic-stiffness solution (fm_exact.h).
  *
- * Solvers: up to FM_LINK_DENSE_MAX DOFs LAPACK's dsygvx on the assembled
- * K, M (modes 1..p only); beyond, ARPACK shift-invert Lanczos about a
- * negative shift on a CHOLMOD factorization of K - sigma M (any sparsity:
- * the hub-cable coupling is not banded).  The Sturm count is the inertia of
- * K - s M (CHOLMOD LDL^T, fill-reducing order) at a shift s between the last
- * mode returned and the next; it is compared with nmodes and with the
- * Wittrick-Williams count of the exact model at sqrt(s).
+ * Solver (modal/link_modes.c): a cascade of meshes (N/2 down to <= 600
+ * elements); the coarsest starts from LAPACK's dsygvx (up to
+ * FM_LINK_DENSE_MAX DOFs) or ARPACK on a CHOLMOD factorization, each level's
+ * modes are interpolated onto the next and refined by subspace iteration on
+ * the statics operator (fem/fm_linkflex.h), so no step carries K's
+ * conditioning and the only mesh limit is memory.  The Sturm count is the
+ * inertia of K - s M by a frontal LDL^T in double-double (modal/
+ * link_sturm.c) at a shift s between the last mode returned and the next;
+ * it is compared with nmodes and with the Wittrick-Williams count of the
+ * exact model at sqrt(s).
  *
  * Pre-tension: the cables' compression can buckle the link.  The critical
  * pre-tension is the smallest T0 at which the static stiffness K(T0) stops
  * being positive definite (bisection on the inertia of K - s M at a tiny
  * negative s, so a free hub's rigid rotation counts as stable), on a mesh of
- * at most 200 elements per segment (converged; finer meshes make the
- * inertia of a nearly singular K unreliable in double precision).
+ * at most 200 elements per segment, where the critical load has converged.
  */
 #ifndef FM_LINKMODES_H
 #define FM_LINKMODES_H
@@ -25,11 +27,6 @@
 #include "fm_linkfe.h"
 
 #define FM_LINK_DENSE_MAX 1200
-/* Largest mesh fm_run_link accepts, and the one beyond which it warns that
- * round-off (K's conditioning, ~N^4) exceeds the discretization error.  The
- * paper's model has its own solver without this limit (fm_run.h). */
-#define FM_LINK_MAX_ELEMENTS 20000
-#define FM_LINK_ROUNDOFF_ELEMENTS 4000
 #define FM_LINK_MAX_WARN 8
 
 typedef struct {
