@@ -76,6 +76,15 @@ static char *render_json(const fm_ident_report *r) {
     cJSON_AddNumberToObject(m, "snr_min", id->opts.snr_min);
     cJSON_AddNumberToObject(m, "stable_poles", nstable(id));
     cJSON_AddNumberToObject(m, "below_noise_floor", id->nbelow);
+    cJSON_AddNumberToObject(m, "content_to_hz", id->band_hi);
+    cJSON_AddNumberToObject(m, "pass_band_hz", 0.2 * id->fs / id->decimation);
+    cJSON *nz = cJSON_AddArrayToObject(m, "noise_rms");
+    for (int c = 0; c < id->nch; c++)
+      cJSON_AddItemToArray(nz, cJSON_CreateNumber(id->noise_ch[c]));
+    cJSON *b = cJSON_AddObjectToObject(m, "band");
+    cJSON_AddNumberToObject(b, "fmin_hz", id->opts.fmin);
+    num_or_null(b, "fmax_hz", id->opts.fmax);
+    cJSON_AddNumberToObject(b, "modes_fitted_not_reported", id->nout);
   }
   cJSON *tr = cJSON_AddObjectToObject(root, "trend");
   cJSON_AddStringToObject(tr, "model", trend_name(id->trend));
@@ -89,6 +98,19 @@ static char *render_json(const fm_ident_report *r) {
     num_or_null(o, "rms_resid", id->rms_resid_ch[c]);
     cJSON_AddItemToArray(tc, o);
   }
+  cJSON *tp = cJSON_AddArrayToObject(tr, "poles");
+  for (int k = id->ncomp + id->nout; k < id->ncomp + id->nout + id->ntrend; k++) {
+    const fm_component *c = &id->comp[k];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "kind", c->freq == 0.0 ? "real" : "oscillating");
+    num_or_null(o, "sigma", c->sigma);
+    num_or_null(o, "freq_hz", c->freq);
+    cJSON *a = cJSON_AddArrayToObject(o, "amplitudes");
+    for (int ch = 0; ch < id->nch; ch++)
+      cJSON_AddItemToArray(a, cJSON_CreateNumber(c->res_amp[ch] * cos(c->res_phase[ch])));
+    cJSON_AddItemToArray(tp, o);
+  }
+  cJSON_AddBoolToObject(tr, "poles_dropped", id->trend_dropped);
   cJSON *f = cJSON_AddObjectToObject(root, "fit");
   cJSON_AddBoolToObject(f, "converged", id->fit_converged);
   cJSON_AddNumberToObject(f, "iterations", id->iterations);
@@ -132,8 +154,9 @@ static char *render_json(const fm_ident_report *r) {
     num_or_null(o, "freq_hz", p->freq);
     num_or_null(o, "zeta", p->zeta);
     cJSON_AddStringToObject(o, "status",
-                            p->real          ? "real"
-                            : p->stable == 2 ? "stable"
+                            p->slow && p->stable == 2 ? "trend"
+                            : p->real                 ? "real"
+                            : p->stable == 2          ? "stable"
                             : p->stable == 1 ? "freq"
                                              : "new");
     cJSON_AddItemToArray(stab, o);
@@ -142,6 +165,9 @@ static char *render_json(const fm_ident_report *r) {
   if (!id->fit_converged)
     cJSON_AddItemToArray(w, cJSON_CreateString("the fit did not converge: frequencies are the "
                                                "starting values, no damping"));
+  if (id->trend_dropped)
+    cJSON_AddItemToArray(w, cJSON_CreateString("the fit with the diagram's slow (trend) poles did "
+                                               "not converge: they were left out"));
   return fm_json_finish(root);
 }
 
@@ -163,6 +189,18 @@ static void render_text(FILE *f, const fm_ident_report *r) {
     if (id->decimation > 1)
       fprintf(f, " (record low-passed and decimated by %d)", id->decimation);
     fprintf(f, ", orders 2..%d\n", id->max_order);
+    fprintf(f, "band      content above the noise floor up to %.4g Hz; pencil's pass band to %.4g Hz",
+            id->band_hi, 0.2 * id->fs / id->decimation);
+    if (id->opts.fmin > 0.0 || isfinite(id->opts.fmax))
+      fprintf(f, "; reported %.6g .. %.6g Hz, %d mode%s fitted outside it and not reported",
+              id->opts.fmin, fmin(id->opts.fmax, 0.5 * id->fs), id->nout, id->nout == 1 ? "" : "s");
+    fputc('\n', f);
+    if (id->nch > 1) {
+      fprintf(f, "weights   each channel by its noise rms (spectrum floor):");
+      for (int c = 0; c < id->nch; c++)
+        fprintf(f, "%s %s %.3g", c ? ";" : "", col_name(r, c), id->noise_ch[c]);
+      fputc('\n', f);
+    }
     fprintf(f,
             "stable    f within %.3g %%, zeta within %.3g %% + %.3g, over %d orders: %d stable "
             "poles\n",
@@ -186,6 +224,21 @@ static void render_text(FILE *f, const fm_ident_report *r) {
       fprintf(f, " %+.4g/s^2", trend_si(id, c, 2));
   }
   fputc('\n', f);
+  if (id->ntrend > 0 || id->trend_dropped) {
+    fprintf(f, "trend     poles (slow: |s| < 2 pi / T; fitted with the modes, no modes):%s",
+            id->ntrend ? "" : " none");
+    for (int k = id->ncomp + id->nout; k < id->ncomp + id->nout + id->ntrend; k++) {
+      const fm_component *c = &id->comp[k];
+      if (c->freq == 0.0)
+        fprintf(f, " %.4g exp(-%.4g t)", c->res_amp[0] * cos(c->res_phase[0]), c->sigma);
+      else
+        fprintf(f, " %.4g Hz (sigma %.4g /s, amplitude %.4g)", c->freq, c->sigma, c->res_amp[0]);
+      fprintf(f, "%s", k + 1 < id->ncomp + id->nout + id->ntrend ? ";" : "");
+    }
+    if (id->trend_dropped)
+      fprintf(f, " (the fit with the diagram's slow poles did not converge: they were left out)");
+    fputc('\n', f);
+  }
   if (id->fit_converged)
     fprintf(f,
             "fit       converged in %d iterations: residual rms %.4g (signal rms %.4g: %.2g %%)\n",

@@ -99,10 +99,11 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
   if (r->id) {
     const fm_identification *id = r->id;
-    fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; FFT bin %.3g "
-               "Hz, fit %s):\n",
-            id->nsamples, id->fs, id->bin, id->fit_converged ? "converged" : "NOT converged");
-    fprintf(f, "  %4s  %12s  %14s  %10s  %10s  %12s\n", "comp", "f_fft [Hz]", "f_fit [Hz]",
+    fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; matrix pencil, "
+               "1/T = %.3g Hz, fit %s):\n",
+            id->nsamples, id->fs, id->resolution, id->fit_converged ? "converged" : "NOT converged");
+    /* f pole: the stable pole's frequency the fit started from (identify's "f pole") */
+    fprintf(f, "  %4s  %12s  %14s  %10s  %10s  %12s\n", "comp", "f pole [Hz]", "f_fit [Hz]",
             "+-", "zeta", "amplitude");
     for (int i = 0; i < id->ncomp; i++)
       fprintf(f, "  %4d  %12.6g  %14.9g  %10.2g  %10.3g  %12.4g\n", i + 1, id->comp[i].freq_fft,
@@ -181,7 +182,7 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
         cJSON *o2 = cJSON_CreateObject();
         if (!o2)
           continue;
-        cJSON_AddItemToObject(o2, "f_fft_hz", num(c->freq_fft));
+        cJSON_AddItemToObject(o2, "f_start_hz", num(c->freq_fft)); /* the pole the fit started from */
         cJSON_AddItemToObject(o2, "f_hz", num(c->freq));
         cJSON_AddItemToObject(o2, "f_se_hz", num(c->freq_se));
         cJSON_AddItemToObject(o2, "zeta", num(c->zeta));

@@ -14,8 +14,9 @@
  * dgels.  A pass costs O(C n p^2); exp, cos and sin come from a complex
  * rotation re-seeded exactly at each block.
  *
- * Parameters x: per component (sigma, omega), then per channel the
- * (a, b) of every component and the D + 1 trend coefficients.
+ * Parameters x: per component (sigma, omega), then the KR real poles'
+ * rates sigma_r, then per channel the (a, b) of every component, the
+ * amplitude of every real pole and the D + 1 trend coefficients.
  */
 #include "identify_internal.h"
 
@@ -31,7 +32,7 @@ typedef struct {
   const double *const *y;
   long n;
   double dt, T;
-  int C, K, D, p; /* channels, components, trend degree, parameters */
+  int C, K, KR, D, p; /* channels, components, real poles, trend degree, parameters */
   double ymean[FM_FIT_MAXCH];
   double *blk;     /* BLOCK x (p + 1), column-major, ld BLOCK */
   double *tq, *wq; /* dtpqrt's T (nb x (p + 1)) and work */
@@ -40,7 +41,7 @@ typedef struct {
 
 /* index of channel c's first parameter (a of component 0) */
 static int chan0(const fitter *F, int c) {
-  return 2 * F->K + c * (2 * F->K + F->D + 1);
+  return 2 * F->K + F->KR + c * (2 * F->K + F->KR + F->D + 1);
 }
 
 /* One pass at x: the sum of squared residuals, and when R is not NULL the
@@ -48,7 +49,7 @@ static int chan0(const fitter *F, int c) {
  * sums of squares into ssc[] when not NULL.  Inf or NaN when the model
  * overflows. */
 static double sweep(fitter *F, const double *x, double *R, double *ssc) {
-  const int p = F->p, K = F->K, q = p + 1;
+  const int p = F->p, K = F->K, KR = F->KR, q = p + 1;
   double ssr = 0.0;
   if (R)
     memset(R, 0, (size_t)q * (size_t)q * sizeof *R);
@@ -63,9 +64,9 @@ static double sweep(fitter *F, const double *x, double *R, double *ssc) {
       for (int j = 0; j < m; j++) {
         double u = (double)(i0 + j) * F->dt / F->T, pw = 1.0, tr = 0.0;
         for (int d = 0; d <= F->D; d++) {
-          tr += x[o + 2 * K + d] * pw;
+          tr += x[o + 2 * K + KR + d] * pw;
           if (R)
-            F->blk[(size_t)(o + 2 * K + d) * BLOCK + (size_t)j] = pw;
+            F->blk[(size_t)(o + 2 * K + KR + d) * BLOCK + (size_t)j] = pw;
           pw *= u;
         }
         r[j] = F->y[c][i0 + j] - F->ymean[c] - tr;
@@ -89,6 +90,20 @@ static double sweep(fitter *F, const double *x, double *R, double *ssc) {
           double nr = zr * qr - zi * qi;
           zi = zr * qi + zi * qr;
           zr = nr;
+        }
+      }
+      for (int k = 0; k < KR; k++) { /* a real pole: a exp(-sigma_r t) */
+        const double a = x[o + 2 * K + k], s = x[2 * K + k];
+        double z = exp(-s * (double)i0 * F->dt), q1 = exp(-s * F->dt);
+        double *cs = F->blk + (size_t)(2 * K + k) * BLOCK, *ca = F->blk + (size_t)(o + 2 * K + k) * BLOCK;
+        for (int j = 0; j < m; j++) {
+          double t = (double)(i0 + j) * F->dt;
+          r[j] -= a * z;
+          if (R) {
+            ca[j] = z;
+            cs[j] = -t * a * z;
+          }
+          z *= q1;
         }
       }
       for (int j = 0; j < m; j++)
@@ -124,7 +139,7 @@ static int lsq(int m, int nc, double *A, double *rhs) {
 /* The linear parameters (everything after the 2K poles) by linear least
  * squares at the poles already in x. */
 static int linear_start(fitter *F, double *x, double *R, double *A, double *rhs) {
-  const int p = F->p, q = p + 1, l0 = 2 * F->K, nc = p - l0;
+  const int p = F->p, q = p + 1, l0 = 2 * F->K + F->KR, nc = p - l0;
   memset(x + l0, 0, (size_t)nc * sizeof *x);
   if (!isfinite(sweep(F, x, R, NULL)))
     return -1;
@@ -182,6 +197,8 @@ static void std_errors(const fitter *F, const double *x, const double *R, double
         res->amp_se[c][k] = res->phase_se[c][k] = NAN;
     }
   }
+  for (int k = 0; k < F->KR; k++)
+    res->rsigma_se[k] = bad ? NAN : sqrt(cov(Ri, p, 2 * K + k, 2 * K + k, s2));
 }
 
 /* The LM iterations from x; 1 when converged, 0 when not, -2 out of memory. */
@@ -254,9 +271,11 @@ static int iterate(fitter *F, double *x, double *R, double *A, double *rhs, doub
   return 0;
 }
 
-/* Every amplitude finite, every frequency in its neighbourhood, and each
- * component present in some channel. */
-static int plausible(const fitter *F, const double *x, const double *omega0, const double *nbhd) {
+/* Every amplitude finite, every frequency in its neighbourhood, each
+ * component present in some channel, and each real pole's rate within
+ * 2 pi / T of its start (a trend pole stays slow). */
+static int plausible(const fitter *F, const double *x, const double *omega0, const double *nbhd,
+                     const double *rsigma0) {
   for (int k = 0; k < F->K; k++) {
     double amp = 0.0;
     for (int c = 0; c < F->C; c++) {
@@ -268,15 +287,22 @@ static int plausible(const fitter *F, const double *x, const double *omega0, con
     if (!isfinite(x[2 * k]) || !(fabs(x[2 * k + 1] - omega0[k]) <= nbhd[k]) || !(amp > 0.0))
       return 0;
   }
+  for (int k = 0; k < F->KR; k++) {
+    if (!(fabs(x[2 * F->K + k] - rsigma0[k]) <= 2.0 * FM_PI / F->T))
+      return 0;
+    for (int c = 0; c < F->C; c++)
+      if (!isfinite(x[chan0(F, c) + 2 * F->K + k]))
+        return 0;
+  }
   return 1;
 }
 
 fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K, int D,
-                        const double *omega0, const double *sigma0, const double *nbhd,
-                        fm_fit_result *res, fm_error *err) {
+                        const double *omega0, const double *sigma0, const double *nbhd, int KR,
+                        const double *rsigma0, fm_fit_result *res, fm_error *err) {
   memset(res, 0, sizeof *res);
-  const int p = 2 * K + C * (2 * K + D + 1), q = p + 1;
-  fitter F = {y, n, dt, (double)n * dt, C, K, D, p, {0}, NULL, NULL, NULL, q < 32 ? q : 32};
+  const int p = 2 * K + KR + C * (2 * K + KR + D + 1), q = p + 1;
+  fitter F = {y, n, dt, (double)n * dt, C, K, KR, D, p, {0}, NULL, NULL, NULL, q < 32 ? q : 32};
   for (int c = 0; c < C; c++) {
     for (long i = 0; i < n; i++)
       F.ymean[c] += y[c][i];
@@ -298,6 +324,8 @@ fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K,
     x[2 * k] = sigma0 ? sigma0[k] : 0.0;
     x[2 * k + 1] = omega0[k];
   }
+  for (int k = 0; k < KR; k++)
+    x[2 * K + k] = rsigma0[k];
   int lin = linear_start(&F, x, R, A, rhs);
   if (lin == -2) {
     st = fm_fail(err, FM_ESYS, "out of memory in the linear fit");
@@ -309,7 +337,7 @@ fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K,
     st = fm_fail(err, FM_ESYS, "out of memory in the Levenberg-Marquardt step");
     goto done;
   }
-  int ok = it == 1 && plausible(&F, x, omega0, nbhd);
+  int ok = it == 1 && plausible(&F, x, omega0, nbhd, rsigma0);
   double ssr = NAN, ssc[FM_FIT_MAXCH];
   if (ok) {
     ssr = sweep(&F, x, R, ssc);
@@ -332,19 +360,27 @@ fm_status fm_fit_damped(const double *const *y, int C, long n, double dt, int K,
       }
     }
   }
+  if (!ok)
+    for (int k = 0; k < KR; k++)
+      res->rsigma_se[k] = NAN;
   res->converged = ok;
+  res->KR = KR;
   for (int k = 0; k < K; k++) {
     res->sigma[k] = x[2 * k];
     res->omega[k] = x[2 * k + 1];
   }
+  for (int k = 0; k < KR; k++)
+    res->rsigma[k] = x[2 * K + k];
   for (int c = 0; c < C; c++) {
     const int o = chan0(&F, c);
     for (int k = 0; k < K; k++) {
       res->a[c][k] = x[o + 2 * k];
       res->b[c][k] = x[o + 2 * k + 1];
     }
+    for (int k = 0; k < KR; k++)
+      res->ra[c][k] = x[o + 2 * K + k];
     for (int d = 0; d < 3; d++)
-      res->trend[c][d] = d <= D ? x[o + 2 * K + d] : 0.0;
+      res->trend[c][d] = d <= D ? x[o + 2 * K + KR + d] : 0.0;
     res->trend[c][0] += F.ymean[c];
     res->rms_resid[c] = ok ? sqrt(ssc[c] / (double)n) : NAN;
   }

@@ -5,6 +5,7 @@
  *
  * Two methods, both ending in one nonlinear least-squares fit of
  *   y_c(t) = trend_c(t) + sum_k exp(-sigma_k t) (a_ck cos w_k t + b_ck sin w_k t)
+ *            [+ sum_j r_cj exp(-rsigma_j t), the pencil's real trend poles]
  * in every channel c, the poles (sigma_k, w_k) common to all channels and
  * trend_c a polynomial of degree `trend` (0 offset, 1 + linear drift, 2 +
  * quadratic) fitted jointly:
@@ -17,11 +18,19 @@
  *    signal-to-noise ratio sqrt(sum_i model_k(t_i)^2) / noise rms is below
  *    snr_min is under the noise floor and dropped (the fit is then redone
  *    without it).  It resolves modes closer than 1 / record length.
+ *    Every stable pole up to the Nyquist frequency is fitted, the band
+ *    [fmin, fmax] only chooses which are reported (nout counts the others).
+ *    Slow poles of the diagram (real, or |s| < 2 pi / record length: a drift
+ *    that is no polynomial, e.g. exp(-t / 20) in a 10 s record) are trend
+ *    terms fitted with the modes (real ones as r_c exp(-sigma t)), reported
+ *    as trend (ntrend), never as modes.  With several channels each is
+ *    weighted by its noise (noise_ch, from its spectrum's floor), so that a
+ *    clean sensor dominates the common poles.
  *  - FM_ID_FFT: the spectrum's peaks (below) start the fit (a cross-check;
  *    one channel only).
  * The spectrum (both methods; for plots): mean removed, Hann window,
  * zero-padded FFT (FFTW); with several channels the mean of their magnitude
- * spectra, each relative to its own rms.  Its peaks are located to a
+ * spectra, each relative to its own floor (median).  Its peaks are located to a
  * fraction of a bin by parabolic interpolation of the log magnitude; peaks
  * are at least 2 / record length apart, and one within 8 x max(1 / record
  * length, the half width at half maximum) of a stronger peak and below 5 %
@@ -40,6 +49,7 @@
 
 #define FM_ID_MAXCH 16     /* most channels identified together */
 #define FM_ID_MAXORDER 120 /* highest model order of the sweep (poles) */
+#define FM_ID_MAXCOMP 20   /* components held: 16 fitted oscillating poles and 4 real trend poles */
 
 enum { FM_ID_PENCIL = 0, FM_ID_FFT = 1 };
 
@@ -88,15 +98,20 @@ typedef struct {
   double sigma; /* 1/s, -Re s */
   double zeta;  /* -Re s / |s| */
   int real;     /* 1: a real pole (Im z = 0): a trend or a pure decay, not a mode */
-  int stable;   /* 0 new, 1 frequency stable, 2 frequency and damping stable */
+  int stable;   /* 0 new, 1 frequency stable, 2 frequency and damping stable (a slow pole:
+                   stable in the s plane, stabilize.c) */
   int run;      /* consecutive stable links (stable = 2) ending here */
   int prev;     /* index of the matched pole of the previous order, -1 none */
+  int slow;     /* 1: |s| < 2 pi / record length (a real pole, near 0 Hz or overdamped that
+                   slow): a trend pole, never a mode (stabilize.c) */
 } fm_pole;
 
 typedef struct {
-  int ncomp;             /* components found, sorted by amplitude, largest first
-                            (by amp_fft when fit_converged = 0) */
-  fm_component comp[16];
+  int ncomp;             /* modes reported (in [fmin, fmax]).  Pencil: by frequency, lowest
+                            first, followed by the nout and ntrend others (below).  FFT: by
+                            amplitude, largest first (the peaks' order, by amp_fft, when
+                            fit_converged = 0) */
+  fm_component comp[FM_ID_MAXCOMP]; /* [0, ncomp) reported, then nout, then ntrend */
   int method;            /* FM_ID_PENCIL or FM_ID_FFT */
   int nch;               /* channels */
   int trend;             /* degree of the trend fitted */
@@ -115,12 +130,24 @@ typedef struct {
   int decimation;        /* the pencil's record was low-passed and decimated by this */
   int max_order;         /* highest order swept */
   int nbelow;            /* components dropped under the noise floor */
+  int trend_dropped;     /* 1: the fit with the trend poles did not converge; they were left out */
+  int nout;              /* modes fitted outside [fmin, fmax] and not reported: they follow the
+                            reported ones, in comp[ncomp .. ncomp + nout - 1] */
+  int ntrend;            /* trend poles (real, or |s| below 2 pi / record length) fitted with the
+                            modes and never reported as modes: in comp[ncomp + nout ..
+                            ncomp + nout + ntrend - 1] (freq 0 for a real pole) */
   fm_identify_opts opts; /* the options used */
   int npoles;            /* the stabilization diagram (pencil), by order */
   fm_pole *poles;
+  double noise_ch[FM_ID_MAXCH]; /* each channel's noise rms estimated from its spectrum's
+                            floor (identify.c), its units: the pencil weighs channels by it */
+  double spec_floor;     /* median of spec_mag: the spectrum's noise floor */
+  double band_hi;        /* Hz: the highest frequency whose spectrum stands 10 x above the floor
+                            (pencil: the decimation keeps it in its pass band) */
   int nspec;             /* points of the one-sided spectrum below */
   double *spec_f;        /* Hz [nspec] (for plots) */
-  double *spec_mag;      /* magnitude [nspec] */
+  double *spec_mag;      /* magnitude [nspec]: one channel's in its units; with several, the mean
+                            of each one's over its floor */
 } fm_identification;
 
 /* Identify y[0..n-1] sampled at t0 + i dt (dt > 0, n >= 16): one channel.

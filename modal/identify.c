@@ -40,7 +40,7 @@ void fm_identification_free(fm_identification *id) {
 double fm_identify_model_ch(const fm_identification *id, int ch, double t) {
   double T = (double)id->nsamples / id->fs, u = t / T;
   double y = id->trend_coef[ch][0] + u * (id->trend_coef[ch][1] + u * id->trend_coef[ch][2]);
-  for (int k = 0; k < id->ncomp; k++) {
+  for (int k = 0; k < id->ncomp + id->nout + id->ntrend; k++) { /* all that was fitted */
     const fm_component *c = &id->comp[k];
     double w = 2.0 * FM_PI * c->freq;
     y += c->res_amp[ch] * exp(-c->sigma * t) * cos(w * t + c->res_phase[ch]);
@@ -173,10 +173,29 @@ static fm_status check(const double *y, long n, double dt, double *scale, double
   return FM_OK;
 }
 
+static int by_value(const void *pa, const void *pb) {
+  const double a = *(const double *)pa, b = *(const double *)pb;
+  return (a > b) - (a < b);
+}
+
+/* The median of m[1..ns-1] (DC aside), using w[ns] as scratch. */
+static double median(const double *m, int ns, double *w) {
+  memcpy(w, m + 1, (size_t)(ns - 1) * sizeof *w);
+  qsort(w, (size_t)(ns - 1), sizeof *w, by_value);
+  return w[(ns - 1) / 2];
+}
+
 /* The windowed, padded magnitude spectrum into id->spec_*: of the one
- * channel, or the mean over channels of each one's spectrum times wch[c]. */
+ * channel, or with several the mean over channels of each one's spectrum
+ * over its own floor (so that the floor is about 1 and a line stands at its
+ * signal-to-noise ratio).  A channel's floor is the median of its magnitude
+ * (DC aside): for white noise of rms s, 2 s sqrt(sum w^2) / sum w times the
+ * Rayleigh median sqrt(ln 2), about 2.04 s / sqrt(n) with the Hann window,
+ * whence id->noise_ch[c] = floor sqrt(n) / 2.04 (a record whose lines fill
+ * more than half the spectrum has a higher floor); id->spec_floor is the
+ * median of the spectrum kept. */
 static fm_status spectrum(const double *const *y, int C, long n, const double *mean,
-                          const double *wch, fm_identification *id, fm_error *err) {
+                          fm_identification *id, fm_error *err) {
   long p2 = 1;
   while (p2 < n)
     p2 *= 2;
@@ -188,9 +207,10 @@ static fm_status spectrum(const double *const *y, int C, long n, const double *m
   id->nspec = (int)(N / 2 + 1);
   id->spec_f = malloc((size_t)id->nspec * sizeof *id->spec_f);
   id->spec_mag = calloc((size_t)id->nspec, sizeof *id->spec_mag);
+  double *mc = malloc((size_t)id->nspec * sizeof *mc), *wk = malloc((size_t)id->nspec * sizeof *wk);
   fftw_plan plan = in && out ? fftw_plan_dft_r2c_1d((int)N, in, out, FFTW_ESTIMATE) : NULL;
   fm_status st = FM_OK;
-  if (!plan || !id->spec_f || !id->spec_mag) {
+  if (!plan || !id->spec_f || !id->spec_mag || !mc || !wk) {
     st = fm_fail(err, FM_ESYS, "out of memory for a %ld-point FFT", N);
     goto done;
   }
@@ -206,14 +226,79 @@ static fm_status spectrum(const double *const *y, int C, long n, const double *m
     fftw_execute(plan);
     for (long k = 0; k < N / 2 + 1; k++) {
       id->spec_f[k] = (double)k * id->bin;
-      id->spec_mag[k] += 2.0 * hypot(out[k][0], out[k][1]) / wsum * wch[c] / (double)C;
+      mc[k] = 2.0 * hypot(out[k][0], out[k][1]) / wsum;
     }
+    double fl = median(mc, id->nspec, wk);
+    id->noise_ch[c] = fl * sqrt((double)n) / 2.04;
+    double wc = C == 1 ? 1.0 : fl > 0.0 ? 1.0 / (fl * C) : 0.0;
+    for (long k = 0; k < N / 2 + 1; k++)
+      id->spec_mag[k] += mc[k] * wc;
   }
+  id->spec_floor = median(id->spec_mag, id->nspec, wk);
 done:
+  free(mc);
+  free(wk);
   if (plan)
     fftw_destroy_plan(plan);
   fftw_free(in);
   fftw_free(out);
+  return st;
+}
+
+fm_status fm_ident_band_hi(const double *const *y, int C, long n, double dt, double *fhi,
+                           fm_error *err) {
+  *fhi = 0.0;
+  long N = 1;
+  while (N < 2 * n)
+    N *= 2;
+  double *in = fftw_malloc((size_t)N * sizeof *in);
+  fftw_complex *out = fftw_malloc((size_t)(N / 2 + 1) * sizeof *out);
+  double *comb = malloc((size_t)(N / 2 + 1) * sizeof *comb);
+  double *mc = malloc((size_t)(N / 2 + 1) * sizeof *mc), *wk = malloc((size_t)(N / 2 + 1) * sizeof *wk);
+  fm_status st = FM_OK;
+  if (!in || !out || !comb || !mc || !wk) {
+    st = fm_fail(err, FM_ESYS, "out of memory for the band's spectra");
+    goto done;
+  }
+  for (long ns = n; ns >= 256 || ns == n; ns /= 4) {
+    long M = 1;
+    while (M < 2 * ns)
+      M *= 2;
+    const int nk = (int)(M / 2 + 1);
+    fftw_plan plan = fftw_plan_dft_r2c_1d((int)M, in, out, FFTW_ESTIMATE);
+    if (!plan) {
+      st = fm_fail(err, FM_ESYS, "out of memory for a %ld-point FFT", M);
+      goto done;
+    }
+    memset(comb, 0, (size_t)nk * sizeof *comb);
+    for (int c = 0; c < C; c++) {
+      double mean = 0.0;
+      for (long i = 0; i < ns; i++)
+        mean += y[c][i] / (double)ns;
+      for (long i = 0; i < ns; i++)
+        in[i] = (y[c][i] - mean) * (0.5 - 0.5 * cos(2.0 * FM_PI * (double)i / (double)(ns - 1)));
+      memset(in + ns, 0, (size_t)(M - ns) * sizeof *in);
+      fftw_execute(plan);
+      for (int k = 0; k < nk; k++)
+        mc[k] = hypot(out[k][0], out[k][1]);
+      double fl = median(mc, nk, wk);
+      for (int k = 0; k < nk; k++)
+        comb[k] += fl > 0.0 ? mc[k] / fl : 0.0;
+    }
+    fftw_destroy_plan(plan);
+    double fl = median(comb, nk, wk);
+    for (int k = 1; k < nk; k++)
+      if (comb[k] >= 10.0 * fl)
+        *fhi = fmax(*fhi, (double)k / ((double)M * dt));
+    if (ns < 1024)
+      break;
+  }
+done:
+  fftw_free(in);
+  fftw_free(out);
+  free(comb);
+  free(mc);
+  free(wk);
   return st;
 }
 
@@ -302,7 +387,7 @@ static fm_status fit(const double *y, int trend, fm_identification *id, fm_error
   fm_fit_result *r = malloc(sizeof *r);
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory");
-  fm_status st = fm_fit_damped(&y, 1, id->nsamples, 1.0 / id->fs, K, trend, w0, NULL, nb, r, err);
+  fm_status st = fm_fit_damped(&y, 1, id->nsamples, 1.0 / id->fs, K, trend, w0, NULL, nb, 0, NULL, r, err);
   if (!st) {
     fm_ident_take_fit(id, r, K, NULL);
     if (r->converged)
@@ -323,7 +408,7 @@ fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
   fm_identify_opts o = opts ? *opts : fm_identify_opts_default();
   if (!y || nch < 1 || nch > FM_ID_MAXCH)
     return fm_fail(err, FM_EINPUT, "%d channels, expected 1..%d", y ? nch : 0, FM_ID_MAXCH);
-  double scale[FM_ID_MAXCH], mean[FM_ID_MAXCH], rms[FM_ID_MAXCH], wch[FM_ID_MAXCH];
+  double scale[FM_ID_MAXCH], mean[FM_ID_MAXCH], rms[FM_ID_MAXCH];
   fm_status st = check_opts(n, &o, nch, err);
   for (int c = 0; c < nch && !st; c++) {
     fm_error e1 = {0};
@@ -333,7 +418,6 @@ fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
       else
         fm_fail(err, st, "%s", e1.msg);
     }
-    wch[c] = nch > 1 ? 1.0 / rms[c] : 1.0;
   }
   if (st)
     return st;
@@ -359,7 +443,7 @@ fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
   id->resolution = 1.0 / ((double)n * dt);
   id->rms_signal = rms[0];
   id->rms_resid = NAN;
-  if (!(st = spectrum(ys, nch, n, mean, wch, id, err))) {
+  if (!(st = spectrum(ys, nch, n, mean, id, err))) {
     if (o.method == FM_ID_FFT) {
       if (!(st = peaks(id, &o, err)))
         st = fit(ys[0], o.trend, id, err);
@@ -377,10 +461,11 @@ fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
   id->offset /= scale[0];
   for (int c = 0; c < nch; c++) {
     id->rms_resid_ch[c] /= scale[c];
+    id->noise_ch[c] /= scale[c];
     for (int d = 0; d < 3; d++)
       id->trend_coef[c][d] /= scale[c];
   }
-  for (int k = 0; k < id->ncomp; k++) {
+  for (int k = 0; k < id->ncomp + id->nout + id->ntrend; k++) {
     fm_component *c = &id->comp[k];
     c->amp_fft /= nch == 1 ? scale[0] : 1.0;
     c->amplitude /= scale[0];
@@ -391,9 +476,11 @@ fm_status fm_identify_multi(const double *const *y, int nch, long n, double dt,
       c->res_amp_se[ch] /= scale[ch];
     }
   }
-  if (nch == 1)
+  if (nch == 1) {
     for (int k = 0; k < id->nspec; k++)
       id->spec_mag[k] /= scale[0];
+    id->spec_floor /= scale[0];
+  }
   *out = id;
   return FM_OK;
 }

@@ -4,23 +4,35 @@
  * (stabilize.c), then the joint fit (fit.c) started at the physical poles,
  * with the components under the noise floor dropped.
  *
- * The pencil sees each channel less its least-squares trend polynomial and
- * scaled to unit rms, low-pass filtered and decimated by r when the record
- * is sampled far faster than its content (a pencil of L lags sees L dt
- * seconds; r keeps L dt long enough to separate close modes at a cost of
- * O(L^2 n / r)).  The filter is a Blackman-windowed sinc of 20 r + 1 taps,
- * cut at 0.4 / r cycles per sample, and only its full-overlap output is
- * kept: an FIR filter multiplies each exponential z^i by H(z) and leaves the
- * poles where they are, so the decimated record has the poles z^r exactly
- * (and the fit that follows is on the full record).  r is the largest
- * integer with r <= 0.267 fs / f_hi (the cut-off 1.5 f_hi at least) and at
- * least 600 samples left, f_hi the highest frequency of the band where the
- * spectrum reaches min_rel of its largest value; so that every sensor weighs alike whatever its
- * units; the trend is then fitted jointly with the modes in the final fit, where it belongs (a
- * polynomial removed first would take a little of every slow decay with it).  With several channels
- * the fit weighs each by the inverse of its residual rms (a first fit gives it, a second uses it),
- * so that the residual variance s^2 that scales the standard errors is one number for the whole
- * stack, as the least-squares covariance s^2 (J^T J)^-1 assumes.
+ * The pencil sees each channel less its least-squares trend polynomial,
+ * scaled to unit rms (one channel) or to unit noise (several: each divided
+ * by its noise rms from its spectrum's floor, identify.c, so that a clean
+ * sensor dominates the common subspace and a noisy one adds what it can),
+ * low-pass filtered and decimated by r when the record is sampled far
+ * faster than its content (a pencil of L lags sees L dt seconds; r keeps
+ * L dt long enough to separate close modes at a cost of O(L^2 n / r)).  The
+ * filter is a Blackman-windowed sinc of 40 r + 1 taps cut at 0.3 / r cycles
+ * per sample: its transition band (about 5.5 / taps wide) runs from 0.23 / r
+ * to 0.37 / r, below the decimated Nyquist frequency 0.5 / r, so nothing
+ * that passes aliases; only its full-overlap output is kept: an FIR filter
+ * multiplies each exponential z^i by H(z) and leaves the poles where they
+ * are, so the decimated record has the poles z^r exactly (and the fit that
+ * follows is on the full record).  r is the largest integer with
+ * r <= 0.2 fs / f_hi (the pass band, 0.2 of the decimated rate, reaches
+ * f_hi) and at least 600 samples left, f_hi the highest frequency where the
+ * spectrum stands 10 x above its floor (fm_ident_band_hi: the whole record
+ * and its first quarters, so that a weak, short decay counts).  The trend
+ * polynomial is fitted jointly with the modes in the final fit, where it
+ * belongs (a polynomial removed first would take a little of every slow
+ * decay with it), and so are the diagram's trend poles (stabilize.c); a
+ * trend pole under the noise floor is dropped, and all are when the fit
+ * with them does not converge.  Every stable mode up to the Nyquist
+ * frequency is fitted; the band [fmin, fmax] and max_peaks choose only
+ * which are reported.  With several channels the fit weighs each by the
+ * inverse of its residual rms (a first fit gives it, a second uses it), so
+ * that the residual variance s^2 that scales the standard errors is one
+ * number for the whole stack, as the least-squares covariance
+ * s^2 (J^T J)^-1 assumes.
  */
 #include "identify_internal.h"
 
@@ -55,17 +67,11 @@ static double detrend(const double *y, long n, int D, double *z) {
   return sqrt(ss / (double)n);
 }
 
-/* The decimation factor for the band up to f_hi (see the top). */
-static int decimation(const fm_identification *id, const fm_identify_opts *o, long n) {
-  double top = 0.0, fhi = 0.0;
-  for (int k = 1; k < id->nspec; k++)
-    top = fmax(top, id->spec_mag[k]);
-  for (int k = 1; k < id->nspec; k++)
-    if (id->spec_mag[k] >= o->min_rel * top && id->spec_f[k] >= o->fmin && id->spec_f[k] <= o->fmax)
-      fhi = id->spec_f[k];
+/* The decimation factor for the band up to fhi Hz (see the top). */
+static int decimation(const fm_identification *id, double fhi, long n) {
   if (!(fhi > 0.0))
     return 1;
-  double r = floor(0.267 * id->fs / fhi);
+  double r = floor(0.2 * id->fs / fhi);
   if (r > (double)(n / 600))
     r = (double)(n / 600);
   if (r > 256.0)
@@ -73,16 +79,16 @@ static int decimation(const fm_identification *id, const fm_identify_opts *o, lo
   return r < 2.0 ? 1 : (int)r;
 }
 
-/* z[0..*nz-1] = y low-pass filtered (cut 0.4 / r) and taken every r-th
- * sample, full-overlap output only; r = 1 copies; h holds the 20 r + 1 taps. */
+/* z[0..*nz-1] = y low-pass filtered (cut 0.3 / r) and taken every r-th
+ * sample, full-overlap output only; r = 1 copies; h holds the 40 r + 1 taps. */
 static void decimate(const double *y, long n, int r, double *h, double *z, long *nz) {
   if (r == 1) {
     memmove(z, y, (size_t)n * sizeof *z);
     *nz = n;
     return;
   }
-  const int taps = 20 * r + 1, mid = taps / 2;
-  const double fc = 0.4 / r;
+  const int taps = 40 * r + 1, mid = taps / 2;
+  const double fc = 0.3 / r;
   double hs = 0.0;
   for (int m = 0; m < taps; m++) {
     double x = (double)(m - mid), a = 2.0 * FM_PI * m / (taps - 1);
@@ -116,14 +122,16 @@ static double snr(const fm_fit_result *r, int C, long n, double dt, int k) {
   return r->s2 > 0.0 ? sqrt(e / r->s2) : INFINITY;
 }
 
-static int comp_by_snr(const void *pa, const void *pb) {
-  const fm_component *a = pa, *b = pb;
-  return (a->snr < b->snr) - (a->snr > b->snr);
+/* Reported modes first, then the modes fitted out of the band, then the
+ * trend poles (class 0, 1, 2), each by frequency, lowest first. */
+static int comp_class(const fm_component *c, const fm_identify_opts *o, int trend) {
+  return trend ? 2 : c->freq >= o->fmin && c->freq <= o->fmax ? 0 : 1;
 }
 
 typedef struct {
   double w, s, f0, snr; /* start: rad/s, 1/s; the pole's frequency, Hz; SNR after the fit */
   int run;
+  int trend; /* 1: a slow oscillating pole (|s| < 2 pi / T): a trend term, never a mode */
 } start;
 
 static int by_snr(const void *pa, const void *pb) {
@@ -131,27 +139,54 @@ static int by_snr(const void *pa, const void *pb) {
   return (a->snr < b->snr) - (a->snr > b->snr);
 }
 
-/* Fit the K starts to the weighted channels yw (re-weighted once when
- * C > 1); fills r and each start's snr. */
+typedef struct {
+  fm_component c;
+  int cls;
+} ranked_comp;
+
+static int by_class_freq(const void *pa, const void *pb) {
+  const ranked_comp *a = pa, *b = pb;
+  if (a->cls != b->cls)
+    return (a->cls > b->cls) - (a->cls < b->cls);
+  return (a->c.freq > b->c.freq) - (a->c.freq < b->c.freq);
+}
+
+/* Matched-filter SNR of the real pole j, as snr() */
+static double rsnr(const fm_fit_result *r, int C, long n, double dt, int j) {
+  double e = 0.0;
+  for (int c = 0; c < C; c++)
+    for (long i = 0; i < n; i++) {
+      double u = r->ra[c][j] * exp(-r->rsigma[j] * (double)i * dt);
+      e += u * u;
+    }
+  if (!isfinite(e) || !isfinite(r->s2))
+    return 0.0;
+  return r->s2 > 0.0 ? sqrt(e / r->s2) : INFINITY;
+}
+
+/* Fit the K starts and the KR real trend poles rs[] to the weighted
+ * channels yw (re-weighted once when C > 1); fills r, each start's snr and
+ * each real pole's in rsn[]. */
 static fm_status fit_starts(const double *const *ys, double *const *yw, int C, long n, double dt,
-                            int D, start *st, int K, double T, double *wch, fm_fit_result *r,
-                            fm_error *err) {
+                            int D, start *st, int K, const double *rs, int KR, double *rsn,
+                            double T, double *wch, fm_fit_result *r, fm_error *err) {
   double w0[FM_FIT_MAXK], s0[FM_FIT_MAXK], nb[FM_FIT_MAXK];
   for (int k = 0; k < K; k++) {
     double near = 2.0 / T;
-    for (int j = 0; j < K; j++)
-      if (j != k)
+    for (int j = 0; j < K && !st[k].trend; j++)
+      if (j != k && !st[j].trend)
         near = fmin(near, 0.5 * fabs(st[j].f0 - st[k].f0));
     w0[k] = st[k].w;
     s0[k] = st[k].s;
-    nb[k] = 2.0 * FM_PI * near;
+    nb[k] = 2.0 * FM_PI * (st[k].trend ? 1.0 / T : near);
   }
   const int passes = C > 1 ? 2 : 1;
   for (int pass = 0; pass < passes; pass++) {
     for (int c = 0; c < C; c++)
       for (long i = 0; i < n; i++)
         yw[c][i] = ys[c][i] * wch[c];
-    fm_status e = fm_fit_damped((const double *const *)yw, C, n, dt, K, D, w0, s0, nb, r, err);
+    fm_status e =
+        fm_fit_damped((const double *const *)yw, C, n, dt, K, D, w0, s0, nb, KR, rs, r, err);
     if (e)
       return e;
     if (!r->converged || pass == passes - 1)
@@ -162,6 +197,8 @@ static fm_status fit_starts(const double *const *ys, double *const *yw, int C, l
   }
   for (int k = 0; k < K; k++)
     st[k].snr = snr(r, C, n, dt, k);
+  for (int j = 0; j < KR; j++)
+    rsn[j] = rsnr(r, C, n, dt, j);
   return FM_OK;
 }
 
@@ -180,13 +217,18 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   for (int c = 0; c < C; c++) {
     z[c] = buf + (size_t)c * (size_t)n;
     double rz = detrend(ys[c], n, o->trend, z[c]);
-    wch[c] = rz > 0.0 ? 1.0 / rz : 1.0;
+    /* one channel: unit rms; several: unit noise (the spectrum's floor), so
+     * that a clean sensor outweighs a noisy one */
+    double sc = C == 1 ? rz : fmax(id->noise_ch[c], 1e-10 * rz);
+    wch[c] = sc > 0.0 ? 1.0 / sc : 1.0;
     for (long i = 0; i < n; i++)
       z[c][i] *= wch[c];
   }
-  int rd = decimation(id, o, n);
+  if ((st = fm_ident_band_hi((const double *const *)z, C, n, dt, &id->band_hi, err)))
+    goto done;
+  int rd = decimation(id, id->band_hi, n);
   long nz = n;
-  h = malloc((size_t)(20 * rd + 1) * sizeof *h);
+  h = malloc((size_t)(40 * rd + 1) * sizeof *h);
   if (!h) {
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto done;
@@ -202,11 +244,16 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   if ((st = fm_pencil_poles((const double *const *)z, C, nz, dt * rd, o->max_order, L, &id->poles,
                             &id->npoles, err)))
     goto done;
-  int phys[FM_FIT_MAXK], nphys = 0;
-  if ((st = fm_stabilize(id->poles, id->npoles, o, o->fmin, fmin(o->fmax, fnyq), phys, &nphys,
-                         FM_FIT_MAXK, err)))
+  /* every stable pole up to the Nyquist frequency is fitted (a mode left out
+   * would bias the others); the band only chooses which are reported */
+  enum { MAXSLOW = 4 };
+  int phys[FM_FIT_MAXK], nphys = 0, slow[MAXSLOW], nslow = 0, ninband = 0;
+  if ((st = fm_stabilize(id->poles, id->npoles, o, 0.0, fnyq, 1.0 / T, phys, &nphys, FM_FIT_MAXK,
+                         slow, &nslow, MAXSLOW, err)))
     goto done;
-  if (nphys == 0) {
+  for (int k = 0; k < nphys; k++)
+    ninband += id->poles[phys[k]].freq >= o->fmin && id->poles[phys[k]].freq <= o->fmax;
+  if (ninband == 0) {
     st = fm_fail(err, FM_ENUM,
                  "no mode: no pole between %g and %g Hz is stable over %d consecutive orders "
                  "(frequency within %g %%, damping within %g %% + %g) up to order %d: noise only, "
@@ -216,17 +263,59 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
     goto done;
   }
   start s[FM_FIT_MAXK];
-  int K = nphys;
+  double rs[MAXSLOW];
+  int K = nphys, KR = 0, KT = 0, runr[MAXSLOW];
   for (int k = 0; k < K; k++) {
     const fm_pole *p = &id->poles[phys[k]];
-    s[k] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1};
+    s[k] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 0};
   }
-  /* Fit; drop what is under the noise floor or beyond max_peaks, or, when
-   * the fit does not converge, the weakest (by the linear start's SNR); refit. */
+  for (int j = 0; j < nslow; j++) { /* the trend poles: oscillating ones as components */
+    const fm_pole *p = &id->poles[slow[j]];
+    if (p->real) {
+      runr[KR] = p->run + 1;
+      rs[KR++] = p->sigma;
+    } else if (K < FM_FIT_MAXK) {
+      s[K++] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 1};
+      KT++;
+    }
+  }
+  /* Fit; drop what is under the noise floor or beyond max_peaks in the band,
+   * or, when the fit does not converge, the trend poles first, then the
+   * weakest mode (by the linear start's SNR); refit. */
   for (;;) {
-    if ((st = fit_starts(ys, z, C, n, dt, o->trend, s, K, T, wch, r, err)))
+    double rsn[MAXSLOW];
+    if ((st = fit_starts(ys, z, C, n, dt, o->trend, s, K, rs, KR, rsn, T, wch, r, err)))
       goto done;
-    start ranked[FM_FIT_MAXK];
+    if (r->converged) { /* a trend pole under the noise floor is none */
+      int k2 = 0, j2 = 0, dropped = 0;
+      for (int k = 0; k < K; k++)
+        if (!s[k].trend || s[k].snr >= o->snr_min)
+          s[k2++] = s[k];
+        else
+          KT--, dropped++;
+      for (int j = 0; j < KR; j++)
+        if (rsn[j] >= o->snr_min) {
+          runr[j2] = runr[j];
+          rs[j2++] = r->rsigma[j];
+        } else
+          dropped++;
+      if (dropped) {
+        K = k2;
+        KR = j2;
+        continue;
+      }
+    }
+    if (!r->converged && (KR > 0 || KT > 0)) {
+      int k2 = 0;
+      for (int k = 0; k < K; k++)
+        if (!s[k].trend)
+          s[k2++] = s[k];
+      K = k2;
+      KR = KT = 0;
+      id->trend_dropped = 1;
+      continue;
+    }
+    start ranked[FM_FIT_MAXK], kept[FM_FIT_MAXK];
     for (int k = 0; k < K; k++) { /* the next round starts from the fit */
       if (r->converged) {
         s[k].w = r->omega[k];
@@ -234,24 +323,43 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
       }
       ranked[k] = s[k];
     }
+    if (r->converged)
+      for (int j = 0; j < KR; j++)
+        rs[j] = r->rsigma[j];
     qsort(ranked, (size_t)K, sizeof *ranked, by_snr);
-    int keep = 0;
-    while (keep < K && keep < o->max_peaks && ranked[keep].snr >= o->snr_min)
-      keep++;
-    if (keep == K && (r->converged || K == 1))
+    int keep = 0, nin = 0, nmodes = 0;
+    for (int k = 0; k < K; k++) {
+      double f = ranked[k].w / (2.0 * FM_PI);
+      int inband = !ranked[k].trend && f >= o->fmin && f <= o->fmax;
+      if (ranked[k].trend ||
+          (ranked[k].snr >= o->snr_min && (!inband || nin < o->max_peaks))) {
+        kept[keep++] = ranked[k];
+        nin += inband;
+        nmodes += !ranked[k].trend;
+      } else if (inband)
+        id->nbelow += ranked[k].snr < o->snr_min;
+    }
+    if (keep == K && (r->converged || nmodes == 1))
       break; /* s[] is in the fit's order */
-    if (keep == K)
+    if (keep == K) { /* not converged: drop the weakest mode */
+      int last = keep - 1;
+      while (last > 0 && kept[last].trend)
+        last--;
+      memmove(kept + last, kept + last + 1, (size_t)(keep - last - 1) * sizeof *kept);
       keep--;
-    for (int k = keep; k < K; k++)
-      id->nbelow += ranked[k].snr < o->snr_min;
+    }
     K = keep;
-    memcpy(s, ranked, (size_t)K * sizeof *s);
-    if (K == 0) {
+    memcpy(s, kept, (size_t)K * sizeof *s);
+    int left = 0;
+    for (int k = 0; k < K; k++)
+      left += !s[k].trend && s[k].w / (2.0 * FM_PI) >= o->fmin && s[k].w / (2.0 * FM_PI) <= o->fmax;
+    if (left == 0) {
       st = fm_fail(err, FM_ENUM,
-                   "no mode: %d of the %d stable pole%s under the noise floor (matched-filter "
-                   "SNR below %g)%s",
-                   id->nbelow, nphys, nphys == 1 ? " is" : "s are", o->snr_min,
-                   id->nbelow < nphys ? ", the fit of the others did not converge" : "");
+                   "no mode: %d of the %d stable pole%s between %g and %g Hz under the noise floor "
+                   "(matched-filter SNR below %g)%s",
+                   id->nbelow, ninband, ninband == 1 ? " is" : "s are", o->fmin,
+                   fmin(o->fmax, fnyq), o->snr_min,
+                   id->nbelow < ninband ? ", the fit of the others did not converge" : "");
       goto done;
     }
   }
@@ -261,8 +369,43 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
     id->comp[k].snr = r->converged ? s[k].snr : NAN;
   }
   fm_ident_take_fit(id, r, K, wch);
-  if (r->converged)
-    qsort(id->comp, (size_t)K, sizeof id->comp[0], comp_by_snr);
+  for (int j = 0; j < KR; j++) { /* the real trend poles: r exp(-sigma t) per channel */
+    fm_component *c = &id->comp[K + j];
+    memset(c, 0, sizeof *c);
+    c->sigma = r->rsigma[j];
+    c->zeta = r->rsigma[j] >= 0.0 ? 1.0 : -1.0;
+    c->zeta_se = NAN;
+    c->freq_se = NAN;
+    c->snr = NAN;
+    c->stable_orders = runr[j];
+    for (int ch = 0; ch < C; ch++) {
+      double a = r->ra[ch][j] / wch[ch];
+      c->res_amp[ch] = fabs(a);
+      c->res_phase[ch] = a < 0.0 ? FM_PI : 0.0;
+      c->res_amp_se[ch] = c->res_phase_se[ch] = NAN;
+    }
+    c->a = r->ra[0][j] / wch[0];
+    c->amplitude = fabs(c->a);
+  }
+  /* reported modes, then the out-of-band ones, then the trend, by frequency */
+  ranked_comp *rc = malloc((size_t)(K + KR) * sizeof *rc);
+  if (!rc) {
+    st = fm_fail(err, FM_ESYS, "out of memory");
+    goto done;
+  }
+  int cnt[3] = {0, 0, 0};
+  for (int k = 0; k < K + KR; k++) {
+    rc[k].c = id->comp[k];
+    rc[k].cls = comp_class(&id->comp[k], o, k >= K || s[k].trend);
+    cnt[rc[k].cls]++;
+  }
+  qsort(rc, (size_t)(K + KR), sizeof *rc, by_class_freq);
+  for (int k = 0; k < K + KR; k++)
+    id->comp[k] = rc[k].c;
+  free(rc);
+  id->ncomp = cnt[0];
+  id->nout = cnt[1];
+  id->ntrend = cnt[2];
 done:
   free(buf);
   free(r);

@@ -61,7 +61,7 @@ static int order_poles(const double *VT, int q, int M, double dt, double *V1, do
     if (wi[k] < 0.0 || (wi[k] == 0.0 && !(wr[k] > 0.0)))
       continue; /* the conjugate of one kept, or a pole at z <= 0 (the Nyquist line) */
     double re = log(hypot(wr[k], wi[k])) / dt, im = atan2(wi[k], wr[k]) / dt;
-    fm_pole p = {M, im / (2.0 * FM_PI), -re, -re / hypot(re, im), wi[k] == 0.0, 0, 0, -1};
+    fm_pole p = {M, im / (2.0 * FM_PI), -re, -re / hypot(re, im), wi[k] == 0.0, 0, 0, -1, 0};
     if (isfinite(p.freq) && isfinite(p.sigma))
       out[(*np)++] = p;
   }

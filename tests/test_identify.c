@@ -294,7 +294,8 @@ START_TEST(close_modes_with_drift) {
   int st2[2] = {0, 0};
   for (int i = 0; i < id->npoles; i++) {
     const fm_pole *p = &id->poles[i];
-    ck_assert_msg(!(p->real && p->stable), "real pole at order %d marked stable", p->order);
+    ck_assert_msg(!(p->real && p->stable && !p->slow), "fast real pole at order %d marked stable",
+                  p->order);
     for (int j = 0; j < 2; j++)
       st2[j] += p->stable == 2 && fabs(p->freq / CM_F[j] - 1) < 1e-3;
   }
@@ -424,6 +425,175 @@ START_TEST(pure_noise_no_mode) {
 }
 END_TEST
 
+/* ------------------------------- review findings of issue 17 (each failed before its fix) */
+
+/* Finding 1: three sensors of the same two poles (issue 17's record, offset
+ * and drift), noise 0.01, 0.01 and 0.5 (the third 50 x the others: a hub
+ * encoder beside two accelerometers), 10 records of fresh noise: in every
+ * one the poles are found as from the two clean sensors alone, within the
+ * issue's tolerances (0.1 %, 10 %) and 4 se, and each clean residue within
+ * 5 %.  (Before the channels were weighted by their noise, 6 of the 10
+ * failed: one merged mode at 2.41 Hz, or none.) */
+START_TEST(noisy_sensor_weighs_less) {
+  enum { R = 10 };
+  static double y[3][CM_N];
+  const double noise[3] = {0.01, 0.01, 0.5};
+  int bad = 0;
+  for (int r = 0; r < R; r++) {
+    for (int c = 0; c < 3; c++) {
+      damped(y[c], CM_N, CM_FS, 2, CM_F, CM_Z, CM_AMP[c], CM_PH[c]);
+      for (int i = 0; i < CM_N; i++)
+        y[c][i] += 0.5 + 0.03 * i / CM_FS + noise[c] * gauss();
+    }
+    const double *yc[3] = {y[0], y[1], y[2]};
+    for (int nch = 2; nch <= 3; nch++) {
+      fm_identification *id = NULL;
+      fm_error e = {0};
+      fm_status st = fm_identify_multi(yc, nch, CM_N, 1.0 / CM_FS, NULL, &id, &e);
+      int ok = st == FM_OK && id->fit_converged && id->ncomp == 2;
+      double worst_f = 0.0, worst_z = 0.0, worst_se = 0.0, worst_a = 0.0;
+      for (int k = 0; ok && k < 2; k++) {
+        const fm_component *c = &id->comp[k];
+        int j = fabs(c->freq - CM_F[0]) < fabs(c->freq - CM_F[1]) ? 0 : 1;
+        worst_f = fmax(worst_f, fabs(c->freq - CM_F[j]) / CM_F[j]);
+        worst_z = fmax(worst_z, fabs(c->zeta - CM_Z[j]) / CM_Z[j]);
+        worst_se = fmax(worst_se, fmax(fabs(c->freq - CM_F[j]) / c->freq_se,
+                                       fabs(c->zeta - CM_Z[j]) / c->zeta_se));
+        for (int ch = 0; ch < 2; ch++)
+          worst_a = fmax(worst_a, fabs(c->res_amp[ch] - CM_AMP[ch][j]) / CM_AMP[ch][j]);
+      }
+      ok = ok && worst_f < 1e-3 && worst_z < 0.1 && worst_se < 4.0 && worst_a < 0.05;
+      if (r == 0 || !ok)
+        printf("noisy sensor, record %d, %d sensors: status %d, %d components, f to %.2e, zeta "
+               "to %.2e, %.2f se, clean residues to %.2e%s\n",
+               r, nch, st, st ? 0 : id->ncomp, worst_f, worst_z, worst_se, worst_a,
+               ok ? "" : "  FAILED");
+      bad += !ok;
+      fm_identification_free(id);
+    }
+  }
+  ck_assert_msg(bad == 0, "%d of the %d identifications (2 and 3 sensors) outside 0.1 %% / 10 %% "
+                "/ 4 se / residues 5 %%", bad, 2 * R);
+}
+END_TEST
+
+/* Finding 2: a strong lightly damped 3 Hz mode and a weak 60 Hz one (0.3 %
+ * of its amplitude, so its spectral peak is far below 1 % of the largest),
+ * in 0.02 % noise, sampled at 2000 Hz for 10 s (the record is decimated
+ * before the pencil): both found, the weak one to 1e-4 in frequency and
+ * 5 % in damping, and the decimation leaves 60 Hz inside its pass band. */
+START_TEST(weak_high_mode_kept) {
+  enum { N = 20000 };
+  const double fs = 2000.0, f[2] = {3.0, 60.0}, zeta[2] = {0.01, 0.005}, amp[2] = {1.0, 0.003},
+               phi[2] = {0.2, 0.9};
+  static double y[N];
+  damped(y, N, fs, 2, f, zeta, amp, phi);
+  for (int i = 0; i < N; i++)
+    y[i] += 2e-4 * gauss();
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify(y, N, 1.0 / fs, NULL, &id, &e) == FM_OK, "%s", e.msg);
+  printf("weak high mode: decimation %d, band to %g Hz, floor %g, %d components", id->decimation, id->band_hi, id->spec_floor, id->ncomp);
+  for (int k = 0; k < id->ncomp; k++)
+    printf(", %.6f Hz zeta %.6f", id->comp[k].freq, id->comp[k].zeta);
+  printf("\n");
+  ck_assert_msg(id->fit_converged && id->ncomp == 2, "converged %d, %d components (want 2: 3 and "
+                "60 Hz)", id->fit_converged, id->ncomp);
+  for (int j = 0; j < 2; j++) {
+    int k = fabs(id->comp[0].freq - f[j]) < fabs(id->comp[1].freq - f[j]) ? 0 : 1;
+    double ef = fabs(id->comp[k].freq - f[j]) / f[j], ez = fabs(id->comp[k].zeta - zeta[j]) / zeta[j];
+    printf("weak high mode: %.0f Hz found at %.6f (rel %.2e), zeta %.6f (rel %.2e)\n", f[j],
+           id->comp[k].freq, ef, id->comp[k].zeta, ez);
+    ck_assert_msg(ef < 1e-4 && ez < 0.05, "%.0f Hz: f %.6f (rel %.2e, tol 1e-4), zeta %.6f (rel "
+                  "%.2e, tol 0.05)", f[j], id->comp[k].freq, ef, id->comp[k].zeta, ez);
+  }
+  /* the pass band (0.2 of the decimated rate, identify_pencil.c) reaches past 60 Hz */
+  ck_assert_msg(0.2 * fs / id->decimation >= 60.0, "decimation %d: pass band %.1f Hz < 60 Hz",
+                id->decimation, 0.2 * fs / id->decimation);
+  fm_identification_free(id);
+}
+END_TEST
+
+/* Finding 3: a band (--fmax 10) that excludes a strong 20 Hz mode: the
+ * in-band 2.42 Hz mode as found without the band (the same fit: f and zeta
+ * within 0.01 se of it, the same se within 1 %), one mode reported, the
+ * out-of-band one counted as fitted and not reported. */
+START_TEST(band_fits_every_mode) {
+  const double f[2] = {2.42, 20.0}, zeta[2] = {0.01, 0.005}, amp[2] = {0.5, 2.0},
+               phi[2] = {0.3, -0.7};
+  static double y[CM_N];
+  damped(y, CM_N, CM_FS, 2, f, zeta, amp, phi);
+  for (int i = 0; i < CM_N; i++)
+    y[i] += 0.01 * gauss();
+  fm_identification *all = NULL, *band = NULL;
+  fm_error e = {0}, e2 = {0};
+  ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, NULL, &all, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(all->fit_converged && all->ncomp == 2, "no band: %d components", all->ncomp);
+  fm_identify_opts o = fm_identify_opts_default();
+  o.fmax = 10.0;
+  ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, &o, &band, &e2) == FM_OK, "%s", e2.msg);
+  ck_assert_msg(band->fit_converged && band->ncomp == 1 && band->nout == 1,
+                "band 0..10 Hz: converged %d, %d components (want 1), %d fitted out of band "
+                "(want 1)", band->fit_converged, band->ncomp, band->nout);
+  const fm_component *a = all->comp[0].freq < 10.0 ? &all->comp[0] : &all->comp[1];
+  const fm_component *b = &band->comp[0];
+  double ef = fabs(b->freq - f[0]) / f[0], ez = fabs(b->zeta - zeta[0]) / zeta[0];
+  printf("band to 10 Hz: f %.7f vs %.7f without the band (rel %.2e to the truth, se %.2e vs "
+         "%.2e), zeta %.6f vs %.6f (rel %.2e)\n",
+         b->freq, a->freq, ef, b->freq_se, a->freq_se, b->zeta, a->zeta, ez);
+  ck_assert_msg(fabs(b->freq - a->freq) < 0.01 * a->freq_se &&
+                    fabs(b->zeta - a->zeta) < 0.01 * a->zeta_se &&
+                    fabs(b->freq_se / a->freq_se - 1) < 0.01,
+                "in band: f %.8f (se %.2e), zeta %.7f; without the band f %.8f (se %.2e), zeta "
+                "%.7f", b->freq, b->freq_se, b->zeta, a->freq, a->freq_se, a->zeta);
+  ck_assert_msg(ef < 1e-4 && ez < 0.05 && fabs(b->freq - f[0]) < 4.0 * b->freq_se,
+                "in band: f %.7f (rel %.2e, tol 1e-4; %.1f se), zeta rel %.2e (tol 0.05)",
+                b->freq, ef, fabs(b->freq - f[0]) / b->freq_se, ez);
+  fm_identification_free(all);
+  fm_identification_free(band);
+}
+END_TEST
+
+/* Finding 4: issue 17's two close modes on a drift that is no polynomial
+ * (1.5 exp(-t / 20) and 0.2 sin(2 pi 0.05 t) in a 10 s record, linear trend
+ * as by default): the two modes within the issue's tolerances and 4 se,
+ * nothing else reported as a mode, the drift's poles reported as trend. */
+START_TEST(slow_drift_is_trend) {
+  static double y[CM_N];
+  close_modes(y, 0, 0.02);
+  for (int i = 0; i < CM_N; i++) {
+    double t = i / CM_FS;
+    y[i] += 1.5 * exp(-t / 20.0) + 0.2 * sin(2.0 * FM_PI * 0.05 * t);
+  }
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify(y, CM_N, 1.0 / CM_FS, NULL, &id, &e) == FM_OK, "%s", e.msg);
+  printf("slow drift: %d components, %d trend poles", id->ncomp, id->ntrend);
+  for (int k = 0; k < id->ncomp; k++)
+    printf(", %.6f Hz", id->comp[k].freq);
+  printf("\n");
+  ck_assert_msg(id->fit_converged && id->ncomp == 2, "converged %d, %d components (want 2)",
+                id->fit_converged, id->ncomp);
+  for (int k = 0; k < 2; k++) {
+    const fm_component *c = &id->comp[k];
+    int j = fabs(c->freq - CM_F[0]) < fabs(c->freq - CM_F[1]) ? 0 : 1;
+    double ef = fabs(c->freq - CM_F[j]) / CM_F[j], ez = fabs(c->zeta - CM_Z[j]) / CM_Z[j];
+    printf("slow drift: f %.6f vs %.2f (rel %.2e, %.1f se), zeta %.6f vs %.2f (rel %.2e, %.1f "
+           "se)\n",
+           c->freq, CM_F[j], ef, fabs(c->freq - CM_F[j]) / c->freq_se, c->zeta, CM_Z[j], ez,
+           fabs(c->zeta - CM_Z[j]) / c->zeta_se);
+    ck_assert_msg(ef < 1e-3 && ez < 0.1, "mode %d: f %.6f (rel %.2e, tol 1e-3), zeta %.6f (rel "
+                  "%.2e, tol 0.1)", j + 1, c->freq, ef, c->zeta, ez);
+    ck_assert_msg(fabs(c->freq - CM_F[j]) < 4.0 * c->freq_se &&
+                      fabs(c->zeta - CM_Z[j]) < 4.0 * c->zeta_se,
+                  "mode %d: f off %.1f se, zeta off %.1f se (want < 4)", j + 1,
+                  fabs(c->freq - CM_F[j]) / c->freq_se, fabs(c->zeta - CM_Z[j]) / c->zeta_se);
+  }
+  ck_assert_msg(id->ntrend >= 1, "%d trend poles reported, want the drift's", id->ntrend);
+  fm_identification_free(id);
+}
+END_TEST
+
 /* A quadratic drift, and the options refused at the API edge. */
 START_TEST(pencil_trend_and_options) {
   static double y[CM_N];
@@ -508,17 +678,17 @@ START_TEST(stabilization_rules) {
   int np = 0;
   for (int M = 2; M <= 16; M += 2) {
     double j = M / 2.0;
-    p[np++] = (fm_pole){M, 5.0 * (1 + 1e-5 * j), 0.1, 0.01 * (1 + 1e-4 * j), 0, 0, 0, -1};
-    p[np++] = (fm_pole){M, 9.0, 0.2, 0.02 * (1 + 0.01 * j), 0, 0, 0, -1};
-    p[np++] = (fm_pole){M, M == 10 ? 12.5 : 12.0, 0.1, 0.005, 0, 0, 0, -1};
-    p[np++] = (fm_pole){M, 0.0, 0.3, 1.0, 1, 0, 0, -1};
+    p[np++] = (fm_pole){M, 5.0 * (1 + 1e-5 * j), 0.1, 0.01 * (1 + 1e-4 * j), 0, 0, 0, -1, 0};
+    p[np++] = (fm_pole){M, 9.0, 0.2, 0.02 * (1 + 0.01 * j), 0, 0, 0, -1, 0};
+    p[np++] = (fm_pole){M, M == 10 ? 12.5 : 12.0, 0.1, 0.005, 0, 0, 0, -1, 0};
+    p[np++] = (fm_pole){M, 0.0, 0.3, 1.0, 1, 0, 0, -1, 0};
     if (M >= 8)
-      p[np++] = (fm_pole){M, 5.001, 0.1, 0.01, 0, 0, 0, -1};
+      p[np++] = (fm_pole){M, 5.001, 0.1, 0.01, 0, 0, 0, -1, 0};
   }
   fm_identify_opts o = fm_identify_opts_default();
-  int phys[8], nphys = 0;
+  int phys[8], nphys = 0, slw[4], nslw = 0;
   fm_error e = {0};
-  ck_assert_int_eq(fm_stabilize(p, np, &o, 0.0, 100.0, phys, &nphys, 8, &e), FM_OK);
+  ck_assert_int_eq(fm_stabilize(p, np, &o, 0.0, 100.0, 0.01, phys, &nphys, 8, slw, &nslw, 4, &e), FM_OK);
   int run5 = -1, st9 = -1, run12 = -1, realst = 0;
   for (int i = 0; i < np; i++) {
     if (p[i].order != 16)
@@ -540,7 +710,7 @@ START_TEST(stabilization_rules) {
                 "%d physical poles (want 1: 5 Hz at order 16), first %.4f Hz order %d", nphys,
                 nphys ? p[phys[0]].freq : NAN, nphys ? p[phys[0]].order : 0);
   /* outside the band: none */
-  ck_assert_int_eq(fm_stabilize(p, np, &o, 6.0, 100.0, phys, &nphys, 8, &e), FM_OK);
+  ck_assert_int_eq(fm_stabilize(p, np, &o, 6.0, 100.0, 0.01, phys, &nphys, 8, slw, &nslw, 4, &e), FM_OK);
   ck_assert_msg(nphys == 0, "%d physical poles in 6..100 Hz, want 0", nphys);
 }
 END_TEST
@@ -658,6 +828,10 @@ static Suite *suite(void) {
   tcase_add_test(t, close_modes_with_drift);
   tcase_add_test(t, three_sensors);
   tcase_add_test(t, pure_noise_no_mode);
+  tcase_add_test(t, noisy_sensor_weighs_less);
+  tcase_add_test(t, weak_high_mode_kept);
+  tcase_add_test(t, band_fits_every_mode);
+  tcase_add_test(t, slow_drift_is_trend);
   tcase_add_test(t, pencil_trend_and_options);
   tcase_add_test(t, stabilization_rules);
   tcase_add_test(t, table_good);
