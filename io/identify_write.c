@@ -34,6 +34,12 @@ static int nstable(const fm_identification *id) {
   return n;
 }
 
+/* Hz: the pencil's pass band, 0.2 of the decimated rate (identify_pencil.c),
+ * or the Nyquist frequency when the record is not decimated */
+static double pass_band(const fm_identification *id) {
+  return id->decimation > 1 ? 0.2 * id->fs / id->decimation : 0.5 * id->fs;
+}
+
 static const char *col_name(const fm_ident_report *r, int c) {
   return r->columns && c < r->ncol ? r->columns[c] : r->column;
 }
@@ -69,6 +75,7 @@ static char *render_json(const fm_ident_report *r) {
   if (pencil) {
     cJSON_AddNumberToObject(m, "lags", id->lags);
     cJSON_AddNumberToObject(m, "decimation", id->decimation);
+    cJSON_AddNumberToObject(m, "decimation2", id->decimation2);
     cJSON_AddNumberToObject(m, "max_order", id->max_order);
     cJSON_AddNumberToObject(m, "stab_freq", id->opts.stab_freq);
     cJSON_AddNumberToObject(m, "stab_damp", id->opts.stab_damp);
@@ -77,7 +84,7 @@ static char *render_json(const fm_ident_report *r) {
     cJSON_AddNumberToObject(m, "stable_poles", nstable(id));
     cJSON_AddNumberToObject(m, "below_noise_floor", id->nbelow);
     cJSON_AddNumberToObject(m, "content_to_hz", id->band_hi);
-    cJSON_AddNumberToObject(m, "pass_band_hz", 0.2 * id->fs / id->decimation);
+    cJSON_AddNumberToObject(m, "pass_band_hz", pass_band(id));
     cJSON *nz = cJSON_AddArrayToObject(m, "noise_rms");
     for (int c = 0; c < id->nch; c++)
       cJSON_AddItemToArray(nz, cJSON_CreateNumber(id->noise_ch[c]));
@@ -188,9 +195,12 @@ static void render_text(FILE *f, const fm_ident_report *r) {
             id->nch > 1 ? "s" : "", id->lags);
     if (id->decimation > 1)
       fprintf(f, " (record low-passed and decimated by %d)", id->decimation);
+    if (id->decimation2)
+      fprintf(f, " and a second pencil decimated by %d for the modes above %.4g Hz",
+              id->decimation2, pass_band(id));
     fprintf(f, ", orders 2..%d\n", id->max_order);
     fprintf(f, "band      content above the noise floor up to %.4g Hz; pencil's pass band to %.4g Hz",
-            id->band_hi, 0.2 * id->fs / id->decimation);
+            id->band_hi, pass_band(id));
     if (id->opts.fmin > 0.0 || isfinite(id->opts.fmax))
       fprintf(f, "; reported %.6g .. %.6g Hz, %d mode%s fitted outside it and not reported",
               id->opts.fmin, fmin(id->opts.fmax, 0.5 * id->fs), id->nout, id->nout == 1 ? "" : "s");

@@ -127,7 +127,10 @@ typedef struct {
   int iterations;        /* Levenberg-Marquardt iterations */
   double offset;         /* trend of channel 0 at the first sample, its units */
   int lags;              /* pencil parameter L used */
-  int decimation;        /* the pencil's record was low-passed and decimated by this */
+  int decimation;        /* the pencil's record was low-passed and decimated by this (for the
+                            band holding the spectrum down to min_rel of its peak) */
+  int decimation2;       /* 0, or a second pencil's decimation, for the modes that stand above
+                            the noise floor beyond the first one's pass band (to band_hi) */
   int max_order;         /* highest order swept */
   int nbelow;            /* components dropped under the noise floor */
   int trend_dropped;     /* 1: the fit with the trend poles did not converge; they were left out */

@@ -20,8 +20,11 @@
  * follows is on the full record).  r is the largest integer with
  * r <= 0.2 fs / f_hi (the pass band, 0.2 of the decimated rate, reaches
  * f_hi) and at least 600 samples left, f_hi the highest frequency where the
- * spectrum stands 10 x above its floor (fm_ident_band_hi: the whole record
- * and its first quarters, so that a weak, short decay counts).  The trend
+ * spectrum reaches min_rel of its peak.  When the spectrum stands 10 x above
+ * its floor beyond that pass band (fm_ident_band_hi: the whole record and
+ * its first quarters, so that a weak, short decay counts), a second pencil,
+ * decimated for that band, adds its stable modes above the first's pass
+ * band.  The trend
  * polynomial is fitted jointly with the modes in the final fit, where it
  * belongs (a polynomial removed first would take a little of every slow
  * decay with it), and so are the diagram's trend poles (stabilize.c); a
@@ -207,7 +210,7 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   const double T = (double)n * dt, fnyq = 0.5 / dt;
   double *buf = malloc((size_t)C * (size_t)n * sizeof *buf);
   fm_fit_result *r = malloc(sizeof *r);
-  double *h = NULL;
+  double *h = NULL, *buf2 = NULL;
   fm_status st = FM_OK;
   if (!buf || !r) {
     st = fm_fail(err, FM_ESYS, "out of memory");
@@ -226,20 +229,42 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   }
   if ((st = fm_ident_band_hi((const double *const *)z, C, n, dt, &id->band_hi, err)))
     goto done;
-  int rd = decimation(id, id->band_hi, n);
-  long nz = n;
+  /* the main pencil: decimated for the band holding all but 1e-4 of the
+   * spectrum's peak power (min_rel of its magnitude), where the lags span
+   * the most time; a second one, decimated less, for what stands above the
+   * noise floor beyond its pass band (weak high modes) */
+  double top = 0.0, flo = 0.0;
+  for (int k = 1; k < id->nspec; k++)
+    top = fmax(top, id->spec_mag[k]);
+  for (int k = 1; k < id->nspec; k++)
+    if (id->spec_mag[k] >= o->min_rel * top)
+      flo = id->spec_f[k];
+  int rd = decimation(id, flo, n), r2 = decimation(id, id->band_hi, n);
+  const double pb1 = rd > 1 ? 0.2 / (dt * rd) : fnyq;
+  if (!(id->band_hi > pb1 && r2 < rd))
+    r2 = 0;
+  long nz = n, nz2 = n;
   h = malloc((size_t)(40 * rd + 1) * sizeof *h);
-  if (!h) {
+  if (r2)
+    buf2 = malloc((size_t)C * (size_t)n * sizeof *buf2);
+  if (!h || (r2 && !buf2)) {
     st = fm_fail(err, FM_ESYS, "out of memory");
     goto done;
   }
-  for (int c = 0; c < C; c++)
+  double *z2[FM_ID_MAXCH];
+  for (int c = 0; c < C; c++) {
+    if (r2) {
+      z2[c] = buf2 + (size_t)c * (size_t)n;
+      decimate(z[c], n, r2, h, z2[c], &nz2);
+    }
     decimate(z[c], n, rd, h, z[c], &nz);
+  }
   int L = o->lags ? o->lags : (int)(nz / 3 < 300 ? nz / 3 : 300);
   if (L > nz / 2)
     L = (int)(nz / 2);
   id->lags = L;
   id->decimation = rd;
+  id->decimation2 = r2;
   id->max_order = o->max_order < L - 1 ? o->max_order : (L - 1) - (L - 1) % 2;
   if ((st = fm_pencil_poles((const double *const *)z, C, nz, dt * rd, o->max_order, L, &id->poles,
                             &id->npoles, err)))
@@ -251,6 +276,33 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   if ((st = fm_stabilize(id->poles, id->npoles, o, 0.0, fnyq, 1.0 / T, phys, &nphys, FM_FIT_MAXK,
                          slow, &nslow, MAXSLOW, err)))
     goto done;
+  if (r2) { /* the second pencil's modes beyond the first one's pass band */
+    int L2 = (int)(nz2 / 3 < 300 ? nz2 / 3 : 300), np2 = 0, ph2[FM_FIT_MAXK], n2 = 0, ns2 = 0;
+    fm_pole *p2 = NULL;
+    if (o->lags && o->lags <= nz2 / 2)
+      L2 = o->lags;
+    if ((st = fm_pencil_poles((const double *const *)z2, C, nz2, dt * r2, o->max_order, L2, &p2,
+                              &np2, err)))
+      goto done;
+    st = fm_stabilize(p2, np2, o, pb1, fnyq, 1.0 / T, ph2, &n2, FM_FIT_MAXK, NULL, &ns2, 0, err);
+    fm_pole *all = st ? NULL : realloc(id->poles, (size_t)(id->npoles + np2) * sizeof *all);
+    if (!all) {
+      free(p2);
+      if (!st)
+        st = fm_fail(err, FM_ESYS, "out of memory");
+      goto done;
+    }
+    for (int i = 0; i < np2; i++) {
+      all[id->npoles + i] = p2[i];
+      if (p2[i].prev >= 0)
+        all[id->npoles + i].prev += id->npoles;
+    }
+    for (int k = 0; k < n2 && nphys < FM_FIT_MAXK; k++)
+      phys[nphys++] = id->npoles + ph2[k];
+    id->poles = all;
+    id->npoles += np2;
+    free(p2);
+  }
   for (int k = 0; k < nphys; k++)
     ninband += id->poles[phys[k]].freq >= o->fmin && id->poles[phys[k]].freq <= o->fmax;
   if (ninband == 0) {
@@ -306,13 +358,19 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
       }
     }
     if (!r->converged && (KR > 0 || KT > 0)) {
+      /* the slow oscillating poles first (a real one is the likelier
+       * drift), then all */
       int k2 = 0;
       for (int k = 0; k < K; k++)
         if (!s[k].trend)
           s[k2++] = s[k];
       K = k2;
-      KR = KT = 0;
-      id->trend_dropped = 1;
+      if (KT > 0 && KR > 0)
+        KT = 0;
+      else {
+        KR = KT = 0;
+        id->trend_dropped = 1;
+      }
       continue;
     }
     start ranked[FM_FIT_MAXK], kept[FM_FIT_MAXK];
@@ -408,6 +466,7 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   id->ntrend = cnt[2];
 done:
   free(buf);
+  free(buf2);
   free(r);
   free(h);
   return st;

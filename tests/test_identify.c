@@ -493,7 +493,8 @@ START_TEST(weak_high_mode_kept) {
   fm_identification *id = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_identify(y, N, 1.0 / fs, NULL, &id, &e) == FM_OK, "%s", e.msg);
-  printf("weak high mode: decimation %d, band to %g Hz, floor %g, %d components", id->decimation, id->band_hi, id->spec_floor, id->ncomp);
+  printf("weak high mode: decimation %d and %d, content to %g Hz, %d components", id->decimation,
+         id->decimation2, id->band_hi, id->ncomp);
   for (int k = 0; k < id->ncomp; k++)
     printf(", %.6f Hz zeta %.6f", id->comp[k].freq, id->comp[k].zeta);
   printf("\n");
@@ -507,9 +508,11 @@ START_TEST(weak_high_mode_kept) {
     ck_assert_msg(ef < 1e-4 && ez < 0.05, "%.0f Hz: f %.6f (rel %.2e, tol 1e-4), zeta %.6f (rel "
                   "%.2e, tol 0.05)", f[j], id->comp[k].freq, ef, id->comp[k].zeta, ez);
   }
-  /* the pass band (0.2 of the decimated rate, identify_pencil.c) reaches past 60 Hz */
-  ck_assert_msg(0.2 * fs / id->decimation >= 60.0, "decimation %d: pass band %.1f Hz < 60 Hz",
-                id->decimation, 0.2 * fs / id->decimation);
+  /* the pass band (0.2 of the decimated rate, identify_pencil.c) of the
+   * second pencil reaches past 60 Hz */
+  int rr = id->decimation2 ? id->decimation2 : id->decimation;
+  ck_assert_msg(0.2 * fs / rr >= 60.0, "decimation %d, %d: pass band %.1f Hz < 60 Hz",
+                id->decimation, id->decimation2, 0.2 * fs / rr);
   fm_identification_free(id);
 }
 END_TEST

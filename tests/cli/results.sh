@@ -122,5 +122,35 @@ BAD=$(awk -F, 'NR > 1 { d = $3 / $4 - 1; if (d < 0) d = -d; if (d > 1e-6) print 
 [ -z "$BAD" ] || why "modes $BAD: FE and the exact solution differ by more than 1e-6"
 verdict "modal: the stepped link's CSV, FE within 1e-6 of the exact solution"
 
+# ------------------------------------------------------------ identify: the band (issue 17 review)
+# 2.42 Hz (zeta 1 %, amplitude 0.5) and a strong 20 Hz (zeta 0.5 %, amplitude 2), 400 Hz for
+# 10 s, uniform noise of rms 0.003: with --fmax 10 the 20 Hz mode is fitted and not reported
+# (and the output says so); 2.42 Hz is found as without the band, to 1e-4 of the truth.
+awk 'BEGIN { srand(17); pi = atan2(0, -1); print "t,y";
+  for (i = 0; i < 4000; i++) { t = i / 400;
+    w1 = 2 * pi * 2.42; s1 = 0.01 * w1 / sqrt(1 - 0.0001);
+    w2 = 2 * pi * 20; s2 = 0.005 * w2 / sqrt(1 - 0.000025);
+    y = 0.5 * exp(-s1 * t) * cos(w1 * t + 0.3) + 2 * exp(-s2 * t) * cos(w2 * t - 0.7) \
+        + 0.003 * sqrt(12) * (rand() - 0.5);
+    printf "%.6f,%.10g\n", t, y } }' >"$W/band.csv"
+run identify "$W/band.csv"
+F0=$(awk '$1 == "1" && NF >= 8 { print $3 }' "$W/out")
+run identify "$W/band.csv" --fmax 10
+want_rc 0
+grep -qF "reported 0 .. 10 Hz, 1 mode fitted outside it and not reported" "$W/out" ||
+  why "no line saying the 20 Hz mode was fitted and not reported"
+F1=$(awk '$1 == "1" && NF >= 8 { print $3 }' "$W/out")
+within "$F1" 2.42 1e-4 || why "mode 1 at '$F1' Hz, want 2.42 within 1e-4"
+within "$F1" "$F0" 1e-9 || why "mode 1 at '$F1' Hz with the band, '$F0' without"
+NR2=$(awk '$1 == "2" && NF >= 8' "$W/out" | wc -l)
+[ "$NR2" -eq 0 ] || why "a second mode is reported"
+verdict "identify --fmax 10: the 20 Hz mode fitted, not reported; 2.42 Hz as without the band"
+run identify "$W/band.csv" --fmax 10 --format json
+want_rc 0
+grep -Eq '"modes_fitted_not_reported":[[:space:]]*1,?$' "$W/out" || why "JSON band count is not 1"
+NC=$(grep -c '"component":' "$W/out")
+[ "$NC" -eq 1 ] || why "$NC JSON components, want 1"
+verdict "identify --format json: one component, the band's count"
+
 echo "1..$N"
 [ "$FAILED" -eq 0 ]
