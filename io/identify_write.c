@@ -172,6 +172,10 @@ static char *render_json(const fm_ident_report *r) {
   if (!id->fit_converged)
     cJSON_AddItemToArray(w, cJSON_CreateString("the fit did not converge: frequencies are the "
                                                "starting values, no damping"));
+  if (id->high_dropped)
+    cJSON_AddItemToArray(w, cJSON_CreateString("the fit with the second pencil's modes (above the "
+                                               "first one's pass band) did not converge: they "
+                                               "were left out"));
   if (id->trend_dropped)
     cJSON_AddItemToArray(w, cJSON_CreateString("the fit with the diagram's slow (trend) poles did "
                                                "not converge: they were left out"));
@@ -196,8 +200,9 @@ static void render_text(FILE *f, const fm_ident_report *r) {
     if (id->decimation > 1)
       fprintf(f, " (record low-passed and decimated by %d)", id->decimation);
     if (id->decimation2)
-      fprintf(f, " and a second pencil decimated by %d for the modes above %.4g Hz",
-              id->decimation2, pass_band(id));
+      fprintf(f, " and a second pencil decimated by %d for the modes above %.4g Hz%s",
+              id->decimation2, pass_band(id),
+              id->high_dropped ? " (its modes left out: the fit with them did not converge)" : "");
     fprintf(f, ", orders 2..%d\n", id->max_order);
     fprintf(f, "band      content above the noise floor up to %.4g Hz; pencil's pass band to %.4g Hz",
             id->band_hi, pass_band(id));

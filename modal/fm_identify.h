@@ -133,6 +133,8 @@ typedef struct {
                             the noise floor beyond the first one's pass band (to band_hi) */
   int max_order;         /* highest order swept */
   int nbelow;            /* components dropped under the noise floor */
+  int high_dropped;      /* 1: the fit with the second pencil's modes did not converge; they were
+                            left out */
   int trend_dropped;     /* 1: the fit with the trend poles did not converge; they were left out */
   int nout;              /* modes fitted outside [fmin, fmax] and not reported: they follow the
                             reported ones, in comp[ncomp .. ncomp + nout - 1] */

@@ -135,6 +135,7 @@ typedef struct {
   double w, s, f0, snr; /* start: rad/s, 1/s; the pole's frequency, Hz; SNR after the fit */
   int run;
   int trend; /* 1: a slow oscillating pole (|s| < 2 pi / T): a trend term, never a mode */
+  int high;  /* 1: from the second pencil (above the first one's pass band) */
 } start;
 
 static int by_snr(const void *pa, const void *pb) {
@@ -276,6 +277,7 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   if ((st = fm_stabilize(id->poles, id->npoles, o, 0.0, fnyq, 1.0 / T, phys, &nphys, FM_FIT_MAXK,
                          slow, &nslow, MAXSLOW, err)))
     goto done;
+  const int npoles1 = id->npoles;
   if (r2) { /* the second pencil's modes beyond the first one's pass band */
     int L2 = (int)(nz2 / 3 < 300 ? nz2 / 3 : 300), np2 = 0, ph2[FM_FIT_MAXK], n2 = 0, ns2 = 0;
     fm_pole *p2 = NULL;
@@ -319,7 +321,8 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
   int K = nphys, KR = 0, KT = 0, runr[MAXSLOW];
   for (int k = 0; k < K; k++) {
     const fm_pole *p = &id->poles[phys[k]];
-    s[k] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 0};
+    s[k] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 0,
+                   phys[k] >= npoles1};
   }
   for (int j = 0; j < nslow; j++) { /* the trend poles: oscillating ones as components */
     const fm_pole *p = &id->poles[slow[j]];
@@ -327,10 +330,18 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
       runr[KR] = p->run + 1;
       rs[KR++] = p->sigma;
     } else if (K < FM_FIT_MAXK) {
-      s[K++] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 1};
+      s[K++] = (start){2.0 * FM_PI * p->freq, p->sigma, p->freq, 0.0, p->run + 1, 1, 0};
       KT++;
     }
   }
+  start s0[FM_FIT_MAXK];
+  double rs0[MAXSLOW];
+  int runr0[MAXSLOW], K0 = K, KR0 = KR, KT0 = KT, nhigh0 = 0;
+  memcpy(s0, s, sizeof s0);
+  memcpy(rs0, rs, sizeof rs0);
+  memcpy(runr0, runr, sizeof runr0);
+  for (int k = 0; k < K; k++)
+    nhigh0 += s[k].high;
   /* Fit; drop what is under the noise floor or beyond max_peaks in the band,
    * or, when the fit does not converge, the trend poles first, then the
    * weakest mode (by the linear start's SNR); refit. */
@@ -396,6 +407,21 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
         nmodes += !ranked[k].trend;
       } else if (inband)
         id->nbelow += ranked[k].snr < o->snr_min;
+    }
+    if (keep == K && !r->converged && nmodes == 1 && !id->high_dropped && nhigh0 > 0) {
+      /* down to one mode and still no convergence: start again without the
+       * second pencil's modes */
+      K = 0;
+      for (int k = 0; k < K0; k++)
+        if (!s0[k].high)
+          s[K++] = s0[k];
+      KR = KR0;
+      KT = KT0;
+      memcpy(rs, rs0, sizeof rs);
+      memcpy(runr, runr0, sizeof runr);
+      id->high_dropped = 1;
+      id->nbelow = 0;
+      continue;
     }
     if (keep == K && (r->converged || nmodes == 1))
       break; /* s[] is in the fit's order */
