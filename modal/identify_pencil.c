@@ -274,8 +274,12 @@ fm_status fm_ident_pencil(const double *const *ys, int C, long n, double dt,
    * would bias the others); the band only chooses which are reported */
   enum { MAXSLOW = 4 };
   int phys[FM_FIT_MAXK], nphys = 0, slow[MAXSLOW], nslow = 0, ninband = 0;
-  if ((st = fm_stabilize(id->poles, id->npoles, o, 0.0, fnyq, 1.0 / T, phys, &nphys, FM_FIT_MAXK,
-                         slow, &nslow, MAXSLOW, err)))
+  /* with a second pencil the first one's poles stop at its pass band: above
+   * it the low-pass has shaped them, and the second pencil has the same
+   * modes (both would start the fit: two starts for one mode, which does not
+   * converge) */
+  if ((st = fm_stabilize(id->poles, id->npoles, o, 0.0, r2 ? pb1 : fnyq, 1.0 / T, phys, &nphys,
+                         FM_FIT_MAXK, slow, &nslow, MAXSLOW, err)))
     goto done;
   const int npoles1 = id->npoles;
   if (r2) { /* the second pencil's modes beyond the first one's pass band */
