@@ -5,8 +5,10 @@
 # (1e-10), the uncorrected error reported and > 0, the CSV and the .mat
 # written together, and the bad inputs (exit 2, the option named, nothing
 # written).  With octave and its control package: Octave's pole and dcgain on
-# the .mat (tests/octave/check_plant.m); exit 77 (skipped) without them, with
-# the reason.
+# the .mat (tests/octave/check_plant.m), its freqresp/bode against `response`'s
+# reduced magnitude and phase (1e-9) and its lsim against `simulate` of a small
+# move (1e-6 of the peak; tests/octave/check_response.m); exit 77 (skipped)
+# without them, with the reason.
 #
 # usage: tests/cli/statespace.sh PATH/TO/flexmodal [--octave]
 set -u
@@ -78,7 +80,55 @@ if [ "$OCTAVE" = --octave ]; then
     source('$HERE/../octave/check_plant.m')" 2>"$WORK/oerr"
   rc=$?
   grep -v "execution_exception" "$WORK/oerr" >&2
-  exit $rc
+  # bode: `response`'s reduced model (its JSON) beside the same plant's .mat,
+  # torque-driven Table 1 on the motor (collocated and not) and the clamped
+  # Table 1 link under a tip force; zeta 0 both ways
+  for pair in hub_angle:hub_torque:free.ini tip_position:hub_torque:free.ini \
+    tip_deflection:tip_force:; do
+    o=${pair%%:*} rest=${pair#*:} i=${rest%%:*} d=${rest#*:}
+    "$BIN" response ${d:+"$WORK/$d"} --input "$i" --output "$o" --modes 6 --points 60 \
+      --from 0.1 --to 200 --format json -o "$WORK/r_$o.json" 2>"$WORK/err" ||
+      { cat "$WORK/err"; exit 1; }
+    "$BIN" statespace ${d:+"$WORK/$d"} --input "$i" --output "$o" --modes 6 --zeta 0 \
+      -o "$WORK/p_$o.json" --mat "$WORK/p_$o.mat" 2>"$WORK/err" || { cat "$WORK/err"; exit 1; }
+  done
+  # lsim: a 0.01 degree quintic move in 1 s of the Table 1 link without cables
+  # (a clamped hub, payload at the tip) on 20 elements, simulated on the full
+  # FE model at dt = 5e-5 s, beside the motion-driven plant of the same mesh
+  # (6 modes, static correction) driven by the move's hub acceleration.  The
+  # move is small enough to be linear: simulate's w_tip at 0.02 degrees is
+  # twice that at 0.01 to 3e-9 of its peak, so the nonlinear part at 0.01
+  # degrees is about 2e-9 of the response; what is left is the time
+  # discretisation (average acceleration's period error, (omega dt)^2/12 per
+  # radian: 1.2e-7 of the peak at dt = 5e-5, 4.8e-7 at 1e-4, as measured), so
+  # the tolerance is 1e-6 of the peak.
+  # (20 elements put the FE frequencies 2e-4 from the exact ones: the modes' check
+  # is relaxed to 1e-3; simulate and the plant share the mesh, which is what is
+  # compared)
+  sed -e 's/^elements = 100/elements = 20/' -e 's/^modes = 5/&\ntolerance = 1e-3/' \
+    "$HERE/../../meshes/steel_nocable.ini" >"$WORK/small.ini"
+  cat >>"$WORK/small.ini" <<'INI'
+[motion]
+profile  = quintic
+angle    = 0.01
+duration = 1
+start    = 0.2
+[simulate]
+t_end = 3.5
+INI
+  "$BIN" simulate "$WORK/small.ini" --dt 5e-5 --out "$WORK/h.csv" >/dev/null 2>"$WORK/err" ||
+    { cat "$WORK/err"; exit 1; }
+  "$BIN" statespace "$WORK/small.ini" --input hub_acceleration --output tip_deflection \
+    --modes 6 --zeta 0 -o "$WORK/m.json" --mat "$WORK/m.mat" 2>"$WORK/err" ||
+    { cat "$WORK/err"; exit 1; }
+  octave --no-gui --quiet --eval "bode_files = {'r_hub_angle.json', 'p_hub_angle.mat'; \
+    'r_tip_position.json', 'p_tip_position.mat'; 'r_tip_deflection.json', 'p_tip_deflection.mat'}; \
+    lsim_files = {'m.mat', 'h.csv', 0.01, 1, 0.2}; lsim_tol = 1e-6; \
+    source('$HERE/../octave/check_response.m')" 2>"$WORK/oerr"
+  rc2=$?
+  grep -v "execution_exception" "$WORK/oerr" >&2
+  [ $rc -eq 0 ] && [ $rc2 -eq 0 ]
+  exit $?
 fi
 
 # the plant's frequencies against modal's, the poles' 2 pi f in A

@@ -1,0 +1,75 @@
+% check_response.m -- Octave's control package, a client no one here wrote,
+% simulates the plant flexmodal statespace exported (issue 14) and checks it
+% against flexmodal's own response and simulate:
+%   bode: freqresp(ss(A,B,C,D), 2 pi f) at every frequency of `flexmodal
+%         response --format json` against its reduced_mag and
+%         reduced_phase_deg (the same plant: the same deck, --modes, zeta 0),
+%         as complex numbers |G_octave - G_flexmodal| / |G_flexmodal| < 1e-9
+%         (magnitude and phase both: a phase error dphi alone gives dphi rad);
+%         the magnitude in dB to 1e-7 dB and the phase to 1e-7 deg are the
+%         same statement, printed for the reader.
+%   lsim: the motion-driven plant (hub_acceleration -> tip_deflection) under
+%         the hub acceleration of a quintic move, lsim with first-order hold
+%         on a grid of dt, against the w_tip column of `flexmodal simulate
+%         --out` of the same move (full FE, tension-free link, the same dt),
+%         max |y_octave - w_tip| / max |w_tip| < lsim_tol (set by the caller,
+%         with its reasoning: the move is small enough that simulate's
+%         geometric nonlinearity is below it).
+% Expects in the workspace:
+%   bode_files: rows {response json, plant .mat}
+%   lsim_files: rows {plant .mat, simulate history .csv, angle deg, duration s,
+%               start s}
+%   lsim_tol:   the tolerance of the lsim comparison (relative to max |w_tip|)
+1; % a script, not a function file
+pkg load control
+fails = 0;
+function r = report(ok, what, value)
+  if ok
+    printf("ok - %s (%.3g)\n", what, value);
+  else
+    printf("FAIL - %s (%.3g)\n", what, value);
+  end
+  r = !ok;
+end
+for f = 1:rows(bode_files)
+  j = jsondecode(fileread(bode_files{f, 1}));
+  x = load(bode_files{f, 2});
+  name = bode_files{f, 1};
+  sys = ss(x.A, x.B, x.C, x.D);
+  hz = [j.points.hz](:);
+  mag = [j.points.reduced_mag](:);
+  ph = [j.points.reduced_phase_deg](:);
+  g = squeeze(freqresp(sys, 2 * pi * hz))(:);
+  mine = mag .* exp(1i * ph * pi / 180);
+  e = max(abs(g - mine) ./ abs(mine));
+  fails += report(e < 1e-9, sprintf("%s: Octave's freqresp against response's reduced |G| and phase at %d points, 1e-9", ...
+                                    name, numel(hz)), e);
+  edb = max(abs(20 * log10(abs(g)) - 20 * log10(mag)));
+  dph = angle(g ./ mine) * 180 / pi;
+  printf("   %s: max |dB difference| %.3g dB, max |phase difference| %.3g deg\n", name, edb, max(abs(dph)));
+  [bm, bp] = bode(sys, 2 * pi * hz);
+  bm = bm(:);
+  fails += report(max(abs(bm ./ mag - 1)) < 1e-9, sprintf("%s: bode's magnitude, 1e-9", name), ...
+                  max(abs(bm ./ mag - 1)));
+end
+for f = 1:rows(lsim_files)
+  x = load(lsim_files{f, 1});
+  h = dlmread(lsim_files{f, 2}, ",", 2, 0); % two header lines: units, names
+  name = lsim_files{f, 2};
+  A = lsim_files{f, 3} * pi / 180;
+  T = lsim_files{f, 4};
+  t0 = lsim_files{f, 5};
+  t = h(:, 1);
+  % theta = A (10 s^3 - 15 s^4 + 6 s^5), s = (t - t0)/T on the move, held after
+  s = min(max((t - t0) / T, 0), 1);
+  acc = A / T ^ 2 * (60 * s - 180 * s .^ 2 + 120 * s .^ 3);
+  acc(t < t0 | t > t0 + T) = 0;
+  sys = ss(x.A, x.B, x.C, x.D);
+  y = lsim(sys, acc, t, zeros(rows(x.A), 1)); % control 3.4: first-order hold for a continuous plant
+  w = h(:, 4);
+  e = max(abs(y(:) - w)) / max(abs(w));
+  fails += report(e < lsim_tol, sprintf("%s: Octave's lsim against simulate's w_tip over %d steps, %.0e", ...
+                                        name, numel(t), lsim_tol), e);
+  printf("   %s: max |w_tip| %.6g m, max |lsim - simulate| %.3g m\n", name, max(abs(w)), max(abs(y(:) - w)));
+end
+exit(fails > 0);
