@@ -43,6 +43,12 @@ set_tests_properties(octave_plant PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME cli_response
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/response.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)
+# response (issue 14's acceptance): 10 modes against the exact response on
+# three decks (Table 1, the stepped link with a point mass, the pre-tensioned
+# link on a compliant hub): 1 % away from the zeros, the zeros to 5e-4
+add_test(NAME cli_response_decks
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/response_decks.sh $<TARGET_FILE:flexmodal-cli>
+          ${CMAKE_SOURCE_DIR}/meshes)
 
 add_test(NAME valgrind_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_decks.sh $<TARGET_FILE:flexmodal-cli>
