@@ -70,7 +70,8 @@ set(FM_HEADERS
   io/fm_table.h modal/fm_identify.h io/fm_identio.h
   fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
   fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h fem/fm_linkflex.h modal/fm_linkmodes.h io/fm_linkio.h
-  modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h io/fm_blas.h modal/fm_plant.h io/fm_plantio.h modal/fm_response.h)
+  modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h io/fm_blas.h modal/fm_plant.h io/fm_plantio.h modal/fm_response.h
+  io/fm_responseio.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
@@ -83,7 +84,7 @@ set(FM_SOURCES
   modal/fit_link.c modal/gap.c
   modal/transient.c modal/integrate.c modal/transient_post.c modal/link_modes.c modal/link_sturm.c modal/link_run.c
   io/deck.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
-  io/table.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
+  io/table.c io/response_plot.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
   io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c io/plant_write.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>

@@ -3,6 +3,7 @@
 #include "fm_cli.h"
 #include "fm_plant.h"
 #include "fm_response.h"
+#include "fm_responseio.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -34,6 +35,8 @@ static void help(void) {
        "  --elements N     elements of every segment\n"
        "  --format FMT     text (default), json or csv\n"
        "  -o FILE          write there instead of stdout\n"
+       "  --plot FILE      the Bode diagram (exact and reduced, and the error) and the\n"
+       "                   pole-zero map (.png or .svg)\n"
        "\n"
        "For hub_torque -> hub_angle the exact zeros are listed too: the natural\n"
        "frequencies of the same link with the hub clamped.\n"
@@ -147,6 +150,7 @@ int fm_cmd_response(int argc, char **argv) {
                                        {"to", required_argument, 0, O_TO},
                                        {"points", required_argument, 0, O_POINTS},
                                        {"format", required_argument, 0, 'f'},
+                                       {"plot", required_argument, 0, 'p'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
   fm_cli_common co = {0};
@@ -260,6 +264,9 @@ int fm_cmd_response(int argc, char **argv) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the response");
     goto fail;
   }
+  const char *fig = co.plot ? fm_cli_plot_file(&co, &err) : NULL;
+  if (co.plot && (!fig || fm_plot_response(r, in_name, out_name, fig, &err)))
+    goto fail;
   if ((rc = fm_cli_emit(&co, text)))
     goto done;
   if (r->nsingular)

@@ -18,10 +18,11 @@ typedef struct {
   int n;             /* points */
   const double *x, *y;
   int dashed;        /* 1: dashed line (guides), 0: solid with markers; FM_SCATTER_DOT,
-                        _RING, _DISC: no line, that glyph at every point (a scatter) */
+                        _RING, _DISC, _CROSS: no line, that glyph at every point (a
+                        scatter) */
 } fm_series;
 
-enum { FM_SCATTER_DOT = 2, FM_SCATTER_RING = 3, FM_SCATTER_DISC = 4 };
+enum { FM_SCATTER_DOT = 2, FM_SCATTER_RING = 3, FM_SCATTER_DISC = 4, FM_SCATTER_CROSS = 5 };
 
 typedef struct {
   const char *title, *xlabel, *ylabel;

@@ -43,6 +43,14 @@ static void range(const fm_panel *p, double *x0, double *x1, double *y0, double 
     *y0 -= 1;
     *y1 += 1;
   }
+  int scatter = 0; /* glyphs at the frame's edge would be cut: pad x too */
+  for (int s = 0; s < p->nseries; s++)
+    scatter |= p->series[s].dashed >= FM_SCATTER_DOT;
+  if (scatter && !p->logx && !p->bars) {
+    double dx = *x1 - *x0;
+    *x0 -= 0.05 * dx;
+    *x1 += 0.05 * dx;
+  }
   double dy = *y1 - *y0;
   *y1 += 0.06 * dy;
   if (!p->logy && !p->bars)
@@ -82,7 +90,8 @@ static void panel(const fm_panel *p) {
     pllsty(1);
   }
   pllab(p->xlabel, "", p->title);
-  plmtex("l", p->logy ? 5.2 : 4.0, 0.5, 0.5, p->ylabel); /* pllab's offset falls off a sub-page */
+  /* pllab's offset falls off a sub-page; wider tick labels (-100) need more room */
+  plmtex("l", p->logy || y0 <= -99.5 ? 5.2 : 4.0, 0.5, 0.5, p->ylabel);
   int nl = p->nseries;
   PLINT *opt = calloc((size_t)nl, sizeof *opt), *col = calloc((size_t)nl, sizeof *col);
   PLINT *sty = calloc((size_t)nl, sizeof *sty), *pat = calloc((size_t)nl, sizeof *pat);
@@ -129,9 +138,10 @@ static void panel(const fm_panel *p) {
       ys[m] = p->logy ? log10(y) : y;
       m++;
     }
-    if (se->dashed >= FM_SCATTER_DOT && se->dashed <= FM_SCATTER_DISC) {
+    if (se->dashed >= FM_SCATTER_DOT && se->dashed <= FM_SCATTER_CROSS) {
       /* a scatter: the glyph at every point, and in the legend */
-      static const char *const glyph[3] = {"\u00b7", "\u25cb", "\u25cf"}; /* dot, ring, disc */
+      static const char *const glyph[4] = {"\u00b7", "\u25cb", "\u25cf",
+                                           "\u00d7"}; /* dot, ring, disc, cross */
       sym[s] = glyph[se->dashed - FM_SCATTER_DOT];
       sty[s] = 1;
       wid[s] = 1.0;

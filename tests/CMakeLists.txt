@@ -45,7 +45,8 @@ add_test(NAME cli_response
           ${CMAKE_SOURCE_DIR}/meshes)
 # response (issue 14's acceptance): 10 modes against the exact response on
 # three decks (Table 1, the stepped link with a point mass, the pre-tensioned
-# link on a compliant hub): 1 % away from the zeros, the zeros to 5e-4
+# link on a compliant hub): 1 % away from the zeros, the zeros to 5e-4; and
+# response --plot's output rules
 add_test(NAME cli_response_decks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/response_decks.sh $<TARGET_FILE:flexmodal-cli>
           ${CMAKE_SOURCE_DIR}/meshes)

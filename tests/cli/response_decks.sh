@@ -22,7 +22,9 @@
 #   - outside +-2 % of the exact zeros the magnitude error is below 1 % at every
 #     point (a shift of 1e-4 alone accounts for 0.5 % at 2 %).
 # Also printed: the maximum error over all points (the tool's max_error, near
-# the zeros included) for the reader.
+# the zeros included) for the reader.  Then `response --plot`: the figure
+# (PNG, SVG) lands beside -o; onto the deck, onto -o's file or with bad input
+# it is refused (exit 2) and nothing lands.
 #
 # usage: tests/cli/response_decks.sh PATH/TO/flexmodal PATH/TO/meshes
 set -u
@@ -87,5 +89,49 @@ PY
   then echo "ok $N - $c: 10 modes within 1 % of the exact magnitude away from the zeros, zeros to 5e-4"
   else FAILED=$((FAILED + 1)); echo "not ok $N - $c: rc $rc/$rc2 $(cat "$WORK/err")"; fi
 done
+
+# --plot: the figure lands with the other outputs (PNG, SVG); as every --plot,
+# it is refused on an input (the deck), on the file -o names, and when the run
+# is refused for bad input nothing lands
+pass() { N=$((N + 1)); echo "ok $N - $1"; }
+fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
+"$BIN" response "$MESHES/steel_cable_motor.ini" --input hub_torque --output hub_angle \
+  --points 50 --plot "$WORK/b.png" --format json -o "$WORK/b.json" 2>"$WORK/err"
+rc=$?
+if [ $rc -eq 0 ] && [ "$(head -c 4 "$WORK/b.png" | tail -c 3)" = PNG ] && [ -s "$WORK/b.json" ] &&
+  [ -z "$(find "$WORK" -name '*.tmp.*')" ]; then pass "--plot b.png beside -o b.json"
+else fail "--plot png" "rc $rc $(cat "$WORK/err")"; fi
+"$BIN" response "$MESHES/stepped_link.ini" --input tip_force --output tip_deflection \
+  --points 50 --plot "$WORK/b.svg" >"$WORK/out" 2>"$WORK/err"
+rc=$?
+if [ $rc -eq 0 ] && grep -q '<svg' "$WORK/b.svg" && [ -s "$WORK/out" ]; then pass "--plot b.svg"
+else fail "--plot svg" "rc $rc $(cat "$WORK/err")"; fi
+cp "$MESHES/steel_cable_motor.ini" "$WORK/deck.png"
+cp "$WORK/deck.png" "$WORK/deck.keep"
+"$BIN" response "$WORK/deck.png" --input hub_torque --output hub_angle --points 5 \
+  --plot "$WORK/deck.png" >"$WORK/out" 2>"$WORK/err"
+rc=$?
+if [ $rc -eq 2 ] && cmp -s "$WORK/deck.png" "$WORK/deck.keep" && [ ! -s "$WORK/out" ]; then
+  pass "--plot onto the deck: exit 2, the deck kept ($(head -1 "$WORK/err"))"
+else fail "--plot onto the deck" "rc $rc $(cat "$WORK/err")"; fi
+"$BIN" response "$MESHES/steel_cable_motor.ini" --input hub_torque --output hub_angle \
+  --points 5 --plot "$WORK/same.png" -o "$WORK/same.png" 2>"$WORK/err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -e "$WORK/same.png" ] && grep -q "name the same file" "$WORK/err"; then
+  pass "--plot and -o the same file: exit 2, nothing written"
+else fail "--plot = -o" "rc $rc $(cat "$WORK/err")"; fi
+for bad in "--plot $WORK/x.txt:--plot expects a .png or .svg" \
+  "--output tip:--output expects" "--from 10 --to 1:--from"; do
+  args=${bad%%:*} msg=${bad#*:}
+  rm -f "$WORK/x.png"
+  # shellcheck disable=SC2086
+  "$BIN" response "$MESHES/steel_cable_motor.ini" --input hub_torque --output hub_angle \
+    $args --plot "$WORK/x.png" >"$WORK/out" 2>"$WORK/err"
+  rc=$?
+  if [ $rc -eq 2 ] && [ ! -e "$WORK/x.png" ] && [ ! -s "$WORK/out" ] && grep -qF -e "$msg" "$WORK/err"
+  then pass "$args: exit 2, no figure"
+  else fail "$args" "rc $rc $(cat "$WORK/err")"; fi
+done
+
 echo "1..$N"
 [ $FAILED -eq 0 ]
