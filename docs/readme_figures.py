@@ -288,6 +288,44 @@ def _(c):
                 f"frequency): {e1(r['max_error'])}.")
 
 
+@fig("control-example")
+def _(c):
+    """The worked example of "Control design": `flexmodal statespace
+    meshes/steel_cable_motor.ini --input hub_torque --output hub_angle,tip_position --modes 10
+    --elements 400`, `flexmodal modal` of the same deck with the hub clamped (stdin) and
+    `flexmodal response` of both pairs (JSON): the plant's poles beside the exact zeros of
+    hub_torque -> hub_angle and the clamped link's frequencies, the static gains, the
+    band's maximum errors."""
+    deck = "meshes/steel_cable_motor.ini"
+    common = ("--modes", "10", "--elements", "400")
+    p = json.loads(c.run("statespace", deck, "--input", "hub_torque", "--output",
+                         "hub_angle,tip_position", *common))
+    ra = c.json("response", deck, "--input", "hub_torque", "--output", "hub_angle", *common)
+    rt = c.json("response", deck, "--input", "hub_torque", "--output", "tip_position", *common)
+    clamped = "\n".join(l for l in c.read(deck).splitlines()
+                        if not l.startswith(("type", "jm", "[hub]")))
+    mc = c.json("modal", "-", *common, stdin=clamped)["modes"]
+    rows = []
+    z = ra["exact_zeros_hz"]
+    for k, m in enumerate(p["modes"]):
+        zero = f"{z[k - 1]:.6f}" if 0 < k <= len(z) else "-"
+        cl = f"{mc[k - 1]['fe_hz']:.6f}" if 0 < k <= len(mc) else "-"
+        rows.append([str(m["mode"]), "0 (rigid, double)" if m["rigid"] else f"{m['hz']:.6f}",
+                     zero, cl])
+    t = md_table(["mode", "pole: omega_i / 2 pi [Hz]",
+                  "exact zero of hub_angle [Hz]", "clamped hub, `modal` [Hz]"],
+                 ["---:", "---:", "---:", "---:"], rows)
+    sg = p["static_gain"]
+    return (t + "\n\n" +
+            f"Elastic static compliance (inertia relief): hub angle {sg['full'][0]:.6g} rad/N m, "
+            f"tip position {sg['full'][1]:.6g} m/N m, reduced equal to the full model's to "
+            f"{bound(sg['max_rel_error'])} (without the correction: "
+            f"{sg['max_rel_error_uncorrected']:.2g}). Largest magnitude error of the 10 modes "
+            f"against the exact response below {ra['band_hz']:.4g} Hz (200 points): "
+            f"{e1(ra['max_error'])} for the hub angle, {e1(rt['max_error'])} for the tip "
+            f"position.")
+
+
 @fig("shapes-rig")
 def _(c):
     """`flexmodal shapes meshes/steel_cable_rig.ini --modes 3`, verbatim."""
