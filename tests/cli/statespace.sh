@@ -7,7 +7,8 @@
 # written).  With octave and its control package: Octave's pole and dcgain on
 # the .mat (tests/octave/check_plant.m), its freqresp/bode against `response`'s
 # reduced magnitude and phase (1e-9) and its lsim against `simulate` of a small
-# move (1e-6 of the peak; tests/octave/check_response.m); exit 77 (skipped)
+# move, without cables and with pre-tensioned ones (1e-6 of the peak;
+# tests/octave/check_response.m); exit 77 (skipped)
 # without them, with the reason.
 #
 # usage: tests/cli/statespace.sh PATH/TO/flexmodal [--octave]
@@ -121,9 +122,27 @@ INI
   "$BIN" statespace "$WORK/small.ini" --input hub_acceleration --output tip_deflection \
     --modes 6 --zeta 0 -o "$WORK/m.json" --mat "$WORK/m.mat" 2>"$WORK/err" ||
     { cat "$WORK/err"; exit 1; }
+  # the same move of Table 1 with its cables pre-tensioned (0.3 N): both stay taut
+  # (the least tension is 0.29989 N), so simulate's tension-only cables of true
+  # length act as the plant's linearised ones (w_tip at 0.02 degrees is twice
+  # that at 0.01 to 1e-9 of the peak).  The cables stiffen the link and a
+  # faster mode carries more of the tip's motion: the step's error is 2.6e-5
+  # of the peak at dt = 5e-5 s, 6.7e-6 at half of it; the two histories
+  # extrapolate it away (Richardson, the order checked) to 3.8e-7 measured.
+  sed -e 's/^elements = 100 .*/elements = 20/' -e 's/^modes = 5/&\ntolerance = 1e-3/' \
+    -e 's/^D = 0.1 .*/&\npretension = 0.3/' "$HERE/../../meshes/steel_cable.ini" >"$WORK/cab.ini"
+  sed -n '/^\[motion\]/,$p' "$WORK/small.ini" >>"$WORK/cab.ini"
+  for dt in 5e-5 2.5e-5; do
+    "$BIN" simulate "$WORK/cab.ini" --dt $dt --out "$WORK/hc$dt.csv" >/dev/null 2>"$WORK/err" ||
+      { cat "$WORK/err"; exit 1; }
+  done
+  "$BIN" statespace "$WORK/cab.ini" --input hub_acceleration --output tip_deflection \
+    --modes 6 --zeta 0 -o "$WORK/mc.json" --mat "$WORK/mc.mat" 2>"$WORK/err" ||
+    { cat "$WORK/err"; exit 1; }
   octave --no-gui --quiet --eval "bode_files = {'r_hub_angle.json', 'p_hub_angle.mat'; \
     'r_tip_position.json', 'p_tip_position.mat'; 'r_tip_deflection.json', 'p_tip_deflection.mat'}; \
-    lsim_files = {'m.mat', 'h.csv', 0.01, 1, 0.2}; lsim_tol = 1e-6; \
+    lsim_files = {'m.mat', 'h.csv', 0.01, 1, 0.2, ''; \
+                  'mc.mat', 'hc5e-5.csv', 0.01, 1, 0.2, 'hc2.5e-5.csv'}; lsim_tol = 1e-6; \
     source('$HERE/../octave/check_response.m')" 2>"$WORK/oerr"
   rc2=$?
   grep -v "execution_exception" "$WORK/oerr" >&2

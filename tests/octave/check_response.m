@@ -18,7 +18,9 @@
 % Expects in the workspace:
 %   bode_files: rows {response json, plant .mat}
 %   lsim_files: rows {plant .mat, simulate history .csv, angle deg, duration s,
-%               start s}
+%               start s[, the history at half the step]}: with the sixth,
+%               simulate's O(dt^2) error is extrapolated away (Richardson) and
+%               the order checked (error ratio 4 +- 0.2)
 %   lsim_tol:   the tolerance of the lsim comparison (relative to max |w_tip|)
 1; % a script, not a function file
 pkg load control
@@ -68,6 +70,26 @@ for f = 1:rows(lsim_files)
   y = lsim(sys, acc, t, zeros(rows(x.A), 1)); % control 3.4: first-order hold for a continuous plant
   w = h(:, 4);
   e = max(abs(y(:) - w)) / max(abs(w));
+  if columns(lsim_files) >= 6 && !isempty(lsim_files{f, 6})
+    % a second history at half the step: simulate's error is O(dt^2)
+    % (average acceleration), so (4 w(dt/2) - w(dt)) / 3 at the common times
+    % removes it; the ratio of the two errors (4 for that order) is printed
+    h2 = dlmread(lsim_files{f, 6}, ",", 2, 0);
+    t2 = h2(:, 1);
+    s2 = min(max((t2 - t0) / T, 0), 1);
+    acc2 = A / T ^ 2 * (60 * s2 - 180 * s2 .^ 2 + 120 * s2 .^ 3);
+    acc2(t2 < t0 | t2 > t0 + T) = 0;
+    y2 = lsim(sys, acc2, t2, zeros(rows(x.A), 1));
+    w2 = h2(1:2:end, 4);
+    e2 = max(abs(y2(1:2:end)(:) - w2)) / max(abs(w));
+    wr = (4 * w2 - w) / 3;
+    er = max(abs(y2(1:2:end)(:) - wr)) / max(abs(w));
+    printf("   %s: error %.3g at dt, %.3g at dt/2 (ratio %.2f); extrapolated %.3g\n", name, e, e2, ...
+           e / e2, er);
+    fails += report(abs(e / e2 - 4) < 0.2, sprintf("%s: simulate converges to lsim at order 2 in dt", ...
+                                                   name), e / e2);
+    e = er;
+  end
   fails += report(e < lsim_tol, sprintf("%s: Octave's lsim against simulate's w_tip over %d steps, %.0e", ...
                                         name, numel(t), lsim_tol), e);
   printf("   %s: max |w_tip| %.6g m, max |lsim - simulate| %.3g m\n", name, max(abs(w)), max(abs(y(:) - w)));
