@@ -14,6 +14,7 @@
 # usage: tests/cli/statespace.sh PATH/TO/flexmodal [--octave]
 set -u
 BIN=$1
+case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac # the Octave part runs in the work directory
 OCTAVE=${2:-}
 HERE=$(cd "$(dirname "$0")" && pwd) || exit 1
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/flexmodal-ss.XXXXXX") || exit 1
