@@ -167,6 +167,14 @@ typedef struct {
  * (0.002 s: 1.2), spin softening beyond the model. */
 #define FM_SIM_BALANCE_TOL 1e-2
 
+/* Largest relative departure of the pre-tensioned cables' mean tension
+ * after the move from T0 before a run warns that its free vibration is
+ * beyond the linear range (the steel deck at T0 = 0.5 N: 8.8 % after the
+ * paper's 90-degree move, identified f1 0.54 % above the linearised one,
+ * as the reference trajectory of tests/test_trajectory.c gives too; 0.11 %
+ * after a 10-degree move, 1.1e-5). */
+#define FM_SIM_TENSION_TOL 1e-2
+
 /* Simulate a link (fm_link.h, checked here by fm_link_check) whose cables
  * carry the pre-tension o->t0 (the link's own t0 is not read).  The model is
  * the extended link's FE model (fm_linkfe.h): segments, points (a ground

@@ -105,6 +105,21 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
                    "exceeds the range where both cables stay taut, and the linearised "
                    "frequency does not apply",
                 o->t0);
+  if (o->t0 > 0.0 && kf < n && r->both_taut == n - kf) {
+    /* both taut throughout, but the free vibration's foreshortening (second
+     * order in its amplitude) shortens both cables: their mean tension, and
+     * with it the compression and the frequency, follow the amplitude */
+    double sum = 0.0;
+    for (long k = kf; k < n; k++)
+      sum += 0.5 * (t1[k] + t2[k]);
+    double tm = sum / (double)(n - kf), dev = (tm - o->t0) / o->t0;
+    if (fabs(dev) > FM_SIM_TENSION_TOL)
+      fm_sim_warn(r, "the cables' mean tension after the move is %.4g N, %.2g %% %s the "
+                     "pre-tension %g N (the vibration's foreshortening): the identified "
+                     "frequency moves from the linearised one with the amplitude; a "
+                     "smaller move stays in the linear range",
+                  tm, 100.0 * fabs(dev), dev < 0.0 ? "below" : "above", o->t0);
+  }
   if (l->has_cable && o->t0 == 0.0 && o->compression < 0 && r->tmax[0] + r->tmax[1] > 0.0)
     fm_sim_warn(r, "the taut cable's tension (peak %.3g N) compresses the link by about as "
                    "much, which this run leaves out (the paper's model, T0 = 0); "

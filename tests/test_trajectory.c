@@ -690,12 +690,64 @@ START_TEST(compression_on_against_reference) {
 }
 END_TEST
 
+/* Issue 12: at T0 = 0.5 N simulate's linearised f1 is modal's (2.6452371 Hz),
+ * yet after the paper's move (90 degrees in 1 s) the identified f1 sits
+ * about 0.5 % above it.  The reference trajectory (its own Hermite model,
+ * the cables of true length on (L + u, w), RK4) gives the same shift, so it
+ * is the physics of this amplitude and not the integrator: the free
+ * vibration's foreshortening shortens both cables, their mean tension falls
+ * below T0, and with it the compression (which softens the link more than
+ * the cables' geometric stiffness stiffens its tip).  A smaller move brings
+ * the shift down (10 degrees: about 1e-5). */
+START_TEST(pretension_move_against_reference) {
+  const double amp[2] = {90.0, 10.0};
+  fm_model m = deck_model("steel_cable");
+  for (int c = 0; c < 2; c++) {
+    fm_sim_opts o = fm_sim_opts_default();
+    o.t_end = 11.0;
+    o.t0 = 0.5;
+    o.motion = fm_motion_smooth(FM_PROFILE_QUINTIC, amp[c] * FM_PI / 180.0, 0.0, 1.0);
+    fm_sim_result *r = NULL;
+    fm_error e = {0};
+    ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+    refsum s = ref_run(&m, 0, o.t0, 0, &o.motion, r->dt, r->nsteps, 8, r->modal_hz[0]);
+    double fpred = newmark_hz(s.f_ident, r->dt);
+    int warned = 0;
+    for (int i = 0; i < r->nwarn; i++)
+      warned += strstr(r->warn[i], "mean tension after the move") != NULL;
+    printf("T0 = 0.5 N, %g degree move: identified %.8f Hz, reference %.8f (Newmark %.8f, rel "
+           "%.1e); linearised %.9f / %.9f: identified rel %.2e, reference's %.2e; warned %d\n",
+           amp[c], r->f_ident, s.f_ident, fpred, r->f_ident / fpred - 1, r->modal_hz[0], s.f1,
+           r->f_rel, s.f_ident / s.f1 - 1, warned);
+    fflush(stdout);
+    ck_assert_msg(fabs(r->modal_hz[0] / s.f1 - 1) < 1e-10, "linearised f1 %.9f vs reference %.9f",
+                  r->modal_hz[0], s.f1);
+    /* measured 1.1e-6 (90 degrees) and 2.7e-9 (10 degrees) */
+    ck_assert_msg(fabs(r->f_ident / fpred - 1) < 1e-5,
+                  "%g degrees: identified f1 %.9f Hz vs the reference's Newmark-shifted %.9f, "
+                  "rel %.2e > tol 1e-5",
+                  amp[c], r->f_ident, fpred, r->f_ident / fpred - 1);
+    /* the shift is the reference's too: 5.4e-3 after 90 degrees, 1.1e-5 after 10 */
+    if (c == 0)
+      ck_assert_msg(s.f_ident / s.f1 - 1 > 3e-3 && warned == 1,
+                    "90 degrees: reference's shift %.2e (want > 3e-3), warned %d (want 1)",
+                    s.f_ident / s.f1 - 1, warned);
+    else
+      ck_assert_msg(fabs(r->f_rel) < 1e-4 && warned == 0,
+                    "10 degrees: identified rel %.2e (want < 1e-4), warned %d (want 0)", r->f_rel,
+                    warned);
+    fm_sim_result_free(r);
+  }
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("trajectory");
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 300);
   tcase_add_loop_test(tc, hub_move_against_reference, 0, (int)(sizeof ROWS / sizeof ROWS[0]));
   tcase_add_test(tc, pretension_release_against_reference);
+  tcase_add_test(tc, pretension_move_against_reference);
   tcase_add_loop_test(tc, compression_on_against_reference, 0, 2);
   tcase_add_test(tc, southwell_coefficient_uniform);
   tcase_add_loop_test(tc, constant_spin_southwell, 0, 2);
