@@ -4,6 +4,7 @@
 #include "fm_plant.h"
 #include "fm_response.h"
 
+#include <complex.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -51,6 +52,61 @@ static double deg(double complex z) {
   return carg(z) * 180.0 / FM_PI;
 }
 
+static void json_z(FILE *f, double complex z) {
+  fprintf(f, "{\"re\": %.17g, \"im\": %.17g}", creal(z), cimag(z));
+}
+
+/* The zeros: exact (where known) with the nearest reduced one, and the
+ * reduced plant's list. */
+static void render_zeros(FILE *f, const fm_response *r, int fmt) {
+  if (fmt == FM_FMT_JSON) {
+    fputs(",\n  \"exact_zeros\": [", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fputs(i ? ", " : "", f);
+      json_z(f, r->ezeros[i]);
+    }
+    fputs("],\n  \"reduced_zeros\": [", f);
+    for (int i = 0; i < r->nrzeros; i++) {
+      fputs(i ? ", " : "", f);
+      json_z(f, r->rzeros[i]);
+    }
+    fputs("],\n  \"zeros\": [", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fputs(i ? ",\n    " : "\n    ", f);
+      fputs("{\"exact\": ", f);
+      json_z(f, r->ezeros[i]);
+      if (r->zmatch[i] < 0)
+        fputs(", \"reduced\": null, \"abs_diff\": null, \"rel_diff\": null}", f);
+      else {
+        double complex z = r->rzeros[r->zmatch[i]];
+        double d = cabs(z - r->ezeros[i]);
+        fputs(", \"reduced\": ", f);
+        json_z(f, z);
+        fprintf(f, ", \"abs_diff\": %.17g, \"rel_diff\": %.17g}", d, d / cabs(r->ezeros[i]));
+      }
+    }
+    fputs(r->nezeros ? "\n  ]" : "]", f);
+    return;
+  }
+  if (r->nezeros) {
+    fputs("zeros, s-plane rad/s: exact, the nearest reduced, |difference| / |exact|\n", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fprintf(f, "  %+.12e %+.12ei", creal(r->ezeros[i]), cimag(r->ezeros[i]));
+      if (r->zmatch[i] < 0)
+        fputs("   (no reduced zero)\n", f);
+      else {
+        double complex z = r->rzeros[r->zmatch[i]];
+        fprintf(f, "   %+.12e %+.12ei   %.3e\n", creal(z), cimag(z),
+                cabs(z - r->ezeros[i]) / cabs(r->ezeros[i]));
+      }
+    }
+  }
+  fprintf(f, "reduced zeros (%d finite, Im >= 0), rad/s:", r->nrzeros);
+  for (int i = 0; i < r->nrzeros; i++)
+    fprintf(f, "%s%.10g%+.10gi", i ? ", " : " ", creal(r->rzeros[i]), cimag(r->rzeros[i]));
+  fputc('\n', f);
+}
+
 static char *render(const fm_response *r, const char *deck, const char *in, const char *out,
                     int fmt) {
   char *buf = NULL;
@@ -71,7 +127,9 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
     fputs(",\n  \"exact_zeros_hz\": [", f);
     for (int i = 0; i < r->nzeros; i++)
       fprintf(f, "%s%.17g", i ? ", " : "", r->zeros_hz[i]);
-    fprintf(f, "],\n  \"singular_points\": %d,\n  \"checks_ok\": %s,\n  \"points\": [\n",
+    fputc(']', f);
+    render_zeros(f, r, fmt);
+    fprintf(f, ",\n  \"singular_points\": %d,\n  \"checks_ok\": %s,\n  \"points\": [\n",
             r->nsingular, r->plant->checks_ok ? "true" : "false");
     for (int k = 0; k < r->n; k++) {
       fprintf(f, "    {\"hz\": %.17g, ", r->hz[k]);
@@ -122,6 +180,7 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fprintf(f, "%s%.10g%s",
               i ? ", " : "exact zeros (clamped-hub frequencies), Hz: ", r->zeros_hz[i],
               i + 1 < r->nzeros ? "" : "\n");
+    render_zeros(f, r, fmt);
     if (isnan(r->max_err))
       fprintf(f, "max rel error below %.6g Hz: no point there\n", r->band_hz);
     else

@@ -75,7 +75,8 @@ fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, doub
  * natural frequency (singular D) or when omega needs more than
  * FM_EXACT_MAX_DOFS; FM_EINPUT for a non-finite omega or load or a torque on
  * a clamped hub.  At omega = 0 a free hub (kt = 0) is singular.  Not yet:
- * the hub acceleration's load and structural damping (complex EI). */
+ * structural damping (complex EI); the hub acceleration: see
+ * fm_exact_harmonic_lambda. */
 typedef struct {
   double theta0;              /* hub angle, rad (0 when clamped) */
   double w_tip, theta_tip;    /* tip displacement (m) and slope (rad) */
@@ -86,6 +87,50 @@ typedef struct {
 
 fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
                             fm_exact_state *out, fm_error *err);
+
+/* The loads of fm_exact_harmonic_lambda: amplitudes in phase. */
+typedef struct {
+  double torque;  /* N m on theta_0 (a hub that turns) */
+  double force;   /* N on w_L */
+  double hub_acc; /* rad/s^2: the prescribed hub acceleration of a clamped
+                     (motion-driven) hub; 0 otherwise */
+} fm_exact_load;
+
+/* As fm_exact_harmonic at lambda = omega^2 (rad^2/s^2), any finite sign:
+ * lambda = -s^2, so lambda < 0 is s = sigma real (e^{sigma t}), where the
+ * members' functions are hyperbolic/trigonometric and stay real, and the
+ * stable link's D(lambda) is positive definite.  That is the transfer
+ * function on the real s axis, whose roots are the real transmission zeros.
+ *
+ * hub_acc (clamped hub, lambda != 0): the base-excited link.  The hub angle
+ * theta_0 = -hub_acc / lambda is prescribed and the link solved in absolute
+ * coordinates (the members carry no distributed load: the hub-frame
+ * inertia load -rho x a is the absolute motion's own inertia), with the
+ * forces a turned, undeformed link needs in the hub frame (the compression
+ * turned with it, the cables, the ground springs acting on the deflection)
+ * added; theta0 in *out is that prescribed angle, w absolute, so the
+ * hub-frame deflection is w - x theta0 (it loses (omega/omega_1)^2 of
+ * relative precision to that difference: 1e-12 at omega_1/100). */
+fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exact_load *q,
+                                   fm_exact_state *out, fm_error *err);
+
+/* One output of the exact state (e.g. w_tip), for fm_exact_real_zeros. */
+typedef double (*fm_exact_output)(const fm_exact_state *s, void *ctx);
+
+/* The real transmission zeros s = sigma in [lo, hi] (1/s, 0 < lo < hi) of
+ * the load q to the output y: the roots of y(fm_exact_harmonic_lambda at
+ * lambda = -sigma^2), which is smooth there (D(-sigma^2) is positive
+ * definite: no pole on the real axis).  Sign changes are bracketed on a
+ * log grid of 40 points per decade (two roots closer than a grid step
+ * cancel and are missed, a limit stated, not checked) and refined by
+ * Brent's method to |delta sigma| <= FM_EXACT_ZERO_RTOL sigma + 4 eps
+ * sigma.  The zeros of an undamped link come in pairs +-sigma; the
+ * positive ones, ascending, go to sigma[0 .. *n - 1] (at most max; FM_ENUM
+ * when there are more). */
+#define FM_EXACT_ZERO_RTOL 1e-13
+fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact_output y,
+                              void *ctx, double lo, double hi, int max, double *sigma, int *n,
+                              fm_error *err);
 
 /* Number of rigid-body modes of the link: 1 when kt = 0 and no point has a
  * ground spring, else 0. */
@@ -100,5 +145,11 @@ void fm_exact_beam_member(double ei, double rho, double n, double h, double omeg
 /* Exact dynamic stiffness of an axial rod member (EA in N): row-major 2x2
  * on (u_0, u_h).  gamma h must stay below pi (sin(gamma h) > 0). */
 void fm_exact_rod_member(double ea, double rho, double h, double omega, double k[4]);
+
+/* The two members at lambda = omega^2 of either sign (lambda < 0: s =
+ * sqrt(-lambda) real; the rod's sin and cos become sinh and cosh). */
+void fm_exact_beam_member_lambda(double ei, double rho, double n, double h, double lambda,
+                                 double k[16]);
+void fm_exact_rod_member_lambda(double ea, double rho, double h, double lambda, double k[4]);
 
 #endif

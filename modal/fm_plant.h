@@ -39,6 +39,8 @@
 #include "fm_link.h"
 #include "fm_linkmodes.h"
 
+#include <complex.h>
+
 #define FM_PLANT_MAX_OUT 16
 #define FM_PLANT_MAX_ZETA 1000
 
@@ -108,5 +110,17 @@ const char *fm_plant_output_unit(const fm_plant_output *o);
  * fails.  The modal run's checks are in (*out)->run. */
 fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out, fm_error *err);
 void fm_plant_free(fm_plant *p);
+
+/* The transmission zeros of output k (from 0) to the input: the finite
+ * eigenvalues s of the Rosenbrock pencil [A B; C_k D_k] v = s [I 0; 0 0] v
+ * (LAPACK dggev), rad/s.  Generalized eigenvalues with |beta| <=
+ * FM_PLANT_ZERO_BETA (QZ's beta is at most 1 here; an infinite one's is
+ * round-off) are infinite and discarded.  Of a conjugate pair only Im s > 0
+ * is kept; real zeros (both members of a +-sigma pair) are kept with Im s =
+ * 0; sorted by |s|, then Re s.  *zeros (malloc'd, *nzeros of them; NULL when
+ * none) is the caller's.  FM_ENUM when the QZ iteration fails. */
+#define FM_PLANT_ZERO_BETA 1e-10
+fm_status fm_plant_zeros(const fm_plant *p, int k, double complex **zeros, int *nzeros,
+                         fm_error *err);
 
 #endif

@@ -6,7 +6,8 @@
  *
  * The exact response is undamped (modal damping has no exact counterpart);
  * compare it with a reduced model at zeta = 0, the default.  Inputs
- * hub_torque and tip_force (hub_acceleration: not built yet, FM_EINPUT).
+ * hub_torque and tip_force (a hub that turns or a clamped one), and
+ * hub_acceleration (a clamped hub: the base-excited link).
  */
 #ifndef FM_RESPONSE_H
 #define FM_RESPONSE_H
@@ -27,6 +28,18 @@ typedef struct {
   int nzeros;              /* exact zeros known (hub_torque -> hub_angle only; else 0) */
   double *zeros_hz;        /* them, Hz: the clamped-hub link's natural frequencies
                               (Wittrick-Williams), as many as the kept elastic modes */
+  int nezeros;             /* exact zeros known, s-plane */
+  double complex *ezeros;  /* them, rad/s: i omega for the collocated pair (the
+                              clamped-hub frequencies above), the real pair
+                              -sigma, +sigma for hub_torque -> tip_position
+                              (fm_exact_real_zeros on [omega_e1 / 100,
+                              max(20 omega_e1, 2 omega_top)], omega_e1 the
+                              first elastic mode's, omega_top the highest
+                              kept one's); ascending |s| */
+  int nrzeros;             /* the reduced plant's finite zeros (fm_plant_zeros) */
+  double complex *rzeros;  /* them, rad/s, Im >= 0, ascending |s| */
+  int *zmatch;             /* per exact zero, the nearest reduced zero's index
+                              (-1: the reduced plant has none) [nezeros] */
   fm_plant *plant;         /* the reduced plant (one output) */
 } fm_response;
 

@@ -58,6 +58,54 @@ static fm_status reduced_output(const fm_plant *p, double omega, double complex 
   return FM_OK;
 }
 
+static double tip_position(const fm_exact_state *s, void *ctx) {
+  (void)ctx;
+  return s->w_tip;
+}
+
+/* The exact zeros known for the pair (fm_response.h), the reduced plant's,
+ * and the nearest of these to each of those. */
+static fm_status zeros(const fm_link *l, const fm_plant_opts *o, const fm_exact_load *q,
+                       fm_response *r, fm_error *err) {
+  const fm_plant *p = r->plant;
+  fm_status st = fm_plant_zeros(p, 0, &r->rzeros, &r->nrzeros, err);
+  if (st)
+    return st;
+  const int ne = p->nmodes - p->nrigid;
+  if (o->input == FM_IN_HUB_TORQUE && o->out[0].kind == FM_OUT_TIP_POSITION && ne > 0) {
+    enum { MAXZ = 16 };
+    double sig[MAXZ], w1 = 2.0 * FM_PI * p->hz[p->nrigid], wt = 2.0 * FM_PI * p->hz[p->nmodes - 1];
+    int ns = 0;
+    st = fm_exact_real_zeros(l, q, tip_position, NULL, w1 / 100.0, fmax(20.0 * w1, 2.0 * wt),
+                             MAXZ, sig, &ns, err);
+    if (st)
+      return st;
+    if (ns && !(r->ezeros = malloc(2 * (size_t)ns * sizeof *r->ezeros)))
+      return fm_fail(err, FM_ESYS, "response: out of memory");
+    for (int i = 0; i < ns; i++) {
+      r->ezeros[2 * i] = -sig[i];
+      r->ezeros[2 * i + 1] = sig[i];
+    }
+    r->nezeros = 2 * ns;
+  } else if (r->nzeros) {
+    if (!(r->ezeros = malloc((size_t)r->nzeros * sizeof *r->ezeros)))
+      return fm_fail(err, FM_ESYS, "response: out of memory");
+    for (int i = 0; i < r->nzeros; i++)
+      r->ezeros[i] = I * 2.0 * FM_PI * r->zeros_hz[i];
+    r->nezeros = r->nzeros;
+  }
+  if (r->nezeros && !(r->zmatch = malloc((size_t)r->nezeros * sizeof *r->zmatch)))
+    return fm_fail(err, FM_ESYS, "response: out of memory");
+  for (int i = 0; i < r->nezeros; i++) {
+    r->zmatch[i] = -1;
+    for (int j = 0; j < r->nrzeros; j++)
+      if (r->zmatch[i] < 0 ||
+          cabs(r->rzeros[j] - r->ezeros[i]) < cabs(r->rzeros[r->zmatch[i]] - r->ezeros[i]))
+        r->zmatch[i] = j;
+  }
+  return FM_OK;
+}
+
 fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from, double to, int n,
                           fm_response **out, fm_error *err) {
   *out = NULL;
@@ -71,10 +119,6 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
                    "--points: expected >= 2 points on a range (1 when --from = --to), got %d", n);
   if (o->nout != 1)
     return fm_fail(err, FM_EINPUT, "--output: expected one output (got %d)", o->nout);
-  if (o->input == FM_IN_HUB_ACCELERATION)
-    return fm_fail(err, FM_EINPUT,
-                   "--input hub_acceleration: the exact response is not built yet (hub_torque, "
-                   "tip_force)");
   fm_response *r = calloc(1, sizeof *r);
   double complex *a = NULL, *x = NULL;
   lapack_int *piv = NULL;
@@ -101,7 +145,9 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
   }
   r->band_hz = 0.5 * r->plant->hz[r->plant->nmodes - 1];
   r->max_err = NAN;
-  double ti = o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0, fi = 1.0 - ti;
+  const fm_exact_load q = {o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0,
+                           o->input == FM_IN_TIP_FORCE ? 1.0 : 0.0,
+                           o->input == FM_IN_HUB_ACCELERATION ? 1.0 : 0.0};
   for (int k = 0; k < n; k++) {
     double hz = n == 1 ? from : from * pow(to / from, (double)k / (double)(n - 1));
     double omega = 2.0 * FM_PI * hz;
@@ -111,7 +157,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       goto fail;
     fm_exact_state s;
     fm_error e2 = {0};
-    fm_status se = fm_exact_harmonic(l, omega, ti, fi, &s, &e2);
+    fm_status se = fm_exact_harmonic_lambda(l, omega * omega, &q, &s, &e2);
     if (se == FM_ENUM && strstr(e2.msg, "singular")) {
       r->exact[k] = NAN;
       r->err[k] = NAN;
@@ -146,6 +192,9 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       r->zeros_hz[i] /= 2.0 * FM_PI;
     r->nzeros = ne;
   }
+  st = zeros(l, o, &q, r, err);
+  if (st)
+    goto fail;
   free(a);
   free(x);
   free(piv);
@@ -168,5 +217,8 @@ void fm_response_free(fm_response *r) {
   free(r->reduced);
   free(r->err);
   free(r->zeros_hz);
+  free(r->ezeros);
+  free(r->rzeros);
+  free(r->zmatch);
   free(r);
 }

@@ -1,0 +1,112 @@
+/* exact_zeros.c -- the real transmission zeros of the distributed link
+ * (fm_exact.h, fm_exact_real_zeros): the transfer function on the real s
+ * axis from the dynamic stiffness at lambda = -sigma^2, its sign changes
+ * bracketed on a log grid and refined by Brent's method. */
+#include "fm_exact.h"
+
+#include <float.h>
+#include <math.h>
+
+typedef struct {
+  const fm_link *l;
+  const fm_exact_load *q;
+  fm_exact_output y;
+  void *ctx;
+} problem;
+
+static fm_status eval(const problem *p, double sigma, double *g, fm_error *err) {
+  fm_exact_state s;
+  fm_status st = fm_exact_harmonic_lambda(p->l, -sigma * sigma, p->q, &s, err);
+  if (!st)
+    *g = p->y(&s, p->ctx);
+  return st;
+}
+
+/* Brent's method (Numerical Recipes' zbrent, as in Brent 1973) on [a, b]
+ * with g(a) g(b) < 0, to |b - a| <= 2 (4 eps |b| + tol). */
+static fm_status brent(const problem *p, double a, double fa, double b, double fb, double tol,
+                       double *root, fm_error *err) {
+  double c = b, fc = fb, d = 0.0, e = 0.0;
+  for (int it = 0; it < 200; it++) {
+    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
+      c = a;
+      fc = fa;
+      e = d = b - a;
+    }
+    if (fabs(fc) < fabs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    double tol1 = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
+    if (fabs(xm) <= tol1 || fb == 0.0) {
+      *root = b;
+      return FM_OK;
+    }
+    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
+      double s = fb / fa, pp, qq, r;
+      if (a == c) {
+        pp = 2.0 * xm * s;
+        qq = 1.0 - s;
+      } else {
+        qq = fa / fc;
+        r = fb / fc;
+        pp = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+        qq = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (pp > 0.0)
+        qq = -qq;
+      pp = fabs(pp);
+      if (2.0 * pp < fmin(3.0 * xm * qq - fabs(tol1 * qq), fabs(e * qq))) {
+        e = d;
+        d = pp / qq;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += fabs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
+    fm_status st = eval(p, b, &fb, err);
+    if (st)
+      return st;
+  }
+  return fm_fail(err, FM_ENUM, "exact zeros: Brent did not converge near sigma = %.17g 1/s", b);
+}
+
+fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact_output y,
+                              void *ctx, double lo, double hi, int max, double *sigma, int *n,
+                              fm_error *err) {
+  *n = 0;
+  if (!(lo > 0.0 && hi > lo && hi < INFINITY) || max < 1)
+    return fm_fail(err, FM_EINPUT, "exact zeros: expected 0 < lo < hi finite (got %g, %g)", lo,
+                   hi);
+  const problem p = {l, q, y, ctx};
+  const int per_decade = 40;
+  const int steps = (int)ceil(per_decade * log10(hi / lo));
+  double s0 = lo, g0 = 0.0;
+  fm_status st = eval(&p, s0, &g0, err);
+  for (int k = 1; !st && k <= steps; k++) {
+    double s1 = lo * pow(hi / lo, (double)k / steps), g1 = 0.0;
+    if ((st = eval(&p, s1, &g1, err)))
+      break;
+    if (g0 == 0.0 || (g0 > 0.0) != (g1 > 0.0)) {
+      if (*n == max)
+        return fm_fail(err, FM_ENUM, "exact zeros: more than %d real zeros below %g 1/s", max, hi);
+      if (g0 == 0.0)
+        sigma[(*n)++] = s0;
+      else if ((st = brent(&p, s0, g0, s1, g1, FM_EXACT_ZERO_RTOL * s1, &sigma[*n], err)) == FM_OK)
+        (*n)++;
+    }
+    s0 = s1;
+    g0 = g1;
+  }
+  return st;
+}
