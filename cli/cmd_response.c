@@ -65,7 +65,12 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
       fputs(i ? ", " : "", f);
       json_z(f, r->ezeros[i]);
     }
-    fputs("],\n  \"reduced_zeros\": [", f);
+    fputs("],\n  \"exact_real_zeros_upto\": ", f);
+    if (r->zeros_upto > 0.0)
+      fprintf(f, "%.17g", r->zeros_upto);
+    else
+      fputs("null", f);
+    fputs(",\n  \"reduced_zeros\": [", f);
     for (int i = 0; i < r->nrzeros; i++) {
       fputs(i ? ", " : "", f);
       json_z(f, r->rzeros[i]);
@@ -101,6 +106,10 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
       }
     }
   }
+  if (r->zeros_upto > 0.0)
+    fprintf(f, "exact real zeros: all of them on 0 < sigma <= %.6g 1/s (beyond, the response on "
+               "the real axis is below round-off)\n",
+            r->zeros_upto);
   fprintf(f, "reduced zeros (%d finite, Im >= 0), rad/s:", r->nrzeros);
   for (int i = 0; i < r->nrzeros; i++)
     fprintf(f, "%s%.10g%+.10gi", i ? ", " : " ", creal(r->rzeros[i]), cimag(r->rzeros[i]));

@@ -124,13 +124,19 @@ typedef double (*fm_exact_output)(const fm_exact_state *s, void *ctx);
  * log grid of 40 points per decade (two roots closer than a grid step
  * cancel and are missed, a limit stated, not checked) and refined by
  * Brent's method to |delta sigma| <= FM_EXACT_ZERO_RTOL sigma + 4 eps
- * sigma.  The zeros of an undamped link come in pairs +-sigma; the
- * positive ones, ascending, go to sigma[0 .. *n - 1] (at most max; FM_ENUM
- * when there are more). */
+ * sigma.  On the real axis the response decays like exp(-beta L) along the
+ * link, and the solve's error stays near eps times its largest displacement:
+ * the scan stops at the first grid point where |y| falls below
+ * FM_EXACT_ZERO_FLOOR times the state's displacement scale (L |theta_0|,
+ * |w_L|, L |theta_L|), and *upto (1/s) is the last point whose sign is
+ * vouched for: zeros above it are not claimed.  The zeros of an undamped
+ * link come in pairs +-sigma; the positive ones, ascending, go to
+ * sigma[0 .. *n - 1] (at most max; FM_ENUM when there are more). */
 #define FM_EXACT_ZERO_RTOL 1e-13
+#define FM_EXACT_ZERO_FLOOR 1e-6
 fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact_output y,
                               void *ctx, double lo, double hi, int max, double *sigma, int *n,
-                              fm_error *err);
+                              double *upto, fm_error *err);
 
 /* Number of rigid-body modes of the link: 1 when kt = 0 and no point has a
  * ground spring, else 0. */

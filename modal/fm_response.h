@@ -35,7 +35,10 @@ typedef struct {
                               (fm_exact_real_zeros on [omega_e1 / 100,
                               max(20 omega_e1, 2 omega_top)], omega_e1 the
                               first elastic mode's, omega_top the highest
-                              kept one's); ascending |s| */
+                              kept one's, cut where the sign is no longer
+                              above round-off); ascending |s| */
+  double zeros_upto;       /* the real zeros are complete on (0, this], 1/s
+                              (0: not searched) */
   int nrzeros;             /* the reduced plant's finite zeros (fm_plant_zeros) */
   double complex *rzeros;  /* them, rad/s, Im >= 0, ascending |s| */
   int *zmatch;             /* per exact zero, the nearest reduced zero's index

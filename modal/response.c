@@ -73,11 +73,11 @@ static fm_status zeros(const fm_link *l, const fm_plant_opts *o, const fm_exact_
     return st;
   const int ne = p->nmodes - p->nrigid;
   if (o->input == FM_IN_HUB_TORQUE && o->out[0].kind == FM_OUT_TIP_POSITION && ne > 0) {
-    enum { MAXZ = 16 };
+    enum { MAXZ = 64 };
     double sig[MAXZ], w1 = 2.0 * FM_PI * p->hz[p->nrigid], wt = 2.0 * FM_PI * p->hz[p->nmodes - 1];
     int ns = 0;
     st = fm_exact_real_zeros(l, q, tip_position, NULL, w1 / 100.0, fmax(20.0 * w1, 2.0 * wt),
-                             MAXZ, sig, &ns, err);
+                             MAXZ, sig, &ns, &r->zeros_upto, err);
     if (st)
       return st;
     if (ns && !(r->ezeros = malloc(2 * (size_t)ns * sizeof *r->ezeros)))

@@ -1,0 +1,261 @@
+/*
+ * test_zeros.c -- the transmission zeros and the remaining exact input of
+ * `response` (modal/plant_zeros.c, modal/exact_zeros.c, the hub acceleration
+ * of fm_exact_harmonic_lambda) against independent references:
+ *   - collocated hub_torque -> hub_angle: the reduced zeros (dggev on the
+ *     Rosenbrock pencil) against the clamped-hub frequencies of the
+ *     Wittrick-Williams count, converging as --modes grows;
+ *   - hub_torque -> tip_position without cables: the exact real zero sigma
+ *     (dynamic stiffness at lambda = -sigma^2, Brent) against a fine FE
+ *     model's constrained eigenproblem [K b; c^T 0] v = lambda [M 0; 0 0] v
+ *     (the torque a Lagrange multiplier holding w(L) = 0; inverted, dense
+ *     dgesv + dgeev), and
+ *     the reduced real zero converging to it;
+ *   - hub_acceleration on a clamped hub: the exact response's static limit
+ *     (Richardson on two small omega) against the cantilever's closed form
+ *     under the distributed inertia load, and the exact response against the
+ *     modal sum of 30 modes on the all-features link (pre-tension, cables,
+ *     a point spring, axial rods, an offset payload).
+ */
+#include "fm_exact.h"
+#include "fm_linkfe.h"
+#include "fm_response.h"
+#include "fm_test.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static fm_link table1(int cable, long el) {
+  fm_model m = fm_test_table1(cable, el);
+  return fm_link_from_model(&m);
+}
+
+static fm_link motor(int cable, long el) { /* torque-driven: free hub, jm = 1e-4 kg m^2 */
+  fm_link l = table1(cable, el);
+  l.kt = 0.0;
+  l.jm = 1e-4;
+  return l;
+}
+
+static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind out, int modes,
+                            double hz) {
+  fm_plant_opts o;
+  memset(&o, 0, sizeof o);
+  o.input = in;
+  o.modes = modes;
+  o.nzeta = 1;
+  o.static_correction = 1;
+  o.nout = 1;
+  o.out[0] = (fm_plant_output){out, 0};
+  fm_response *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_link_check(l, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(fm_response_new(l, &o, hz, hz, 1, &r, &e) == FM_OK, "%s", e.msg);
+  return r;
+}
+
+/* The relative difference of exact zero i and its nearest reduced one. */
+static double zdiff(const fm_response *r, int i) {
+  ck_assert_int_ge(r->zmatch[i], 0);
+  return cabs(r->rzeros[r->zmatch[i]] - r->ezeros[i]) / cabs(r->ezeros[i]);
+}
+
+/* Collocated: zeros on the imaginary axis at the clamped-hub frequencies. */
+START_TEST(collocated) {
+  fm_link l = motor(1, 100), lc = l;
+  lc.kt = INFINITY;
+  double wc[3];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_exact_modes(&lc, 3, wc, NULL, &e), FM_OK);
+  const int ms[] = {4, 8, 16, 32};
+  double prev[3] = {INFINITY, INFINITY, INFINITY};
+  for (int k = 0; k < 4; k++) {
+    fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, ms[k], 1.0);
+    ck_assert_int_ge(r->nezeros, 3);
+    printf("collocated, %2d modes:", ms[k]);
+    for (int i = 0; i < 3 && i < r->nezeros; i++) {
+      /* the exact list is W-W's own (the reference): i omega_c */
+      ck_assert(fabs(cimag(r->ezeros[i]) / wc[i] - 1.0) < 1e-14 && creal(r->ezeros[i]) == 0.0);
+      double d = zdiff(r, i);
+      printf(" zero %d %.3e", i + 1, d);
+      if (ms[k] <= 16) /* 32: at the FE mesh's floor (1e-11 .. 6e-9) */
+        ck_assert_msg(d < prev[i], "zero %d: %.3e with %d modes, not below %.3e", i + 1, d, ms[k],
+                      prev[i]);
+      prev[i] = d;
+    }
+    printf("\n");
+    if (ms[k] == 32)
+      for (int i = 0; i < 3; i++)
+        ck_assert_msg(zdiff(r, i) < 2e-6, "zero %d: reduced vs clamped-hub %.3e > 2e-6", i + 1,
+                      zdiff(r, i));
+    fm_response_free(r);
+  }
+}
+END_TEST
+
+/* sigma from a fine FE model: [K b; c^T 0] v = lambda [M 0; 0 0] v, the
+ * real negative lambda nearest -sigma0^2 (the torque is the multiplier of
+ * the constraint w(L) = 0). */
+static double fe_sigma(const fm_link *l, double sigma0) {
+  fm_error e = {0};
+  fm_linkfe *fe = fm_linkfe_new(l, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  const int n = fe->n + 1;
+  const size_t nn = (size_t)n;
+  double *a = calloc(nn * nn, sizeof *a), *b = calloc(nn * nn, sizeof *b);
+  double *ar = malloc(nn * sizeof *ar), *ai = malloc(nn * sizeof *ai), *be = malloc(nn * sizeof *be);
+  for (long q = 0; q < fe->nz; q++) { /* upper triangles: mirror */
+    size_t i = (size_t)fe->ri[q], j = (size_t)fe->ci[q];
+    a[i + j * nn] += fe->kv[q];
+    b[i + j * nn] += fe->mv[q];
+    if (i != j) {
+      a[j + i * nn] += fe->kv[q];
+      b[j + i * nn] += fe->mv[q];
+    }
+  }
+  a[(size_t)fe->dof_t[0] + (nn - 1) * nn] = 1.0;                 /* the torque */
+  a[(nn - 1) + (size_t)fe->dof_w[fe->nnodes - 1] * nn] = 1.0;    /* w(L) = 0 */
+  /* invert: mu = 1 / lambda, the eigenvalues of [K b; c^T 0]^{-1} [M 0; 0 0]
+   * (dgesv, dgeev): the small lambda are the dominant mu, accurate as in a
+   * shift-invert (the pencil's QZ loses eps ||K|| / ||M|| on them) */
+  lapack_int *piv = malloc(nn * sizeof *piv);
+  ck_assert_int_eq(LAPACKE_dgesv(LAPACK_COL_MAJOR, n, n, a, n, piv, b, n), 0);
+  ck_assert_int_eq(LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', n, b, n, ar, ai, NULL, 1, NULL, 1), 0);
+  free(piv);
+  for (int j = 0; j < n; j++)
+    be[j] = 1.0;
+  for (int j = 0; j < n; j++) { /* lambda = 1 / mu */
+    double mu = ar[j];
+    ar[j] = mu != 0.0 && ai[j] == 0.0 ? 1.0 / mu : 0.0;
+  }
+  double best = NAN;
+  for (int j = 0; j < n; j++) {
+    if (!(fabs(be[j]) > 1e-10 * fabs(ar[j])) || ai[j] != 0.0 || ar[j] / be[j] >= 0.0)
+      continue;
+    double s = sqrt(-ar[j] / be[j]);
+    if (isnan(best) || fabs(s - sigma0) < fabs(best - sigma0))
+      best = s;
+  }
+  free(a);
+  free(b);
+  free(ar);
+  free(ai);
+  free(be);
+  fm_linkfe_free(fe);
+  return best;
+}
+
+/* Non-collocated: the right-half-plane real zero of the tip position. */
+START_TEST(tip_sigma) {
+  fm_link l = motor(0, 100);
+  const int ms[] = {2, 4, 8, 16, 32};
+  double sigma = NAN, prev = INFINITY;
+  for (int k = 0; k < 5; k++) {
+    fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, ms[k], 1.0);
+    ck_assert_int_ge(r->nezeros, 2);
+    /* ascending |s|, -sigma first: the pair is real and symmetric */
+    double s1 = creal(r->ezeros[1]);
+    ck_assert(s1 > 0.0 && creal(r->ezeros[0]) == -s1 && cimag(r->ezeros[1]) == 0.0);
+    if (isnan(sigma))
+      sigma = s1;
+    ck_assert_msg(fabs(s1 / sigma - 1.0) < 1e-12, "exact sigma %.17g vs %.17g", s1, sigma);
+    double d = zdiff(r, 1);
+    ck_assert_msg(cimag(r->rzeros[r->zmatch[1]]) == 0.0, "the reduced zero is real");
+    printf("tip position, %2d modes: exact sigma %.12f 1/s, reduced %.12f, rel %.3e\n", ms[k], s1,
+           creal(r->rzeros[r->zmatch[1]]), d);
+    if (ms[k] >= 8)
+      ck_assert_msg(d < prev, "%d modes: %.3e not below %.3e", ms[k], d, prev);
+    prev = d;
+    if (ms[k] == 32)
+      ck_assert_msg(d < 1e-7, "32 modes: reduced sigma rel %.3e > 1e-7", d);
+    fm_response_free(r);
+  }
+  fm_link fine = motor(0, 200);
+  double sf = fe_sigma(&fine, sigma);
+  printf("tip position: exact sigma %.15g, FE (200 elements, constrained, inverted dgeev) %.15g, rel %.2e\n",
+         sigma, sf, fabs(sf / sigma - 1.0));
+  ck_assert_msg(fabs(sf / sigma - 1.0) < 1e-8, "exact sigma %.15g vs FE %.15g: rel %.2e > 1e-8",
+                sigma, sf, fabs(sf / sigma - 1.0));
+  /* with the cables (hub to tip) there is no real zero in the searched range */
+  fm_link lc = motor(1, 100);
+  fm_response *r = respond(&lc, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, 8, 1.0);
+  ck_assert_int_eq(r->nezeros, 0);
+  fm_response_free(r);
+}
+END_TEST
+
+static double tip_deflection(const fm_link *l, double omega) {
+  fm_exact_load q = {0.0, 0.0, 1.0};
+  fm_exact_state s;
+  fm_error e = {0};
+  ck_assert_msg(fm_exact_harmonic_lambda(l, omega * omega, &q, &s, &e) == FM_OK, "%s", e.msg);
+  return s.w_tip - fm_link_length(l) * s.theta0;
+}
+
+/* Hub acceleration, omega -> 0: the cantilever under -rho x a, the payload's
+ * -mp (L + ex) a and -(mp ex (L + ex) + jp) a (test_plant's closed form). */
+START_TEST(hub_acc_static) {
+  fm_link l = table1(0, 100);
+  l.ex = 0.02;
+  const double L = 0.6, ei = 0.1775, rho = 0.164, mp = 0.01, jp = 3.537e-3, ex = 0.02;
+  const double w =
+      -(11.0 * rho * pow(L, 5) / (120.0 * ei) + mp * (L + ex) * pow(L, 3) / (3.0 * ei) +
+        (mp * ex * (L + ex) + jp) * L * L / (2.0 * ei));
+  double w1[1];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_exact_modes(&l, 1, w1, NULL, &e), FM_OK);
+  const double om = 1e-3 * w1[0];
+  double g1 = tip_deflection(&l, om), g2 = tip_deflection(&l, 2.0 * om);
+  double g0 = (4.0 * g1 - g2) / 3.0; /* G(omega) = G0 + c omega^2 + O(omega^4) */
+  printf("hub acceleration, static limit: exact %.15g (Richardson), closed form %.15g, rel %.2e\n",
+         g0, w, fabs(g0 / w - 1.0));
+  ck_assert_msg(fabs(g0 / w - 1.0) < 1e-9, "exact %.15g vs closed form %.15g: rel %.2e > 1e-9",
+                g0, w, fabs(g0 / w - 1.0));
+}
+END_TEST
+
+/* Hub acceleration against the modal sum (30 modes, static correction) on a
+ * clamped all-features link, below half the 10th frequency. */
+START_TEST(hub_acc_modal) {
+  fm_link l = fm_test_all_features(100);
+  l.kt = INFINITY;
+  const fm_plant_kind outs[] = {FM_OUT_TIP_DEFLECTION, FM_OUT_ROOT_MOMENT,
+                                FM_OUT_TIP_ACCELERATION, FM_OUT_POINT_DEFLECTION};
+  double wm[10];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_exact_modes(&l, 10, wm, NULL, &e), FM_OK);
+  for (int k = 0; k < 4; k++) {
+    double worst = 0.0;
+    for (int j = 0; j < 7; j++) {
+      double hz = wm[0] / (2.0 * FM_PI) * pow(0.5 * wm[9] / wm[0] * 10.0, j / 6.0) / 10.0;
+      fm_response *r = respond(&l, FM_IN_HUB_ACCELERATION, outs[k], 30, hz);
+      ck_assert_int_eq(r->nsingular, 0);
+      worst = fmax(worst, r->err[0]);
+      fm_response_free(r);
+    }
+    printf("hub acceleration, output %d: max rel |exact - 30-mode| %.2e\n", k, worst);
+    /* the root moment's FE value is the first element's cubic: O(h^2); the
+     * acceleration has no static correction (its truncated modes' part
+     * grows as omega^2) */
+    const double tol = outs[k] == FM_OUT_ROOT_MOMENT || outs[k] == FM_OUT_TIP_ACCELERATION ? 1e-4
+                                                                                        : 1e-6;
+    ck_assert_msg(worst < tol, "output %d: %.3e > %.0e", k, worst, tol);
+  }
+}
+END_TEST
+
+static Suite *suite(void) {
+  Suite *s = suite_create("zeros");
+  TCase *tc = tcase_create("core");
+  tcase_set_timeout(tc, 600);
+  tcase_add_test(tc, collocated);
+  tcase_add_test(tc, tip_sigma);
+  tcase_add_test(tc, hub_acc_static);
+  tcase_add_test(tc, hub_acc_modal);
+  suite_add_tcase(s, tc);
+  return s;
+}
+
+FM_RUN_SUITE(suite)
