@@ -86,10 +86,13 @@ START_TEST(collocated) {
       prev[i] = d;
     }
     printf("\n");
-    if (ms[k] == 32)
+    /* 16 modes: at the 100-element FE model's own floor (measured 1.7e-11,
+     * 1.4e-9, 5.6e-9) */
+    const double tol16[3] = {1e-10, 1e-8, 2e-8};
+    if (ms[k] == 16)
       for (int i = 0; i < 3; i++)
-        ck_assert_msg(zdiff(r, i) < 2e-6, "zero %d: reduced vs clamped-hub %.3e > 2e-6", i + 1,
-                      zdiff(r, i));
+        ck_assert_msg(zdiff(r, i) < tol16[i], "zero %d: reduced vs clamped-hub %.3e > %.0e", i + 1,
+                      zdiff(r, i), tol16[i]);
     fm_response_free(r);
   }
 }
@@ -176,7 +179,7 @@ START_TEST(tip_sigma) {
   double sf = fe_sigma(&fine, sigma);
   printf("tip position: exact sigma %.15g, FE (200 elements, constrained, inverted dgeev) %.15g, rel %.2e\n",
          sigma, sf, fabs(sf / sigma - 1.0));
-  ck_assert_msg(fabs(sf / sigma - 1.0) < 1e-8, "exact sigma %.15g vs FE %.15g: rel %.2e > 1e-8",
+  ck_assert_msg(fabs(sf / sigma - 1.0) < 5e-9, "exact sigma %.15g vs FE %.15g: rel %.2e > 5e-9",
                 sigma, sf, fabs(sf / sigma - 1.0));
   /* with the cables (hub to tip) there is no real zero in the searched range */
   fm_link lc = motor(1, 100);
