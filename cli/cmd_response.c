@@ -24,7 +24,7 @@ static void help(void) {
        "counterpart: compare at --zeta 0 (the default).\n"
        "\n"
        "options:\n"
-       "  --input I        hub_torque or tip_force (hub_acceleration: not yet)\n"
+       "  --input I        hub_torque, tip_force, or hub_acceleration (clamped hub)\n"
        "  --output O       one output, as for statespace\n"
        "  --from F --to F  the band, Hz (default: a tenth of the first elastic mode's\n"
        "                   frequency to half the highest kept mode's)\n"
@@ -36,8 +36,11 @@ static void help(void) {
        "  --format FMT     text (default), json or csv\n"
        "  -o FILE          write there instead of stdout\n"
        "\n"
-       "For hub_torque -> hub_angle the exact zeros are listed too: the natural\n"
-       "frequencies of the same link with the hub clamped.\n"
+       "Zeros: the reduced plant's transmission zeros (the finite eigenvalues of the\n"
+       "Rosenbrock pencil [A B; C D]), and beside each exact zero known the nearest\n"
+       "reduced one: for hub_torque -> hub_angle the natural frequencies of the same\n"
+       "link with the hub clamped; for hub_torque -> tip_position the real pairs\n"
+       "+-sigma (non-minimum phase), roots of the exact transfer on the real s axis.\n"
        "\n"
        "Magnitude per unit input (the output's unit over the input's), phase in degrees.\n"
        "At an exact natural frequency the exact response is infinite: the row has no\n"
@@ -238,7 +241,8 @@ int fm_cmd_response(int argc, char **argv) {
     switch (c) {
     case O_INPUT:
       if (!fm_plant_input_parse(optarg, &po.input)) {
-        fprintf(stderr, "flexmodal response: --input expects hub_torque or tip_force, got '%s'\n",
+        fprintf(stderr, "flexmodal response: --input expects hub_torque, hub_acceleration or tip_force, "
+                "got '%s'\n",
                 Q(optarg));
         return FM_EINPUT;
       }

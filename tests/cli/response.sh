@@ -127,13 +127,13 @@ bad() {
   elif [ -e "$WORK/bad.json" ] || [ -s "$WORK/out" ]; then fail "$desc" "an output was written"
   else pass "$desc"; fi
 }
-bad "unknown input" "--input expects hub_torque or tip_force, got 'torque'" \
+bad "unknown input" "--input expects hub_torque, hub_acceleration or tip_force, got 'torque'" \
   --input torque --output tip_deflection
 bad "unknown output" "--output expects one of hub_angle" --input tip_force --output tip
 bad "hub_angle of a clamped hub" "--output hub_angle: a clamped hub has no hub angle" \
   --input tip_force --output hub_angle
-bad "hub_acceleration (not built)" "--input hub_acceleration: the exact response is not built yet" \
-  --input hub_acceleration --output tip_deflection
+bad "hub_acceleration on a hub that turns" "--input hub_acceleration is the motion-driven setting" \
+  "$WORK/motor.ini" --input hub_acceleration --output tip_deflection
 bad "--from 0" "--from" --input tip_force --output tip_deflection --from 0 --to 5
 bad "--from nan" "--from" --input tip_force --output tip_deflection --from nan --to 5
 bad "--to inf" "--to" --input tip_force --output tip_deflection --from 1 --to inf
