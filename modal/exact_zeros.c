@@ -97,8 +97,7 @@ fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact
   *n = 0;
   *upto = lo;
   if (!(lo > 0.0 && hi > lo && hi < INFINITY) || max < 1)
-    return fm_fail(err, FM_EINPUT, "exact zeros: expected 0 < lo < hi finite (got %g, %g)", lo,
-                   hi);
+    return fm_fail(err, FM_EINPUT, "exact zeros: expected 0 < lo < hi finite (got %g, %g)", lo, hi);
   const problem p = {l, q, y, ctx};
   const int per_decade = 40;
   const int steps = (int)ceil(per_decade * log10(hi / lo));

@@ -42,8 +42,8 @@ fm_status fm_plant_zeros(const fm_plant *p, int k, double complex **zeros, int *
     e[(size_t)i * (size_t)(n + 1)] = 1.0;
   }
   m[nn - 1] = p->d[k];
-  lapack_int info = LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', n, m, n, e, n, ar, ai, be, NULL, 1,
-                                  NULL, 1);
+  lapack_int info =
+      LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', n, m, n, e, n, ar, ai, be, NULL, 1, NULL, 1);
   if (info != 0) {
     st = fm_fail(err, info < 0 ? FM_ESYS : FM_ENUM, "plant zeros: dggev failed (info %d)",
                  (int)info);

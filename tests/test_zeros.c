@@ -108,7 +108,8 @@ static double fe_sigma(const fm_link *l, double sigma0) {
   const int n = fe->n + 1;
   const size_t nn = (size_t)n;
   double *a = calloc(nn * nn, sizeof *a), *b = calloc(nn * nn, sizeof *b);
-  double *ar = malloc(nn * sizeof *ar), *ai = malloc(nn * sizeof *ai), *be = malloc(nn * sizeof *be);
+  double *ar = malloc(nn * sizeof *ar), *ai = malloc(nn * sizeof *ai),
+         *be = malloc(nn * sizeof *be);
   for (long q = 0; q < fe->nz; q++) { /* upper triangles: mirror */
     size_t i = (size_t)fe->ri[q], j = (size_t)fe->ci[q];
     a[i + j * nn] += fe->kv[q];
@@ -118,8 +119,8 @@ static double fe_sigma(const fm_link *l, double sigma0) {
       b[j + i * nn] += fe->mv[q];
     }
   }
-  a[(size_t)fe->dof_t[0] + (nn - 1) * nn] = 1.0;                 /* the torque */
-  a[(nn - 1) + (size_t)fe->dof_w[fe->nnodes - 1] * nn] = 1.0;    /* w(L) = 0 */
+  a[(size_t)fe->dof_t[0] + (nn - 1) * nn] = 1.0;              /* the torque */
+  a[(nn - 1) + (size_t)fe->dof_w[fe->nnodes - 1] * nn] = 1.0; /* w(L) = 0 */
   /* invert: mu = 1 / lambda, the eigenvalues of [K b; c^T 0]^{-1} [M 0; 0 0]
    * (dgesv, dgeev): the small lambda are the dominant mu, accurate as in a
    * shift-invert (the pencil's QZ loses eps ||K|| / ||M|| on them) */
@@ -177,7 +178,8 @@ START_TEST(tip_sigma) {
   }
   fm_link fine = motor(0, 200);
   double sf = fe_sigma(&fine, sigma);
-  printf("tip position: exact sigma %.15g, FE (200 elements, constrained, inverted dgeev) %.15g, rel %.2e\n",
+  printf("tip position: exact sigma %.15g, FE (200 elements, constrained, inverted dgeev) %.15g, "
+         "rel %.2e\n",
          sigma, sf, fabs(sf / sigma - 1.0));
   ck_assert_msg(fabs(sf / sigma - 1.0) < 5e-9, "exact sigma %.15g vs FE %.15g: rel %.2e > 5e-9",
                 sigma, sf, fabs(sf / sigma - 1.0));
@@ -214,8 +216,8 @@ START_TEST(hub_acc_static) {
   double g0 = (4.0 * g1 - g2) / 3.0; /* G(omega) = G0 + c omega^2 + O(omega^4) */
   printf("hub acceleration, static limit: exact %.15g (Richardson), closed form %.15g, rel %.2e\n",
          g0, w, fabs(g0 / w - 1.0));
-  ck_assert_msg(fabs(g0 / w - 1.0) < 1e-9, "exact %.15g vs closed form %.15g: rel %.2e > 1e-9",
-                g0, w, fabs(g0 / w - 1.0));
+  ck_assert_msg(fabs(g0 / w - 1.0) < 1e-9, "exact %.15g vs closed form %.15g: rel %.2e > 1e-9", g0,
+                w, fabs(g0 / w - 1.0));
 }
 END_TEST
 
@@ -224,8 +226,8 @@ END_TEST
 START_TEST(hub_acc_modal) {
   fm_link l = fm_test_all_features(100);
   l.kt = INFINITY;
-  const fm_plant_kind outs[] = {FM_OUT_TIP_DEFLECTION, FM_OUT_ROOT_MOMENT,
-                                FM_OUT_TIP_ACCELERATION, FM_OUT_POINT_DEFLECTION};
+  const fm_plant_kind outs[] = {FM_OUT_TIP_DEFLECTION, FM_OUT_ROOT_MOMENT, FM_OUT_TIP_ACCELERATION,
+                                FM_OUT_POINT_DEFLECTION};
   double wm[10];
   fm_error e = {0};
   ck_assert_int_eq(fm_exact_modes(&l, 10, wm, NULL, &e), FM_OK);
@@ -242,8 +244,8 @@ START_TEST(hub_acc_modal) {
     /* the root moment's FE value is the first element's cubic: O(h^2); the
      * acceleration has no static correction (its truncated modes' part
      * grows as omega^2) */
-    const double tol = outs[k] == FM_OUT_ROOT_MOMENT || outs[k] == FM_OUT_TIP_ACCELERATION ? 1e-4
-                                                                                        : 1e-6;
+    const double tol =
+        outs[k] == FM_OUT_ROOT_MOMENT || outs[k] == FM_OUT_TIP_ACCELERATION ? 1e-4 : 1e-6;
     ck_assert_msg(worst < tol, "output %d: %.3e > %.0e", k, worst, tol);
   }
 }
