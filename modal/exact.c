@@ -31,6 +31,8 @@ typedef struct {
   double mt[9];           /* payload on (u_L, w_L, theta_L) */
   double kc[9];           /* cables on (u_L, w_L, theta_0) */
   int ppc[FM_MAX_POINTS]; /* the piece at whose far node each point sits */
+  int real_s;             /* 1: the parameter omega is s = omega real (lambda =
+                             -omega^2: fm_exact_real_axis), 0: s = i omega */
 } ctx;
 
 /* Cut the link at segment ends and at points; points within 1e-12 L of a
@@ -40,6 +42,7 @@ static void layout(const fm_link *l, double n, ctx *c) {
   c->l = l;
   c->n = n;
   c->ax = fm_link_axial(l);
+  c->real_s = 0;
   c->npc = 0;
   fm_link_tip_mass(l, c->mt);
   fm_link_cable_stiffness(l, c->kc);
@@ -70,19 +73,17 @@ static void layout(const fm_link *l, double n, ctx *c) {
   }
 }
 
-/* Sub-members of a piece at lambda = omega^2 (fm_exact.h: J0 = 0, alpha h <=
- * 4); 0 if beyond any reasonable count.  A negative lambda (s = sigma real,
- * lambda = -sigma^2) has no root to avoid: its |lambda| only bounds the
- * members' size for the transfer matrix's conditioning. */
-static long subdivide(const ctx *c, const piece *p, double lambda) {
+/* Sub-members of a piece at omega (fm_exact.h: J0 = 0, alpha h <= 4); 0 if
+ * beyond any reasonable count. */
+static long subdivide(const ctx *c, const piece *p, double omega) {
   const fm_segment *s = &c->l->seg[p->seg];
-  double hmax = INFINITY, n = c->n, w2 = fabs(lambda), omega = sqrt(w2);
-  if (w2 > 0.0)
-    hmax = fmin(hmax, pow(0.4 * pow(CC1, 4) * s->ei / (s->rho * w2), 0.25));
+  double hmax = INFINITY, n = c->n;
+  if (omega > 0.0)
+    hmax = fmin(hmax, pow(0.4 * pow(CC1, 4) * s->ei / (s->rho * omega * omega), 0.25));
   if (n > 0.0)
     hmax = fmin(hmax, FM_PI * sqrt(2.0 * s->ei / n));
   if (n < 0.0) {
-    double r = sqrt(n * n + 4.0 * s->ei * s->rho * w2);
+    double r = sqrt(n * n + 4.0 * s->ei * s->rho * omega * omega);
     hmax = fmin(hmax, 4.0 / sqrt((r - n) / (2.0 * s->ei)));
   }
   if (c->ax && isfinite(s->ea) && omega > 0.0)
@@ -140,14 +141,15 @@ static void add_x(double *a, int ld, xdof i, xdof j, double v) {
  * double precision: the link's length over h above 20 (a stiffness ratio
  * 8000), and its dynamic and axial terms past their first order negligible
  * ((alpha h)^4 and N h^2/EI below 1e-8). */
-static int is_short(const fm_segment *s, double h, double len, double lambda, double n) {
-  double a4 = s->rho * fabs(lambda) * h * h * h * h / s->ei;
+static int is_short(const fm_segment *s, double h, double len, double omega, double n) {
+  double a4 = s->rho * omega * omega * h * h * h * h / s->ei;
   return h * 20.0 < len && a4 < 1e-8 && fabs(n) * h * h / s->ei < 1e-8;
 }
 
-/* Fill the global dynamic stiffness at lambda = omega^2 (negative: s = sigma
- * real, lambda = -sigma^2, where everything stays real) into a (nd x nd,
- * zeroed).
+/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed); with
+ * c->real_s at s = omega real, lambda = -omega^2 (the members' hyperbolic and
+ * trigonometric functions stay real, and the sub-division for |lambda| only
+ * bounds their conditioning: there is no root below to avoid).
  *
  * A short member (is_short) from node a to node b is assembled in the
  * relative DOFs dw = w_b - w_a - h theta_a, dt = theta_b - theta_a (a unit
@@ -170,10 +172,10 @@ typedef struct {
   int seg0;             /* its segment */
 } dofmap;
 
-static void assemble(const ctx *c, const long *nsub, double lambda, double kt, double *a, int nd,
+static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a, int nd,
                      dofmap *map) {
   const fm_link *l = c->l;
-  double w2 = lambda, len = fm_link_length(l);
+  double w2 = c->real_s ? -(omega * omega) : omega * omega, len = fm_link_length(l);
   int dof = 0, th0 = -1;
   if (isfinite(kt)) {
     th0 = dof++;
@@ -191,7 +193,7 @@ static void assemble(const ctx *c, const long *nsub, double lambda, double kt, d
         u = dof++;
       xdof wb = xd(w), tb = xd(t);
       const xdof wa = wp, ta = tp;
-      if (is_short(s, h, len, lambda, c->n) && wp.n + tp.n + 1 <= 8) {
+      if (is_short(s, h, len, omega, c->n) && wp.n + tp.n + 1 <= 8) {
         double k0 = s->ei / (h * h * h);
         add(a, nd, w, w, 12.0 * k0);
         add(a, nd, w, t, -6.0 * h * k0);
@@ -210,7 +212,10 @@ static void assemble(const ctx *c, const long *nsub, double lambda, double kt, d
             add_x(a, nd, id[r], id[q], -w2 * cm * m0[4 * r + q] - c->n * cg * g0[4 * r + q]);
       } else {
         double kb[16];
-        fm_exact_beam_member_lambda(s->ei, s->rho, c->n, h, lambda, kb);
+        if (c->real_s)
+          fm_exact_beam_member_real(s->ei, s->rho, c->n, h, omega, kb);
+        else
+          fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
         const xdof id[4] = {wp, tp, wb, tb};
         for (int r = 0; r < 4; r++)
           for (int q = 0; q < 4; q++)
@@ -218,7 +223,10 @@ static void assemble(const ctx *c, const long *nsub, double lambda, double kt, d
       }
       if (c->ax && isfinite(s->ea)) {
         double kr[4];
-        fm_exact_rod_member_lambda(s->ea, s->rho, h, lambda, kr);
+        if (c->real_s)
+          fm_exact_rod_member_real(s->ea, s->rho, h, omega, kr);
+        else
+          fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
         const int iu[2] = {up, u};
         for (int r = 0; r < 2; r++)
           for (int q = 0; q < 2; q++)
@@ -262,12 +270,11 @@ static void assemble(const ctx *c, const long *nsub, double lambda, double kt, d
 /* Number of negative eigenvalues of K(omega) (= the W-W count, J0 = 0),
  * with the hub spring kt (may differ from the link's for the static check). */
 /* Sub-members of each piece at omega and the assembly's size. */
-static fm_status plan(const ctx *c, double lambda, double kt, long *nsub, int *ndofs,
+static fm_status plan(const ctx *c, double omega, double kt, long *nsub, int *ndofs,
                       fm_error *err) {
   long members = 0, flex = 0;
-  double omega = sqrt(fabs(lambda));
   for (int i = 0; i < c->npc; i++) {
-    nsub[i] = subdivide(c, &c->pc[i], lambda);
+    nsub[i] = subdivide(c, &c->pc[i], omega);
     if (nsub[i] == 0)
       return fm_fail(err, FM_ENUM, "exact count: omega = %g rad/s needs too many sub-members",
                      omega);
@@ -288,7 +295,7 @@ static fm_status plan(const ctx *c, double lambda, double kt, long *nsub, int *n
 static fm_status negcount(const ctx *c, double omega, double kt, long *neg, fm_error *err) {
   long nsub[MAX_PIECES];
   int n = 0;
-  fm_status st = plan(c, omega * omega, kt, nsub, &n, err);
+  fm_status st = plan(c, omega, kt, nsub, &n, err);
   if (st)
     return st;
   double *a = calloc((size_t)n * (size_t)n, sizeof *a);
@@ -297,7 +304,7 @@ static fm_status negcount(const ctx *c, double omega, double kt, long *neg, fm_e
     st = fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
     goto done;
   }
-  assemble(c, nsub, omega * omega, kt, a, n, NULL);
+  assemble(c, nsub, omega, kt, a, n, NULL);
   lapack_int info = LAPACKE_dsytrf(LAPACK_COL_MAJOR, 'L', n, a, n, ipiv);
   if (info < 0) {
     st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
@@ -539,7 +546,7 @@ static double xdot(xdof x, const double *u) {
 
 /* K(0) r on the free DOFs, r the rigid rotation (w = x, theta = 1, u = 0,
  * theta_0 = 1) of the whole link, per unit angle: the forces a turned but
- * undeformed link needs in the hub frame (fm_exact_harmonic_lambda's
+ * undeformed link needs in the hub frame (fm_exact_harmonic_load's
  * hub_acc).  Only the ends and the springs are left: the beam-columns'
  * internal end forces cancel node by node, leaving -N on w_L (the
  * compression turned with the link); the cables' kc (0, L, 1) on (u_L, w_L);
@@ -561,36 +568,29 @@ static void rigid_static_force(const ctx *c, const dofmap *map, double *f, doubl
   }
 }
 
-fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
-                            fm_exact_state *out, fm_error *err) {
-  if (!(omega >= 0.0 && omega < INFINITY))
-    return fm_fail(err, FM_EINPUT, "exact response: omega (%g rad/s) must be finite", omega);
-  const fm_exact_load q = {torque, force, 0.0};
-  return fm_exact_harmonic_lambda(l, omega * omega, &q, out, err);
-}
-
-fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exact_load *q,
-                                   fm_exact_state *out, fm_error *err) {
+/* The response at s = i omega (real_s 0) or s = omega real (real_s 1). */
+static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_exact_load *q,
+                          fm_exact_state *out, fm_error *err) {
   double *a = NULL, *f = NULL;
   lapack_int *ipiv = NULL;
   ctx *c = malloc(sizeof *c);
   dofmap *map = malloc(sizeof *map);
   fm_status st = FM_OK;
-  const double omega = sqrt(fabs(lambda)); /* for the messages: rad/s, or sigma, 1/s */
   if (!c || !map) {
     st = fm_fail(err, FM_ESYS, "exact response: out of memory");
     goto fail;
   }
-  if (!isfinite(lambda) || !isfinite(q->torque) || !isfinite(q->force) || !isfinite(q->hub_acc)) {
-    st = fm_fail(err, FM_EINPUT, "exact response: lambda (%g rad^2/s^2) and loads must be finite",
-                 lambda);
+  if (!(omega >= 0.0 && omega < INFINITY) || !isfinite(q->torque) || !isfinite(q->force) ||
+      !isfinite(q->hub_acc)) {
+    st =
+        fm_fail(err, FM_EINPUT, "exact response: omega (%g rad/s) and loads must be finite", omega);
     goto fail;
   }
   if (q->torque != 0.0 && !isfinite(l->kt)) {
     st = fm_fail(err, FM_EINPUT, "exact response: a hub torque needs a hub that turns");
     goto fail;
   }
-  if (q->hub_acc != 0.0 && (isfinite(l->kt) || lambda == 0.0)) {
+  if (q->hub_acc != 0.0 && (isfinite(l->kt) || omega == 0.0)) {
     st = fm_fail(err, FM_EINPUT,
                  isfinite(l->kt) ? "exact response: a prescribed hub acceleration needs a clamped "
                                    "hub (the motion-driven link)"
@@ -610,9 +610,10 @@ fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exa
   st = prepare(&lm, fm_link_compression(l), c, err);
   if (st)
     goto fail;
+  c->real_s = real_s;
   long nsub[MAX_PIECES];
   int n = 0;
-  st = plan(c, lambda, lm.kt, nsub, &n, err);
+  st = plan(c, omega, lm.kt, nsub, &n, err);
   if (st)
     goto fail;
   a = calloc((size_t)n * (size_t)n, sizeof *a);
@@ -622,14 +623,14 @@ fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exa
     st = fm_fail(err, FM_ESYS, "exact response: out of memory (%d DOFs)", n);
     goto fail;
   }
-  assemble(c, nsub, lambda, lm.kt, a, n, map);
+  assemble(c, nsub, omega, lm.kt, a, n, map);
   if (map->th0 >= 0)
     f[map->th0] += q->torque;
   for (int k = 0; k < map->wl.n; k++)
     f[map->wl.d[k]] += map->wl.c[k] * q->force;
   if (moving) {
     const int t = map->th0;
-    const double theta = -q->hub_acc / lambda;
+    const double theta = (real_s ? q->hub_acc : -q->hub_acc) / (omega * omega); /* -a/lambda */
     rigid_static_force(c, map, f, theta);
     for (int i = 0; i < n; i++) { /* move the prescribed column to the right */
       f[i] -= a[(size_t)i + (size_t)t * (size_t)n] * theta;
@@ -662,7 +663,10 @@ fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exa
   const fm_segment *s0 = &l->seg[map->seg0];
   for (int r = 0; r < 4; r++)
     d[r] = xdot(map->m0[r], f);
-  fm_exact_beam_member_lambda(s0->ei, s0->rho, c->n, map->h0, lambda, kb);
+  if (real_s)
+    fm_exact_beam_member_real(s0->ei, s0->rho, c->n, map->h0, omega, kb);
+  else
+    fm_exact_beam_member(s0->ei, s0->rho, c->n, map->h0, omega, kb);
   out->root_moment = -(kb[4] * d[0] + kb[5] * d[1] + kb[6] * d[2] + kb[7] * d[3]);
 fail:
   free(a);
@@ -671,4 +675,20 @@ fail:
   free(map);
   free(c);
   return st;
+}
+
+fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
+                            fm_exact_state *out, fm_error *err) {
+  const fm_exact_load q = {torque, force, 0.0};
+  return harmonic(l, omega, 0, &q, out, err);
+}
+
+fm_status fm_exact_harmonic_load(const fm_link *l, double omega, const fm_exact_load *q,
+                                 fm_exact_state *out, fm_error *err) {
+  return harmonic(l, omega, 0, q, out, err);
+}
+
+fm_status fm_exact_real_axis(const fm_link *l, double sigma, const fm_exact_load *q,
+                             fm_exact_state *out, fm_error *err) {
+  return harmonic(l, sigma, 1, q, out, err);
 }

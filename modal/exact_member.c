@@ -65,13 +65,9 @@ static void transfer(double m, double v, double phi[16]) {
   memcpy(phi, e, sizeof e);
 }
 
-void fm_exact_beam_member(double ei, double rho, double n, double h, double omega, double k[16]) {
-  fm_exact_beam_member_lambda(ei, rho, n, h, omega * omega, k);
-}
-
-void fm_exact_beam_member_lambda(double ei, double rho, double n, double h, double lambda,
-                                 double k[16]) {
-  double m = rho * lambda * h * h * h * h / ei, v = n * h * h / ei;
+/* The member from m = rho lambda h^4 / EI (either sign) and v. */
+static void beam_member(double ei, double n, double h, double m, double k[16]) {
+  double v = n * h * h / ei;
   double phi[16];
   transfer(m, v, phi);
   /* Phi_12 (rows 0-1, columns 2-3) and its inverse */
@@ -99,24 +95,38 @@ void fm_exact_beam_member_lambda(double ei, double rho, double n, double h, doub
       k[4 * i + j] = s * t[i] * t[j] * 0.5 * (knd[4 * i + j] + knd[4 * j + i]);
 }
 
-void fm_exact_rod_member(double ea, double rho, double h, double omega, double k[4]) {
-  fm_exact_rod_member_lambda(ea, rho, h, omega * omega, k);
+void fm_exact_beam_member(double ei, double rho, double n, double h, double omega, double k[16]) {
+  beam_member(ei, n, h, rho * omega * omega * h * h * h * h / ei, k);
 }
 
-/* lambda < 0: gamma = i g, sin -> i sinh, cos -> cosh (real throughout). */
-void fm_exact_rod_member_lambda(double ea, double rho, double h, double lambda, double k[4]) {
-  double z = sqrt(fabs(lambda) * rho / ea) * h, kd, ko; /* z = |gamma| h */
-  double z2 = lambda < 0.0 ? -z * z : z * z;            /* (gamma h)^2 */
-  if (z < 1e-4) {                                       /* series: error O(z^4) < eps */
-    kd = ea / h * (1.0 - z2 / 3.0);
-    ko = -ea / h * (1.0 + z2 / 6.0);
-  } else if (lambda < 0.0) {
-    double f = ea * z / (h * sinh(z));
-    kd = f * cosh(z);
-    ko = -f;
+void fm_exact_beam_member_real(double ei, double rho, double n, double h, double sigma,
+                               double k[16]) {
+  beam_member(ei, n, h, -(rho * sigma * sigma * h * h * h * h / ei), k);
+}
+
+void fm_exact_rod_member(double ea, double rho, double h, double omega, double k[4]) {
+  double z = omega * sqrt(rho / ea) * h, kd, ko; /* z = gamma h */
+  if (z < 1e-4) {                                /* series: error O(z^4) < eps */
+    kd = ea / h * (1.0 - z * z / 3.0);
+    ko = -ea / h * (1.0 + z * z / 6.0);
   } else {
     double f = ea * z / (h * sin(z));
     kd = f * cos(z);
+    ko = -f;
+  }
+  k[0] = k[3] = kd;
+  k[1] = k[2] = ko;
+}
+
+/* s = sigma real: gamma = i g, sin -> i sinh, cos -> cosh (real throughout). */
+void fm_exact_rod_member_real(double ea, double rho, double h, double sigma, double k[4]) {
+  double z = sigma * sqrt(rho / ea) * h, kd, ko; /* z = |gamma| h */
+  if (z < 1e-4) {                                /* series: error O(z^4) < eps */
+    kd = ea / h * (1.0 + z * z / 3.0);
+    ko = -ea / h * (1.0 - z * z / 6.0);
+  } else {
+    double f = ea * z / (h * sinh(z));
+    kd = f * cosh(z);
     ko = -f;
   }
   k[0] = k[3] = kd;

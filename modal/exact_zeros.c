@@ -21,7 +21,7 @@ typedef struct {
  * the largest displacement, so far out the computed sign is noise. */
 static fm_status eval(const problem *p, double sigma, double *g, int *ok, fm_error *err) {
   fm_exact_state s;
-  fm_status st = fm_exact_harmonic_lambda(p->l, -sigma * sigma, p->q, &s, err);
+  fm_status st = fm_exact_real_axis(p->l, sigma, p->q, &s, err);
   if (!st) {
     double len = fm_link_length(p->l);
     double sc = fmax(len * fabs(s.theta0), fmax(fabs(s.w_tip), len * fabs(s.theta_tip)));

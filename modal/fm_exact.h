@@ -76,7 +76,7 @@ fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, doub
  * FM_EXACT_MAX_DOFS; FM_EINPUT for a non-finite omega or load or a torque on
  * a clamped hub.  At omega = 0 a free hub (kt = 0) is singular.  Not yet:
  * structural damping (complex EI); the hub acceleration: see
- * fm_exact_harmonic_lambda. */
+ * fm_exact_real_axis. */
 typedef struct {
   double theta0;              /* hub angle, rad (0 when clamped) */
   double w_tip, theta_tip;    /* tip displacement (m) and slope (rad) */
@@ -88,7 +88,8 @@ typedef struct {
 fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
                             fm_exact_state *out, fm_error *err);
 
-/* The loads of fm_exact_harmonic_lambda: amplitudes in phase. */
+/* The loads of fm_exact_harmonic_load and fm_exact_real_axis: amplitudes
+ * in phase. */
 typedef struct {
   double torque;  /* N m on theta_0 (a hub that turns) */
   double force;   /* N on w_L */
@@ -96,30 +97,34 @@ typedef struct {
                      (motion-driven) hub; 0 otherwise */
 } fm_exact_load;
 
-/* As fm_exact_harmonic at lambda = omega^2 (rad^2/s^2), any finite sign:
- * lambda = -s^2, so lambda < 0 is s = sigma real (e^{sigma t}), where the
- * members' functions are hyperbolic/trigonometric and stay real, and the
- * stable link's D(lambda) is positive definite.  That is the transfer
- * function on the real s axis, whose roots are the real transmission zeros.
+/* As fm_exact_harmonic at s = i omega (rad/s) with the loads q. */
+fm_status fm_exact_harmonic_load(const fm_link *l, double omega, const fm_exact_load *q,
+                                 fm_exact_state *out, fm_error *err);
+
+/* The same on the real s axis, s = sigma >= 0 (1/s): lambda = omega^2 =
+ * -sigma^2 (responses in e^{sigma t}), where the members' functions are
+ * hyperbolic/trigonometric and stay real and the stable link's D(lambda) is
+ * positive definite.  That is the transfer function on the real axis, whose
+ * roots are the real transmission zeros (fm_exact_real_zeros).
  *
- * hub_acc (clamped hub, lambda != 0): the base-excited link.  The hub angle
- * theta_0 = -hub_acc / lambda is prescribed and the link solved in absolute
- * coordinates (the members carry no distributed load: the hub-frame
- * inertia load -rho x a is the absolute motion's own inertia), with the
- * forces a turned, undeformed link needs in the hub frame (the compression
- * turned with it, the cables, the ground springs acting on the deflection)
- * added; theta0 in *out is that prescribed angle, w absolute, so the
- * hub-frame deflection is w - x theta0 (it loses (omega/omega_1)^2 of
+ * hub_acc (clamped hub, omega or sigma > 0): the base-excited link.  The hub
+ * angle theta_0 = -hub_acc / lambda is prescribed and the link solved in
+ * absolute coordinates (the members carry no distributed load: the
+ * hub-frame inertia load -rho x a is the absolute motion's own inertia),
+ * with the forces a turned, undeformed link needs in the hub frame (the
+ * compression turned with it, the cables, the ground springs acting on the
+ * deflection) added; theta0 in *out is that prescribed angle, w absolute,
+ * so the hub-frame deflection is w - x theta0 (it loses (omega/omega_1)^2 of
  * relative precision to that difference: 1e-12 at omega_1/100). */
-fm_status fm_exact_harmonic_lambda(const fm_link *l, double lambda, const fm_exact_load *q,
-                                   fm_exact_state *out, fm_error *err);
+fm_status fm_exact_real_axis(const fm_link *l, double sigma, const fm_exact_load *q,
+                             fm_exact_state *out, fm_error *err);
 
 /* One output of the exact state (e.g. w_tip), for fm_exact_real_zeros. */
 typedef double (*fm_exact_output)(const fm_exact_state *s, void *ctx);
 
 /* The real transmission zeros s = sigma in [lo, hi] (1/s, 0 < lo < hi) of
- * the load q to the output y: the roots of y(fm_exact_harmonic_lambda at
- * lambda = -sigma^2), which is smooth there (D(-sigma^2) is positive
+ * the load q to the output y: the roots of y(fm_exact_real_axis at sigma),
+ * which is smooth there (D(-sigma^2) is positive
  * definite: no pole on the real axis).  Sign changes are bracketed on a
  * log grid of 40 points per decade (two roots closer than a grid step
  * cancel and are missed, a limit stated, not checked) and refined by
@@ -152,10 +157,10 @@ void fm_exact_beam_member(double ei, double rho, double n, double h, double omeg
  * on (u_0, u_h).  gamma h must stay below pi (sin(gamma h) > 0). */
 void fm_exact_rod_member(double ea, double rho, double h, double omega, double k[4]);
 
-/* The two members at lambda = omega^2 of either sign (lambda < 0: s =
- * sqrt(-lambda) real; the rod's sin and cos become sinh and cosh). */
-void fm_exact_beam_member_lambda(double ei, double rho, double n, double h, double lambda,
-                                 double k[16]);
-void fm_exact_rod_member_lambda(double ea, double rho, double h, double lambda, double k[4]);
+/* The two members on the real s axis, s = sigma (1/s): lambda = -sigma^2
+ * (the rod's sin and cos become sinh and cosh). */
+void fm_exact_beam_member_real(double ei, double rho, double n, double h, double sigma,
+                               double k[16]);
+void fm_exact_rod_member_real(double ea, double rho, double h, double sigma, double k[4]);
 
 #endif

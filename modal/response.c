@@ -157,7 +157,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       goto fail;
     fm_exact_state s;
     fm_error e2 = {0};
-    fm_status se = fm_exact_harmonic_lambda(l, omega * omega, &q, &s, &e2);
+    fm_status se = fm_exact_harmonic_load(l, omega, &q, &s, &e2);
     if (se == FM_ENUM && strstr(e2.msg, "singular")) {
       r->exact[k] = NAN;
       r->err[k] = NAN;

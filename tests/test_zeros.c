@@ -1,7 +1,7 @@
 /*
  * test_zeros.c -- the transmission zeros and the remaining exact input of
  * `response` (modal/plant_zeros.c, modal/exact_zeros.c, the hub acceleration
- * of fm_exact_harmonic_lambda) against independent references:
+ * of fm_exact_harmonic_load) against independent references:
  *   - collocated hub_torque -> hub_angle: the reduced zeros (dggev on the
  *     Rosenbrock pencil) against the clamped-hub frequencies of the
  *     Wittrick-Williams count, converging as --modes grows;
@@ -11,6 +11,8 @@
  *     (the torque a Lagrange multiplier holding w(L) = 0; inverted, dense
  *     dgesv + dgeev), and
  *     the reduced real zero converging to it;
+ *   - the exact solver on the real axis against the FE model's
+ *     (K + sigma^2 M)^{-1} b on the all-features link;
  *   - hub_acceleration on a clamped hub: the exact response's static limit
  *     (Richardson on two small omega) against the cantilever's closed form
  *     under the distributed inertia load, and the exact response against the
@@ -195,7 +197,7 @@ static double tip_deflection(const fm_link *l, double omega) {
   fm_exact_load q = {0.0, 0.0, 1.0};
   fm_exact_state s;
   fm_error e = {0};
-  ck_assert_msg(fm_exact_harmonic_lambda(l, omega * omega, &q, &s, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(fm_exact_harmonic_load(l, omega, &q, &s, &e) == FM_OK, "%s", e.msg);
   return s.w_tip - fm_link_length(l) * s.theta0;
 }
 
@@ -251,12 +253,51 @@ START_TEST(hub_acc_modal) {
 }
 END_TEST
 
+/* The exact solver on the real s axis (lambda = -sigma^2 < 0: hyperbolic
+ * members, sinh/cosh rods) against the FE model's (K + sigma^2 M) u = b
+ * (dense dposv, 200 elements per segment) on the all-features link: axial
+ * rods, pre-tension, cables, a point with a spring, an offset payload, a
+ * compliant hub; both the hub torque and the tip force. */
+START_TEST(real_axis) {
+  fm_link l = fm_test_all_features(200);
+  fm_error e = {0};
+  fm_linkfe *fe = fm_linkfe_new(&l, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  const int n = fe->n, t = fe->nnodes - 1;
+  const size_t nn = (size_t)n;
+  const double sig[] = {20.0, 200.0};
+  for (int k = 0; k < 2; k++)
+    for (int in = 0; in < 2; in++) {
+      double *a = calloc(nn * nn, sizeof *a), *u = calloc(nn, sizeof *u);
+      for (long q = 0; q < fe->nz; q++)
+        a[(size_t)fe->ri[q] + (size_t)fe->ci[q] * nn] += fe->kv[q] + sig[k] * sig[k] * fe->mv[q];
+      u[in ? fe->dof_w[t] : fe->dof_t[0]] = 1.0;
+      ck_assert_int_eq(LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', n, 1, a, n, u, n), 0);
+      const fm_exact_load q = {in ? 0.0 : 1.0, in ? 1.0 : 0.0, 0.0};
+      fm_exact_state s;
+      ck_assert_msg(fm_exact_real_axis(&l, sig[k], &q, &s, &e) == FM_OK, "%s",
+                    e.msg);
+      const double fw = u[fe->dof_w[t]], ft = u[fe->dof_t[0]];
+      const double rw = fabs(s.w_tip / fw - 1.0), rt = fabs(s.theta0 / ft - 1.0);
+      printf("real axis, sigma %g, input %d: w_L exact %.12e FE %.12e (%.1e); theta_0 %.12e "
+             "FE %.12e (%.1e)\n",
+             sig[k], in, s.w_tip, fw, rw, s.theta0, ft, rt);
+      ck_assert_msg(rw < 1e-7 && rt < 1e-7, "sigma %g input %d: rel %.2e, %.2e > 1e-7", sig[k], in,
+                    rw, rt);
+      free(a);
+      free(u);
+    }
+  fm_linkfe_free(fe);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("zeros");
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 600);
   tcase_add_test(tc, collocated);
   tcase_add_test(tc, tip_sigma);
+  tcase_add_test(tc, real_axis);
   tcase_add_test(tc, hub_acc_static);
   tcase_add_test(tc, hub_acc_modal);
   suite_add_tcase(s, tc);

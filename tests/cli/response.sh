@@ -7,7 +7,10 @@
 # a motor (hub_torque -> hub_angle, tip_position) and the stepped link with
 # its point mass (tip_force -> tip_deflection, the point's deflection); the
 # bad inputs (exit 2, the option named, nothing written); the collocated
-# zeros against modal's clamped analytic frequencies (1e-9).  The exact solver
+# zeros against modal's clamped analytic frequencies (1e-9); the real zero
+# pair of hub_torque -> tip_position in the JSON beside the reduced one; the
+# hub_acceleration response at omega -> 0 against statespace's static gain
+# (1e-6).  The exact solver
 # itself is checked against closed forms in test_exact.
 #
 # usage: tests/cli/response.sh PATH/TO/flexmodal MESHES_DIR
@@ -143,6 +146,48 @@ bad "--points 1 on a range" "--points" --input tip_force --output tip_deflection
   --to 5 --points 1
 bad "--points 0" "--points" --input tip_force --output tip_deflection --points 0
 bad "no --output" "--output is required" --input tip_force
+
+# hub_torque -> tip_position without cables: the real pair +-sigma in the
+# JSON, the reduced zero beside it (16 modes: test_zeros measures 3e-9)
+{ cat "$MESHES/steel_nocable.ini"; printf '[hub]\ntype = free\njm = 1e-4\n'; } >"$WORK/nc.ini"
+"$BIN" response "$WORK/nc.ini" --input hub_torque --output tip_position --modes 16 \
+  --elements 200 --from 1 --to 1 --points 1 --format json -o "$WORK/z.json" 2>"$WORK/err"
+rc=$?
+if [ $rc -le 3 ] && [ -s "$WORK/z.json" ] && python3 - "$WORK/z.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+ez = r["exact_zeros"]
+assert len(ez) >= 2 and ez[0]["im"] == 0 and ez[1]["im"] == 0 and ez[1]["re"] > 0 and ez[0]["re"] == -ez[1]["re"], ez
+s = ez[1]["re"]
+assert r["exact_real_zeros_upto"] >= s, r["exact_real_zeros_upto"]
+z = [p for p in r["zeros"] if p["exact"]["re"] == s][0]
+assert z["reduced"]["im"] == 0 and z["rel_diff"] < 1e-7, z
+assert abs(abs(z["reduced"]["re"] - s) / s - z["rel_diff"]) < 1e-12, z
+assert any(q["im"] == 0 and q["re"] > 0 for q in r["reduced_zeros"]), r["reduced_zeros"]
+PY
+then pass "tip_position: exact +-sigma and the reduced real zero within 1e-7 (JSON)"
+else fail "tip_position zeros" "exit $rc: $(cat "$WORK/err")"; fi
+
+# hub_acceleration at omega -> 0 (clamped Table 1): the exact tip deflection
+# per unit hub acceleration is statespace's full static gain (the FE
+# statics of the distributed inertia load), 1e-6 (the exact hub-frame
+# deflection loses (omega_1/omega)^2 eps to w - L theta_0: 1e-7 here)
+"$BIN" response "$MESHES/steel_cable.ini" --input hub_acceleration --output tip_deflection \
+  --from 1e-4 --to 1e-4 --points 1 --format json -o "$WORK/a.json" 2>"$WORK/err"
+rc=$?
+"$BIN" statespace "$MESHES/steel_cable.ini" --input hub_acceleration --output tip_deflection \
+  -o "$WORK/as.json" 2>>"$WORK/err"
+rc2=$?
+if [ $rc -eq 0 ] && [ $rc2 -eq 0 ] && python3 - "$WORK/a.json" "$WORK/as.json" <<'PY'
+import json, sys
+r, s = (json.load(open(f)) for f in sys.argv[1:3])
+g = s["static_gain"]["full"][0]
+p = r["points"][0]
+e = p["exact_mag"] * (1 if abs(p["exact_phase_deg"]) < 90 else -1)
+assert abs(e / g - 1) < 1e-6, (e, g)
+PY
+then pass "hub_acceleration: exact tip deflection at omega -> 0 is statespace's static gain (1e-6)"
+else fail "hub_acceleration static" "$(cat "$WORK/err")"; fi
 
 echo "1..$N"
 [ $FAILED -eq 0 ]
