@@ -76,6 +76,15 @@ START_TEST(collocated) {
   for (int k = 0; k < 4; k++) {
     fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, ms[k], 1.0);
     ck_assert_int_ge(r->nezeros, 3);
+    /* D != 0 (the static correction): the pencil of size nx + 1 has nx
+     * finite zeros, nmodes conjugate pairs on the imaginary axis (the last
+     * one far out, where D balances the kept modes), and one infinite
+     * eigenvalue, which the |beta| test must drop */
+    ck_assert_msg(r->nrzeros == ms[k], "%d modes: %d finite zeros", ms[k], r->nrzeros);
+    for (int i = 0; i < r->nrzeros; i++)
+      ck_assert_msg(cimag(r->rzeros[i]) > 0.0 &&
+                        fabs(creal(r->rzeros[i])) < 1e-9 * cabs(r->rzeros[i]),
+                    "zero %d: %g%+gi", i, creal(r->rzeros[i]), cimag(r->rzeros[i]));
     printf("collocated, %2d modes:", ms[k]);
     for (int i = 0; i < 3 && i < r->nezeros; i++) {
       /* the exact list is W-W's own (the reference): i omega_c */
@@ -275,8 +284,7 @@ START_TEST(real_axis) {
       ck_assert_int_eq(LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', n, 1, a, n, u, n), 0);
       const fm_exact_load q = {in ? 0.0 : 1.0, in ? 1.0 : 0.0, 0.0};
       fm_exact_state s;
-      ck_assert_msg(fm_exact_real_axis(&l, sig[k], &q, &s, &e) == FM_OK, "%s",
-                    e.msg);
+      ck_assert_msg(fm_exact_real_axis(&l, sig[k], &q, &s, &e) == FM_OK, "%s", e.msg);
       const double fw = u[fe->dof_w[t]], ft = u[fe->dof_t[0]];
       const double rw = fabs(s.w_tip / fw - 1.0), rt = fabs(s.theta0 / ft - 1.0);
       printf("real axis, sigma %g, input %d: w_L exact %.12e FE %.12e (%.1e); theta_0 %.12e "
@@ -291,6 +299,25 @@ START_TEST(real_axis) {
 }
 END_TEST
 
+/* The rod on the real axis against its Taylor series in z = sigma h
+ * sqrt(rho/EA): kd h/EA = z coth z = 1 + z^2/3 - z^4/45 + 2 z^6/945 - ...,
+ * ko h/EA = -z/sinh z = -(1 - z^2/6 + 7 z^4/360 - 31 z^6/15120 + ...), at
+ * z = 0.05 (closed form) and z = 5e-5 (its own series branch), 1e-13. */
+START_TEST(rod_real) {
+  const double ea = 4.3e6, rho = 0.164, h = 0.1, zs[] = {0.05, 5e-5};
+  for (int i = 0; i < 2; i++) {
+    double z = zs[i], sigma = z / (h * sqrt(rho / ea)), k[4], z2 = z * z;
+    fm_exact_rod_member_real(ea, rho, h, sigma, k);
+    double kd = 1.0 + z2 / 3.0 - z2 * z2 / 45.0 + 2.0 * z2 * z2 * z2 / 945.0;
+    double ko = -(1.0 - z2 / 6.0 + 7.0 * z2 * z2 / 360.0 - 31.0 * z2 * z2 * z2 / 15120.0);
+    ck_assert_msg(fabs(k[0] * h / ea / kd - 1.0) < 1e-13 && fabs(k[1] * h / ea / ko - 1.0) < 1e-13,
+                  "z %g: kd %.17g vs %.17g, ko %.17g vs %.17g", z, k[0] * h / ea, kd, k[1] * h / ea,
+                  ko);
+    ck_assert(k[3] == k[0] && k[2] == k[1]);
+  }
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("zeros");
   TCase *tc = tcase_create("core");
@@ -298,6 +325,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, collocated);
   tcase_add_test(tc, tip_sigma);
   tcase_add_test(tc, real_axis);
+  tcase_add_test(tc, rod_real);
   tcase_add_test(tc, hub_acc_static);
   tcase_add_test(tc, hub_acc_modal);
   suite_add_tcase(s, tc);
