@@ -110,8 +110,8 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
     }
   }
   if (r->zeros_upto > 0.0)
-    fprintf(f, "exact real zeros: all of them on 0 < sigma <= %.6g 1/s (beyond, the response on "
-               "the real axis is below round-off)\n",
+    fprintf(f, "exact zeros: the real axis searched on 0 < sigma <= %.6g 1/s (40 points a decade; "
+               "beyond, the response there is below round-off); zeros off it not computed\n",
             r->zeros_upto);
   fprintf(f, "reduced zeros (%d finite, Im >= 0), rad/s:", r->nrzeros);
   for (int i = 0; i < r->nrzeros; i++)
