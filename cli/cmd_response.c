@@ -5,6 +5,7 @@
 #include "fm_response.h"
 #include "fm_responseio.h"
 
+#include <complex.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,7 +25,7 @@ static void help(void) {
        "counterpart: compare at --zeta 0 (the default).\n"
        "\n"
        "options:\n"
-       "  --input I        hub_torque or tip_force (hub_acceleration: not yet)\n"
+       "  --input I        hub_torque, tip_force, or hub_acceleration (clamped hub)\n"
        "  --output O       one output, as for statespace\n"
        "  --from F --to F  the band, Hz (default: a tenth of the first elastic mode's\n"
        "                   frequency to half the highest kept mode's)\n"
@@ -38,8 +39,11 @@ static void help(void) {
        "  --plot FILE      the Bode diagram (exact and reduced, and the error) and the\n"
        "                   pole-zero map (.png or .svg)\n"
        "\n"
-       "For hub_torque -> hub_angle the exact zeros are listed too: the natural\n"
-       "frequencies of the same link with the hub clamped.\n"
+       "Zeros: the reduced plant's transmission zeros (the finite eigenvalues of the\n"
+       "Rosenbrock pencil [A B; C D]), and beside each exact zero known the nearest\n"
+       "reduced one: for hub_torque -> hub_angle the natural frequencies of the same\n"
+       "link with the hub clamped; for hub_torque -> tip_position the real pairs\n"
+       "+-sigma (non-minimum phase), roots of the exact transfer on the real s axis.\n"
        "\n"
        "Magnitude per unit input (the output's unit over the input's), phase in degrees.\n"
        "At an exact natural frequency the exact response is infinite: the row has no\n"
@@ -52,6 +56,70 @@ static void help(void) {
 
 static double deg(double complex z) {
   return carg(z) * 180.0 / FM_PI;
+}
+
+static void json_z(FILE *f, double complex z) {
+  fprintf(f, "{\"re\": %.17g, \"im\": %.17g}", creal(z), cimag(z));
+}
+
+/* The zeros: exact (where known) with the nearest reduced one, and the
+ * reduced plant's list. */
+static void render_zeros(FILE *f, const fm_response *r, int fmt) {
+  if (fmt == FM_FMT_JSON) {
+    fputs(",\n  \"exact_zeros\": [", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fputs(i ? ", " : "", f);
+      json_z(f, r->ezeros[i]);
+    }
+    fputs("],\n  \"exact_real_zeros_upto\": ", f);
+    if (r->zeros_upto > 0.0)
+      fprintf(f, "%.17g", r->zeros_upto);
+    else
+      fputs("null", f);
+    fputs(",\n  \"reduced_zeros\": [", f);
+    for (int i = 0; i < r->nrzeros; i++) {
+      fputs(i ? ", " : "", f);
+      json_z(f, r->rzeros[i]);
+    }
+    fputs("],\n  \"zeros\": [", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fputs(i ? ",\n    " : "\n    ", f);
+      fputs("{\"exact\": ", f);
+      json_z(f, r->ezeros[i]);
+      if (r->zmatch[i] < 0)
+        fputs(", \"reduced\": null, \"abs_diff\": null, \"rel_diff\": null}", f);
+      else {
+        double complex z = r->rzeros[r->zmatch[i]];
+        double d = cabs(z - r->ezeros[i]);
+        fputs(", \"reduced\": ", f);
+        json_z(f, z);
+        fprintf(f, ", \"abs_diff\": %.17g, \"rel_diff\": %.17g}", d, d / cabs(r->ezeros[i]));
+      }
+    }
+    fputs(r->nezeros ? "\n  ]" : "]", f);
+    return;
+  }
+  if (r->nezeros) {
+    fputs("zeros, s-plane rad/s: exact, the nearest reduced, |difference| / |exact|\n", f);
+    for (int i = 0; i < r->nezeros; i++) {
+      fprintf(f, "  %+.12e %+.12ei", creal(r->ezeros[i]), cimag(r->ezeros[i]));
+      if (r->zmatch[i] < 0)
+        fputs("   (no reduced zero)\n", f);
+      else {
+        double complex z = r->rzeros[r->zmatch[i]];
+        fprintf(f, "   %+.12e %+.12ei   %.3e\n", creal(z), cimag(z),
+                cabs(z - r->ezeros[i]) / cabs(r->ezeros[i]));
+      }
+    }
+  }
+  if (r->zeros_upto > 0.0)
+    fprintf(f, "exact zeros: the real axis searched on 0 < sigma <= %.6g 1/s (40 points a decade; "
+               "beyond, the response there is below round-off); zeros off it not computed\n",
+            r->zeros_upto);
+  fprintf(f, "reduced zeros (%d finite, Im >= 0), rad/s:", r->nrzeros);
+  for (int i = 0; i < r->nrzeros; i++)
+    fprintf(f, "%s%.10g%+.10gi", i ? ", " : " ", creal(r->rzeros[i]), cimag(r->rzeros[i]));
+  fputc('\n', f);
 }
 
 static char *render(const fm_response *r, const char *deck, const char *in, const char *out,
@@ -74,7 +142,9 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
     fputs(",\n  \"exact_zeros_hz\": [", f);
     for (int i = 0; i < r->nzeros; i++)
       fprintf(f, "%s%.17g", i ? ", " : "", r->zeros_hz[i]);
-    fprintf(f, "],\n  \"singular_points\": %d,\n  \"checks_ok\": %s,\n  \"points\": [\n",
+    fputc(']', f);
+    render_zeros(f, r, fmt);
+    fprintf(f, ",\n  \"singular_points\": %d,\n  \"checks_ok\": %s,\n  \"points\": [\n",
             r->nsingular, r->plant->checks_ok ? "true" : "false");
     for (int k = 0; k < r->n; k++) {
       fprintf(f, "    {\"hz\": %.17g, ", r->hz[k]);
@@ -125,6 +195,7 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fprintf(f, "%s%.10g%s",
               i ? ", " : "exact zeros (clamped-hub frequencies), Hz: ", r->zeros_hz[i],
               i + 1 < r->nzeros ? "" : "\n");
+    render_zeros(f, r, fmt);
     if (isnan(r->max_err))
       fprintf(f, "max rel error below %.6g Hz: no point there\n", r->band_hz);
     else
@@ -174,7 +245,8 @@ int fm_cmd_response(int argc, char **argv) {
     switch (c) {
     case O_INPUT:
       if (!fm_plant_input_parse(optarg, &po.input)) {
-        fprintf(stderr, "flexmodal response: --input expects hub_torque or tip_force, got '%s'\n",
+        fprintf(stderr, "flexmodal response: --input expects hub_torque, hub_acceleration or tip_force, "
+                "got '%s'\n",
                 Q(optarg));
         return FM_EINPUT;
       }

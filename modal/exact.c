@@ -31,6 +31,8 @@ typedef struct {
   double mt[9];           /* payload on (u_L, w_L, theta_L) */
   double kc[9];           /* cables on (u_L, w_L, theta_0) */
   int ppc[FM_MAX_POINTS]; /* the piece at whose far node each point sits */
+  int real_s;             /* 1: the parameter omega is s = omega real (lambda =
+                             -omega^2: fm_exact_real_axis), 0: s = i omega */
 } ctx;
 
 /* Cut the link at segment ends and at points; points within 1e-12 L of a
@@ -40,6 +42,7 @@ static void layout(const fm_link *l, double n, ctx *c) {
   c->l = l;
   c->n = n;
   c->ax = fm_link_axial(l);
+  c->real_s = 0;
   c->npc = 0;
   fm_link_tip_mass(l, c->mt);
   fm_link_cable_stiffness(l, c->kc);
@@ -143,7 +146,10 @@ static int is_short(const fm_segment *s, double h, double len, double omega, dou
   return h * 20.0 < len && a4 < 1e-8 && fabs(n) * h * h / s->ei < 1e-8;
 }
 
-/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed).
+/* Fill the global dynamic stiffness at omega into a (nd x nd, zeroed); with
+ * c->real_s at s = omega real, lambda = -omega^2 (the members' hyperbolic and
+ * trigonometric functions stay real, and the sub-division for |lambda| only
+ * bounds their conditioning: there is no root below to avoid).
  *
  * A short member (is_short) from node a to node b is assembled in the
  * relative DOFs dw = w_b - w_a - h theta_a, dt = theta_b - theta_a (a unit
@@ -158,6 +164,7 @@ static int is_short(const fm_segment *s, double h, double len, double omega, dou
 /* Where the response's quantities sit in the assembly (fm_exact_harmonic). */
 typedef struct {
   int th0;              /* theta_0, -1 when clamped */
+  int ul;               /* u at the tip, -1 when not axial */
   xdof wl, tl;          /* w and theta at the tip */
   xdof wpc[MAX_PIECES]; /* w at each piece's far node */
   xdof m0[4];           /* the first sub-member's (w_0, theta_0, w_h, theta_h) */
@@ -168,7 +175,7 @@ typedef struct {
 static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a, int nd,
                      dofmap *map) {
   const fm_link *l = c->l;
-  double w2 = omega * omega, len = fm_link_length(l);
+  double w2 = c->real_s ? -(omega * omega) : omega * omega, len = fm_link_length(l);
   int dof = 0, th0 = -1;
   if (isfinite(kt)) {
     th0 = dof++;
@@ -205,7 +212,10 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
             add_x(a, nd, id[r], id[q], -w2 * cm * m0[4 * r + q] - c->n * cg * g0[4 * r + q]);
       } else {
         double kb[16];
-        fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
+        if (c->real_s)
+          fm_exact_beam_member_real(s->ei, s->rho, c->n, h, omega, kb);
+        else
+          fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
         const xdof id[4] = {wp, tp, wb, tb};
         for (int r = 0; r < 4; r++)
           for (int q = 0; q < 4; q++)
@@ -213,7 +223,10 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
       }
       if (c->ax && isfinite(s->ea)) {
         double kr[4];
-        fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
+        if (c->real_s)
+          fm_exact_rod_member_real(s->ea, s->rho, h, omega, kr);
+        else
+          fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
         const int iu[2] = {up, u};
         for (int r = 0; r < 2; r++)
           for (int q = 0; q < 2; q++)
@@ -241,6 +254,7 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
   }
   if (map) {
     map->th0 = th0;
+    map->ul = c->ax ? up : -1;
     map->wl = wp;
     map->tl = tp;
   }
@@ -530,8 +544,33 @@ static double xdot(xdof x, const double *u) {
   return s;
 }
 
-fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
-                            fm_exact_state *out, fm_error *err) {
+/* K(0) r on the free DOFs, r the rigid rotation (w = x, theta = 1, u = 0,
+ * theta_0 = 1) of the whole link, per unit angle: the forces a turned but
+ * undeformed link needs in the hub frame (fm_exact_harmonic_load's
+ * hub_acc).  Only the ends and the springs are left: the beam-columns'
+ * internal end forces cancel node by node, leaving -N on w_L (the
+ * compression turned with the link); the cables' kc (0, L, 1) on (u_L, w_L);
+ * the ground springs k x on their points. */
+static void rigid_static_force(const ctx *c, const dofmap *map, double *f, double theta) {
+  const fm_link *l = c->l;
+  double len = fm_link_length(l), fw = -c->n, fu = 0.0;
+  fw += c->kc[3] * 0.0 + c->kc[4] * len + c->kc[5];
+  fu += c->kc[1] * len + c->kc[2];
+  for (int k = 0; k < map->wl.n; k++)
+    f[map->wl.d[k]] += map->wl.c[k] * fw * theta;
+  if (c->ax && map->ul >= 0)
+    f[map->ul] += fu * theta;
+  double xa = 0.0;
+  for (int i = 0; i < c->npc; i++) {
+    xa += c->pc[i].h;
+    for (int k = 0; k < map->wpc[i].n; k++)
+      f[map->wpc[i].d[k]] += map->wpc[i].c[k] * c->pc[i].k * xa * theta;
+  }
+}
+
+/* The response at s = i omega (real_s 0) or s = omega real (real_s 1). */
+static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_exact_load *q,
+                          fm_exact_state *out, fm_error *err) {
   double *a = NULL, *f = NULL;
   lapack_int *ipiv = NULL;
   ctx *c = malloc(sizeof *c);
@@ -541,21 +580,40 @@ fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, doubl
     st = fm_fail(err, FM_ESYS, "exact response: out of memory");
     goto fail;
   }
-  if (!(omega >= 0.0 && omega < INFINITY) || !isfinite(torque) || !isfinite(force)) {
+  if (!(omega >= 0.0 && omega < INFINITY) || !isfinite(q->torque) || !isfinite(q->force) ||
+      !isfinite(q->hub_acc)) {
     st =
         fm_fail(err, FM_EINPUT, "exact response: omega (%g rad/s) and loads must be finite", omega);
     goto fail;
   }
-  if (torque != 0.0 && !isfinite(l->kt)) {
+  if (q->torque != 0.0 && !isfinite(l->kt)) {
     st = fm_fail(err, FM_EINPUT, "exact response: a hub torque needs a hub that turns");
     goto fail;
   }
-  st = prepare(l, fm_link_compression(l), c, err);
+  if (q->hub_acc != 0.0 && (isfinite(l->kt) || omega == 0.0)) {
+    st = fm_fail(err, FM_EINPUT,
+                 isfinite(l->kt) ? "exact response: a prescribed hub acceleration needs a clamped "
+                                   "hub (the motion-driven link)"
+                                 : "exact response: a hub acceleration at omega = 0 has no "
+                                   "harmonic angle (use the static solution)");
+    goto fail;
+  }
+  /* the motion-driven link: solved in absolute coordinates with the hub angle
+   * theta_0 = -a / lambda prescribed (a DOF of a turning hub's assembly whose
+   * row is replaced), so the members see no distributed load */
+  fm_link lm = *l;
+  const int moving = q->hub_acc != 0.0;
+  if (moving) {
+    lm.kt = 0.0;
+    lm.jm = 0.0;
+  }
+  st = prepare(&lm, fm_link_compression(l), c, err);
   if (st)
     goto fail;
+  c->real_s = real_s;
   long nsub[MAX_PIECES];
   int n = 0;
-  st = plan(c, omega, l->kt, nsub, &n, err);
+  st = plan(c, omega, lm.kt, nsub, &n, err);
   if (st)
     goto fail;
   a = calloc((size_t)n * (size_t)n, sizeof *a);
@@ -565,11 +623,22 @@ fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, doubl
     st = fm_fail(err, FM_ESYS, "exact response: out of memory (%d DOFs)", n);
     goto fail;
   }
-  assemble(c, nsub, omega, l->kt, a, n, map);
+  assemble(c, nsub, omega, lm.kt, a, n, map);
   if (map->th0 >= 0)
-    f[map->th0] += torque;
+    f[map->th0] += q->torque;
   for (int k = 0; k < map->wl.n; k++)
-    f[map->wl.d[k]] += map->wl.c[k] * force;
+    f[map->wl.d[k]] += map->wl.c[k] * q->force;
+  if (moving) {
+    const int t = map->th0;
+    const double theta = (real_s ? q->hub_acc : -q->hub_acc) / (omega * omega); /* -a/lambda */
+    rigid_static_force(c, map, f, theta);
+    for (int i = 0; i < n; i++) { /* move the prescribed column to the right */
+      f[i] -= a[(size_t)i + (size_t)t * (size_t)n] * theta;
+      a[(size_t)i + (size_t)t * (size_t)n] = a[(size_t)t + (size_t)i * (size_t)n] = 0.0;
+    }
+    a[(size_t)t + (size_t)t * (size_t)n] = 1.0;
+    f[t] = theta;
+  }
   lapack_int info = LAPACKE_dsysv(LAPACK_COL_MAJOR, 'L', n, 1, a, n, ipiv, f, n);
   if (info != 0) {
     st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
@@ -594,7 +663,10 @@ fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, doubl
   const fm_segment *s0 = &l->seg[map->seg0];
   for (int r = 0; r < 4; r++)
     d[r] = xdot(map->m0[r], f);
-  fm_exact_beam_member(s0->ei, s0->rho, c->n, map->h0, omega, kb);
+  if (real_s)
+    fm_exact_beam_member_real(s0->ei, s0->rho, c->n, map->h0, omega, kb);
+  else
+    fm_exact_beam_member(s0->ei, s0->rho, c->n, map->h0, omega, kb);
   out->root_moment = -(kb[4] * d[0] + kb[5] * d[1] + kb[6] * d[2] + kb[7] * d[3]);
 fail:
   free(a);
@@ -603,4 +675,20 @@ fail:
   free(map);
   free(c);
   return st;
+}
+
+fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
+                            fm_exact_state *out, fm_error *err) {
+  const fm_exact_load q = {torque, force, 0.0};
+  return harmonic(l, omega, 0, &q, out, err);
+}
+
+fm_status fm_exact_harmonic_load(const fm_link *l, double omega, const fm_exact_load *q,
+                                 fm_exact_state *out, fm_error *err) {
+  return harmonic(l, omega, 0, q, out, err);
+}
+
+fm_status fm_exact_real_axis(const fm_link *l, double sigma, const fm_exact_load *q,
+                             fm_exact_state *out, fm_error *err) {
+  return harmonic(l, sigma, 1, q, out, err);
 }
