@@ -1,5 +1,5 @@
 #!/bin/sh
-# zeros_table.sh -- the convergence tables of docs/control.md, generated:
+# zeros_table.sh -- the convergence tables of docs/zeros.md, generated:
 # the reduced model's zeros against the exact ones as --modes grows, on the
 # torque-driven Table 1 link (jm = 1e-4 kg m^2).
 #   non-collocated: hub_torque -> tip_position without cables (the real

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Phase in degrees wrapped to [-270, 90): an undamped response, real, shows
  * as 0 or -180 whichever sign the round-off gives the imaginary part. */
@@ -19,16 +20,18 @@ static double phase_deg(double complex z) {
 fm_status fm_plot_response(const fm_response *r, const char *in, const char *out, const char *path,
                            fm_error *err) {
   const fm_plant *p = r->plant;
-  int n = r->n, nm = p->nmodes, nz = r->nzeros;
-  /* 6 frequency arrays of n, the poles 2 nm, the zeros 2 nz */
-  double *buf =
-      malloc(((size_t)6 * (size_t)n + 4 * (size_t)nm + 4 * (size_t)nz + 8) * sizeof(double));
+  int n = r->n, nm = p->nmodes, nz = r->nezeros, nr = r->nrzeros;
+  /* 6 frequency arrays of n, the poles 2 nm, the exact zeros 2 nz, the
+   * reduced ones 2 nr (each with its conjugate) */
+  double *buf = malloc(((size_t)6 * (size_t)n + 4 * (size_t)nm + 4 * (size_t)nz +
+                        4 * (size_t)nr + 8) * sizeof(double));
   if (!buf)
     return fm_fail(err, FM_ESYS, "out of memory for the plot");
   double *emag = buf, *rmag = buf + n, *eph = buf + 2 * n, *rph = buf + 3 * n;
   double *rel = buf + 4 * n, *hz = buf + 5 * n;
   double *pre = buf + 6 * n, *pim = pre + 2 * nm, *zre = pim + 2 * nm, *zim = zre + 2 * nz;
-  double *gx = zim + 2 * nz, *gy = gx + 2, *bx = gy + 2, *by = bx + 2;
+  double *qre = zim + 2 * nz, *qim = qre + 2 * nr;
+  double *gx = qim + 2 * nr, *gy = gx + 2, *bx = gy + 2, *by = bx + 2;
   double emin = INFINITY, emax = 0.0;
   for (int k = 0; k < n; k++) {
     hz[k] = r->hz[k];
@@ -52,12 +55,49 @@ fm_status fm_plot_response(const fm_response *r, const char *in, const char *out
     pim[2 * i] = im;
     pim[2 * i + 1] = -im;
   }
-  /* exact zeros known for the pair: on the imaginary axis, +- i 2 pi f */
+  /* the exact zeros (i omega of the collocated pair, the real pair
+   * -sigma, +sigma of a non-collocated one) and the reduced plant's (Im >= 0
+   * listed): each with its mirror image, the conjugate or -sigma, so that
+   * the map is symmetric; the real ones named in the title */
+  /* the map spans |s| <= R, 1.25 x the largest pole's (a reduced zero far
+   * beyond, from the static correction's D, would squeeze the rest to a
+   * point): what lies outside is counted in the legend */
+  double R = 0.0;
+  for (int i = 0; i < nm; i++)
+    R = fmax(R, 2.0 * FM_PI * p->hz[i]);
+  for (int i = 0; R == 0.0 && i < nz; i++)
+    R = fmax(R, cabs(r->ezeros[i]));
+  R = R > 0.0 ? 1.25 * R : 1.0;
+  int nreal = 0, zout = 0, qout = 0, kz = 0, kq = 0;
+  char reals[64] = "";
   for (int i = 0; i < nz; i++) {
-    zre[2 * i] = zre[2 * i + 1] = 0.0;
-    zim[2 * i] = 2.0 * FM_PI * r->zeros_hz[i];
-    zim[2 * i + 1] = -zim[2 * i];
+    double complex z = r->ezeros[i];
+    int real = cimag(z) == 0.0;
+    if (cabs(z) > R) {
+      zout++;
+      continue;
+    }
+    zre[kz] = creal(z);
+    zim[kz++] = cimag(z);
+    zre[kz] = real ? -creal(z) : creal(z);
+    zim[kz++] = -cimag(z);
+    if (real && creal(z) > 0.0 && nreal < 2) {
+      size_t l = strlen(reals);
+      snprintf(reals + l, sizeof reals - l, "%s+-%.4g", nreal ? ", " : "", creal(z));
+      nreal++;
+    }
   }
+  for (int i = 0; i < nr; i++) {
+    if (cabs(r->rzeros[i]) > R) {
+      qout += cimag(r->rzeros[i]) > 0.0 ? 2 : 1;
+      continue;
+    }
+    qre[kq] = qre[kq + 1] = creal(r->rzeros[i]);
+    qim[kq] = cimag(r->rzeros[i]);
+    qim[kq + 1] = -cimag(r->rzeros[i]);
+    kq += 2;
+  }
+  double ax[2] = {-R, R}, ay[2] = {0.0, 0.0};
   /* guides on the error panel: 1 % across, the band edge up */
   gx[0] = hz[0];
   gx[1] = hz[n - 1];
@@ -69,21 +109,29 @@ fm_status fm_plot_response(const fm_response *r, const char *in, const char *out
   snprintf(t1, sizeof t1, "%s -> %s: magnitude", in, out);
   snprintf(t2, sizeof t2, "%s -> %s: phase", in, out);
   snprintf(t3, sizeof t3, "Error of %d modes: max %.2g below %.4g Hz", nm, r->max_err, r->band_hz);
-  snprintf(t4, sizeof t4, "Poles and zeros, Im s > 0%s",
-           p->nrigid ? " (and a double pole at 0)" : "");
+  char off[32] = "";
+  if (zout + qout)
+    snprintf(off, sizeof off, ", %d off the map", zout + qout);
+  if (nreal)
+    snprintf(t4, sizeof t4, "Poles, zeros (real %s 1/s)%s", reals, off);
+  else
+    snprintf(t4, sizeof t4, "Poles and zeros%s%s", p->nrigid ? " (a double pole at 0)" : "", off);
   snprintf(lr, sizeof lr, "reduced");
   fm_series s1[] = {{"exact", n, hz, emag, 0}, {lr, n, hz, rmag, 1}};
   fm_series s2[] = {{"exact", n, hz, eph, 0}, {lr, n, hz, rph, 1}};
   fm_series s3[] = {
       {"|dG|/|G|", n, hz, rel, 0}, {"1 %", 2, gx, gy, 1}, {"band edge", 2, bx, by, 1}};
-  fm_series s4[] = {
-      {"poles, reduced", 2 * nm, pre, pim, FM_SCATTER_CROSS},
-      {nz ? "zeros, exact" : "zeros: not computed", 2 * nz, zre, zim, FM_SCATTER_RING}};
+  /* the exact zeros' rings drawn last, over the reduced ones' discs */
+  fm_series s4[] = {{"zeros, reduced", kq, qre, qim, FM_SCATTER_DISC},
+                    {"poles, reduced", 2 * nm, pre, pim, FM_SCATTER_CROSS},
+                    {nz ? "zeros, exact" : "no exact zero", kz, zre, zim, FM_SCATTER_RING},
+                    {"real axis", 2, ax, ay, 1},
+                    {"imaginary axis", 2, ay, ax, 1}};
   fm_panel pn[4] = {
       {t1, "frequency [Hz]", "|G| [dB]", 1, 0, 0, NULL, 2, s1},
       {t2, "frequency [Hz]", "phase [deg]", 1, 0, 0, NULL, 2, s2},
       {t3, "frequency [Hz]", "relative error", 1, 1, 0, NULL, 3, s3},
-      {t4, "Re s [rad/s]", "Im s [rad/s]", 0, 1, 0, NULL, 2, s4},
+      {t4, "Re s [rad/s]", "Im s [rad/s]", 0, 0, 0, NULL, 5, s4},
   };
   fm_status st = fm_plot(path, pn, 4, 2, 1400, 1000, err);
   free(buf);
