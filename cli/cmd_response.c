@@ -317,6 +317,9 @@ int fm_cmd_response(int argc, char **argv) {
       l.seg[i].elements = elements;
   po.modes = co.modes ? (int)co.modes : deck.model.modes;
   po.tol = deck.model.tol;
+  if (deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0)
+    fprintf(stderr, "flexmodal response: the deck's [damping] is not applied: the exact "
+                    "response is undamped, and --zeta (default 0) damps the reduced one\n");
   if (isnan(from) || isnan(to)) { /* the default band from the plant's modes */
     fm_plant *p = NULL;
     if (fm_plant_new(&l, &po, &p, &err))

@@ -34,7 +34,10 @@ static void help(void) {
        "  --output O[,O2...]        the outputs, in this order (at most 16)\n"
        "  --modes N                 kept modes, the rigid one included ([analysis] modes)\n"
        "  --zeta Z | Z1,Z2,...      modal damping ratios: one for all, or one per kept\n"
-       "                            mode (a rigid mode's is 0) (default 0)\n"
+       "                            mode (a rigid mode's is 0) (default: the deck's\n"
+       "                            [damping]: ratio, and Rayleigh alpha_m, beta_k as\n"
+       "                            zeta_i = alpha_m / (2 w_i) + beta_k w_i / 2, a rigid\n"
+       "                            mode's rate damped by alpha_m; else 0)\n"
        "  --no-static-correction    D without the truncated modes (to compare)\n"
        "  --elements N              elements of every segment\n"
        "  --format FMT              json (default) or csv\n"
@@ -126,7 +129,7 @@ int fm_cmd_statespace(int argc, char **argv) {
   memset(&po, 0, sizeof po);
   po.nzeta = 1;
   po.static_correction = 1;
-  int have_input = 0, relax = 0, c;
+  int have_input = 0, relax = 0, zeta_given = 0, c;
   long elements = 0;
   const char *mat = NULL;
   optind = 1;
@@ -155,6 +158,7 @@ int fm_cmd_statespace(int argc, char **argv) {
     case O_ZETA:
       if (!parse_zeta(optarg, &po))
         return FM_EINPUT;
+      zeta_given = 1;
       break;
     case O_NOSC:
       po.static_correction = 0;
@@ -207,6 +211,15 @@ int fm_cmd_statespace(int argc, char **argv) {
       l.seg[i].elements = elements;
   po.modes = co.modes ? (int)co.modes : deck.model.modes;
   po.tol = deck.model.tol;
+  /* the deck's [damping] unless --zeta says otherwise (an option overrides
+   * the deck, as everywhere) */
+  const int deck_damped = deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0;
+  if (!zeta_given) {
+    po.zeta[0] = deck.sim.zeta;
+    po.ray_a = deck.sim.ray_a;
+    po.ray_b = deck.sim.ray_b;
+  } else if (deck_damped)
+    fprintf(stderr, "flexmodal statespace: --zeta replaces the deck's [damping]\n");
   if (fm_plant_new(&l, &po, &p, &err)) {
     if (err.status == FM_EINPUT && !strncmp(err.msg, "--input", 7) && deck.line_hub)
       fprintf(stderr, "flexmodal: %s:%d: [hub] is here\n", deck.path, deck.line_hub);

@@ -84,6 +84,11 @@ static char *render_json(const fm_plant *p, const char *deck) {
     cJSON_AddItemToObject(o, "zeta", num(p->zeta[i]));
     cJSON_AddItemToArray(md, o);
   }
+  cJSON *ry = cJSON_AddObjectToObject(root, "rayleigh");
+  if (ry) { /* C = alpha_m M + beta_k K, in the zeta above; a rigid mode's rate by alpha_m */
+    cJSON_AddItemToObject(ry, "alpha_m", num(p->opts.ray_a));
+    cJSON_AddItemToObject(ry, "beta_k", num(p->opts.ray_b));
+  }
   cJSON *dc = cJSON_AddObjectToObject(root, "static_gain");
   if (dc) {
     cJSON_AddBoolToObject(dc, "static_correction", p->opts.static_correction);

@@ -68,6 +68,10 @@ typedef struct {
   int modes; /* kept modes, >= 1 (the rigid one counts) */
   int nzeta; /* 1: zeta[0] for every mode; else one per kept mode */
   double zeta[FM_PLANT_MAX_ZETA];
+  double ray_a, ray_b;   /* Rayleigh damping C = ray_a M + ray_b K (1/s, s; the deck's
+                            [damping] alpha_m, beta_k), on top of zeta: mode i's ratio
+                            gains ray_a / (2 omega_i) + ray_b omega_i / 2; a rigid mode
+                            (omega 0) gets eta'' = -ray_a eta' + ... */
   int static_correction; /* 1: D carries the truncated modes' flexibility */
   double tol;            /* accepted |FE - exact| / exact of the kept modes (0: 1e-6) */
 } fm_plant_opts;

@@ -178,6 +178,11 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
     fm_fail(err, FM_EINPUT, "--modes expects 1..%d (the model's DOFs), got %d", n, nm);
     goto fail;
   }
+  if (!(o->ray_a >= 0.0 && o->ray_b >= 0.0 && isfinite(o->ray_a) && isfinite(o->ray_b))) {
+    fm_fail(err, FM_EINPUT, "Rayleigh damping alpha_m = %g 1/s, beta_k = %g s: expected finite "
+            "values >= 0", o->ray_a, o->ray_b);
+    goto fail;
+  }
   if (o->nzeta != 1 && o->nzeta != nm) {
     fm_fail(err, FM_EINPUT, "--zeta expects one ratio or one per kept mode (%d), got %d", nm,
             o->nzeta);
@@ -266,14 +271,17 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
   for (int i = 0; i < nm; i++) {
     const double *ph = i < nr ? phi0 : x + (size_t)i * nz;
     const double om = i < nr ? 0.0 : sqrt(fmax(lam[i], 0.0));
-    const double z = i < nr ? 0.0 : o->zeta[o->nzeta == 1 ? 0 : i];
+    const double z = i < nr ? 0.0
+                            : o->zeta[o->nzeta == 1 ? 0 : i] + 0.5 * o->ray_a / om +
+                                  0.5 * o->ray_b * om;
     p->hz[i] = om / (2.0 * FM_PI);
     p->zeta[i] = z;
     beta[i] = dot(ph, bv, n);
     const size_t r0 = 2 * (size_t)i, r1 = r0 + 1;
-    if (i < nr)
+    if (i < nr) {
       p->a[r0 * nx + r1] = 1.0;
-    else {
+      p->a[r1 * nx + r1] = -o->ray_a;
+    } else {
       p->a[r0 * nx + r1] = om;
       p->a[r1 * nx + r0] = -om;
       p->a[r1 * nx + r1] = z > 0.0 ? -2.0 * z * om : 0.0;
@@ -289,7 +297,8 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
         if (i >= nr) {
           ck[r0] = -g * om;
           ck[r1] = z > 0.0 ? -2.0 * z * om * g : 0.0;
-        }
+        } else
+          ck[r1] = -o->ray_a * g;
         p->d[k] += g * beta[i];
       }
     }

@@ -6,9 +6,11 @@
  * (free hub) the elastic compliance summed over every mode of a dense
  * eigensolve; the bad pairs a hub configuration has not.
  */
+#include "fm_linkfe.h"
 #include "fm_plant.h"
 #include "fm_test.h"
 
+#include <complex.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -397,6 +399,111 @@ START_TEST(damping) {
 }
 END_TEST
 
+/* Rayleigh damping C = alpha M + beta K (the deck's [damping] alpha_m,
+ * beta_k): the plant's poles against the full FE model's, the eigenvalues of
+ * [0 I; -M^-1 K -M^-1 C] on the same mesh by dgeev (no modes, no ratio
+ * formula), to 1e-9 relative; on a free hub, whose rigid rotation gives the
+ * poles 0 and -alpha, and on the clamped link.  Measured below 1e-11. */
+START_TEST(rayleigh_against_full_model) {
+  for (int hub = 0; hub < 2; hub++) {
+    fm_link l = table1(1, 12);
+    if (hub) {
+      l.kt = 0.0;
+      l.jm = 1e-4;
+    }
+    fm_error e = {0};
+    ck_assert_msg(fm_link_check(&l, &e) == FM_OK, "%s", e.msg);
+    const double alpha = 0.8, beta = 2e-5;
+    fm_plant_opts o = opts(hub ? FM_IN_HUB_TORQUE : FM_IN_TIP_FORCE, 4);
+    add_out(&o, FM_OUT_TIP_DEFLECTION, 0);
+    o.ray_a = alpha;
+    o.ray_b = beta;
+    fm_plant *p = build(&l, &o);
+    fm_linkfe *fe = fm_linkfe_new(&l, &e);
+    ck_assert_msg(fe != NULL, "%s", e.msg);
+    const size_t n = (size_t)fe->n, N = 2 * n;
+    double *m = calloc(n * n, sizeof *m), *k = calloc(n * n, sizeof *k);
+    double *a = calloc(N * N, sizeof *a), *wr = malloc(N * sizeof *wr),
+           *wi = malloc(N * sizeof *wi);
+    for (long q = 0; q < fe->nz; q++) {
+      size_t i = (size_t)fe->ri[q], c = (size_t)fe->ci[q];
+      m[i * n + c] += fe->mv[q];
+      k[i * n + c] += fe->kv[q];
+      if (i != c) {
+        m[c * n + i] += fe->mv[q];
+        k[c * n + i] += fe->kv[q];
+      }
+    }
+    /* X = M^-1 [K C] by Cholesky, then the first-order form */
+    double *rhs = malloc(n * 2 * n * sizeof *rhs);
+    for (size_t i = 0; i < n; i++)
+      for (size_t j = 0; j < n; j++) {
+        rhs[i * 2 * n + j] = k[i * n + j];
+        rhs[i * 2 * n + n + j] = alpha * m[i * n + j] + beta * k[i * n + j];
+      }
+    ck_assert_int_eq(
+        LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', (int)n, (int)(2 * n), m, (int)n, rhs, (int)(2 * n)), 0);
+    for (size_t i = 0; i < n; i++) {
+      a[i * N + n + i] = 1.0;
+      for (size_t j = 0; j < n; j++) {
+        a[(n + i) * N + j] = -rhs[i * 2 * n + j];
+        a[(n + i) * N + n + j] = -rhs[i * 2 * n + n + j];
+      }
+    }
+    ck_assert_int_eq(
+        LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', (int)N, a, (int)N, wr, wi, NULL, 1, NULL, 1), 0);
+    /* the plant's poles, each matched with the nearest full-model eigenvalue */
+    const int nx = p->nx;
+    const size_t ux = (size_t)nx;
+    double *pa = malloc(ux * ux * sizeof *pa), *pr = malloc(ux * sizeof *pr),
+           *pi = malloc(ux * sizeof *pi);
+    memcpy(pa, p->a, ux * ux * sizeof *pa);
+    ck_assert_int_eq(
+        LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', nx, pa, nx, pr, pi, NULL, 1, NULL, 1), 0);
+    double worst = 0.0, worst_rigid = 0.0;
+    for (int i = 0; i < nx; i++) {
+      double complex s = pr[i] + I * pi[i], best = INFINITY;
+      for (size_t j = 0; j < N; j++)
+        best = fmin(creal(best), cabs(s - (wr[j] + I * wi[j])));
+      /* the elastic poles relative to |s|; the rigid ones (|s| < 1)
+       * absolute: the full model's dgeev puts eps ||A|| ~ 1e-9 (omega_max^2
+       * ~ 1e7) on them */
+      if (cabs(s) >= 1.0)
+        worst = fmax(worst, creal(best) / cabs(s));
+      else
+        worst_rigid = fmax(worst_rigid, creal(best));
+    }
+    /* the free hub: the poles 0 and -alpha are in the plant */
+    int zero = 0, ma = 0;
+    for (int i = 0; hub && i < nx; i++) {
+      zero += cabs(pr[i] + I * pi[i]) < 1e-9;
+      ma += fabs(pr[i] + alpha) < 1e-9 * alpha && fabs(pi[i]) < 1e-9;
+    }
+    printf("Rayleigh alpha %g 1/s, beta %g s, %s: plant poles vs the full model's, worst rel "
+           "%.2e, rigid abs %.2e\n",
+           alpha, beta, hub ? "free hub" : "clamped", worst, worst_rigid);
+    ck_assert_msg(worst < 1e-10 && worst_rigid < 1e-8,
+                  "%s: plant poles vs the full FE model's: rel %.2e (tol 1e-10), rigid abs %.2e "
+                  "(tol 1e-8)",
+                  hub ? "free hub" : "clamped", worst, worst_rigid);
+    if (hub)
+      ck_assert_msg(zero == 1 && ma == 1, "free hub: poles at 0: %d, at -alpha: %d (want 1, 1)",
+                    zero, ma);
+    free(pa);
+    free(pr);
+    free(pi);
+    free(rhs);
+    free(m);
+    free(k);
+    free(a);
+    free(wr);
+    free(wi);
+    fm_linkfe_free(fe);
+    fm_plant_free(p);
+  }
+}
+END_TEST
+
 /* What a hub configuration has not: FM_EINPUT naming the option. */
 START_TEST(bad_pairs) {
   fm_link clamped = table1(1, 20), free_hub = clamped;
@@ -451,6 +558,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, static_free_hub);
   tcase_add_test(tc, static_free_hub_closed);
   tcase_add_test(tc, damping);
+  tcase_add_test(tc, rayleigh_against_full_model);
   tcase_add_test(tc, bad_pairs);
   suite_add_tcase(s, tc);
   return s;
