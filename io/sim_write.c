@@ -61,11 +61,22 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
           r->dt, r->nsteps, r->dt * (double)r->nsteps, o->hht_alpha,
           o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
           r->substeps, r->wall);
+  if (r->rtol > 0.0)
+    fprintf(f, "error    rtol = %g on the history (w_tip, d_rtp rms): step chosen in %d run "
+               "pair%s; estimated %.3g%s\n",
+            r->rtol, r->tries, r->tries == 1 ? "" : "s", r->err_rel,
+            r->err_ok ? "" : " (NOT met)");
+  else
+    fprintf(f, "error    fixed step: estimated relative rms error of the history %.3g\n",
+            r->err_rel);
   fprintf(f, "modal    linearised model:");
   for (int i = 0; i < r->nmodal && i < 5; i++)
     fprintf(f, " %.6g", r->modal_hz[i]);
   fprintf(f, " Hz\n");
 }
+
+/* The columns whose estimated error the summary prints. */
+static const int err_cols[] = {FM_H_W, FM_H_SLOPE, FM_H_DRTP, FM_H_T1, FM_H_T2, FM_H_TORQUE};
 
 static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_model *m,
                          const fm_sim_opts *o) {
@@ -97,6 +108,16 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
+  fprintf(f, "\nestimated error of the history (step doubling against 2 dt, whole run; "
+             "relative rms whole run / after the move):\n");
+  for (size_t i = 0; i < sizeof err_cols / sizeof err_cols[0]; i++) {
+    int c = err_cols[i];
+    if ((c == FM_H_T1 || c == FM_H_T2) && !m->has_cable)
+      continue;
+    fprintf(f, "  %-10s rms %-10.3g max %-10.3g %-4s  rel. %.3g / %.3g\n", fm_history_names[c],
+            r->err_rms[c], r->err_max[c], fm_history_units[c], r->err_rel_rms[c],
+            r->err_rel_free[c]);
+  }
   if (r->id) {
     const fm_identification *id = r->id;
     fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; FFT bin %.3g "
@@ -189,6 +210,24 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
         cJSON_AddItemToObject(o2, "amplitude", num(c->amplitude));
         cJSON_AddItemToArray(cs, o2);
       }
+    }
+  }
+  cJSON *ee = cJSON_AddObjectToObject(root, "error_estimate");
+  if (ee) {
+    cJSON_AddStringToObject(ee, "method", "step doubling: the run at 2 dt, error = 2 |y_2dt - y_dt| / 3");
+    cJSON_AddItemToObject(ee, "rtol", r->rtol > 0.0 ? cJSON_CreateNumber(r->rtol) : cJSON_CreateNull());
+    cJSON_AddNumberToObject(ee, "run_pairs", r->tries);
+    cJSON_AddNumberToObject(ee, "rel_error", r->err_rel);
+    cJSON_AddBoolToObject(ee, "met", r->err_ok);
+    for (int c = FM_H_W; c < FM_H_NCOL; c++) {
+      cJSON *q = cJSON_AddObjectToObject(ee, fm_history_names[c]);
+      if (!q)
+        continue;
+      cJSON_AddStringToObject(q, "unit", fm_history_units[c]);
+      cJSON_AddItemToObject(q, "rms", num(r->err_rms[c]));
+      cJSON_AddItemToObject(q, "max", num(r->err_max[c]));
+      cJSON_AddItemToObject(q, "rel_rms", num(r->err_rel_rms[c]));
+      cJSON_AddItemToObject(q, "rel_rms_after_move", num(r->err_rel_free[c]));
     }
   }
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");

@@ -48,8 +48,12 @@
 
 typedef struct {
   double t_end;        /* end of the run, s (> 0) */
-  double dt;           /* time step, s; 0: the default, 1/20 of the period of mode
-                          resolve_modes of the linearised model */
+  double dt;           /* time step, s; 0: chosen to meet rtol, or (rtol 0) the default,
+                          1/20 of the period of mode resolve_modes of the linearised
+                          model */
+  double rtol;         /* with dt 0: the relative rms error of the history to meet
+                          (fm_sim_result err_rel), the step chosen for it; 0: the default
+                          step, its error estimated only (FM_SIM_RTOL_DEFAULT: the CLI's) */
   int resolve_modes;   /* modes whose period the default step resolves (0: the model's
                           `modes` with fm_simulate, mode 1 with fm_simulate_link, or the
                           basis size in a modal basis) */
@@ -153,9 +157,31 @@ typedef struct {
   double f_ident;       /* identified frequency of mode 1, Hz (NAN: none) */
   double zeta_ident;    /* its damping ratio (NAN: none) */
   double f_rel;         /* (f_ident - modal_hz[0]) / modal_hz[0] */
+  /* the history's error, estimated by step doubling (fm_sim_estimate): the
+   * same run at 2 dt, y_2dt - y_dt = 3 C dt^2 + ..., so the error of the
+   * returned history is (y_2dt - y_dt) / 3, counted twice (FM_SIM_ERR_SAFETY)
+   * so that it bounds the true error, at the companion's times */
+  double rtol;               /* the tolerance met (0: a fixed step) */
+  int tries;                 /* run pairs taken to meet it (1: the first step did) */
+  double err_rms[FM_H_NCOL]; /* estimated rms error of each column over the run, its
+                                unit (0 for t, theta, theta_dot: prescribed) */
+  double err_max[FM_H_NCOL]; /* estimated largest error of each column */
+  double err_rel_rms[FM_H_NCOL]; /* err_rms over the rms of the column (0: a zero column) */
+  double err_rel_free[FM_H_NCOL]; /* the same over the samples after the move */
+  double err_rel;            /* the history's relative error: the largest err_rel_rms and
+                                err_rel_free of w_tip and d_rtp (what rtol bounds) */
+  int err_ok;                /* err_rel <= rtol (1 with a fixed step) */
   int nwarn;
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
+
+/* The CLI's default tolerance on err_rel (0.1 % rms, the issue's, with the
+ * estimate's safety factor 2 inside it). */
+#define FM_SIM_RTOL_DEFAULT 1e-3
+/* The factor by which the error estimate exceeds the asymptotic (y_2dt - y_dt)/3. */
+#define FM_SIM_ERR_SAFETY 2.0
+/* Run pairs tried to meet rtol. */
+#define FM_SIM_MAX_TRIES 4
 
 /* Largest accepted energy-balance error, relative to the largest energy of
  * the run.  The work and dissipation integrals are trapezoidal (second order,

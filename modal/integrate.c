@@ -319,7 +319,7 @@ static int advance(integ *it, double t, double h, int depth) {
   return advance(it, t + 0.5 * h, 0.5 * h, depth + 1);
 }
 
-static void record(integ *it, fm_sim_result *r, long k, double t) {
+static void record(integ *it, double *const *hist, long k, double t) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
   double th, thd, thdd, ten[2], vc, u, w, th0;
@@ -335,9 +335,7 @@ static void record(integ *it, fm_sim_result *r, long k, double t) {
   kin += 0.5 * thd * thd * dot(it->q, it->tmp, n);
   fm_band_mv(ss->K, it->q, it->tmp);
   double strain = 0.5 * dot(it->q, it->tmp, n);
-  double *h[FM_H_NCOL];
-  for (int c = 0; c < FM_H_NCOL; c++)
-    h[c] = r->h[c];
+  double *const *h = hist;
   h[FM_H_T][k] = t;
   h[FM_H_THETA][k] = th;
   h[FM_H_THD][k] = thd;
@@ -373,9 +371,9 @@ static int finite_trial(const integ *it) {
 
 /* 1 when every column of history row k is finite (energies and torque
  * overflow before the state does). */
-static int finite_row(const fm_sim_result *r, long k) {
+static int finite_row(double *const *h, long k) {
   for (int c = 0; c < FM_H_NCOL; c++)
-    if (!isfinite(r->h[c][k]))
+    if (!isfinite(h[c][k]))
       return 0;
   return 1;
 }
@@ -430,56 +428,21 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
   return fm_simulate_link(&l, &om, out, err);
 }
 
-fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result **out,
-                           fm_error *err) {
-  *out = NULL;
-  fm_status st = fm_link_check(l, err);
-  if (st || (st = fm_sim_opts_check_link(l, o, err)))
-    return st;
-  fm_sim_result *r = calloc(1, sizeof *r);
-  if (!r)
-    return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
-  r->fund = -1;
-  fm_simsys *ss = NULL;
-  double *buf = NULL;
-  if ((st = fm_simsys_build(l, o, &ss, r, err)))
-    goto fail;
-  double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
-  double nst = ceil(o->t_end / dt * (1.0 - 1e-12));
-  if (nst > FM_SIM_MAX_STEPS) {
-    st = fm_fail(err, FM_EINPUT,
-                 "%.3g steps of %.3g s: more than %.0e; give a larger dt or fewer "
-                 "resolve_modes",
-                 nst, dt, FM_SIM_MAX_STEPS);
-    goto fail;
-  }
-  long nsteps = nst < 1.0 ? 1 : (long)nst;
-  dt = o->t_end / (double)nsteps;
-  r->dt = dt;
-  r->nsteps = nsteps;
-  /* A move that falls between two steps is not simulated: the hub would jump. */
-  const fm_motion *mo = &o->motion;
-  if (mo->profile != FM_PROFILE_HOLD && mo->profile != FM_PROFILE_TABLE && mo->duration < dt) {
-    st = fm_fail(err, FM_EINPUT,
-                 "motion 'duration' = %.3g s is shorter than the time step dt = %.3g s: the "
-                 "move would fall between two steps; give a longer duration or a smaller dt",
-                 mo->duration, dt);
-    goto fail;
-  }
-  /* Every step is recorded: the summary and the identification read them all,
-   * and `every` thins the history only afterwards (thin_history). */
-  r->nout = nsteps + 1;
-  for (int c = 0; c < FM_H_NCOL; c++)
-    if (!(r->h[c] = malloc((size_t)r->nout * sizeof(double)))) {
-      st = fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", r->nout);
-      goto fail;
-    }
+/* Counters of one integration. */
+typedef struct {
+  long substeps, iters, taken;
+  int newton_max;
+} run_stats;
+
+/* Integrate the system from rest (tip at w0) over nsteps steps of dt,
+ * recording every step into h[c][0..nsteps]. */
+static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps, double dt,
+                               double *const *h, run_stats *rs, fm_error *err) {
   int n = ss->n;
-  buf = fm_calloc((size_t)n * 11, sizeof(double));
-  if (!buf) {
-    st = fm_fail(err, FM_ESYS, "out of memory for the integrator");
-    goto fail;
-  }
+  fm_status st = FM_OK;
+  double *buf = fm_calloc((size_t)n * 11, sizeof(double));
+  if (!buf)
+    return fm_fail(err, FM_ESYS, "out of memory for the integrator");
   integ it = {.ss = ss, .mo = &o->motion, .alpha = o->hht_alpha};
   it.gamma = 0.5 - it.alpha;
   it.beta = 0.25 * (1.0 - it.alpha) * (1.0 - it.alpha);
@@ -506,47 +469,160 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));
   if (band_solve(ss->J, it.a)) {
     st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
-    goto fail;
+    goto done;
   }
   it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
   it.cvv = vcv(&it, it.v);
-  double t0 = now();
-  long k = 0;
-  record(&it, r, k++, 0.0);
+  record(&it, h, 0, 0.0);
   for (long i = 1; i <= nsteps; i++) {
     double t = (double)(i - 1) * dt;
     if (!finite_state(&it)) {
       st = diverged(err, t, &it);
-      goto fail;
+      goto done;
     }
     if (advance(&it, t, dt, 0)) {
       double th1, thd1, thdd1;
       fm_motion_eval(it.mo, t + dt, &th1, &thd1, &thdd1);
       if (!isfinite(th1) || !isfinite(thd1) || !isfinite(thdd1) || !finite_trial(&it)) {
         st = diverged(err, t + dt, &it);
-        goto fail;
+        goto done;
       }
       st = fm_fail(err, FM_ENUM,
                    "Newton iterations did not converge at t = %.6g s even with the step "
                    "halved %d times (dt = %.3g s): the cable nonlinearity or the spin "
                    "softening is too strong for this step",
                    t, MAX_HALVINGS, dt / pow(2.0, MAX_HALVINGS));
-      goto fail;
+      goto done;
     }
-    record(&it, r, k, (double)i * dt);
-    if (!finite_state(&it) || !finite_row(r, k)) {
+    record(&it, h, i, (double)i * dt);
+    if (!finite_state(&it) || !finite_row(h, i)) {
       st = diverged(err, (double)i * dt, &it);
-      goto fail;
+      goto done;
     }
-    k++;
   }
-  r->wall = now() - t0;
-  r->nout = k;
-  r->substeps = it.substeps;
-  r->newton_max = it.newton_max;
-  r->newton_mean = (double)it.iters / (double)(it.taken ? it.taken : 1);
+  rs->substeps += it.substeps;
+  rs->iters += it.iters;
+  rs->taken += it.taken;
+  rs->newton_max = it.newton_max > rs->newton_max ? it.newton_max : rs->newton_max;
+done:
   free(buf);
-  buf = NULL;
+  return st;
+}
+
+/* A history of nsteps + 1 rows per column into h (NULLs on failure). */
+static fm_status history_alloc(double **h, long nsteps, fm_error *err) {
+  for (int c = 0; c < FM_H_NCOL; c++)
+    if (!(h[c] = malloc((size_t)(nsteps + 1) * sizeof(double)))) {
+      for (int j = 0; j <= c; j++) {
+        free(h[j]);
+        h[j] = NULL;
+      }
+      return fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", nsteps + 1);
+    }
+  return FM_OK;
+}
+
+static void history_free(double **h) {
+  for (int c = 0; c < FM_H_NCOL; c++) {
+    free(h[c]);
+    h[c] = NULL;
+  }
+}
+
+/* Steps to t_end for a step near dt: even (the step-doubling companion takes
+ * half as many), at least 2; 0 when beyond FM_SIM_MAX_STEPS. */
+static long even_steps(double t_end, double dt) {
+  double nst = ceil(t_end / dt * (1.0 - 1e-12));
+  if (nst > FM_SIM_MAX_STEPS)
+    return 0;
+  long n = nst < 2.0 ? 2 : (long)nst;
+  return n + (n & 1);
+}
+
+/* The run at nsteps steps (r->h, every step) and its companion at half as
+ * many (the error estimate, fm_sim_estimate); the stats into r. */
+static fm_status run_pair(fm_simsys *ss, const fm_sim_opts *o, long nsteps, fm_sim_result *r,
+                          run_stats *rs, fm_error *err) {
+  double dt = o->t_end / (double)nsteps, *hc[FM_H_NCOL] = {0};
+  fm_status st;
+  history_free(r->h);
+  if ((st = history_alloc(r->h, nsteps, err)) || (st = history_alloc(hc, nsteps / 2, err)))
+    return st;
+  r->nout = nsteps + 1;
+  r->dt = dt;
+  r->nsteps = nsteps;
+  if (!(st = integrate_run(ss, o, nsteps, dt, r->h, rs, err)) &&
+      !(st = integrate_run(ss, o, nsteps / 2, 2.0 * dt, hc, rs, err)))
+    fm_sim_estimate(r, hc, fm_motion_end(&o->motion));
+  history_free(hc);
+  return st;
+}
+
+fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result **out,
+                           fm_error *err) {
+  *out = NULL;
+  fm_status st = fm_link_check(l, err);
+  if (st || (st = fm_sim_opts_check_link(l, o, err)))
+    return st;
+  fm_sim_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
+  r->fund = -1;
+  r->rtol = o->dt > 0.0 ? 0.0 : o->rtol;
+  fm_simsys *ss = NULL;
+  if ((st = fm_simsys_build(l, o, &ss, r, err)))
+    goto fail;
+  double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
+  long nsteps = even_steps(o->t_end, dt);
+  if (!nsteps) {
+    st = fm_fail(err, FM_EINPUT,
+                 "%.3g steps of %.3g s: more than %.0e; give a larger dt or fewer "
+                 "resolve_modes",
+                 ceil(o->t_end / dt), dt, FM_SIM_MAX_STEPS);
+    goto fail;
+  }
+  dt = o->t_end / (double)nsteps;
+  /* A move that falls between two steps is not simulated: the hub would jump. */
+  const fm_motion *mo = &o->motion;
+  if (mo->profile != FM_PROFILE_HOLD && mo->profile != FM_PROFILE_TABLE && mo->duration < dt) {
+    st = fm_fail(err, FM_EINPUT,
+                 "motion 'duration' = %.3g s is shorter than the time step dt = %.3g s: the "
+                 "move would fall between two steps; give a longer duration or a smaller dt",
+                 mo->duration, dt);
+    goto fail;
+  }
+  /* Every step is recorded: the summary and the identification read them all,
+   * and `every` thins the history only afterwards (thin_history). */
+  run_stats rs = {0};
+  double t0 = now();
+  if ((st = run_pair(ss, o, nsteps, r, &rs, err)))
+    goto fail;
+  /* Error control: the step that meets rtol, from the second-order
+   * scaling of the estimate (0.8: a margin), at most FM_SIM_MAX_TRIES runs. */
+  r->tries = 1;
+  while (r->rtol > 0.0 && !(r->err_rel <= r->rtol) && r->tries < FM_SIM_MAX_TRIES) {
+    double f = r->err_rel > 0.0 ? 0.8 * sqrt(r->rtol / r->err_rel) : 0.5;
+    f = f < 0.05 ? 0.05 : f > 0.7 ? 0.7 : f;
+    long next = even_steps(o->t_end, r->dt / f);
+    if (!next) {
+      fm_sim_warn(r, "rtol = %g needs a step of about %.3g s: more than %.0e steps; the run "
+                     "keeps dt = %.3g s",
+                  r->rtol, r->dt * f, FM_SIM_MAX_STEPS, r->dt);
+      break;
+    }
+    if ((st = run_pair(ss, o, next, r, &rs, err)))
+      goto fail;
+    r->tries++;
+  }
+  r->err_ok = r->rtol > 0.0 ? r->err_rel <= r->rtol : 1;
+  if (!r->err_ok)
+    fm_sim_warn(r, "the estimated history error %.3g exceeds rtol = %g after %d runs "
+                   "(last dt = %.3g s)",
+                r->err_rel, r->rtol, r->tries, r->dt);
+  r->wall = now() - t0;
+  r->substeps = rs.substeps;
+  r->newton_max = rs.newton_max;
+  r->newton_mean = (double)rs.iters / (double)(rs.taken ? rs.taken : 1);
   fm_simsys_free(ss);
   ss = NULL;
   if ((st = fm_sim_summarize(l, o, r, err)))
@@ -556,7 +632,6 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   return FM_OK;
 
 fail:
-  free(buf);
   fm_simsys_free(ss);
   fm_sim_result_free(r);
   return st;

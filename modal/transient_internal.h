@@ -45,6 +45,11 @@ void fm_simsys_free(fm_simsys *ss);
 /* Record a warning in res (printf-style; silently dropped past FM_SIM_MAX_WARN). */
 void fm_sim_warn(fm_sim_result *res, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* The error estimate of r's history (every step, r->nout = 2 m + 1 rows)
+ * from hc, the same run with m steps of 2 r->dt (transient_err.c); t_move:
+ * the move's end, s. */
+void fm_sim_estimate(fm_sim_result *r, double *const *hc, double t_move);
+
 /* Fill the summary of a completed history (transient_post.c). */
 fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result *r,
                            fm_error *err);
