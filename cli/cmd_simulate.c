@@ -9,7 +9,7 @@
 #include <string.h>
 
 static void help(void) {
-  puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT] [--out FILE.csv]\n"
+  puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT | --rtol R] [--out FILE.csv]\n"
        "                          [--plot FILE.png|.svg] [--format text|json|csv] [-o FILE]\n"
        "                          [--elements N] [--basis M] [--pretension T0] [--alpha A]\n"
        "                          [--every K] [--resolve-modes K] [--no-cable] [--relax]\n"
@@ -21,7 +21,11 @@ static void help(void) {
        "and damping identified from d_rtp after the move beside the linearised modal one.\n"
        "\n"
        "  --t-end T      end time, s (default: [simulate] t_end, else the move's end + 10 s)\n"
-       "  --dt DT        time step, s (default: 20 steps per period of mode resolve_modes)\n"
+       "  --dt DT        fixed time step of the history, s (its error is estimated and\n"
+       "                 reported, not controlled)\n"
+       "  --rtol R       relative rms error of the history (w_tip, d_rtp) to meet: dt starts\n"
+       "                 at 20 steps per period of mode resolve_modes and is halved until\n"
+       "                 the estimate meets it (default 1e-3; overrides [simulate] rtol/dt)\n"
        "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
        "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
        "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg)\n"
@@ -44,12 +48,15 @@ static void help(void) {
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input (a move shorter than the\n"
        "step included), 3 a numerical check failed (Newton did not converge, the state\n"
        "diverged, the energy balance is off by more than 1 % of the largest energy, no\n"
-       "frequency could be identified).");
+       "frequency could be identified, rtol not met).\n"
+       "\n"
+       "The history is the Richardson extrapolation (4 y(dt/2) - y(dt))/3 of HHT runs at\n"
+       "dt/2 and dt; its error, |R(2 dt) - R(dt)|/2 per column, is in the summary.");
 }
 
 int fm_cmd_simulate(int argc, char **argv) {
   enum { O_TEND = 256, O_DT, O_OUT, O_ELEMENTS, O_BASIS, O_PRETENSION, O_ALPHA, O_EVERY,
-         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP };
+         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP, O_RTOL };
   static const struct option opts[] = {
       {"t-end", required_argument, 0, O_TEND},        {"dt", required_argument, 0, O_DT},
       {"out", required_argument, 0, O_OUT},           {"elements", required_argument, 0, O_ELEMENTS},
@@ -57,13 +64,14 @@ int fm_cmd_simulate(int argc, char **argv) {
       {"alpha", required_argument, 0, O_ALPHA},       {"every", required_argument, 0, O_EVERY},
       {"resolve-modes", required_argument, 0, O_RESOLVE},
       {"compression", required_argument, 0, O_COMP},
+      {"rtol", required_argument, 0, O_RTOL},
       {"no-cable", no_argument, 0, O_NOCABLE},        {"relax", no_argument, 0, O_RELAX},
       {"format", required_argument, 0, 'f'},          {"plot", required_argument, 0, 'p'},
       {"output", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
       {0, 0, 0, 0}};
   fm_cli_common co = {0};
   const char *out = NULL;
-  double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0;
+  double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0, rtol = 0.0;
   long elements = 0, basis = -1, every = 0, resolve = 0;
   int nocable = 0, relax = 0, comp = -1, c;
   optind = 1;
@@ -81,6 +89,11 @@ int fm_cmd_simulate(int argc, char **argv) {
       break;
     case O_DT:
       if (!fm_cli_pos("simulate", "--dt", optarg, &dt))
+        return FM_EINPUT;
+      break;
+    case O_RTOL:
+      if (!fm_cli_number("simulate", "--rtol", optarg, 1e-12, 0.5, "a relative error in [1e-12, 0.5]",
+                         &rtol))
         return FM_EINPUT;
       break;
     case O_OUT:
@@ -129,6 +142,11 @@ int fm_cmd_simulate(int argc, char **argv) {
       return fm_cli_opt_tail("simulate", c, argv, optind, help);
     }
   }
+  if (dt > 0.0 && rtol > 0.0) {
+    fputs("flexmodal simulate: --dt fixes the step, --rtol chooses it: give one of them\n",
+          stderr);
+    return FM_EINPUT;
+  }
   if (!fm_cli_deck_arg("simulate", argc, argv, optind, &co))
     return FM_EINPUT;
   fm_error err = {0};
@@ -173,8 +191,16 @@ int fm_cmd_simulate(int argc, char **argv) {
     o.compression = comp;
   if (resolve)
     o.resolve_modes = (int)resolve;
-  if (dt > 0.0)
+  if (dt > 0.0) { /* a fixed step: its error is estimated, not controlled */
     o.dt = dt;
+    o.rtol = 0.0;
+  }
+  if (rtol > 0.0) {
+    o.rtol = rtol;
+    o.dt = 0.0;
+  }
+  if (!(o.dt > 0.0) && !(o.rtol > 0.0))
+    o.rtol = FM_SIM_RTOL_DEFAULT;
   if (t_end > 0.0)
     o.t_end = t_end;
   if (!(o.t_end > 0.0))
@@ -223,7 +249,9 @@ int fm_cmd_simulate(int argc, char **argv) {
   }
   if (!rc && !r->balance_ok) /* the warning above says by how much */
     rc = relax ? FM_OK : FM_ENUM;
-  if (rc == FM_ENUM || (relax && (!r->balance_ok || isnan(r->f_ident))))
+  if (!rc && !r->err_ok) /* rtol not met: the warning above says by how much */
+    rc = relax ? FM_OK : FM_ENUM;
+  if (rc == FM_ENUM || (relax && (!r->balance_ok || !r->err_ok || isnan(r->f_ident))))
     fprintf(stderr, "flexmodal: %s\n",
             relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
   goto done;

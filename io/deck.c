@@ -46,7 +46,7 @@ enum {
   K_LENGTH, K_EI, K_RHO, K_E, K_DENSITY, K_WIDTH, K_THICK, K_EA, K_AXIAL, K_MASS, K_INERTIA,
   K_OFFX, K_OFFY, K_K, K_D, K_ELEMENTS, K_MODES, K_TOL, K_SOLVER, K_PRETENSION, K_PROFILE,
   K_ANGLE, K_START, K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT,
-  K_BASIS, K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, K_COMPRESSION,
+  K_BASIS, K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, K_COMPRESSION, K_RTOL,
   K_SEG_LENGTH, K_SEG_EI, K_SEG_RHO, K_SEG_E, K_SEG_DENSITY, K_SEG_WIDTH, K_SEG_THICK, K_SEG_EA,
   K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM, NKEYS
 };
@@ -94,6 +94,7 @@ static const struct {
     [K_EVERY] = {SEC_SIMULATE, "every", COUNT, "steps"},
     [K_SETTLE] = {SEC_SIMULATE, "settle_tol", POS, "m"},
     [K_COMPRESSION] = {SEC_SIMULATE, "compression", WORD, "on|off"},
+    [K_RTOL] = {SEC_SIMULATE, "rtol", POS, ""},
     [K_SEG_LENGTH] = {SEC_SEGMENT, "length", POS, "m"},
     [K_SEG_EI] = {SEC_SEGMENT, "EI", POS, "N m^2"},
     [K_SEG_RHO] = {SEC_SEGMENT, "rho", POS, "kg/m"},
@@ -555,6 +556,17 @@ static fm_status finish_sim(parser *p, fm_deck *d) {
   }
   if (p->key_line[K_DT])
     o->dt = p->val[K_DT];
+  if (p->key_line[K_RTOL]) {
+    if (!(p->val[K_RTOL] < 1.0))
+      return perr(p, p->key_line[K_RTOL],
+                  "'rtol' is a relative rms error of the history: it must lie in (0, 1), got %s",
+                  G(p->val[K_RTOL]));
+    if (p->key_line[K_DT])
+      return perr(p, p->key_line[K_RTOL],
+                  "'rtol' chooses the time step, 'dt' (line %d) fixes it: give one of them",
+                  p->key_line[K_DT]);
+    o->rtol = p->val[K_RTOL];
+  }
   if (p->key_line[K_HHT]) {
     double a = p->val[K_HHT];
     if (!(a >= -1.0 / 3.0 && a <= 0.0))

@@ -56,15 +56,15 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
           m->elements, r->basis ? "modal basis" : "full FE", r->ndof,
           o->centrifugal ? "on" : "off",
           !m->has_cable ? "" : r->compression ? "; the cables' compression on" : "; the cables' compression off");
-  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s, HHT alpha = %g%s; Newton %.2f mean, "
-             "%d max; %ld halvings; %.3g s\n",
+  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s (Richardson of runs at dt/2, dt; 2 dt for "
+             "the error), HHT alpha = %g%s; Newton %.2f mean, %d max; %ld halvings; %.3g s\n",
           r->dt, r->nsteps, r->dt * (double)r->nsteps, o->hht_alpha,
           o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
           r->substeps, r->wall);
   if (r->rtol > 0.0)
-    fprintf(f, "error    rtol = %g on the history (w_tip, d_rtp rms): step chosen in %d run "
-               "pair%s; estimated %.3g%s\n",
-            r->rtol, r->tries, r->tries == 1 ? "" : "s", r->err_rel,
+    fprintf(f, "error    rtol = %g on the history (relative rms of w_tip, d_rtp): dt chosen in "
+               "%d histor%s; estimated %.3g%s\n",
+            r->rtol, r->tries, r->tries == 1 ? "y" : "ies", r->err_rel,
             r->err_ok ? "" : " (NOT met)");
   else
     fprintf(f, "error    fixed step: estimated relative rms error of the history %.3g\n",
@@ -98,8 +98,12 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
     fprintf(f, "  settling to |d_rtp| < %.3g mm   %.4g s\n", 1e3 * r->settle_tol,
             r->settle_time);
   if (m->has_cable) {
-    fprintf(f, "  peak tensions                  %.6g N (+D cable), %.6g N (-D cable)\n",
-            r->tmax[0], r->tmax[1]);
+    fprintf(f, "  peak tensions after the move   %.6g N at t = %.4g s (+D cable), %.6g N at t = "
+               "%.4g s (-D cable)\n",
+            r->tmax_free[0], r->t_tmax_free[0], r->tmax_free[1], r->t_tmax_free[1]);
+    fprintf(f, "  peak tensions, whole run       %.6g N at t = %.4g s (+D cable), %.6g N at t = "
+               "%.4g s (-D cable)\n",
+            r->tmax[0], r->t_tmax[0], r->tmax[1], r->t_tmax[1]);
     fprintf(f, "  least tensions                 %.3g N, %.3g N (tension-only)\n", r->tmin[0],
             r->tmin[1]);
     fprintf(f, "  steps with both taut / slack   %ld / %ld; taut cable alternated %ld times\n",
@@ -108,8 +112,8 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
-  fprintf(f, "\nestimated error of the history (step doubling against 2 dt, whole run; "
-             "relative rms whole run / after the move):\n");
+  fprintf(f, "\nestimated error of the history (Richardson: R(dt) against R(2 dt); relative "
+             "rms over the whole run / after the move):\n");
   for (size_t i = 0; i < sizeof err_cols / sizeof err_cols[0]; i++) {
     int c = err_cols[i];
     if ((c == FM_H_T1 || c == FM_H_T2) && !m->has_cable)
@@ -184,6 +188,13 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddItemToObject(s, "settle_tol_m", num(r->settle_tol));
     cJSON_AddItemToObject(s, "settling_time_s", num(r->settle_time));
     cJSON_AddItemToObject(s, "peak_tension_N", cJSON_CreateDoubleArray(r->tmax, 2));
+    cJSON_AddItemToObject(s, "peak_tension_time_s", cJSON_CreateDoubleArray(r->t_tmax, 2));
+    cJSON *pf = cJSON_AddArrayToObject(s, "peak_tension_after_move_N");
+    cJSON *pt = cJSON_AddArrayToObject(s, "peak_tension_after_move_time_s");
+    for (int j = 0; pf && pt && j < 2; j++) {
+      cJSON_AddItemToArray(pf, num(isnan(r->t_tmax_free[j]) ? NAN : r->tmax_free[j]));
+      cJSON_AddItemToArray(pt, num(r->t_tmax_free[j]));
+    }
     cJSON_AddItemToObject(s, "least_tension_N", cJSON_CreateDoubleArray(r->tmin, 2));
     cJSON_AddNumberToObject(s, "steps_both_taut", (double)r->both_taut);
     cJSON_AddNumberToObject(s, "steps_both_slack", (double)r->both_slack);
@@ -214,9 +225,10 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
   }
   cJSON *ee = cJSON_AddObjectToObject(root, "error_estimate");
   if (ee) {
-    cJSON_AddStringToObject(ee, "method", "step doubling: the run at 2 dt, error = 2 |y_2dt - y_dt| / 3");
+    cJSON_AddStringToObject(ee, "method", "history R(dt) = (4 y(dt/2) - y(dt))/3 from HHT runs "
+                                          "at dt/2, dt; error = |R(2 dt) - R(dt)|/2");
     cJSON_AddItemToObject(ee, "rtol", r->rtol > 0.0 ? cJSON_CreateNumber(r->rtol) : cJSON_CreateNull());
-    cJSON_AddNumberToObject(ee, "run_pairs", r->tries);
+    cJSON_AddNumberToObject(ee, "histories", r->tries);
     cJSON_AddNumberToObject(ee, "rel_error", r->err_rel);
     cJSON_AddBoolToObject(ee, "met", r->err_ok);
     for (int c = FM_H_W; c < FM_H_NCOL; c++) {

@@ -91,8 +91,13 @@ enum {
   FM_H_THD,      /* hub angular velocity, rad/s */
   FM_H_W,        /* tip deflection w(L) in the turning frame, m */
   FM_H_SLOPE,    /* tip slope w'(L), rad */
-  FM_H_DRTP,     /* d_rtp: signed distance of the payload from its rigid position,
-                    m (sign of w(L); includes the foreshortening -1/2 int w'^2) */
+  FM_H_DRTP,     /* d_rtp: the payload's deviation from its rigid position as an arc
+                    at the link's length, m: L phi, phi = atan2(w(L), L + u) the angle
+                    between the rigid position (L, 0) and the tip (L + u, w(L)) seen
+                    from the hub, u = -1/2 int w'^2 the foreshortening.  Smooth and odd
+                    in w(L), w(L) to first order; its magnitude is the distance
+                    hypot(w, u) to within |u| (which, as a signed distance, jumped by
+                    2 |u| where w(L) crossed zero) */
   FM_H_T1,       /* tension of the cable anchored at (0, +D), N */
   FM_H_T2,       /* tension of the cable anchored at (0, -D), N */
   FM_H_KIN,      /* kinetic energy of link and payload (inertial), J; with the
@@ -138,11 +143,14 @@ typedef struct {
   double t_move_end;    /* s */
   double peak_move;     /* max |d_rtp| while the hub moves, m */
   double peak_free;     /* max |d_rtp| after the move (overshoot), m */
-  double overshoot_deg; /* payload's angular overshoot, atan(peak_free/L), degrees */
+  double overshoot_deg; /* payload's angular overshoot, peak_free / L (d_rtp's angle), degrees */
   double settle_tol;    /* m */
   double settle_time;   /* time after the move's end until |d_rtp| stays within
                            settle_tol, s (NAN: not settled by t_end) */
-  double tmax[2];       /* peak tensions, N */
+  double tmax[2];       /* peak tensions over the whole run, N */
+  double t_tmax[2];     /* when each was reached, s */
+  double tmax_free[2];  /* peak tensions after the move, N */
+  double t_tmax_free[2]; /* when each was reached, s (NAN: no step after the move) */
   double tmin[2];       /* least tensions, N (>= 0: tension-only) */
   long both_taut;       /* steps after the move with both cables taut */
   long both_slack;      /* ... with both slack (w = 0 exactly, or T0 < 0 gaps) */
@@ -157,12 +165,16 @@ typedef struct {
   double f_ident;       /* identified frequency of mode 1, Hz (NAN: none) */
   double zeta_ident;    /* its damping ratio (NAN: none) */
   double f_rel;         /* (f_ident - modal_hz[0]) / modal_hz[0] */
-  /* the history's error, estimated by step doubling (fm_sim_estimate): the
-   * same run at 2 dt, y_2dt - y_dt = 3 C dt^2 + ..., so the error of the
-   * returned history is (y_2dt - y_dt) / 3, counted twice (FM_SIM_ERR_SAFETY)
-   * so that it bounds the true error, at the companion's times */
+  /* The history is the Richardson extrapolation R(dt) = (4 y_dt/2 - y_dt) / 3
+   * of HHT runs at dt/2 and dt (second order each); its error is estimated
+   * as FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)|, R(2 dt) from the runs at dt and
+   * 2 dt, at every other history time (modal/transient_err.c says why the
+   * factor bounds the error).  The energies are extrapolated too (the runs'
+   * balances combine); d_rtp and the tensions are evaluated at the
+   * extrapolated tip state. */
   double rtol;               /* the tolerance met (0: a fixed step) */
-  int tries;                 /* run pairs taken to meet it (1: the first step did) */
+  int tries;                 /* histories taken to meet it (1: the first step did; each
+                                next halves dt) */
   double err_rms[FM_H_NCOL]; /* estimated rms error of each column over the run, its
                                 unit (0 for t, theta, theta_dot: prescribed) */
   double err_max[FM_H_NCOL]; /* estimated largest error of each column */
@@ -175,13 +187,15 @@ typedef struct {
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
 
-/* The CLI's default tolerance on err_rel (0.1 % rms, the issue's, with the
- * estimate's safety factor 2 inside it). */
+/* The CLI's default tolerance on err_rel (0.1 % rms). */
 #define FM_SIM_RTOL_DEFAULT 1e-3
-/* The factor by which the error estimate exceeds the asymptotic (y_2dt - y_dt)/3. */
-#define FM_SIM_ERR_SAFETY 2.0
-/* Run pairs tried to meet rtol. */
-#define FM_SIM_MAX_TRIES 4
+/* A fixed step whose history's estimated error exceeds this is warned about. */
+#define FM_SIM_ERR_WARN 1e-2
+/* Histories tried to meet rtol (each halves dt). */
+#define FM_SIM_MAX_TRIES 6
+/* The error estimate is this factor times |R(2 dt) - R(dt)| (fm_sim_result). */
+#define FM_SIM_ERR_FACTOR 0.5
+
 
 /* Largest accepted energy-balance error, relative to the largest energy of
  * the run.  The work and dissipation integrals are trapezoidal (second order,

@@ -326,6 +326,8 @@ static void record(integ *it, double *const *hist, long k, double t) {
   fm_motion_eval(it->mo, t, &th, &thd, &thdd);
   tip_state(it, it->q, &u, &w, &th0);
   fm_cables_eval3(&ss->cables, u, w, th0, NULL, NULL, &vc, ten);
+  hist[FM_RUN_UC][k] = u;
+  hist[FM_RUN_TH0][k] = th0;
   fm_band_mv(ss->G1, it->q, it->tmp);
   u = -0.5 * dot(it->q, it->tmp, n); /* the foreshortening, whether the cables see it or not */
   fm_band_mv(ss->M, it->v, it->tmp);
@@ -341,7 +343,8 @@ static void record(integ *it, double *const *hist, long k, double t) {
   h[FM_H_THD][k] = thd;
   h[FM_H_W][k] = w;
   h[FM_H_SLOPE][k] = dot(ss->es, it->q, n);
-  h[FM_H_DRTP][k] = copysign(hypot(w, u), w);
+  h[FM_RUN_UF][k] = u;
+  h[FM_H_DRTP][k] = fm_sim_drtp(ss->length, w, u);
   h[FM_H_T1][k] = ten[0];
   h[FM_H_T2][k] = ten[1];
   h[FM_H_KIN][k] = kin;
@@ -510,8 +513,8 @@ done:
 }
 
 /* A history of nsteps + 1 rows per column into h (NULLs on failure). */
-static fm_status history_alloc(double **h, long nsteps, fm_error *err) {
-  for (int c = 0; c < FM_H_NCOL; c++)
+static fm_status history_alloc(double **h, int ncol, long nsteps, fm_error *err) {
+  for (int c = 0; c < ncol; c++)
     if (!(h[c] = malloc((size_t)(nsteps + 1) * sizeof(double)))) {
       for (int j = 0; j <= c; j++) {
         free(h[j]);
@@ -522,40 +525,39 @@ static fm_status history_alloc(double **h, long nsteps, fm_error *err) {
   return FM_OK;
 }
 
-static void history_free(double **h) {
-  for (int c = 0; c < FM_H_NCOL; c++) {
+static void history_free(double **h, int ncol) {
+  for (int c = 0; c < ncol; c++) {
     free(h[c]);
     h[c] = NULL;
   }
 }
 
-/* Steps to t_end for a step near dt: even (the step-doubling companion takes
- * half as many), at least 2; 0 when beyond FM_SIM_MAX_STEPS. */
+/* History steps to t_end for a step near dt: even (the runs take 2 and 4
+ * times as many steps at dt/2 and half as many at 2 dt), at least 2; 0 when
+ * the finest run would exceed FM_SIM_MAX_STEPS. */
 static long even_steps(double t_end, double dt) {
   double nst = ceil(t_end / dt * (1.0 - 1e-12));
-  if (nst > FM_SIM_MAX_STEPS)
+  if (2.0 * nst > FM_SIM_MAX_STEPS)
     return 0;
   long n = nst < 2.0 ? 2 : (long)nst;
   return n + (n & 1);
 }
 
-/* The run at nsteps steps (r->h, every step) and its companion at half as
- * many (the error estimate, fm_sim_estimate); the stats into r. */
-static fm_status run_pair(fm_simsys *ss, const fm_sim_opts *o, long nsteps, fm_sim_result *r,
-                          run_stats *rs, fm_error *err) {
-  double dt = o->t_end / (double)nsteps, *hc[FM_H_NCOL] = {0};
-  fm_status st;
-  history_free(r->h);
-  if ((st = history_alloc(r->h, nsteps, err)) || (st = history_alloc(hc, nsteps / 2, err)))
-    return st;
-  r->nout = nsteps + 1;
-  r->dt = dt;
-  r->nsteps = nsteps;
-  if (!(st = integrate_run(ss, o, nsteps, dt, r->h, rs, err)) &&
-      !(st = integrate_run(ss, o, nsteps / 2, 2.0 * dt, hc, rs, err)))
-    fm_sim_estimate(r, hc, fm_motion_end(&o->motion));
-  history_free(hc);
-  return st;
+/* The three runs of one history of nh steps of dt = t_end / nh: y[0] at dt/2
+ * (2 nh steps), y[1] at dt (nh), y[2] at 2 dt (nh / 2); those already there
+ * (the previous, twice coarser history's y[0] and y[1], moved down by the
+ * caller) are kept. */
+static fm_status run_three(fm_simsys *ss, const fm_sim_opts *o, long nh, double *y[3][FM_RUN_NCOL],
+                           run_stats *rs, fm_error *err) {
+  for (int lv = 0; lv < 3; lv++) {
+    if (y[lv][0])
+      continue;
+    long ns = lv == 0 ? 2 * nh : lv == 1 ? nh : nh / 2;
+    fm_status st = history_alloc(y[lv], FM_RUN_NCOL, ns, err);
+    if (st || (st = integrate_run(ss, o, ns, o->t_end / (double)ns, y[lv], rs, err)))
+      return st;
+  }
+  return FM_OK;
 }
 
 fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result **out,
@@ -572,6 +574,8 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   fm_simsys *ss = NULL;
   if ((st = fm_simsys_build(l, o, &ss, r, err)))
     goto fail;
+  /* the default step, and the first of an error-controlled run: 20 per
+   * period of mode resolve_modes */
   double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
   long nsteps = even_steps(o->t_end, dt);
   if (!nsteps) {
@@ -592,33 +596,51 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     goto fail;
   }
   /* Every step is recorded: the summary and the identification read them all,
-   * and `every` thins the history only afterwards (thin_history). */
+   * and `every` thins the history only afterwards (thin_history).  The
+   * history is the Richardson extrapolation of the runs at dt/2 and dt, its
+   * error estimated against that of the runs at dt and 2 dt (transient_err.c). */
   run_stats rs = {0};
-  double t0 = now();
-  if ((st = run_pair(ss, o, nsteps, r, &rs, err)))
-    goto fail;
-  /* Error control: the step that meets rtol, from the second-order
-   * scaling of the estimate (0.8: a margin), at most FM_SIM_MAX_TRIES runs. */
+  double t0 = now(), *y[3][FM_RUN_NCOL] = {{0}};
+  if ((st = run_three(ss, o, nsteps, y, &rs, err)))
+    goto fail_runs;
+  /* Error control: halve dt until rtol is met (the two finer runs are reused
+   * as the next history's coarser ones), at most FM_SIM_MAX_TRIES histories. */
   r->tries = 1;
-  while (r->rtol > 0.0 && !(r->err_rel <= r->rtol) && r->tries < FM_SIM_MAX_TRIES) {
-    double f = r->err_rel > 0.0 ? 0.8 * sqrt(r->rtol / r->err_rel) : 0.5;
-    f = f < 0.05 ? 0.05 : f > 0.7 ? 0.7 : f;
-    long next = even_steps(o->t_end, r->dt / f);
-    if (!next) {
-      fm_sim_warn(r, "rtol = %g needs a step of about %.3g s: more than %.0e steps; the run "
-                     "keeps dt = %.3g s",
-                  r->rtol, r->dt * f, FM_SIM_MAX_STEPS, r->dt);
+  for (;;) {
+    history_free(r->h, FM_H_NCOL);
+    if ((st = history_alloc(r->h, FM_H_NCOL, nsteps, err)))
+      goto fail_runs;
+    r->nout = nsteps + 1;
+    r->nsteps = nsteps;
+    r->dt = o->t_end / (double)nsteps;
+    fm_sim_extrapolate(ss, y, nsteps, fm_motion_end(&o->motion), r);
+    if (!(r->rtol > 0.0) || r->err_rel <= r->rtol || r->tries >= FM_SIM_MAX_TRIES)
+      break;
+    if (!even_steps(o->t_end, 0.5 * r->dt)) {
+      fm_sim_warn(r, "rtol = %g needs more than %.0e steps; the run keeps dt = %.3g s", r->rtol,
+                  FM_SIM_MAX_STEPS, r->dt);
       break;
     }
-    if ((st = run_pair(ss, o, next, r, &rs, err)))
-      goto fail;
+    history_free(y[2], FM_RUN_NCOL);
+    memcpy(y[2], y[1], sizeof y[1]);
+    memcpy(y[1], y[0], sizeof y[0]);
+    memset(y[0], 0, sizeof y[0]);
+    nsteps *= 2;
+    if ((st = run_three(ss, o, nsteps, y, &rs, err)))
+      goto fail_runs;
     r->tries++;
   }
+  for (int lv = 0; lv < 3; lv++)
+    history_free(y[lv], FM_RUN_NCOL);
   r->err_ok = r->rtol > 0.0 ? r->err_rel <= r->rtol : 1;
+  if (!(r->rtol > 0.0) && r->err_rel > FM_SIM_ERR_WARN)
+    fm_sim_warn(r, "the history's estimated relative rms error is %.3g at the fixed dt = %.3g s: "
+                   "give a smaller dt, or rtol",
+                r->err_rel, r->dt);
   if (!r->err_ok)
-    fm_sim_warn(r, "the estimated history error %.3g exceeds rtol = %g after %d runs "
-                   "(last dt = %.3g s)",
-                r->err_rel, r->rtol, r->tries, r->dt);
+    fm_sim_warn(r, "the estimated history error %.3g exceeds rtol = %g after %d halvings of "
+                   "dt (dt = %.3g s)",
+                r->err_rel, r->rtol, r->tries - 1, r->dt);
   r->wall = now() - t0;
   r->substeps = rs.substeps;
   r->newton_max = rs.newton_max;
@@ -631,6 +653,9 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   *out = r;
   return FM_OK;
 
+fail_runs:
+  for (int lv = 0; lv < 3; lv++)
+    history_free(y[lv], FM_RUN_NCOL);
 fail:
   fm_simsys_free(ss);
   fm_sim_result_free(r);

@@ -1,9 +1,24 @@
 /*
- * transient_err.c -- the error estimate of a simulated history by step
- * doubling (fm_transient.h, fm_sim_result): the run at dt against its
- * companion at 2 dt.  HHT-alpha is second order, so y_dt = y + C dt^2 + ...
- * and y_2dt = y + 4 C dt^2 + ...: the error of y_dt is (y_2dt - y_dt) / 3 to
- * leading order, here counted FM_SIM_ERR_SAFETY times.
+ * transient_err.c -- the history of a simulation and its error estimate
+ * (fm_transient.h, fm_sim_result): Richardson extrapolation of HHT runs at
+ * dt/2, dt and 2 dt.
+ *
+ * The integrator is second order: y_h = y + C h^2 + O(h^4) (for alpha = 0
+ * the trapezoidal rule, whose error expands in even powers).  The history is
+ * R(dt) = (4 y_dt/2 - y_dt) / 3 = y + O(dt^4), and its error is estimated
+ * from R(2 dt) = (4 y_dt - y_2dt) / 3.  Were the motion smooth, R(2 dt) -
+ * R(dt) = 15 C4 dt^4 and the error of R(dt) |R(2 dt) - R(dt)| / 15; but the
+ * tension-only cables switch (the force's second derivative jumps where w_L
+ * crosses 0 without a pre-tension, its first where a pre-tensioned cable
+ * goes slack), which leaves error terms of lower order p (2.3 measured on
+ * the paper's move at the default step, p = 3 or 2 asymptotically), and the
+ * error is |R(2 dt) - R(dt)| / (2^p - 1).  The estimate is
+ * FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)| = 1/2 of it: above the error for p >= 1.6,
+ * within 7.5 times it up to p = 4.
+ * Every column is extrapolated so, the energies included (so the runs'
+ * energy balances combine into the history's), but d_rtp and the tensions,
+ * which are evaluated at the extrapolated tip state (so that a slack cable
+ * carries exactly 0 N).
  */
 #include "fm_transient.h"
 
@@ -11,36 +26,65 @@
 
 #include <math.h>
 
-void fm_sim_estimate(fm_sim_result *r, double *const *hc, double t_move) {
-  const long m = (r->nout - 1) / 2;
-  const double s = FM_SIM_ERR_SAFETY / 3.0;
-  const double *t = r->h[FM_H_T];
-  r->err_rel = 0.0;
-  for (int c = 0; c < FM_H_NCOL; c++) {
-    r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = 0.0;
-    if (c == FM_H_T || c == FM_H_THETA || c == FM_H_THD)
+/* One extrapolated row from the finer run a (row ia) and the coarser b
+ * (row ib, the same time) into out[FM_H_NCOL]. */
+static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *const *b, long ib,
+                     double *out) {
+  double x[FM_RUN_NCOL];
+  for (int c = 0; c < FM_RUN_NCOL; c++)
+    x[c] = (4.0 * a[c][ia] - b[c][ib]) / 3.0;
+  for (int c = 0; c < FM_H_NCOL; c++)
+    out[c] = x[c];
+  out[FM_H_T] = a[FM_H_T][ia]; /* the prescribed columns are the same in every run */
+  out[FM_H_THETA] = a[FM_H_THETA][ia];
+  out[FM_H_THD] = a[FM_H_THD][ia];
+  double ten[2];
+  fm_cables_eval3(&ss->cables, x[FM_RUN_UC], x[FM_H_W], x[FM_RUN_TH0], NULL, NULL, NULL, ten);
+  out[FM_H_DRTP] = fm_sim_drtp(ss->length, x[FM_H_W], x[FM_RUN_UF]);
+  out[FM_H_T1] = ten[0];
+  out[FM_H_T2] = ten[1];
+}
+
+void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
+                        double t_move, fm_sim_result *r) {
+  const double s = FM_SIM_ERR_FACTOR;
+  double se[FM_H_NCOL] = {0}, sy[FM_H_NCOL] = {0}, sef[FM_H_NCOL] = {0}, syf[FM_H_NCOL] = {0};
+  long nf = 0;
+  for (int c = 0; c < FM_H_NCOL; c++)
+    r->err_max[c] = 0.0;
+  for (long k = 0; k <= nh; k++) {
+    double row[FM_H_NCOL];
+    rich_row(ss, y[0], 2 * k, y[1], k, row);
+    for (int c = 0; c < FM_H_NCOL; c++)
+      r->h[c][k] = row[c];
+    if (k & 1)
       continue;
-    const double *y = r->h[c];
-    double se = 0.0, sy = 0.0, sef = 0.0, syf = 0.0, emax = 0.0;
-    long nf = 0;
-    for (long j = 0; j <= m; j++) {
-      double e = s * fabs(hc[c][j] - y[2 * j]), yy = y[2 * j];
-      se += e * e;
-      sy += yy * yy;
-      emax = e > emax ? e : emax;
-      if (t[2 * j] >= t_move * (1.0 - 1e-12)) {
-        sef += e * e;
-        syf += yy * yy;
-        nf++;
+    double cr[FM_H_NCOL]; /* R(2 dt) at the coarse run's row k / 2 */
+    rich_row(ss, y[1], k, y[2], k / 2, cr);
+    int after = row[FM_H_T] >= t_move * (1.0 - 1e-12);
+    nf += after;
+    for (int c = 0; c < FM_H_NCOL; c++) {
+      double e = s * fabs(cr[c] - row[c]), yy = row[c];
+      se[c] += e * e;
+      sy[c] += yy * yy;
+      r->err_max[c] = e > r->err_max[c] ? e : r->err_max[c];
+      if (after) {
+        sef[c] += e * e;
+        syf[c] += yy * yy;
       }
     }
-    r->err_rms[c] = sqrt(se / (double)(m + 1));
-    r->err_max[c] = emax;
-    r->err_rel_rms[c] = sy > 0.0 ? sqrt(se / sy) : 0.0;
-    r->err_rel_free[c] = nf > 1 && syf > 0.0 ? sqrt(sef / syf) : 0.0;
-    if (c == FM_H_W || c == FM_H_DRTP) {
-      r->err_rel = fmax(r->err_rel, r->err_rel_rms[c]);
-      r->err_rel = fmax(r->err_rel, r->err_rel_free[c]);
+  }
+  long m = nh / 2 + 1;
+  r->err_rel = 0.0;
+  for (int c = 0; c < FM_H_NCOL; c++) {
+    if (c == FM_H_T || c == FM_H_THETA || c == FM_H_THD) { /* prescribed */
+      r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = 0.0;
+      continue;
     }
+    r->err_rms[c] = sqrt(se[c] / (double)m);
+    r->err_rel_rms[c] = sy[c] > 0.0 ? sqrt(se[c] / sy[c]) : 0.0;
+    r->err_rel_free[c] = nf > 1 && syf[c] > 0.0 ? sqrt(sef[c] / syf[c]) : 0.0;
+    if (c == FM_H_W || c == FM_H_DRTP)
+      r->err_rel = fmax(r->err_rel, fmax(r->err_rel_rms[c], r->err_rel_free[c]));
   }
 }

@@ -4,6 +4,8 @@
 
 #include "fm_transient.h"
 
+#include <math.h>
+
 #define FM_SIM_MAX_STEPS 1e8
 #define FM_SIM_MAX_BASIS 400
 
@@ -45,10 +47,29 @@ void fm_simsys_free(fm_simsys *ss);
 /* Record a warning in res (printf-style; silently dropped past FM_SIM_MAX_WARN). */
 void fm_sim_warn(fm_sim_result *res, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* The error estimate of r's history (every step, r->nout = 2 m + 1 rows)
- * from hc, the same run with m steps of 2 r->dt (transient_err.c); t_move:
- * the move's end, s. */
-void fm_sim_estimate(fm_sim_result *r, double *const *hc, double t_move);
+/* The columns of one integration run: the history's, then the tip's state
+ * the cables and d_rtp are functions of (so that the extrapolated history
+ * evaluates them at the extrapolated state). */
+enum {
+  FM_RUN_UF = FM_H_NCOL, /* the tip's foreshortening -q^T G1 q / 2, m */
+  FM_RUN_UC,             /* u the cables see (the foreshortening, or 0: compression off), m */
+  FM_RUN_TH0,            /* theta_0, rad (0: clamped hub) */
+  FM_RUN_NCOL
+};
+
+/* d_rtp of a tip at (len + uf, w) in the turning frame (m; fm_transient.h
+ * defines it): len atan2(w, len + uf), smooth through w = 0. */
+static inline double fm_sim_drtp(double len, double w, double uf) {
+  return len * atan2(w, len + uf);
+}
+
+/* The history r->h (nh + 1 rows, allocated; r->dt = t_end / nh) as the
+ * Richardson extrapolation (4 y_dt/2 - y_dt) / 3 of y[0] (2 nh steps of
+ * dt/2) and y[1] (nh steps of dt), and its error estimated against the same
+ * extrapolation of y[1] and y[2] (nh / 2 steps of 2 dt) (transient_err.c);
+ * t_move: the move's end, s. */
+void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
+                        double t_move, fm_sim_result *r);
 
 /* Fill the summary of a completed history (transient_post.c). */
 fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result *r,

@@ -30,7 +30,7 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     wmax = aw > wmax ? aw : wmax;
     emax = e[k] > emax ? e[k] : emax;
   }
-  r->overshoot_deg = atan(r->peak_free / len) * 180.0 / FM_PI;
+  r->overshoot_deg = r->peak_free / len * 180.0 / FM_PI; /* d_rtp = L phi */
   r->settle_tol = o->settle_tol > 0.0 ? o->settle_tol : 0.02 * r->peak_free;
   r->settle_time = NAN;
   if (kf < n) {
@@ -46,14 +46,23 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
       r->settle_time = t[last + 1] - r->t_move_end;
   }
   /* tensions and slack */
-  r->tmax[0] = r->tmax[1] = 0.0;
+  r->tmax[0] = r->tmax[1] = r->tmax_free[0] = r->tmax_free[1] = 0.0;
+  r->t_tmax[0] = r->t_tmax[1] = 0.0;
+  r->t_tmax_free[0] = r->t_tmax_free[1] = NAN;
   r->tmin[0] = r->tmin[1] = INFINITY;
   r->both_taut = r->both_slack = r->alternations = 0;
   int single = 0;
   for (long k = 0; k < n; k++) {
     double tt[2] = {t1[k], t2[k]};
     for (int j = 0; j < 2; j++) {
-      r->tmax[j] = tt[j] > r->tmax[j] ? tt[j] : r->tmax[j];
+      if (tt[j] > r->tmax[j]) {
+        r->tmax[j] = tt[j];
+        r->t_tmax[j] = t[k];
+      }
+      if (k >= kf && (tt[j] > r->tmax_free[j] || isnan(r->t_tmax_free[j]))) {
+        r->tmax_free[j] = tt[j];
+        r->t_tmax_free[j] = t[k];
+      }
       r->tmin[j] = tt[j] < r->tmin[j] ? tt[j] : r->tmin[j];
     }
     if (k < kf || !l->has_cable)
