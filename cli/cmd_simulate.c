@@ -25,7 +25,7 @@ static void help(void) {
        "                 reported, not controlled)\n"
        "  --rtol R       relative rms error of the history (w_tip, d_rtp) to meet: dt starts\n"
        "                 at 20 steps per period of mode resolve_modes and is halved until\n"
-       "                 the estimate meets it (default 1e-3; overrides [simulate] rtol/dt)\n"
+       "                 the estimate meets it (default 2e-3; overrides [simulate] rtol/dt)\n"
        "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
        "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
        "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg)\n"
@@ -35,6 +35,9 @@ static void help(void) {
        "  --basis M      integrate in the M lowest modes (cables stay nonlinear); 0: full FE\n"
        "  --pretension T cable pre-tension, N (overrides [cable] pretension)\n"
        "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
+       "  --history H    richardson (default): the history is (4 y(dt/2) - y(dt))/3 of HHT\n"
+       "                 runs at dt/2 and dt; hht: the HHT run at dt itself (its error\n"
+       "                 estimated against the run at 2 dt)\n"
        "  --every K      keep every K-th step in the --out history (the summary and the\n"
        "                 identification use every step)\n"
        "  --resolve-modes K  the default step resolves the period of mode K (20 steps)\n"
@@ -50,13 +53,13 @@ static void help(void) {
        "diverged, the energy balance is off by more than 1 % of the largest energy, no\n"
        "frequency could be identified, rtol not met).\n"
        "\n"
-       "The history is the Richardson extrapolation (4 y(dt/2) - y(dt))/3 of HHT runs at\n"
-       "dt/2 and dt; its error, |R(2 dt) - R(dt)|/2 per column, is in the summary.");
+       "The history's estimated error (per column: 3/4 |R(2 dt) - R(dt)|, or 2/3 |y(2 dt) -\n"
+       "y(dt)| with --history hht) is in the summary.");
 }
 
 int fm_cmd_simulate(int argc, char **argv) {
   enum { O_TEND = 256, O_DT, O_OUT, O_ELEMENTS, O_BASIS, O_PRETENSION, O_ALPHA, O_EVERY,
-         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP, O_RTOL };
+         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP, O_RTOL, O_HISTORY };
   static const struct option opts[] = {
       {"t-end", required_argument, 0, O_TEND},        {"dt", required_argument, 0, O_DT},
       {"out", required_argument, 0, O_OUT},           {"elements", required_argument, 0, O_ELEMENTS},
@@ -65,6 +68,7 @@ int fm_cmd_simulate(int argc, char **argv) {
       {"resolve-modes", required_argument, 0, O_RESOLVE},
       {"compression", required_argument, 0, O_COMP},
       {"rtol", required_argument, 0, O_RTOL},
+      {"history", required_argument, 0, O_HISTORY},
       {"no-cable", no_argument, 0, O_NOCABLE},        {"relax", no_argument, 0, O_RELAX},
       {"format", required_argument, 0, 'f'},          {"plot", required_argument, 0, 'p'},
       {"output", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
@@ -73,7 +77,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   const char *out = NULL;
   double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0, rtol = 0.0;
   long elements = 0, basis = -1, every = 0, resolve = 0;
-  int nocable = 0, relax = 0, comp = -1, c;
+  int nocable = 0, relax = 0, comp = -1, extrapolate = 1, c;
   optind = 1;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
@@ -95,6 +99,14 @@ int fm_cmd_simulate(int argc, char **argv) {
       if (!fm_cli_number("simulate", "--rtol", optarg, 1e-12, 0.5, "a relative error in [1e-12, 0.5]",
                          &rtol))
         return FM_EINPUT;
+      break;
+    case O_HISTORY:
+      if (strcmp(optarg, "richardson") && strcmp(optarg, "hht")) {
+        fprintf(stderr, "flexmodal simulate: --history takes richardson or hht, got '%s'\n",
+                optarg);
+        return FM_EINPUT;
+      }
+      extrapolate = !strcmp(optarg, "richardson");
       break;
     case O_OUT:
       out = optarg;
@@ -201,6 +213,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   }
   if (!(o.dt > 0.0) && !(o.rtol > 0.0))
     o.rtol = FM_SIM_RTOL_DEFAULT;
+  o.extrapolate = extrapolate;
   if (t_end > 0.0)
     o.t_end = t_end;
   if (!(o.t_end > 0.0))

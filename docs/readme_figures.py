@@ -363,8 +363,9 @@ def _(c):
 
 @fig("simulate-dt")
 def _(c):
-    """`flexmodal simulate --elements 40 --format json`: the default step."""
-    return f"{1e3 * sim(c)['run']['dt_s']:.2f} ms"
+    """`flexmodal simulate --elements 40 --format json`: the default step (`dt_default_s`,
+    where the error control starts)."""
+    return f"{1e3 * sim(c)['run']['dt_default_s']:.2f} ms"
 
 
 @fig("simulate-basis")
@@ -434,10 +435,11 @@ def _(c):
 
 @fig("simulate-energy")
 def _(c):
-    """`flexmodal simulate - --elements 40 [--dt DT/2^k]` on steel_cable, hub held, tip
-    released from 2 mm, 10 s, k = 0..3."""
+    """`flexmodal simulate - --elements 40 --dt DT/2^k` on steel_cable, hub held, tip
+    released from 2 mm, 10 s, k = 0..3, DT the default step (`dt_default_s`)."""
     deck = hold_deck(c, "2e-3")
-    d0 = sim(c, "-", stdin=deck)
+    dt = sim(c, "-", "--t-end", "0.1", stdin=deck)["run"]["dt_default_s"]
+    d0 = sim(c, "-", "--dt", repr(dt), stdin=deck)
     dt = d0["run"]["dt_s"]
     rows = [[f"{dt:.2e} (default)", f"{d0['summary']['energy_drift']:.2e}"]]
     for k in (1, 2, 3):

@@ -56,9 +56,12 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
           m->elements, r->basis ? "modal basis" : "full FE", r->ndof,
           o->centrifugal ? "on" : "off",
           !m->has_cable ? "" : r->compression ? "; the cables' compression on" : "; the cables' compression off");
-  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s (Richardson of runs at dt/2, dt; 2 dt for "
-             "the error), HHT alpha = %g%s; Newton %.2f mean, %d max; %ld halvings; %.3g s\n",
-          r->dt, r->nsteps, r->dt * (double)r->nsteps, o->hht_alpha,
+  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s (%s), HHT alpha = %g%s; Newton %.2f mean, "
+             "%d max; %ld halvings; %.3g s\n",
+          r->dt, r->nsteps, r->dt * (double)r->nsteps,
+          o->extrapolate ? "Richardson of runs at dt/2, dt; 2 dt for the error"
+                         : "the run at dt; 2 dt for the error",
+          o->hht_alpha,
           o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
           r->substeps, r->wall);
   if (r->rtol > 0.0)
@@ -112,8 +115,9 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
-  fprintf(f, "\nestimated error of the history (Richardson: R(dt) against R(2 dt); relative "
-             "rms over the whole run / after the move):\n");
+  fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
+             "the move):\n",
+          o->extrapolate ? "Richardson: R(dt) against R(2 dt)" : "step doubling: dt against 2 dt");
   for (size_t i = 0; i < sizeof err_cols / sizeof err_cols[0]; i++) {
     int c = err_cols[i];
     if ((c == FM_H_T1 || c == FM_H_T2) && !m->has_cable)
@@ -157,6 +161,8 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(run, "unknowns", r->ndof);
     cJSON_AddStringToObject(run, "profile", profile_name(o->motion.profile));
     cJSON_AddNumberToObject(run, "dt_s", r->dt);
+    cJSON_AddNumberToObject(run, "dt_default_s", r->dt_default);
+    cJSON_AddStringToObject(run, "history", o->extrapolate ? "richardson" : "hht");
     cJSON_AddNumberToObject(run, "steps", (double)r->nsteps);
     cJSON_AddNumberToObject(run, "t_end_s", r->dt * (double)r->nsteps);
     cJSON_AddNumberToObject(run, "hht_alpha", o->hht_alpha);
@@ -225,8 +231,11 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
   }
   cJSON *ee = cJSON_AddObjectToObject(root, "error_estimate");
   if (ee) {
-    cJSON_AddStringToObject(ee, "method", "history R(dt) = (4 y(dt/2) - y(dt))/3 from HHT runs "
-                                          "at dt/2, dt; error = |R(2 dt) - R(dt)|/2");
+    cJSON_AddStringToObject(ee, "method",
+                            o->extrapolate ? "history R(dt) = (4 y(dt/2) - y(dt))/3 from HHT runs "
+                                             "at dt/2, dt; error = 3/4 |R(2 dt) - R(dt)|"
+                                           : "history y(dt), the HHT run at dt; error = 2/3 "
+                                             "|y(2 dt) - y(dt)|");
     cJSON_AddItemToObject(ee, "rtol", r->rtol > 0.0 ? cJSON_CreateNumber(r->rtol) : cJSON_CreateNull());
     cJSON_AddNumberToObject(ee, "histories", r->tries);
     cJSON_AddNumberToObject(ee, "rel_error", r->err_rel);

@@ -70,6 +70,10 @@ typedef struct {
                           the cables on (L, w)), -1 (the default) on when t0 > 0 (the
                           linearised model is then `modal`'s), off when t0 = 0 (the paper's
                           decks' figures; a warning gives the peak tension it leaves out) */
+  int extrapolate;     /* 1: the history is the Richardson extrapolation of HHT runs at
+                          dt/2 and dt (fm_sim_result; the CLI's default); 0 (the
+                          library's): the HHT run at dt, its error estimated against
+                          the run at 2 dt */
   double w0;           /* initial tip deflection, m (cantilever tip-load shape), at rest */
   int every;           /* keep every `every`-th step (and the last) in the returned
                           history (>= 1); the summary and the identification use every
@@ -118,7 +122,9 @@ extern const char *const fm_history_units[FM_H_NCOL];
 
 typedef struct {
   /* the run */
-  double dt;            /* step used, s */
+  double dt;            /* step of the history, s */
+  double dt_default;    /* the default step, 1/20 of the period of mode resolve_modes, s
+                           (where an error-controlled run starts) */
   long nsteps;          /* steps of dt */
   long substeps;        /* extra steps taken by halving where Newton struggled */
   int newton_max;       /* most Newton iterations in one step */
@@ -165,13 +171,14 @@ typedef struct {
   double f_ident;       /* identified frequency of mode 1, Hz (NAN: none) */
   double zeta_ident;    /* its damping ratio (NAN: none) */
   double f_rel;         /* (f_ident - modal_hz[0]) / modal_hz[0] */
-  /* The history is the Richardson extrapolation R(dt) = (4 y_dt/2 - y_dt) / 3
-   * of HHT runs at dt/2 and dt (second order each); its error is estimated
-   * as FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)|, R(2 dt) from the runs at dt and
-   * 2 dt, at every other history time (modal/transient_err.c says why the
-   * factor bounds the error).  The energies are extrapolated too (the runs'
-   * balances combine); d_rtp and the tensions are evaluated at the
-   * extrapolated tip state. */
+  /* With o->extrapolate the history is the Richardson extrapolation R(dt) =
+   * (4 y_dt/2 - y_dt) / 3 of HHT runs at dt/2 and dt (second order each); its
+   * error is estimated as FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)|, R(2 dt) from
+   * the runs at dt and 2 dt, at every other history time (modal/transient_err.c
+   * says why the factor bounds the error).  The energies are extrapolated too
+   * (the runs' balances combine); d_rtp and the tensions are evaluated at the
+   * extrapolated tip state.  Without, the history is the HHT run at dt and the
+   * error FM_SIM_ERR_PLAIN |y_2dt - y_dt|. */
   double rtol;               /* the tolerance met (0: a fixed step) */
   int tries;                 /* histories taken to meet it (1: the first step did; each
                                 next halves dt) */
@@ -187,14 +194,19 @@ typedef struct {
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
 
-/* The CLI's default tolerance on err_rel (0.1 % rms). */
-#define FM_SIM_RTOL_DEFAULT 1e-3
+/* The CLI's default tolerance on err_rel.  The estimate is 1.2 .. 8 times the
+ * true error (FM_SIM_ERR_FACTOR); on the paper's move (p >= 2.3: at least 2.9
+ * times) this keeps the history within 0.1 % rms of the converged one
+ * (measured 1.7e-4 after the move; tests/test_sim_error.c asserts < 1e-3). */
+#define FM_SIM_RTOL_DEFAULT 2e-3
 /* A fixed step whose history's estimated error exceeds this is warned about. */
 #define FM_SIM_ERR_WARN 1e-2
 /* Histories tried to meet rtol (each halves dt). */
 #define FM_SIM_MAX_TRIES 6
+/* The error estimate of the plain history: this factor times |y_2dt - y_dt|. */
+#define FM_SIM_ERR_PLAIN (2.0 / 3.0)
 /* The error estimate is this factor times |R(2 dt) - R(dt)| (fm_sim_result). */
-#define FM_SIM_ERR_FACTOR 0.5
+#define FM_SIM_ERR_FACTOR 0.75
 
 
 /* Largest accepted energy-balance error, relative to the largest energy of

@@ -543,16 +543,19 @@ static long even_steps(double t_end, double dt) {
   return n + (n & 1);
 }
 
-/* The three runs of one history of nh steps of dt = t_end / nh: y[0] at dt/2
- * (2 nh steps), y[1] at dt (nh), y[2] at 2 dt (nh / 2); those already there
- * (the previous, twice coarser history's y[0] and y[1], moved down by the
- * caller) are kept. */
-static fm_status run_three(fm_simsys *ss, const fm_sim_opts *o, long nh, double *y[3][FM_RUN_NCOL],
-                           run_stats *rs, fm_error *err) {
-  for (int lv = 0; lv < 3; lv++) {
+/* The runs of one history of nh steps of dt = t_end / nh, finest first:
+ * extrapolated (o->extrapolate), y[0] at dt/2 (2 nh steps), y[1] at dt,
+ * y[2] at 2 dt; plain, y[0] at dt, y[1] at 2 dt.  Those already there (the
+ * previous, twice coarser history's finer runs, moved down by the caller)
+ * are kept. */
+static fm_status run_levels(fm_simsys *ss, const fm_sim_opts *o, long nh,
+                            double *y[3][FM_RUN_NCOL], run_stats *rs, fm_error *err) {
+  int nlev = o->extrapolate ? 3 : 2;
+  long finest = o->extrapolate ? 2 * nh : nh;
+  for (int lv = 0; lv < nlev; lv++) {
     if (y[lv][0])
       continue;
-    long ns = lv == 0 ? 2 * nh : lv == 1 ? nh : nh / 2;
+    long ns = finest >> lv;
     fm_status st = history_alloc(y[lv], FM_RUN_NCOL, ns, err);
     if (st || (st = integrate_run(ss, o, ns, o->t_end / (double)ns, y[lv], rs, err)))
       return st;
@@ -576,7 +579,8 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     goto fail;
   /* the default step, and the first of an error-controlled run: 20 per
    * period of mode resolve_modes */
-  double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
+  r->dt_default = 2.0 * FM_PI / ss->omega_res / 20.0;
+  double dt = o->dt > 0.0 ? o->dt : r->dt_default;
   long nsteps = even_steps(o->t_end, dt);
   if (!nsteps) {
     st = fm_fail(err, FM_EINPUT,
@@ -598,10 +602,11 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   /* Every step is recorded: the summary and the identification read them all,
    * and `every` thins the history only afterwards (thin_history).  The
    * history is the Richardson extrapolation of the runs at dt/2 and dt, its
-   * error estimated against that of the runs at dt and 2 dt (transient_err.c). */
+   * error estimated against that of the runs at dt and 2 dt, or the run at
+   * dt, its error estimated against the run at 2 dt (transient_err.c). */
   run_stats rs = {0};
   double t0 = now(), *y[3][FM_RUN_NCOL] = {{0}};
-  if ((st = run_three(ss, o, nsteps, y, &rs, err)))
+  if ((st = run_levels(ss, o, nsteps, y, &rs, err)))
     goto fail_runs;
   /* Error control: halve dt until rtol is met (the two finer runs are reused
    * as the next history's coarser ones), at most FM_SIM_MAX_TRIES histories. */
@@ -613,7 +618,10 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     r->nout = nsteps + 1;
     r->nsteps = nsteps;
     r->dt = o->t_end / (double)nsteps;
-    fm_sim_extrapolate(ss, y, nsteps, fm_motion_end(&o->motion), r);
+    if (o->extrapolate)
+      fm_sim_extrapolate(ss, y, nsteps, fm_motion_end(&o->motion), r);
+    else
+      fm_sim_step_doubling(y, nsteps, fm_motion_end(&o->motion), r);
     if (!(r->rtol > 0.0) || r->err_rel <= r->rtol || r->tries >= FM_SIM_MAX_TRIES)
       break;
     if (!even_steps(o->t_end, 0.5 * r->dt)) {
@@ -621,12 +629,13 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
                   FM_SIM_MAX_STEPS, r->dt);
       break;
     }
-    history_free(y[2], FM_RUN_NCOL);
-    memcpy(y[2], y[1], sizeof y[1]);
-    memcpy(y[1], y[0], sizeof y[0]);
+    int top = o->extrapolate ? 2 : 1; /* the coarsest run, dropped */
+    history_free(y[top], FM_RUN_NCOL);
+    for (int lv = top; lv > 0; lv--)
+      memcpy(y[lv], y[lv - 1], sizeof y[lv]);
     memset(y[0], 0, sizeof y[0]);
     nsteps *= 2;
-    if ((st = run_three(ss, o, nsteps, y, &rs, err)))
+    if ((st = run_levels(ss, o, nsteps, y, &rs, err)))
       goto fail_runs;
     r->tries++;
   }

@@ -1,7 +1,8 @@
 /*
  * transient_err.c -- the history of a simulation and its error estimate
  * (fm_transient.h, fm_sim_result): Richardson extrapolation of HHT runs at
- * dt/2, dt and 2 dt.
+ * dt/2, dt and 2 dt, or (the plain history) step doubling of runs at dt and
+ * 2 dt.
  *
  * The integrator is second order: y_h = y + C h^2 + O(h^4) (for alpha = 0
  * the trapezoidal rule, whose error expands in even powers).  The history is
@@ -10,11 +11,12 @@
  * R(dt) = 15 C4 dt^4 and the error of R(dt) |R(2 dt) - R(dt)| / 15; but the
  * tension-only cables switch (the force's second derivative jumps where w_L
  * crosses 0 without a pre-tension, its first where a pre-tensioned cable
- * goes slack), which leaves error terms of lower order p (2.3 measured on
- * the paper's move at the default step, p = 3 or 2 asymptotically), and the
- * error is |R(2 dt) - R(dt)| / (2^p - 1).  The estimate is
- * FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)| = 1/2 of it: above the error for p >= 1.6,
- * within 7.5 times it up to p = 4.
+ * goes slack), which leaves error terms of lower order p, and the error is
+ * |R(2 dt) - R(dt)| / (2^p - 1).  Measured against runs at dt/16: p = 2.3 ..
+ * 3.6 on the paper's move, 1.4 .. 1.6 with the hub held and the tip released
+ * from 2 mm (larger swings, stronger cable nonlinearity).  The estimate is
+ * FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)| = 3/4 of it: above the error for
+ * p >= 1.22, within 10 times it up to p = 3.7.
  * Every column is extrapolated so, the energies included (so the runs'
  * energy balances combine into the history's), but d_rtp and the tensions,
  * which are evaluated at the extrapolated tip state (so that a slack cable
@@ -84,6 +86,46 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
     r->err_rms[c] = sqrt(se[c] / (double)m);
     r->err_rel_rms[c] = sy[c] > 0.0 ? sqrt(se[c] / sy[c]) : 0.0;
     r->err_rel_free[c] = nf > 1 && syf[c] > 0.0 ? sqrt(sef[c] / syf[c]) : 0.0;
+    if (c == FM_H_W || c == FM_H_DRTP)
+      r->err_rel = fmax(r->err_rel, fmax(r->err_rel_rms[c], r->err_rel_free[c]));
+  }
+}
+
+/* The plain history: y_dt = y + C dt^2 + ..., y_2dt = y + 4 C dt^2 + ...,
+ * so the error of y_dt is (y_2dt - y_dt) / 3 to leading order; counted twice
+ * (FM_SIM_ERR_PLAIN = 2/3: measured 1.9 .. 3 times the true error on the
+ * paper's move against dt/16). */
+void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r) {
+  double *const *f = y[0], *const *hc = y[1];
+  for (int c = 0; c < FM_H_NCOL; c++)
+    for (long k = 0; k <= nh; k++)
+      r->h[c][k] = f[c][k];
+  const long m = nh / 2;
+  const double s = FM_SIM_ERR_PLAIN;
+  const double *t = r->h[FM_H_T];
+  r->err_rel = 0.0;
+  for (int c = 0; c < FM_H_NCOL; c++) {
+    r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = 0.0;
+    if (c == FM_H_T || c == FM_H_THETA || c == FM_H_THD)
+      continue;
+    const double *yy = r->h[c];
+    double se = 0.0, sy = 0.0, sef = 0.0, syf = 0.0, emax = 0.0;
+    long nf = 0;
+    for (long j = 0; j <= m; j++) {
+      double e = s * fabs(hc[c][j] - yy[2 * j]), v = yy[2 * j];
+      se += e * e;
+      sy += v * v;
+      emax = e > emax ? e : emax;
+      if (t[2 * j] >= t_move * (1.0 - 1e-12)) {
+        sef += e * e;
+        syf += v * v;
+        nf++;
+      }
+    }
+    r->err_rms[c] = sqrt(se / (double)(m + 1));
+    r->err_max[c] = emax;
+    r->err_rel_rms[c] = sy > 0.0 ? sqrt(se / sy) : 0.0;
+    r->err_rel_free[c] = nf > 1 && syf > 0.0 ? sqrt(sef / syf) : 0.0;
     if (c == FM_H_W || c == FM_H_DRTP)
       r->err_rel = fmax(r->err_rel, fmax(r->err_rel_rms[c], r->err_rel_free[c]));
   }

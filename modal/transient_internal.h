@@ -70,6 +70,9 @@ static inline double fm_sim_drtp(double len, double w, double uf) {
  * t_move: the move's end, s. */
 void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
                         double t_move, fm_sim_result *r);
+/* The plain history: r->h (nh + 1 rows) is y[0] (nh steps of dt), its error
+ * estimated against y[1] (nh / 2 steps of 2 dt) (transient_err.c). */
+void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r);
 
 /* Fill the summary of a completed history (transient_post.c). */
 fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result *r,

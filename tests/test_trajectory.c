@@ -297,7 +297,7 @@ static refsum ref_run(const fm_model *m, int centrifugal, double t0, double w0, 
     }
     double fu;
     cables(&rs, rs.comp ? u : 0.0, w, ten, &fu);
-    d[k] = copysign(hypot(w, u), w);
+    d[k] = m->length * atan2(w, m->length + u); /* d_rtp (fm_transient.h) */
     int after = t >= t_end_move * (1 - 1e-12);
     if (after && kf < 0)
       kf = k;
