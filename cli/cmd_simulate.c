@@ -37,7 +37,8 @@ static void help(void) {
        "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
        "  --history H    richardson (default): the history is (4 y(dt/2) - y(dt))/3 of HHT\n"
        "                 runs at dt/2 and dt; hht: the HHT run at dt itself (its error\n"
-       "                 estimated against the run at 2 dt)\n"
+       "                 estimated against the run at 2 dt; without --dt or --rtol at the\n"
+       "                 default step, 20 per period of mode resolve_modes)\n"
        "  --every K      keep every K-th step in the --out history (the summary and the\n"
        "                 identification use every step)\n"
        "  --resolve-modes K  the default step resolves the period of mode K (20 steps)\n"
@@ -211,7 +212,7 @@ int fm_cmd_simulate(int argc, char **argv) {
     o.rtol = rtol;
     o.dt = 0.0;
   }
-  if (!(o.dt > 0.0) && !(o.rtol > 0.0))
+  if (!(o.dt > 0.0) && !(o.rtol > 0.0) && extrapolate) /* hht alone: the default step */
     o.rtol = FM_SIM_RTOL_DEFAULT;
   o.extrapolate = extrapolate;
   if (t_end > 0.0)

@@ -329,7 +329,10 @@ def _(c):
 
 
 def sim(c, deck=None, *args, stdin=None):
-    a = ("simulate",) + ((deck,) if deck else ()) + ("--elements", "40") + args
+    """The plain HHT history at the default step (`--history hht`: what the library's
+    fm_simulate returns by default, which tests/test_transient.c and test_trajectory.c
+    check these figures against)."""
+    a = ("simulate",) + ((deck,) if deck else ()) + ("--elements", "40", "--history", "hht") + args
     return c.json(*a, stdin=stdin, codes=(0, 3))
 
 
@@ -366,6 +369,16 @@ def _(c):
     """`flexmodal simulate --elements 40 --format json`: the default step (`dt_default_s`,
     where the error control starts)."""
     return f"{1e3 * sim(c)['run']['dt_default_s']:.2f} ms"
+
+
+@fig("simulate-rtol")
+def _(c):
+    """`flexmodal simulate --elements 40 --format json` (the default: extrapolated, rtol
+    2e-3): the step the error control chose, the histories it took, its estimate."""
+    d = c.json("simulate", "--elements", "40", codes=(0, 3))
+    e = d["error_estimate"]
+    return (f"dt = {1e3 * d['run']['dt_s']:.3g} ms after {e['histories']} histories, "
+            f"estimated error {e['rel_error']:.2g}")
 
 
 @fig("simulate-basis")
@@ -435,11 +448,10 @@ def _(c):
 
 @fig("simulate-energy")
 def _(c):
-    """`flexmodal simulate - --elements 40 --dt DT/2^k` on steel_cable, hub held, tip
-    released from 2 mm, 10 s, k = 0..3, DT the default step (`dt_default_s`)."""
+    """`flexmodal simulate - --elements 40 --history hht [--dt DT/2^k]` on steel_cable, hub
+    held, tip released from 2 mm, 10 s, k = 0..3."""
     deck = hold_deck(c, "2e-3")
-    dt = sim(c, "-", "--t-end", "0.1", stdin=deck)["run"]["dt_default_s"]
-    d0 = sim(c, "-", "--dt", repr(dt), stdin=deck)
+    d0 = sim(c, "-", stdin=deck)
     dt = d0["run"]["dt_s"]
     rows = [[f"{dt:.2e} (default)", f"{d0['summary']['energy_drift']:.2e}"]]
     for k in (1, 2, 3):

@@ -789,6 +789,16 @@ sbad "compression not on/off" comp $L2 "'compression' must be on or off, got 'ma
 sbad "initial tip beyond small deflections" w0 $L2 "'initial_tip' = 0.5 m is beyond 10 %" \
   '[simulate]\ninitial_tip = 0.5\n'
 sbad "zero time step" dt0 $L2 "'dt' must be > 0" '[simulate]\ndt = 0\n'
+sbad "rtol of 1 or more" rtol1 $L2 "'rtol' is a relative rms error of the history: it must lie in (0, 1), got 2" \
+  '[simulate]\nrtol = 2\n'
+sbad "zero rtol" rtol0 $L2 "'rtol' must be > 0" '[simulate]\nrtol = 0\n'
+sbad "rtol and dt both" rtoldt $L3 "'rtol' chooses the time step, 'dt' (line $L2) fixes it: give one of them" \
+  '[simulate]\ndt = 1e-3\nrtol = 1e-3\n'
+expect "simulate: --rtol 0" 2 "--rtol" simulate "$GOOD" --rtol 0
+expect "simulate: --dt and --rtol both" 2 "--dt fixes the step, --rtol chooses it: give one of them" \
+  simulate "$GOOD" --dt 1e-3 --rtol 1e-3
+expect "simulate: --history neither" 2 "--history takes richardson or hht, got 'rk4'" \
+  simulate "$GOOD" --history rk4
 sbad "t_end not a number" tend $L2 "'t_end' expects a number in s, got 'ten'" \
   '[simulate]\nt_end = ten\n'
 sed 's/^D = 0.1 .*/D = 0.1\npretension = 5000/' "$GOOD" >"$WORK/sim_pret.ini"
