@@ -206,6 +206,62 @@ START_TEST(peak_tensions_labelled) {
 }
 END_TEST
 
+/* Without cables, the hub held and in a basis of 3 modes the link is three
+ * harmonic oscillators (the tip released from 2 mm), and the trapezoidal
+ * rule's error expands in even powers of dt: the extrapolated history is
+ * fourth order.  (The paper's move is not smooth enough for it: the
+ * quintic's jerk jumps at its ends, p = 2.55 measured; nor is the released
+ * full FE mesh, whose high modes the step does not resolve.)  Measured
+ * against dt/16 at the default step and dt/2 (3 s): the error falls by 2^p,
+ * p asserted within 3.5 .. 4.5 (a Richardson weight off by 1 % leaves a
+ * second-order term and fails it); the plain history's p is 2 (1.8 .. 2.2). */
+START_TEST(linear_order_four) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/steel_nocable.ini", FM_MESHES);
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "%s", e.msg);
+  fm_motion_clear(&d.sim.motion);
+  fm_model m = d.model;
+  m.elements = ELEMENTS;
+  fm_sim_result *r[2][3] = {{0}};
+  double dt0 = 0.0;
+  for (int x = 0; x < 2; x++)
+    for (int k = 0; k < 3; k++) {
+      fm_sim_opts o = fm_sim_opts_default();
+      o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+      o.t_end = 3.0;
+      o.w0 = 2e-3;
+      o.basis = 3;
+      o.extrapolate = x || k == 2; /* the reference: extrapolated at dt/16 */
+      o.dt = k == 0 ? dt0 : k == 1 ? dt0 / 2.0 : dt0 / 16.0;
+      ck_assert_msg(fm_simulate(&m, &o, &r[x][k], &e) == FM_OK, "%s", e.msg);
+      if (!dt0)
+        dt0 = r[x][k]->dt;
+    }
+  for (int x = 0; x < 2; x++) {
+    double err[2];
+    for (int k = 0; k < 2; k++) {
+      double a, b, rel;
+      long s = (long)llround(r[x][k]->dt / r[x][2]->dt);
+      true_error(r[x][k], r[x][2], s, FM_H_W, 0, &a, &b, &rel);
+      err[k] = rel;
+    }
+    double p = log2(err[0] / err[1]);
+    fflush(stdout);
+    printf("linear, %s: w_tip rel. rms error %.3e at dt, %.3e at dt/2: order %.2f\n",
+           x ? "extrapolated" : "plain", err[0], err[1], p);
+    fflush(stdout);
+    if (x)
+      ck_assert_msg(p > 3.5 && p < 4.5, "extrapolated: order %.2f", p);
+    else
+      ck_assert_msg(p > 1.8 && p < 2.2, "plain: order %.2f", p);
+    for (int k = 0; k < 3; k++)
+      fm_sim_result_free(r[x][k]);
+  }
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("sim_error");
   TCase *tc = tcase_create("core");
@@ -215,6 +271,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, default_rtol_meets_it);
   tcase_add_test(tc, drtp_smooth);
   tcase_add_test(tc, peak_tensions_labelled);
+  tcase_add_test(tc, linear_order_four);
   suite_add_tcase(s, tc);
   return s;
 }
