@@ -212,9 +212,10 @@ END_TEST
  * fourth order.  (The paper's move is not smooth enough for it: the
  * quintic's jerk jumps at its ends, p = 2.55 measured; nor is the released
  * full FE mesh, whose high modes the step does not resolve.)  Measured
- * against dt/16 at the default step and dt/2 (3 s): the error falls by 2^p,
- * p asserted within 3.5 .. 4.5 (a Richardson weight off by 1 % leaves a
- * second-order term and fails it); the plain history's p is 2 (1.8 .. 2.2). */
+ * against dt/16 at dt = a quarter of the default step and dt/2 (3 s): the
+ * error falls by 2^p (measured 4.00), p asserted within 3.85 .. 4.15 (weights off
+ * by 1 %: 3.67); the plain history's p is
+ * 2 (measured 2.00; 1.8 .. 2.2). */
 START_TEST(linear_order_four) {
   char path[512];
   snprintf(path, sizeof path, "%s/steel_nocable.ini", FM_MESHES);
@@ -235,9 +236,16 @@ START_TEST(linear_order_four) {
       o.basis = 3;
       o.extrapolate = x || k == 2; /* the reference: extrapolated at dt/16 */
       o.dt = k == 0 ? dt0 : k == 1 ? dt0 / 2.0 : dt0 / 16.0;
+      if (!dt0) { /* a quarter of the default step: where the fourth-order term is
+                     small enough that a second-order remainder would show */
+        fm_sim_opts od = o;
+        od.t_end = 0.1;
+        ck_assert_msg(fm_simulate(&m, &od, &r[x][k], &e) == FM_OK, "%s", e.msg);
+        double n0 = 2.0 * ceil(o.t_end / (r[x][k]->dt_default / 4.0) / 2.0);
+        o.dt = dt0 = o.t_end / n0;
+        fm_sim_result_free(r[x][k]);
+      }
       ck_assert_msg(fm_simulate(&m, &o, &r[x][k], &e) == FM_OK, "%s", e.msg);
-      if (!dt0)
-        dt0 = r[x][k]->dt;
     }
   for (int x = 0; x < 2; x++) {
     double err[2];
@@ -253,7 +261,7 @@ START_TEST(linear_order_four) {
            x ? "extrapolated" : "plain", err[0], err[1], p);
     fflush(stdout);
     if (x)
-      ck_assert_msg(p > 3.5 && p < 4.5, "extrapolated: order %.2f", p);
+      ck_assert_msg(p > 3.85 && p < 4.15, "extrapolated: order %.2f", p);
     else
       ck_assert_msg(p > 1.8 && p < 2.2, "plain: order %.2f", p);
     for (int k = 0; k < 3; k++)
