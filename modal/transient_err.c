@@ -47,8 +47,8 @@ static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *con
   out[FM_H_T2] = ten[1];
 }
 
-void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
-                        double t_move, fm_sim_result *r) {
+void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh, double t_move,
+                        fm_sim_result *r) {
   const double s = FM_SIM_ERR_FACTOR;
   double se[FM_H_NCOL] = {0}, sy[FM_H_NCOL] = {0}, sef[FM_H_NCOL] = {0}, syf[FM_H_NCOL] = {0};
   long nf = 0;

@@ -105,7 +105,10 @@ static void check_bounds(const fm_sim_result *r, const char *what) {
            what, fm_history_names[c], rms, max, rel, q[0], q[1], q[2]);
     for (int j = 0; j < 3; j++)
       ck_assert_msg(q[j] >= 1.0 && q[j] <= 10.0, "%s %s: estimate / true error = %.3g (%s)", what,
-                    fm_history_names[c], q[j], j == 0 ? "rms" : j == 1 ? "max" : "rel");
+                    fm_history_names[c], q[j],
+                    j == 0   ? "rms"
+                    : j == 1 ? "max"
+                             : "rel");
   }
   /* the figure rtol bounds is the largest of w_tip's and d_rtp's */
   ck_assert_double_eq_tol(r->err_rel,
@@ -173,8 +176,8 @@ START_TEST(drtp_smooth) {
     /* |d(d_rtp)/dw| <= 1 + |u|/L + ...: within 1 % of the step of w, and
      * 1e-9 m for the change of u (the signed distance jumped by 2 |u|, 5e-6 m) */
     worst = fmax(worst, dd - 1.01 * dw - 1e-9);
-    ck_assert_msg(fabs(d[k] - w[k]) <= 1e-2 * fabs(w[k]) + 1e-12,
-                  "t = %g: d_rtp %.6g, w %.6g", dflt->h[FM_H_T][k], d[k], w[k]);
+    ck_assert_msg(fabs(d[k] - w[k]) <= 1e-2 * fabs(w[k]) + 1e-12, "t = %g: d_rtp %.6g, w %.6g",
+                  dflt->h[FM_H_T][k], d[k], w[k]);
   }
   ck_assert_msg(crossings > 50, "%ld crossings", crossings);
   ck_assert_msg(worst <= 0.0, "d_rtp steps by %.3g m more than w(L) does", worst);
@@ -198,8 +201,7 @@ START_TEST(peak_tensions_labelled) {
     ck_assert_double_eq(dflt->t_tmax[j], t_all);
     ck_assert_double_eq(dflt->tmax_free[j], free);
     ck_assert_double_eq(dflt->t_tmax_free[j], t_free);
-    ck_assert_msg(t_all < dflt->t_move_end && t_free >= dflt->t_move_end &&
-                      free < 0.25 * all,
+    ck_assert_msg(t_all < dflt->t_move_end && t_free >= dflt->t_move_end && free < 0.25 * all,
                   "cable %d: %g N at %g s, after the move %g N at %g s", j, all, t_all, free,
                   t_free);
   }
