@@ -64,7 +64,10 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
           o->hht_alpha,
           o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
           r->substeps, r->wall);
-  if (r->rtol > 0.0)
+  if (!isfinite(r->err_rel))
+    fprintf(f, "error    no estimate: the run at 2 dt failed (the warning says why)%s\n",
+            r->rtol > 0.0 ? "; rtol NOT met" : "");
+  else if (r->rtol > 0.0)
     fprintf(f, "error    rtol = %g on the history (relative rms of w_tip, d_rtp): dt chosen in "
                "%d histor%s; estimated %.3g%s\n",
             r->rtol, r->tries, r->tries == 1 ? "y" : "ies", r->err_rel,
@@ -115,10 +118,11 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
-  fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
+  if (isfinite(r->err_rel))
+    fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
              "the move):\n",
           o->extrapolate ? "Richardson: R(dt) against R(2 dt)" : "step doubling: dt against 2 dt");
-  for (size_t i = 0; i < sizeof err_cols / sizeof err_cols[0]; i++) {
+  for (size_t i = 0; isfinite(r->err_rel) && i < sizeof err_cols / sizeof err_cols[0]; i++) {
     int c = err_cols[i];
     if ((c == FM_H_T1 || c == FM_H_T2) && !m->has_cable)
       continue;
@@ -238,7 +242,7 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
                                              "|y(2 dt) - y(dt)|");
     cJSON_AddItemToObject(ee, "rtol", r->rtol > 0.0 ? cJSON_CreateNumber(r->rtol) : cJSON_CreateNull());
     cJSON_AddNumberToObject(ee, "histories", r->tries);
-    cJSON_AddNumberToObject(ee, "rel_error", r->err_rel);
+    cJSON_AddItemToObject(ee, "rel_error", num(r->err_rel));
     cJSON_AddBoolToObject(ee, "met", r->err_ok);
     for (int c = FM_H_W; c < FM_H_NCOL; c++) {
       cJSON *q = cJSON_AddObjectToObject(ee, fm_history_names[c]);

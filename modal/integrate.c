@@ -549,7 +549,8 @@ static long even_steps(double t_end, double dt) {
  * previous, twice coarser history's finer runs, moved down by the caller)
  * are kept. */
 static fm_status run_levels(fm_simsys *ss, const fm_sim_opts *o, long nh,
-                            double *y[3][FM_RUN_NCOL], run_stats *rs, fm_error *err) {
+                            double *y[3][FM_RUN_NCOL], run_stats *rs, fm_sim_result *r,
+                            fm_error *err) {
   int nlev = o->extrapolate ? 3 : 2;
   long finest = o->extrapolate ? 2 * nh : nh;
   for (int lv = 0; lv < nlev; lv++) {
@@ -557,7 +558,20 @@ static fm_status run_levels(fm_simsys *ss, const fm_sim_opts *o, long nh,
       continue;
     long ns = finest >> lv;
     fm_status st = history_alloc(y[lv], FM_RUN_NCOL, ns, err);
-    if (st || (st = integrate_run(ss, o, ns, o->t_end / (double)ns, y[lv], rs, err)))
+    if (!st)
+      st = integrate_run(ss, o, ns, o->t_end / (double)ns, y[lv], rs, err);
+    if (st == FM_ENUM && lv == nlev - 1) {
+      /* the coarsest run serves the estimate only: the history stands, its
+       * error is unknown (err_rel infinite: error control halves dt) */
+      fm_sim_warn(r, "the run at 2 dt = %.3g s for the error estimate failed (%.120s): no "
+                     "estimate at dt = %.3g s",
+                  2.0 * o->t_end / (double)nh, err->msg, o->t_end / (double)nh);
+      history_free(y[lv], FM_RUN_NCOL);
+      err->status = FM_OK;
+      err->msg[0] = '\0';
+      continue;
+    }
+    if (st)
       return st;
   }
   return FM_OK;
@@ -606,7 +620,7 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
    * dt, its error estimated against the run at 2 dt (transient_err.c). */
   run_stats rs = {0};
   double t0 = now(), *y[3][FM_RUN_NCOL] = {{0}};
-  if ((st = run_levels(ss, o, nsteps, y, &rs, err)))
+  if ((st = run_levels(ss, o, nsteps, y, &rs, r, err)))
     goto fail_runs;
   /* Error control: halve dt until rtol is met (the two finer runs are reused
    * as the next history's coarser ones), at most FM_SIM_MAX_TRIES histories. */
@@ -635,14 +649,14 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
       memcpy(y[lv], y[lv - 1], sizeof y[lv]);
     memset(y[0], 0, sizeof y[0]);
     nsteps *= 2;
-    if ((st = run_levels(ss, o, nsteps, y, &rs, err)))
+    if ((st = run_levels(ss, o, nsteps, y, &rs, r, err)))
       goto fail_runs;
     r->tries++;
   }
   for (int lv = 0; lv < 3; lv++)
     history_free(y[lv], FM_RUN_NCOL);
   r->err_ok = r->rtol > 0.0 ? r->err_rel <= r->rtol : 1;
-  if (!(r->rtol > 0.0) && r->err_rel > FM_SIM_ERR_WARN)
+  if (!(r->rtol > 0.0) && r->err_rel > FM_SIM_ERR_WARN && isfinite(r->err_rel))
     fm_sim_warn(r, "the history's estimated relative rms error is %.3g at the fixed dt = %.3g s: "
                    "give a smaller dt, or rtol",
                 r->err_rel, r->dt);

@@ -28,6 +28,13 @@
 
 #include <math.h>
 
+/* No estimate: every figure NAN, err_rel infinite (rtol is not met). */
+static void no_estimate(fm_sim_result *r) {
+  for (int c = 0; c < FM_H_NCOL; c++)
+    r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = NAN;
+  r->err_rel = INFINITY;
+}
+
 /* One extrapolated row from the finer run a (row ia) and the coarser b
  * (row ib, the same time) into out[FM_H_NCOL]. */
 static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *const *b, long ib,
@@ -59,7 +66,7 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
     rich_row(ss, y[0], 2 * k, y[1], k, row);
     for (int c = 0; c < FM_H_NCOL; c++)
       r->h[c][k] = row[c];
-    if (k & 1)
+    if ((k & 1) || !y[2][0])
       continue;
     double cr[FM_H_NCOL]; /* R(2 dt) at the coarse run's row k / 2 */
     rich_row(ss, y[1], k, y[2], k / 2, cr);
@@ -75,6 +82,10 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
         syf[c] += yy * yy;
       }
     }
+  }
+  if (!y[2][0]) { /* the run at 2 dt failed (run_levels): no estimate */
+    no_estimate(r);
+    return;
   }
   long m = nh / 2 + 1;
   r->err_rel = 0.0;
@@ -100,6 +111,10 @@ void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_
   for (int c = 0; c < FM_H_NCOL; c++)
     for (long k = 0; k <= nh; k++)
       r->h[c][k] = f[c][k];
+  if (!hc[0]) { /* the run at 2 dt failed (run_levels): no estimate */
+    no_estimate(r);
+    return;
+  }
   const long m = nh / 2;
   const double s = FM_SIM_ERR_PLAIN;
   const double *t = r->h[FM_H_T];

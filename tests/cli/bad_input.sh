@@ -1071,8 +1071,13 @@ motion_deck() { # NAME BASE LINES...: BASE deck + a [motion] section; sets MD, M
   for l in "$@"; do printf '%s\n' "$l" >>"$MD"; done
 }
 motion_deck short steel_cable "duration = 0.002"
+# (--history hht: the plain HHT run at the default step, which cannot resolve
+# the move; under error control, the default, the step is halved instead
+# until the 6th history, and the unmet tolerance is the exit 3)
 expect_num "simulate: 0.002 s move, energy balance off by 1.2 is exit 3" \
-  "energy balance |E - E0 - W + D| = " simulate "$MD" --elements 20 --t-end 4
+  "energy balance |E - E0 - W + D| = " simulate "$MD" --elements 20 --t-end 4 --history hht
+expect_num "simulate: 0.002 s move under error control, rtol not met is exit 3" \
+  "exceeds rtol = 0.002 after 5 halvings of dt" simulate "$MD" --elements 20 --t-end 4
 motion_deck shorter steel_cable "duration = 1e-9"
 expect "simulate: a move shorter than the step (1e-9 s)" 2 \
   "flexmodal: $MD:$MLINE: motion 'duration' = 1e-09 s is shorter than the time step" \
@@ -1087,7 +1092,7 @@ motion_deck tab steel_cable "profile = table" "table = tab1e300.csv"
 expect "simulate: a table row 1,1e300 diverges (exit 3)" 3 "diverged at t = " \
   simulate "$MD" --elements 20
 motion_deck big steel_nocable "angle = 1.9e4"
-run simulate "$MD" --elements 20 --t-end 1.5
+run simulate "$MD" --elements 20 --t-end 1.5 --history hht # the default step: no divergence
 if grep -q "^flexmodal: warning: the tip deflects .* of the link length: beyond the small deflections this linear beam model assumes$" "$WORK/err" &&
   ! grep -q "inf\|nan" "$WORK/out"; then
   pass "simulate: a 1e145 m deflection warned in full, no inf/nan"
