@@ -57,8 +57,8 @@ fm_status fm_sim_opts_check_link(const fm_link *l, const fm_sim_opts *o, fm_erro
     return fm_fail(err, FM_EINPUT, "t_end / dt = %.3g steps: at most %.0e", o->t_end / o->dt,
                    FM_SIM_MAX_STEPS);
   if (!(o->rtol >= 0.0 && o->rtol < 1.0))
-    return fm_fail(err, FM_EINPUT, "'rtol' must lie in (0, 1) (a relative rms error), got %g",
-                   o->rtol);
+    return fm_fail(err, FM_EINPUT,
+                   "'rtol' must lie in [0, 1) (a relative rms error; 0: off), got %g", o->rtol);
   if (!(o->hht_alpha >= -1.0 / 3.0 && o->hht_alpha <= 0.0))
     return fm_fail(err, FM_EINPUT, "'alpha' (HHT) must lie in [-1/3, 0], got %g", o->hht_alpha);
   if (o->basis < 0 || o->basis > 2 * nel || o->basis > FM_SIM_MAX_BASIS)
