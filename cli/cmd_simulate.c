@@ -9,7 +9,7 @@
 #include <string.h>
 
 static void help(void) {
-  puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT] [--out FILE.csv]\n"
+  puts("usage: flexmodal simulate [DECK] [--t-end T] [--dt DT | --rtol R] [--out FILE.csv]\n"
        "                          [--plot FILE.png|.svg] [--format text|json|csv] [-o FILE]\n"
        "                          [--elements N] [--basis M] [--pretension T0] [--alpha A]\n"
        "                          [--every K] [--resolve-modes K] [--no-cable] [--relax]\n"
@@ -21,7 +21,11 @@ static void help(void) {
        "and damping identified from d_rtp after the move beside the linearised modal one.\n"
        "\n"
        "  --t-end T      end time, s (default: [simulate] t_end, else the move's end + 10 s)\n"
-       "  --dt DT        time step, s (default: 20 steps per period of mode resolve_modes)\n"
+       "  --dt DT        fixed time step of the history, s (its error is estimated and\n"
+       "                 reported, not controlled)\n"
+       "  --rtol R       relative rms error of the history (w_tip, d_rtp) to meet: dt starts\n"
+       "                 at 20 steps per period of mode resolve_modes and is halved until\n"
+       "                 the estimate meets it (default 2e-3; overrides [simulate] rtol/dt)\n"
        "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
        "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
        "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg)\n"
@@ -31,6 +35,10 @@ static void help(void) {
        "  --basis M      integrate in the M lowest modes (cables stay nonlinear); 0: full FE\n"
        "  --pretension T cable pre-tension, N (overrides [cable] pretension)\n"
        "  --alpha A      HHT alpha in [-1/3, 0] (0: average acceleration, no numerical damping)\n"
+       "  --history H    richardson (default): the history is (4 y(dt/2) - y(dt))/3 of HHT\n"
+       "                 runs at dt/2 and dt; hht: the HHT run at dt itself (its error\n"
+       "                 estimated against the run at 2 dt; without --dt or --rtol at the\n"
+       "                 default step, 20 per period of mode resolve_modes)\n"
        "  --every K      keep every K-th step in the --out history (the summary and the\n"
        "                 identification use every step)\n"
        "  --resolve-modes K  the default step resolves the period of mode K (20 steps)\n"
@@ -44,12 +52,15 @@ static void help(void) {
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input (a move shorter than the\n"
        "step included), 3 a numerical check failed (Newton did not converge, the state\n"
        "diverged, the energy balance is off by more than 1 % of the largest energy, no\n"
-       "frequency could be identified).");
+       "frequency could be identified, rtol not met).\n"
+       "\n"
+       "The history's estimated error (per column: 3/4 |R(2 dt) - R(dt)|, or 2/3 |y(2 dt) -\n"
+       "y(dt)| with --history hht) is in the summary.");
 }
 
 int fm_cmd_simulate(int argc, char **argv) {
   enum { O_TEND = 256, O_DT, O_OUT, O_ELEMENTS, O_BASIS, O_PRETENSION, O_ALPHA, O_EVERY,
-         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP };
+         O_NOCABLE, O_RELAX, O_RESOLVE, O_COMP, O_RTOL, O_HISTORY };
   static const struct option opts[] = {
       {"t-end", required_argument, 0, O_TEND},        {"dt", required_argument, 0, O_DT},
       {"out", required_argument, 0, O_OUT},           {"elements", required_argument, 0, O_ELEMENTS},
@@ -57,15 +68,17 @@ int fm_cmd_simulate(int argc, char **argv) {
       {"alpha", required_argument, 0, O_ALPHA},       {"every", required_argument, 0, O_EVERY},
       {"resolve-modes", required_argument, 0, O_RESOLVE},
       {"compression", required_argument, 0, O_COMP},
+      {"rtol", required_argument, 0, O_RTOL},
+      {"history", required_argument, 0, O_HISTORY},
       {"no-cable", no_argument, 0, O_NOCABLE},        {"relax", no_argument, 0, O_RELAX},
       {"format", required_argument, 0, 'f'},          {"plot", required_argument, 0, 'p'},
       {"output", required_argument, 0, 'o'},          {"help", no_argument, 0, 'h'},
       {0, 0, 0, 0}};
   fm_cli_common co = {0};
   const char *out = NULL;
-  double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0;
+  double t_end = 0.0, dt = 0.0, t0 = -1.0, alpha = 1.0, rtol = 0.0;
   long elements = 0, basis = -1, every = 0, resolve = 0;
-  int nocable = 0, relax = 0, comp = -1, c;
+  int nocable = 0, relax = 0, comp = -1, extrapolate = 1, c;
   optind = 1;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
@@ -82,6 +95,19 @@ int fm_cmd_simulate(int argc, char **argv) {
     case O_DT:
       if (!fm_cli_pos("simulate", "--dt", optarg, &dt))
         return FM_EINPUT;
+      break;
+    case O_RTOL:
+      if (!fm_cli_number("simulate", "--rtol", optarg, 1e-12, 0.5, "a relative error in [1e-12, 0.5]",
+                         &rtol))
+        return FM_EINPUT;
+      break;
+    case O_HISTORY:
+      if (strcmp(optarg, "richardson") && strcmp(optarg, "hht")) {
+        fprintf(stderr, "flexmodal simulate: --history takes richardson or hht, got '%s'\n",
+                optarg);
+        return FM_EINPUT;
+      }
+      extrapolate = !strcmp(optarg, "richardson");
       break;
     case O_OUT:
       out = optarg;
@@ -129,6 +155,11 @@ int fm_cmd_simulate(int argc, char **argv) {
       return fm_cli_opt_tail("simulate", c, argv, optind, help);
     }
   }
+  if (dt > 0.0 && rtol > 0.0) {
+    fputs("flexmodal simulate: --dt fixes the step, --rtol chooses it: give one of them\n",
+          stderr);
+    return FM_EINPUT;
+  }
   if (!fm_cli_deck_arg("simulate", argc, argv, optind, &co))
     return FM_EINPUT;
   fm_error err = {0};
@@ -173,8 +204,17 @@ int fm_cmd_simulate(int argc, char **argv) {
     o.compression = comp;
   if (resolve)
     o.resolve_modes = (int)resolve;
-  if (dt > 0.0)
+  if (dt > 0.0) { /* a fixed step: its error is estimated, not controlled */
     o.dt = dt;
+    o.rtol = 0.0;
+  }
+  if (rtol > 0.0) {
+    o.rtol = rtol;
+    o.dt = 0.0;
+  }
+  if (!(o.dt > 0.0) && !(o.rtol > 0.0) && extrapolate) /* hht alone: the default step */
+    o.rtol = FM_SIM_RTOL_DEFAULT;
+  o.extrapolate = extrapolate;
   if (t_end > 0.0)
     o.t_end = t_end;
   if (!(o.t_end > 0.0))
@@ -223,7 +263,9 @@ int fm_cmd_simulate(int argc, char **argv) {
   }
   if (!rc && !r->balance_ok) /* the warning above says by how much */
     rc = relax ? FM_OK : FM_ENUM;
-  if (rc == FM_ENUM || (relax && (!r->balance_ok || isnan(r->f_ident))))
+  if (!rc && !r->err_ok) /* rtol not met: the warning above says by how much */
+    rc = relax ? FM_OK : FM_ENUM;
+  if (rc == FM_ENUM || (relax && (!r->balance_ok || !r->err_ok || isnan(r->f_ident))))
     fprintf(stderr, "flexmodal: %s\n",
             relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
   goto done;

@@ -56,16 +56,33 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
           m->elements, r->basis ? "modal basis" : "full FE", r->ndof,
           o->centrifugal ? "on" : "off",
           !m->has_cable ? "" : r->compression ? "; the cables' compression on" : "; the cables' compression off");
-  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s, HHT alpha = %g%s; Newton %.2f mean, "
+  fprintf(f, "steps    dt = %.4g s, %ld steps to %g s (%s), HHT alpha = %g%s; Newton %.2f mean, "
              "%d max; %ld halvings; %.3g s\n",
-          r->dt, r->nsteps, r->dt * (double)r->nsteps, o->hht_alpha,
+          r->dt, r->nsteps, r->dt * (double)r->nsteps,
+          o->extrapolate ? "Richardson of runs at dt/2, dt; 2 dt for the error"
+                         : "the run at dt; 2 dt for the error",
+          o->hht_alpha,
           o->hht_alpha == 0.0 ? " (average acceleration)" : "", r->newton_mean, r->newton_max,
           r->substeps, r->wall);
+  if (!isfinite(r->err_rel))
+    fprintf(f, "error    no estimate: the run at 2 dt failed (the warning says why)%s\n",
+            r->rtol > 0.0 ? "; rtol NOT met" : "");
+  else if (r->rtol > 0.0)
+    fprintf(f, "error    rtol = %g on the history (relative rms of w_tip, d_rtp): dt chosen in "
+               "%d histor%s; estimated %.3g%s\n",
+            r->rtol, r->tries, r->tries == 1 ? "y" : "ies", r->err_rel,
+            r->err_ok ? "" : " (NOT met)");
+  else
+    fprintf(f, "error    fixed step: estimated relative rms error of the history %.3g\n",
+            r->err_rel);
   fprintf(f, "modal    linearised model:");
   for (int i = 0; i < r->nmodal && i < 5; i++)
     fprintf(f, " %.6g", r->modal_hz[i]);
   fprintf(f, " Hz\n");
 }
+
+/* The columns whose estimated error the summary prints. */
+static const int err_cols[] = {FM_H_W, FM_H_SLOPE, FM_H_DRTP, FM_H_T1, FM_H_T2, FM_H_TORQUE};
 
 static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_model *m,
                          const fm_sim_opts *o) {
@@ -87,8 +104,12 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
     fprintf(f, "  settling to |d_rtp| < %.3g mm   %.4g s\n", 1e3 * r->settle_tol,
             r->settle_time);
   if (m->has_cable) {
-    fprintf(f, "  peak tensions                  %.6g N (+D cable), %.6g N (-D cable)\n",
-            r->tmax[0], r->tmax[1]);
+    fprintf(f, "  peak tensions after the move   %.6g N at t = %.4g s (+D cable), %.6g N at t = "
+               "%.4g s (-D cable)\n",
+            r->tmax_free[0], r->t_tmax_free[0], r->tmax_free[1], r->t_tmax_free[1]);
+    fprintf(f, "  peak tensions, whole run       %.6g N at t = %.4g s (+D cable), %.6g N at t = "
+               "%.4g s (-D cable)\n",
+            r->tmax[0], r->t_tmax[0], r->tmax[1], r->t_tmax[1]);
     fprintf(f, "  least tensions                 %.3g N, %.3g N (tension-only)\n", r->tmin[0],
             r->tmin[1]);
     fprintf(f, "  steps with both taut / slack   %ld / %ld; taut cable alternated %ld times\n",
@@ -97,6 +118,18 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
+  if (isfinite(r->err_rel))
+    fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
+             "the move):\n",
+          o->extrapolate ? "Richardson: R(dt) against R(2 dt)" : "step doubling: dt against 2 dt");
+  for (size_t i = 0; isfinite(r->err_rel) && i < sizeof err_cols / sizeof err_cols[0]; i++) {
+    int c = err_cols[i];
+    if ((c == FM_H_T1 || c == FM_H_T2) && !m->has_cable)
+      continue;
+    fprintf(f, "  %-10s rms %-10.3g max %-10.3g %-4s  rel. %.3g / %.3g\n", fm_history_names[c],
+            r->err_rms[c], r->err_max[c], fm_history_units[c], r->err_rel_rms[c],
+            r->err_rel_free[c]);
+  }
   if (r->id) {
     const fm_identification *id = r->id;
     fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; matrix pencil, "
@@ -133,6 +166,8 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(run, "unknowns", r->ndof);
     cJSON_AddStringToObject(run, "profile", profile_name(o->motion.profile));
     cJSON_AddNumberToObject(run, "dt_s", r->dt);
+    cJSON_AddNumberToObject(run, "dt_default_s", r->dt_default);
+    cJSON_AddStringToObject(run, "history", o->extrapolate ? "richardson" : "hht");
     cJSON_AddNumberToObject(run, "steps", (double)r->nsteps);
     cJSON_AddNumberToObject(run, "t_end_s", r->dt * (double)r->nsteps);
     cJSON_AddNumberToObject(run, "hht_alpha", o->hht_alpha);
@@ -164,6 +199,13 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddItemToObject(s, "settle_tol_m", num(r->settle_tol));
     cJSON_AddItemToObject(s, "settling_time_s", num(r->settle_time));
     cJSON_AddItemToObject(s, "peak_tension_N", cJSON_CreateDoubleArray(r->tmax, 2));
+    cJSON_AddItemToObject(s, "peak_tension_time_s", cJSON_CreateDoubleArray(r->t_tmax, 2));
+    cJSON *pf = cJSON_AddArrayToObject(s, "peak_tension_after_move_N");
+    cJSON *pt = cJSON_AddArrayToObject(s, "peak_tension_after_move_time_s");
+    for (int j = 0; pf && pt && j < 2; j++) {
+      cJSON_AddItemToArray(pf, num(isnan(r->t_tmax_free[j]) ? NAN : r->tmax_free[j]));
+      cJSON_AddItemToArray(pt, num(r->t_tmax_free[j]));
+    }
     cJSON_AddItemToObject(s, "least_tension_N", cJSON_CreateDoubleArray(r->tmin, 2));
     cJSON_AddNumberToObject(s, "steps_both_taut", (double)r->both_taut);
     cJSON_AddNumberToObject(s, "steps_both_slack", (double)r->both_slack);
@@ -190,6 +232,28 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
         cJSON_AddItemToObject(o2, "amplitude", num(c->amplitude));
         cJSON_AddItemToArray(cs, o2);
       }
+    }
+  }
+  cJSON *ee = cJSON_AddObjectToObject(root, "error_estimate");
+  if (ee) {
+    cJSON_AddStringToObject(ee, "method",
+                            o->extrapolate ? "history R(dt) = (4 y(dt/2) - y(dt))/3 from HHT runs "
+                                             "at dt/2, dt; error = 3/4 |R(2 dt) - R(dt)|"
+                                           : "history y(dt), the HHT run at dt; error = 2/3 "
+                                             "|y(2 dt) - y(dt)|");
+    cJSON_AddItemToObject(ee, "rtol", r->rtol > 0.0 ? cJSON_CreateNumber(r->rtol) : cJSON_CreateNull());
+    cJSON_AddNumberToObject(ee, "histories", r->tries);
+    cJSON_AddItemToObject(ee, "rel_error", num(r->err_rel));
+    cJSON_AddBoolToObject(ee, "met", r->err_ok);
+    for (int c = FM_H_W; c < FM_H_NCOL; c++) {
+      cJSON *q = cJSON_AddObjectToObject(ee, fm_history_names[c]);
+      if (!q)
+        continue;
+      cJSON_AddStringToObject(q, "unit", fm_history_units[c]);
+      cJSON_AddItemToObject(q, "rms", num(r->err_rms[c]));
+      cJSON_AddItemToObject(q, "max", num(r->err_max[c]));
+      cJSON_AddItemToObject(q, "rel_rms", num(r->err_rel_rms[c]));
+      cJSON_AddItemToObject(q, "rel_rms_after_move", num(r->err_rel_free[c]));
     }
   }
   cJSON *w = cJSON_AddArrayToObject(root, "warnings");

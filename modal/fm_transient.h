@@ -48,8 +48,12 @@
 
 typedef struct {
   double t_end;        /* end of the run, s (> 0) */
-  double dt;           /* time step, s; 0: the default, 1/20 of the period of mode
-                          resolve_modes of the linearised model */
+  double dt;           /* time step, s; 0: chosen to meet rtol, or (rtol 0) the default,
+                          1/20 of the period of mode resolve_modes of the linearised
+                          model */
+  double rtol;         /* with dt 0: the relative rms error of the history to meet
+                          (fm_sim_result err_rel), the step chosen for it; 0: the default
+                          step, its error estimated only (FM_SIM_RTOL_DEFAULT: the CLI's) */
   int resolve_modes;   /* modes whose period the default step resolves (0: the model's
                           `modes` with fm_simulate, mode 1 with fm_simulate_link, or the
                           basis size in a modal basis) */
@@ -66,6 +70,10 @@ typedef struct {
                           the cables on (L, w)), -1 (the default) on when t0 > 0 (the
                           linearised model is then `modal`'s), off when t0 = 0 (the paper's
                           decks' figures; a warning gives the peak tension it leaves out) */
+  int extrapolate;     /* 1: the history is the Richardson extrapolation of HHT runs at
+                          dt/2 and dt (fm_sim_result; the CLI's default); 0 (the
+                          library's): the HHT run at dt, its error estimated against
+                          the run at 2 dt */
   double w0;           /* initial tip deflection, m (cantilever tip-load shape), at rest */
   int every;           /* keep every `every`-th step (and the last) in the returned
                           history (>= 1); the summary and the identification use every
@@ -87,8 +95,13 @@ enum {
   FM_H_THD,      /* hub angular velocity, rad/s */
   FM_H_W,        /* tip deflection w(L) in the turning frame, m */
   FM_H_SLOPE,    /* tip slope w'(L), rad */
-  FM_H_DRTP,     /* d_rtp: signed distance of the payload from its rigid position,
-                    m (sign of w(L); includes the foreshortening -1/2 int w'^2) */
+  FM_H_DRTP,     /* d_rtp: the payload's deviation from its rigid position as an arc
+                    at the link's length, m: L phi, phi = atan2(w(L), L + u) the angle
+                    between the rigid position (L, 0) and the tip (L + u, w(L)) seen
+                    from the hub, u = -1/2 int w'^2 the foreshortening.  Smooth and odd
+                    in w(L), w(L) to first order; its magnitude is the distance
+                    hypot(w, u) to within |u| (which, as a signed distance, jumped by
+                    2 |u| where w(L) crossed zero) */
   FM_H_T1,       /* tension of the cable anchored at (0, +D), N */
   FM_H_T2,       /* tension of the cable anchored at (0, -D), N */
   FM_H_KIN,      /* kinetic energy of link and payload (inertial), J; with the
@@ -109,7 +122,9 @@ extern const char *const fm_history_units[FM_H_NCOL];
 
 typedef struct {
   /* the run */
-  double dt;            /* step used, s */
+  double dt;            /* step of the history, s */
+  double dt_default;    /* the default step, 1/20 of the period of mode resolve_modes, s
+                           (where an error-controlled run starts) */
   long nsteps;          /* steps of dt */
   long substeps;        /* extra steps taken by halving where Newton struggled */
   int newton_max;       /* most Newton iterations in one step */
@@ -134,11 +149,14 @@ typedef struct {
   double t_move_end;    /* s */
   double peak_move;     /* max |d_rtp| while the hub moves, m */
   double peak_free;     /* max |d_rtp| after the move (overshoot), m */
-  double overshoot_deg; /* payload's angular overshoot, atan(peak_free/L), degrees */
+  double overshoot_deg; /* payload's angular overshoot, peak_free / L (d_rtp's angle), degrees */
   double settle_tol;    /* m */
   double settle_time;   /* time after the move's end until |d_rtp| stays within
                            settle_tol, s (NAN: not settled by t_end) */
-  double tmax[2];       /* peak tensions, N */
+  double tmax[2];       /* peak tensions over the whole run, N */
+  double t_tmax[2];     /* when each was reached, s */
+  double tmax_free[2];  /* peak tensions after the move, N */
+  double t_tmax_free[2]; /* when each was reached, s (NAN: no step after the move) */
   double tmin[2];       /* least tensions, N (>= 0: tension-only) */
   long both_taut;       /* steps after the move with both cables taut */
   long both_slack;      /* ... with both slack (w = 0 exactly, or T0 < 0 gaps) */
@@ -153,9 +171,43 @@ typedef struct {
   double f_ident;       /* identified frequency of mode 1, Hz (NAN: none) */
   double zeta_ident;    /* its damping ratio (NAN: none) */
   double f_rel;         /* (f_ident - modal_hz[0]) / modal_hz[0] */
+  /* With o->extrapolate the history is the Richardson extrapolation R(dt) =
+   * (4 y_dt/2 - y_dt) / 3 of HHT runs at dt/2 and dt (second order each); its
+   * error is estimated as FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)|, R(2 dt) from
+   * the runs at dt and 2 dt, at every other history time (modal/transient_err.c
+   * says why the factor bounds the error).  The energies are extrapolated too
+   * (the runs' balances combine); d_rtp and the tensions are evaluated at the
+   * extrapolated tip state.  Without, the history is the HHT run at dt and the
+   * error FM_SIM_ERR_PLAIN |y_2dt - y_dt|. */
+  double rtol;               /* the tolerance met (0: a fixed step) */
+  int tries;                 /* histories taken to meet it (1: the first step did; each
+                                next halves dt) */
+  double err_rms[FM_H_NCOL]; /* estimated rms error of each column over the run, its
+                                unit (0 for t, theta, theta_dot: prescribed) */
+  double err_max[FM_H_NCOL]; /* estimated largest error of each column */
+  double err_rel_rms[FM_H_NCOL]; /* err_rms over the rms of the column (0: a zero column) */
+  double err_rel_free[FM_H_NCOL]; /* the same over the samples after the move */
+  double err_rel;            /* the history's relative error: the largest err_rel_rms and
+                                err_rel_free of w_tip and d_rtp (what rtol bounds) */
+  int err_ok;                /* err_rel <= rtol (1 with a fixed step) */
   int nwarn;
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
+
+/* The CLI's default tolerance on err_rel.  The estimate is 1.2 .. 8 times the
+ * true error (FM_SIM_ERR_FACTOR); on the paper's move (p >= 2.3: at least 2.9
+ * times) this keeps the history within 0.1 % rms of the converged one
+ * (measured 1.7e-4 after the move; tests/test_sim_error.c asserts < 1e-3). */
+#define FM_SIM_RTOL_DEFAULT 2e-3
+/* A fixed step whose history's estimated error exceeds this is warned about. */
+#define FM_SIM_ERR_WARN 1e-2
+/* Histories tried to meet rtol (each halves dt). */
+#define FM_SIM_MAX_TRIES 6
+/* The error estimate of the plain history: this factor times |y_2dt - y_dt|. */
+#define FM_SIM_ERR_PLAIN (2.0 / 3.0)
+/* The error estimate is this factor times |R(2 dt) - R(dt)| (fm_sim_result). */
+#define FM_SIM_ERR_FACTOR 0.75
+
 
 /* Largest accepted energy-balance error, relative to the largest energy of
  * the run.  The work and dissipation integrals are trapezoidal (second order,

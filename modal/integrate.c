@@ -319,13 +319,15 @@ static int advance(integ *it, double t, double h, int depth) {
   return advance(it, t + 0.5 * h, 0.5 * h, depth + 1);
 }
 
-static void record(integ *it, fm_sim_result *r, long k, double t) {
+static void record(integ *it, double *const *hist, long k, double t) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
   double th, thd, thdd, ten[2], vc, u, w, th0;
   fm_motion_eval(it->mo, t, &th, &thd, &thdd);
   tip_state(it, it->q, &u, &w, &th0);
   fm_cables_eval3(&ss->cables, u, w, th0, NULL, NULL, &vc, ten);
+  hist[FM_RUN_UC][k] = u;
+  hist[FM_RUN_TH0][k] = th0;
   fm_band_mv(ss->G1, it->q, it->tmp);
   u = -0.5 * dot(it->q, it->tmp, n); /* the foreshortening, whether the cables see it or not */
   fm_band_mv(ss->M, it->v, it->tmp);
@@ -335,15 +337,14 @@ static void record(integ *it, fm_sim_result *r, long k, double t) {
   kin += 0.5 * thd * thd * dot(it->q, it->tmp, n);
   fm_band_mv(ss->K, it->q, it->tmp);
   double strain = 0.5 * dot(it->q, it->tmp, n);
-  double *h[FM_H_NCOL];
-  for (int c = 0; c < FM_H_NCOL; c++)
-    h[c] = r->h[c];
+  double *const *h = hist;
   h[FM_H_T][k] = t;
   h[FM_H_THETA][k] = th;
   h[FM_H_THD][k] = thd;
   h[FM_H_W][k] = w;
   h[FM_H_SLOPE][k] = dot(ss->es, it->q, n);
-  h[FM_H_DRTP][k] = copysign(hypot(w, u), w);
+  h[FM_RUN_UF][k] = u;
+  h[FM_H_DRTP][k] = fm_sim_drtp(ss->length, w, u);
   h[FM_H_T1][k] = ten[0];
   h[FM_H_T2][k] = ten[1];
   h[FM_H_KIN][k] = kin;
@@ -373,9 +374,9 @@ static int finite_trial(const integ *it) {
 
 /* 1 when every column of history row k is finite (energies and torque
  * overflow before the state does). */
-static int finite_row(const fm_sim_result *r, long k) {
+static int finite_row(double *const *h, long k) {
   for (int c = 0; c < FM_H_NCOL; c++)
-    if (!isfinite(r->h[c][k]))
+    if (!isfinite(h[c][k]))
       return 0;
   return 1;
 }
@@ -430,56 +431,21 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
   return fm_simulate_link(&l, &om, out, err);
 }
 
-fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result **out,
-                           fm_error *err) {
-  *out = NULL;
-  fm_status st = fm_link_check(l, err);
-  if (st || (st = fm_sim_opts_check_link(l, o, err)))
-    return st;
-  fm_sim_result *r = calloc(1, sizeof *r);
-  if (!r)
-    return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
-  r->fund = -1;
-  fm_simsys *ss = NULL;
-  double *buf = NULL;
-  if ((st = fm_simsys_build(l, o, &ss, r, err)))
-    goto fail;
-  double dt = o->dt > 0.0 ? o->dt : 2.0 * FM_PI / ss->omega_res / 20.0;
-  double nst = ceil(o->t_end / dt * (1.0 - 1e-12));
-  if (nst > FM_SIM_MAX_STEPS) {
-    st = fm_fail(err, FM_EINPUT,
-                 "%.3g steps of %.3g s: more than %.0e; give a larger dt or fewer "
-                 "resolve_modes",
-                 nst, dt, FM_SIM_MAX_STEPS);
-    goto fail;
-  }
-  long nsteps = nst < 1.0 ? 1 : (long)nst;
-  dt = o->t_end / (double)nsteps;
-  r->dt = dt;
-  r->nsteps = nsteps;
-  /* A move that falls between two steps is not simulated: the hub would jump. */
-  const fm_motion *mo = &o->motion;
-  if (mo->profile != FM_PROFILE_HOLD && mo->profile != FM_PROFILE_TABLE && mo->duration < dt) {
-    st = fm_fail(err, FM_EINPUT,
-                 "motion 'duration' = %.3g s is shorter than the time step dt = %.3g s: the "
-                 "move would fall between two steps; give a longer duration or a smaller dt",
-                 mo->duration, dt);
-    goto fail;
-  }
-  /* Every step is recorded: the summary and the identification read them all,
-   * and `every` thins the history only afterwards (thin_history). */
-  r->nout = nsteps + 1;
-  for (int c = 0; c < FM_H_NCOL; c++)
-    if (!(r->h[c] = malloc((size_t)r->nout * sizeof(double)))) {
-      st = fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", r->nout);
-      goto fail;
-    }
+/* Counters of one integration. */
+typedef struct {
+  long substeps, iters, taken;
+  int newton_max;
+} run_stats;
+
+/* Integrate the system from rest (tip at w0) over nsteps steps of dt,
+ * recording every step into h[c][0..nsteps]. */
+static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps, double dt,
+                               double *const *h, run_stats *rs, fm_error *err) {
   int n = ss->n;
-  buf = fm_calloc((size_t)n * 11, sizeof(double));
-  if (!buf) {
-    st = fm_fail(err, FM_ESYS, "out of memory for the integrator");
-    goto fail;
-  }
+  fm_status st = FM_OK;
+  double *buf = fm_calloc((size_t)n * 11, sizeof(double));
+  if (!buf)
+    return fm_fail(err, FM_ESYS, "out of memory for the integrator");
   integ it = {.ss = ss, .mo = &o->motion, .alpha = o->hht_alpha};
   it.gamma = 0.5 - it.alpha;
   it.beta = 0.25 * (1.0 - it.alpha) * (1.0 - it.alpha);
@@ -506,47 +472,202 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));
   if (band_solve(ss->J, it.a)) {
     st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
-    goto fail;
+    goto done;
   }
   it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
   it.cvv = vcv(&it, it.v);
-  double t0 = now();
-  long k = 0;
-  record(&it, r, k++, 0.0);
+  record(&it, h, 0, 0.0);
   for (long i = 1; i <= nsteps; i++) {
     double t = (double)(i - 1) * dt;
     if (!finite_state(&it)) {
       st = diverged(err, t, &it);
-      goto fail;
+      goto done;
     }
     if (advance(&it, t, dt, 0)) {
       double th1, thd1, thdd1;
       fm_motion_eval(it.mo, t + dt, &th1, &thd1, &thdd1);
       if (!isfinite(th1) || !isfinite(thd1) || !isfinite(thdd1) || !finite_trial(&it)) {
         st = diverged(err, t + dt, &it);
-        goto fail;
+        goto done;
       }
       st = fm_fail(err, FM_ENUM,
                    "Newton iterations did not converge at t = %.6g s even with the step "
                    "halved %d times (dt = %.3g s): the cable nonlinearity or the spin "
                    "softening is too strong for this step",
                    t, MAX_HALVINGS, dt / pow(2.0, MAX_HALVINGS));
-      goto fail;
+      goto done;
     }
-    record(&it, r, k, (double)i * dt);
-    if (!finite_state(&it) || !finite_row(r, k)) {
+    record(&it, h, i, (double)i * dt);
+    if (!finite_state(&it) || !finite_row(h, i)) {
       st = diverged(err, (double)i * dt, &it);
-      goto fail;
+      goto done;
     }
-    k++;
   }
-  r->wall = now() - t0;
-  r->nout = k;
-  r->substeps = it.substeps;
-  r->newton_max = it.newton_max;
-  r->newton_mean = (double)it.iters / (double)(it.taken ? it.taken : 1);
+  rs->substeps += it.substeps;
+  rs->iters += it.iters;
+  rs->taken += it.taken;
+  rs->newton_max = it.newton_max > rs->newton_max ? it.newton_max : rs->newton_max;
+done:
   free(buf);
-  buf = NULL;
+  return st;
+}
+
+/* A history of nsteps + 1 rows per column into h (NULLs on failure). */
+static fm_status history_alloc(double **h, int ncol, long nsteps, fm_error *err) {
+  for (int c = 0; c < ncol; c++)
+    if (!(h[c] = malloc((size_t)(nsteps + 1) * sizeof(double)))) {
+      for (int j = 0; j <= c; j++) {
+        free(h[j]);
+        h[j] = NULL;
+      }
+      return fm_fail(err, FM_ESYS, "out of memory for a history of %ld steps", nsteps + 1);
+    }
+  return FM_OK;
+}
+
+static void history_free(double **h, int ncol) {
+  for (int c = 0; c < ncol; c++) {
+    free(h[c]);
+    h[c] = NULL;
+  }
+}
+
+/* History steps to t_end for a step near dt: even (the runs take 2 and 4
+ * times as many steps at dt/2 and half as many at 2 dt), at least 2; 0 when
+ * the finest run would exceed FM_SIM_MAX_STEPS. */
+static long even_steps(double t_end, double dt) {
+  double nst = ceil(t_end / dt * (1.0 - 1e-12));
+  if (2.0 * nst > FM_SIM_MAX_STEPS)
+    return 0;
+  long n = nst < 2.0 ? 2 : (long)nst;
+  return n + (n & 1);
+}
+
+/* The runs of one history of nh steps of dt = t_end / nh, finest first:
+ * extrapolated (o->extrapolate), y[0] at dt/2 (2 nh steps), y[1] at dt,
+ * y[2] at 2 dt; plain, y[0] at dt, y[1] at 2 dt.  Those already there (the
+ * previous, twice coarser history's finer runs, moved down by the caller)
+ * are kept. */
+static fm_status run_levels(fm_simsys *ss, const fm_sim_opts *o, long nh,
+                            double *y[3][FM_RUN_NCOL], run_stats *rs, fm_sim_result *r,
+                            fm_error *err) {
+  int nlev = o->extrapolate ? 3 : 2;
+  long finest = o->extrapolate ? 2 * nh : nh;
+  for (int lv = 0; lv < nlev; lv++) {
+    if (y[lv][0])
+      continue;
+    long ns = finest >> lv;
+    fm_status st = history_alloc(y[lv], FM_RUN_NCOL, ns, err);
+    if (!st)
+      st = integrate_run(ss, o, ns, o->t_end / (double)ns, y[lv], rs, err);
+    if (st == FM_ENUM && lv == nlev - 1) {
+      /* the coarsest run serves the estimate only: the history stands, its
+       * error is unknown (err_rel infinite: error control halves dt) */
+      fm_sim_warn(r, "the run at 2 dt = %.3g s for the error estimate failed (%.120s): no "
+                     "estimate at dt = %.3g s",
+                  2.0 * o->t_end / (double)nh, err->msg, o->t_end / (double)nh);
+      history_free(y[lv], FM_RUN_NCOL);
+      err->status = FM_OK;
+      err->msg[0] = '\0';
+      continue;
+    }
+    if (st)
+      return st;
+  }
+  return FM_OK;
+}
+
+fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result **out,
+                           fm_error *err) {
+  *out = NULL;
+  fm_status st = fm_link_check(l, err);
+  if (st || (st = fm_sim_opts_check_link(l, o, err)))
+    return st;
+  fm_sim_result *r = calloc(1, sizeof *r);
+  if (!r)
+    return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
+  r->fund = -1;
+  r->rtol = o->dt > 0.0 ? 0.0 : o->rtol;
+  fm_simsys *ss = NULL;
+  if ((st = fm_simsys_build(l, o, &ss, r, err)))
+    goto fail;
+  /* the default step, and the first of an error-controlled run: 20 per
+   * period of mode resolve_modes */
+  r->dt_default = 2.0 * FM_PI / ss->omega_res / 20.0;
+  double dt = o->dt > 0.0 ? o->dt : r->dt_default;
+  long nsteps = even_steps(o->t_end, dt);
+  if (!nsteps) {
+    st = fm_fail(err, FM_EINPUT,
+                 "%.3g steps of %.3g s: more than %.0e; give a larger dt or fewer "
+                 "resolve_modes",
+                 ceil(o->t_end / dt), dt, FM_SIM_MAX_STEPS);
+    goto fail;
+  }
+  dt = o->t_end / (double)nsteps;
+  /* A move that falls between two steps is not simulated: the hub would jump. */
+  const fm_motion *mo = &o->motion;
+  if (mo->profile != FM_PROFILE_HOLD && mo->profile != FM_PROFILE_TABLE && mo->duration < dt) {
+    st = fm_fail(err, FM_EINPUT,
+                 "motion 'duration' = %.3g s is shorter than the time step dt = %.3g s: the "
+                 "move would fall between two steps; give a longer duration or a smaller dt",
+                 mo->duration, dt);
+    goto fail;
+  }
+  /* Every step is recorded: the summary and the identification read them all,
+   * and `every` thins the history only afterwards (thin_history).  The
+   * history is the Richardson extrapolation of the runs at dt/2 and dt, its
+   * error estimated against that of the runs at dt and 2 dt, or the run at
+   * dt, its error estimated against the run at 2 dt (transient_err.c). */
+  run_stats rs = {0};
+  double t0 = now(), *y[3][FM_RUN_NCOL] = {{0}};
+  if ((st = run_levels(ss, o, nsteps, y, &rs, r, err)))
+    goto fail_runs;
+  /* Error control: halve dt until rtol is met (the two finer runs are reused
+   * as the next history's coarser ones), at most FM_SIM_MAX_TRIES histories. */
+  r->tries = 1;
+  for (;;) {
+    history_free(r->h, FM_H_NCOL);
+    if ((st = history_alloc(r->h, FM_H_NCOL, nsteps, err)))
+      goto fail_runs;
+    r->nout = nsteps + 1;
+    r->nsteps = nsteps;
+    r->dt = o->t_end / (double)nsteps;
+    if (o->extrapolate)
+      fm_sim_extrapolate(ss, y, nsteps, fm_motion_end(&o->motion), r);
+    else
+      fm_sim_step_doubling(y, nsteps, fm_motion_end(&o->motion), r);
+    if (!(r->rtol > 0.0) || r->err_rel <= r->rtol || r->tries >= FM_SIM_MAX_TRIES)
+      break;
+    if (!even_steps(o->t_end, 0.5 * r->dt)) {
+      fm_sim_warn(r, "rtol = %g needs more than %.0e steps; the run keeps dt = %.3g s", r->rtol,
+                  FM_SIM_MAX_STEPS, r->dt);
+      break;
+    }
+    int top = o->extrapolate ? 2 : 1; /* the coarsest run, dropped */
+    history_free(y[top], FM_RUN_NCOL);
+    for (int lv = top; lv > 0; lv--)
+      memcpy(y[lv], y[lv - 1], sizeof y[lv]);
+    memset(y[0], 0, sizeof y[0]);
+    nsteps *= 2;
+    if ((st = run_levels(ss, o, nsteps, y, &rs, r, err)))
+      goto fail_runs;
+    r->tries++;
+  }
+  for (int lv = 0; lv < 3; lv++)
+    history_free(y[lv], FM_RUN_NCOL);
+  r->err_ok = r->rtol > 0.0 ? r->err_rel <= r->rtol : 1;
+  if (!(r->rtol > 0.0) && r->err_rel > FM_SIM_ERR_WARN && isfinite(r->err_rel))
+    fm_sim_warn(r, "the history's estimated relative rms error is %.3g at the fixed dt = %.3g s: "
+                   "give a smaller dt, or rtol",
+                r->err_rel, r->dt);
+  if (!r->err_ok)
+    fm_sim_warn(r, "the estimated history error %.3g exceeds rtol = %g after %d halvings of "
+                   "dt (dt = %.3g s)",
+                r->err_rel, r->rtol, r->tries - 1, r->dt);
+  r->wall = now() - t0;
+  r->substeps = rs.substeps;
+  r->newton_max = rs.newton_max;
+  r->newton_mean = (double)rs.iters / (double)(rs.taken ? rs.taken : 1);
   fm_simsys_free(ss);
   ss = NULL;
   if ((st = fm_sim_summarize(l, o, r, err)))
@@ -555,8 +676,10 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   *out = r;
   return FM_OK;
 
+fail_runs:
+  for (int lv = 0; lv < 3; lv++)
+    history_free(y[lv], FM_RUN_NCOL);
 fail:
-  free(buf);
   fm_simsys_free(ss);
   fm_sim_result_free(r);
   return st;

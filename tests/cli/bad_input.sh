@@ -789,6 +789,16 @@ sbad "compression not on/off" comp $L2 "'compression' must be on or off, got 'ma
 sbad "initial tip beyond small deflections" w0 $L2 "'initial_tip' = 0.5 m is beyond 10 %" \
   '[simulate]\ninitial_tip = 0.5\n'
 sbad "zero time step" dt0 $L2 "'dt' must be > 0" '[simulate]\ndt = 0\n'
+sbad "rtol of 1 or more" rtol1 $L2 "'rtol' is a relative rms error of the history: it must lie in (0, 1), got 2" \
+  '[simulate]\nrtol = 2\n'
+sbad "zero rtol" rtol0 $L2 "'rtol' must be > 0" '[simulate]\nrtol = 0\n'
+sbad "rtol and dt both" rtoldt $L3 "'rtol' chooses the time step, 'dt' (line $L2) fixes it: give one of them" \
+  '[simulate]\ndt = 1e-3\nrtol = 1e-3\n'
+expect "simulate: --rtol 0" 2 "--rtol" simulate "$GOOD" --rtol 0
+expect "simulate: --dt and --rtol both" 2 "--dt fixes the step, --rtol chooses it: give one of them" \
+  simulate "$GOOD" --dt 1e-3 --rtol 1e-3
+expect "simulate: --history neither" 2 "--history takes richardson or hht, got 'rk4'" \
+  simulate "$GOOD" --history rk4
 sbad "t_end not a number" tend $L2 "'t_end' expects a number in s, got 'ten'" \
   '[simulate]\nt_end = ten\n'
 sed 's/^D = 0.1 .*/D = 0.1\npretension = 5000/' "$GOOD" >"$WORK/sim_pret.ini"
@@ -1061,8 +1071,13 @@ motion_deck() { # NAME BASE LINES...: BASE deck + a [motion] section; sets MD, M
   for l in "$@"; do printf '%s\n' "$l" >>"$MD"; done
 }
 motion_deck short steel_cable "duration = 0.002"
+# (--history hht: the plain HHT run at the default step, which cannot resolve
+# the move; under error control, the default, the step is halved instead
+# until the 6th history, and the unmet tolerance is the exit 3)
 expect_num "simulate: 0.002 s move, energy balance off by 1.2 is exit 3" \
-  "energy balance |E - E0 - W + D| = " simulate "$MD" --elements 20 --t-end 4
+  "energy balance |E - E0 - W + D| = " simulate "$MD" --elements 20 --t-end 4 --history hht
+expect_num "simulate: 0.002 s move under error control, rtol not met is exit 3" \
+  "exceeds rtol = 0.002 after 5 halvings of dt" simulate "$MD" --elements 20 --t-end 4
 motion_deck shorter steel_cable "duration = 1e-9"
 expect "simulate: a move shorter than the step (1e-9 s)" 2 \
   "flexmodal: $MD:$MLINE: motion 'duration' = 1e-09 s is shorter than the time step" \
@@ -1077,7 +1092,7 @@ motion_deck tab steel_cable "profile = table" "table = tab1e300.csv"
 expect "simulate: a table row 1,1e300 diverges (exit 3)" 3 "diverged at t = " \
   simulate "$MD" --elements 20
 motion_deck big steel_nocable "angle = 1.9e4"
-run simulate "$MD" --elements 20 --t-end 1.5
+run simulate "$MD" --elements 20 --t-end 1.5 --history hht # the default step: no divergence
 if grep -q "^flexmodal: warning: the tip deflects .* of the link length: beyond the small deflections this linear beam model assumes$" "$WORK/err" &&
   ! grep -q "inf\|nan" "$WORK/out"; then
   pass "simulate: a 1e145 m deflection warned in full, no inf/nan"
