@@ -372,7 +372,7 @@ static const readme_row ROWS[] = {
     {"steel_cable", 0, 2.724519, 2.724224, 1.1e-04, 3.406, 0.5601, 139, 2.11, 2e-4, 2e-2, 2e-4,
      1e-5},
     {"steel_nocable", 0, 1.044645, 1.044648, -2.7e-06, 402.4, 402.4, 0, 0, 5e-5, 5e-5, 0, 2e-7},
-    {"copper_cable", 0, 2.003705, 2.003453, 1.3e-04, 3.263, 1.116, 123, 2.02, 1e-4, 5e-2, 1e-4,
+    {"copper_cable", 0, 2.003704, 2.003453, 1.3e-04, 3.263, 1.116, 123, 2.02, 1e-4, 5e-2, 1e-4,
      6e-6},
     {"copper_nocable", 0, 0.761517, 0.761520, -3.6e-06, 367.8, 633.5, 0, 0, 1e-4, 1e-4, 0, 2e-7},
     {"aluminium_cable", 0, 1.592461, 1.592301, 1.0e-04, 3.670, 1.680, 108, 2.27, 3e-3, 1.5e-2, 3e-3,
@@ -492,7 +492,7 @@ END_TEST
 /* README (the transient paragraph under "Verified"): the hub held, the tip
  * released from 0.3 mm (the cantilever's tip-load shape, at rest); with
  * T0 = 0.5 N both cables stay taut throughout and the identified f1 moves
- * from 2.724385 to 2.645354 Hz against the linearised 2.724224 -> 2.645237 Hz
+ * from 2.724385 to 2.645353 Hz against the linearised 2.724224 -> 2.645237 Hz
  * (`modal`'s consistent model: the pre-tension compresses the link by
  * 2 T0 L/l0, which softens it more than the cables' T0 L^2/l0^3 stiffens the
  * tip; before the compression was included simulate gave 2.750067 Hz).
@@ -501,7 +501,7 @@ END_TEST
  * foreshortening -1/2 int w'^2, and the compression's -N G1 in the
  * linearised basis; the initial shape solved for here. */
 START_TEST(pretension_release_against_reference) {
-  const double t0s[2] = {0.0, 0.5}, ident[2] = {2.724385, 2.645354}, lin[2] = {2.724224, 2.645237};
+  const double t0s[2] = {0.0, 0.5}, ident[2] = {2.724385, 2.645353}, lin[2] = {2.724224, 2.645237};
   fm_model m = deck_model("steel_cable");
   for (int c = 0; c < 2; c++) {
     fm_sim_opts o = fm_sim_opts_default();
