@@ -118,7 +118,10 @@ start    = 0.2
 [simulate]
 t_end = 3.5
 INI
-  "$BIN" simulate "$WORK/small.ini" --dt 5e-5 --out "$WORK/h.csv" >/dev/null 2>"$WORK/err" ||
+  # (--history hht: the plain average-acceleration history whose error the
+  # figures here describe; simulate's default, Richardson's, is closer still)
+  "$BIN" simulate "$WORK/small.ini" --dt 5e-5 --history hht --out "$WORK/h.csv" \
+    >/dev/null 2>"$WORK/err" ||
     { cat "$WORK/err"; exit 1; }
   "$BIN" statespace "$WORK/small.ini" --input hub_acceleration --output tip_deflection \
     --modes 6 --zeta 0 -o "$WORK/m.json" --mat "$WORK/m.mat" 2>"$WORK/err" ||
@@ -134,7 +137,8 @@ INI
     -e 's/^D = 0.1 .*/&\npretension = 0.3/' "$HERE/../../meshes/steel_cable.ini" >"$WORK/cab.ini"
   sed -n '/^\[motion\]/,$p' "$WORK/small.ini" >>"$WORK/cab.ini"
   for dt in 5e-5 2.5e-5; do
-    "$BIN" simulate "$WORK/cab.ini" --dt $dt --out "$WORK/hc$dt.csv" >/dev/null 2>"$WORK/err" ||
+    "$BIN" simulate "$WORK/cab.ini" --dt $dt --history hht --out "$WORK/hc$dt.csv" \
+      >/dev/null 2>"$WORK/err" ||
       { cat "$WORK/err"; exit 1; }
   done
   "$BIN" statespace "$WORK/cab.ini" --input hub_acceleration --output tip_deflection \
