@@ -222,7 +222,7 @@ typedef struct {
 /* Largest relative departure of the pre-tensioned cables' mean tension
  * after the move from T0 before a run warns that its free vibration is
  * beyond the linear range (the steel deck at T0 = 0.5 N: 8.8 % after the
- * paper's 90-degree move, identified f1 0.54 % above the linearised one,
+ * paper's 90-degree move, identified f1 0.55 % above the linearised one,
  * as the reference trajectory of tests/test_trajectory.c gives too; 0.11 %
  * after a 10-degree move, 1.1e-5). */
 #define FM_SIM_TENSION_TOL 1e-2
