@@ -109,13 +109,16 @@ fm_status fm_plot_response(const fm_response *r, const char *in, const char *out
   snprintf(t1, sizeof t1, "%s -> %s: magnitude", in, out);
   snprintf(t2, sizeof t2, "%s -> %s: phase", in, out);
   snprintf(t3, sizeof t3, "Error of %d modes: max %.2g below %.4g Hz", nm, r->max_err, r->band_hz);
+  /* short titles: PLplot's axis exponent, (x10^3), sits at the title's left */
   char off[32] = "";
   if (zout + qout)
     snprintf(off, sizeof off, ", %d off the map", zout + qout);
   if (nreal)
     snprintf(t4, sizeof t4, "Poles, zeros (real %s 1/s)%s", reals, off);
+  else if (off[0])
+    snprintf(t4, sizeof t4, "Poles and zeros%s", off);
   else
-    snprintf(t4, sizeof t4, "Poles and zeros%s%s", p->nrigid ? " (a double pole at 0)" : "", off);
+    snprintf(t4, sizeof t4, "Poles and zeros%s", p->nrigid ? " (a double pole at 0)" : "");
   snprintf(lr, sizeof lr, "reduced");
   fm_series s1[] = {{"exact", n, hz, emag, 0}, {lr, n, hz, rmag, 1}};
   fm_series s2[] = {{"exact", n, hz, eph, 0}, {lr, n, hz, rph, 1}};
@@ -124,7 +127,7 @@ fm_status fm_plot_response(const fm_response *r, const char *in, const char *out
   /* the exact zeros' rings drawn last, over the reduced ones' discs */
   fm_series s4[] = {{"zeros, reduced", kq, qre, qim, FM_SCATTER_DISC},
                     {"poles, reduced", 2 * nm, pre, pim, FM_SCATTER_CROSS},
-                    {nz ? "zeros, exact" : "no exact zero", kz, zre, zim, FM_SCATTER_RING},
+                    {nz ? "zeros, exact" : "exact: none real", kz, zre, zim, FM_SCATTER_RING},
                     {"real axis", 2, ax, ay, 1},
                     {"imaginary axis", 2, ay, ax, 1}};
   fm_panel pn[4] = {
