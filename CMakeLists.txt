@@ -77,7 +77,7 @@ set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
   fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link_flex.c fem/link.c fem/text.c
   modal/exact.c modal/exact_member.c
-  modal/analytic.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
+  modal/analytic.c modal/brent.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c modal/study_link.c
   modal/sweep_link.c modal/shapes.c modal/plant.c modal/plant_zeros.c modal/exact_zeros.c modal/response.c
   modal/identify.c modal/identify_pencil.c modal/pencil.c modal/stabilize.c modal/fit.c

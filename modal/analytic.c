@@ -1,6 +1,7 @@
 /* analytic.c -- the frequency determinant, its root count and its roots
  * (fm_analytic.h). */
 #include "fm_analytic.h"
+#include "fm_brent.h"
 
 #include <float.h>
 #include <math.h>
@@ -74,57 +75,10 @@ long fm_det_count(const fm_det_params *p, double x) {
   return j0 + neg;
 }
 
-/* Brent's zeroin on F in [a, b] where F(a) F(b) <= 0. */
-static double brent(const fm_det_params *p, double a, double b, double fa, double fb) {
-  double c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; it++) {
-    if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) {
-      c = a;
-      fc = fa;
-      d = e = b - a;
-    }
-    if (fabs(fc) < fabs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    double tol = 2.0 * DBL_EPSILON * fabs(b), m = 0.5 * (c - b);
-    if (fabs(m) <= tol || fb == 0.0)
-      return b;
-    if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
-      double s = fb / fa, pp, qq;
-      if (a == c) {
-        pp = 2.0 * m * s;
-        qq = 1.0 - s;
-      } else {
-        double q = fa / fc, r = fb / fc;
-        pp = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
-        qq = (q - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (pp > 0)
-        qq = -qq;
-      else
-        pp = -pp;
-      if (2.0 * pp < fmin(3.0 * m * qq - fabs(tol * qq), fabs(e * qq))) {
-        e = d;
-        d = pp / qq;
-      } else {
-        d = m;
-        e = m;
-      }
-    } else {
-      d = m;
-      e = m;
-    }
-    a = b;
-    fa = fb;
-    b += fabs(d) > tol ? d : (m > 0 ? tol : -tol);
-    fb = fm_det_eval(p, b);
-  }
-  return b;
+static fm_status det_eval(void *ctx, double x, double *fx, fm_error *err) {
+  (void)err;
+  *fx = fm_det_eval(ctx, x);
+  return FM_OK;
 }
 
 /* Roots numbered (clo, chi] lie in (lo, hi); store those numbered <= nroots. */
@@ -165,7 +119,8 @@ static fm_status isolate(const fm_det_params *p, double lo, long clo, double hi,
     x[clo] = 0.5 * (lo + hi); /* the count's own resolution */
     return FM_OK;
   }
-  x[clo] = brent(p, lo, hi, flo, fhi);
+  fm_error unconverged; /* 200 steps from a bracket: the last iterate stands */
+  fm_brent(det_eval, (void *)p, lo, flo, hi, fhi, 0.0, &x[clo], &unconverged);
   return FM_OK;
 }
 

@@ -2,6 +2,7 @@
  * (fm_exact.h, fm_exact_real_zeros): the transfer function on the real s
  * axis from the dynamic stiffness at lambda = -sigma^2, its sign changes
  * bracketed on a log grid and refined by Brent's method. */
+#include "fm_brent.h"
 #include "fm_exact.h"
 
 #include <float.h>
@@ -32,63 +33,8 @@ static fm_status eval(const problem *p, double sigma, double *g, int *ok, fm_err
   return st;
 }
 
-/* Brent's method (Numerical Recipes' zbrent, as in Brent 1973) on [a, b]
- * with g(a) g(b) < 0, to |b - a| <= 2 (4 eps |b| + tol). */
-static fm_status brent(const problem *p, double a, double fa, double b, double fb, double tol,
-                       double *root, fm_error *err) {
-  double c = b, fc = fb, d = 0.0, e = 0.0;
-  for (int it = 0; it < 200; it++) {
-    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
-      c = a;
-      fc = fa;
-      e = d = b - a;
-    }
-    if (fabs(fc) < fabs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    double tol1 = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
-    if (fabs(xm) <= tol1 || fb == 0.0) {
-      *root = b;
-      return FM_OK;
-    }
-    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-      double s = fb / fa, pp, qq, r;
-      if (a == c) {
-        pp = 2.0 * xm * s;
-        qq = 1.0 - s;
-      } else {
-        qq = fa / fc;
-        r = fb / fc;
-        pp = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-        qq = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (pp > 0.0)
-        qq = -qq;
-      pp = fabs(pp);
-      if (2.0 * pp < fmin(3.0 * xm * qq - fabs(tol1 * qq), fabs(e * qq))) {
-        e = d;
-        d = pp / qq;
-      } else {
-        d = xm;
-        e = d;
-      }
-    } else {
-      d = xm;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += fabs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
-    fm_status st = eval(p, b, &fb, NULL, err);
-    if (st)
-      return st;
-  }
-  return fm_fail(err, FM_ENUM, "exact zeros: Brent did not converge near sigma = %.17g 1/s", b);
+static fm_status eval_brent(void *ctx, double sigma, double *g, fm_error *err) {
+  return eval(ctx, sigma, g, NULL, err);
 }
 
 fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact_output y,
@@ -113,7 +59,12 @@ fm_status fm_exact_real_zeros(const fm_link *l, const fm_exact_load *q, fm_exact
     if ((g0 > 0.0) != (g1 > 0.0)) {
       if (*n == max)
         return fm_fail(err, FM_ENUM, "exact zeros: more than %d real zeros below %g 1/s", max, s1);
-      if ((st = brent(&p, s0, g0, s1, g1, FM_EXACT_ZERO_RTOL * s1, &sigma[*n], err)))
+      st = fm_brent(eval_brent, (void *)&p, s0, g0, s1, g1, FM_EXACT_ZERO_RTOL * s1, &sigma[*n],
+                    err);
+      if (st == FM_ENUM)
+        st = fm_fail(err, FM_ENUM, "exact zeros: Brent did not converge near sigma = %.17g 1/s",
+                     sigma[*n]);
+      if (st)
         break;
       (*n)++;
     }
