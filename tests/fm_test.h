@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "fm_blas.h"
+#include "fm_io.h"
 #include "fm_link.h"
 #include "fm_model.h"
 
@@ -49,6 +50,22 @@ static inline fm_link fm_test_all_features(long per_segment) {
   l.t0 = 0.2;
   return l;
 }
+
+#ifdef FM_MESHES
+/* The bundled deck meshes/NAME.ini (FM_MESHES), read or the test fails; with
+ * elements > 0 the model's mesh is set to it.  Its [motion] is the caller's
+ * (fm_motion_clear). */
+static inline fm_deck fm_test_deck(const char *name, long elements) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s.ini", FM_MESHES, name);
+  fm_deck d;
+  fm_error e = {0};
+  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "deck %s: %s", path, e.msg);
+  if (elements > 0)
+    d.model.elements = elements;
+  return d;
+}
+#endif
 
 /* Every suite first reports the BLAS/LAPACK it runs on and fails, before any
  * test, when the process holds two builds (fm_blas.h): numbers computed on a

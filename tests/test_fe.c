@@ -12,13 +12,8 @@ static const char *const CASES[6] = {"steel_nocable",  "steel_cable",     "coppe
                                      "copper_cable",   "aluminium_nocable", "aluminium_cable"};
 
 static fm_modal_result *run_deck(const char *name, long elements, fm_solver_kind kind) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/%s.ini", FM_MESHES, name);
-  fm_deck d;
+  fm_deck d = fm_test_deck(name, elements);
   fm_error e = {0};
-  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "deck %s: %s", path, e.msg);
-  if (elements)
-    d.model.elements = elements;
   fm_solve_opts o = fm_solve_opts_default(d.model.modes);
   o.solver = kind;
   fm_modal_result *r = NULL;

@@ -17,15 +17,9 @@
 #define ELEMENTS 20
 
 static fm_model default_deck(void) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/steel_cable.ini", FM_MESHES);
-  fm_deck d;
-  fm_error e = {0};
-  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "%s", e.msg);
+  fm_deck d = fm_test_deck("steel_cable", ELEMENTS);
   fm_motion_clear(&d.sim.motion);
-  fm_model m = d.model;
-  m.elements = ELEMENTS;
-  return m;
+  return d.model;
 }
 
 static fm_sim_result *run(double dt, double rtol, int extrapolate) {
@@ -219,14 +213,10 @@ END_TEST
  * by 1 %: 3.67); the plain history's p is
  * 2 (measured 2.00; 1.8 .. 2.2). */
 START_TEST(linear_order_four) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/steel_nocable.ini", FM_MESHES);
-  fm_deck d;
-  fm_error e = {0};
-  ck_assert_msg(fm_deck_read(path, &d, &e) == FM_OK, "%s", e.msg);
+  fm_deck d = fm_test_deck("steel_nocable", ELEMENTS);
   fm_motion_clear(&d.sim.motion);
   fm_model m = d.model;
-  m.elements = ELEMENTS;
+  fm_error e = {0};
   fm_sim_result *r[2][3] = {{0}};
   double dt0 = 0.0;
   for (int x = 0; x < 2; x++)

@@ -334,15 +334,7 @@ static refsum ref_run(const fm_model *m, int centrifugal, double t0, double w0, 
   return s;
 }
 
-static fm_model deck_model(const char *name) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/%s.ini", FM_MESHES, name);
-  fm_deck dk;
-  fm_error e = {0};
-  ck_assert_msg(fm_deck_read(path, &dk, &e) == FM_OK, "%s", e.msg);
-  dk.model.elements = NEL;
-  return dk.model;
-}
+static fm_model deck_model(const char *name) { return fm_test_deck(name, NEL).model; }
 
 /* The README's transient "Verified" table (40 elements, quintic 0 -> 90
  * degrees in 1 s, 10 s held), plus the centrifugal option's figures from the
