@@ -14,26 +14,7 @@
 % Expects in the workspace: files, a cell array of {plant json, mat, modal json}
 % rows, and closed, a cell array of one (possibly empty) gain vector per row.
 1; % a script, not a function file
-pkg load control
-fails = 0;
-function s = ifelse_str(c, a, b)
-  if c
-    s = a;
-  else
-    s = b;
-  end
-end
-function e = rel_diff(a, b)
-  e = max(abs(a(:) - b(:))) / max(max(abs(b(:))), realmin);
-end
-function r = report(ok, what, value)
-  if ok
-    printf("ok - %s (%.3g)\n", what, value);
-  else
-    printf("FAIL - %s (%.3g)\n", what, value);
-  end
-  r = !ok;
-end
+source([fileparts(mfilename("fullpath")) "/check_common.m"]); % pkg, fails, report
 for f = 1:rows(files)
   j = jsondecode(fileread(files{f, 1}));
   x = load(files{f, 2});

@@ -23,16 +23,7 @@
 %               the order checked (error ratio 4 +- 0.2)
 %   lsim_tol:   the tolerance of the lsim comparison (relative to max |w_tip|)
 1; % a script, not a function file
-pkg load control
-fails = 0;
-function r = report(ok, what, value)
-  if ok
-    printf("ok - %s (%.3g)\n", what, value);
-  else
-    printf("FAIL - %s (%.3g)\n", what, value);
-  end
-  r = !ok;
-end
+source([fileparts(mfilename("fullpath")) "/check_common.m"]); % pkg, fails, report
 for f = 1:rows(bode_files)
   j = jsondecode(fileread(bode_files{f, 1}));
   x = load(bode_files{f, 2});
