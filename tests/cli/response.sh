@@ -15,14 +15,9 @@
 #
 # usage: tests/cli/response.sh PATH/TO/flexmodal MESHES_DIR
 set -u
-BIN=$1
-MESHES=$2
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/flexmodal-resp.XXXXXX") || exit 1
-trap 'rm -rf "$WORK"' EXIT
-N=0
-FAILED=0
-pass() { N=$((N + 1)); echo "ok $N - $1"; }
-fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
+HERE=$(cd "$(dirname "$0")" && pwd) || exit 1
+. "$HERE/lib.sh"
+fm_cli_setup resp "$@"
 
 { cat "$MESHES/steel_cable.ini"; printf '[hub]\ntype = free\njm = 1e-4\n'; } >"$WORK/motor.ini"
 cat >"$WORK/cantilever.ini" <<'INI'
@@ -189,5 +184,4 @@ PY
 then pass "hub_acceleration: exact tip deflection at omega -> 0 is statespace's static gain (1e-6)"
 else fail "hub_acceleration static" "$(cat "$WORK/err")"; fi
 
-echo "1..$N"
-[ $FAILED -eq 0 ]
+fm_cli_done

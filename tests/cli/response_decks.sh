@@ -28,12 +28,9 @@
 #
 # usage: tests/cli/response_decks.sh PATH/TO/flexmodal PATH/TO/meshes
 set -u
-BIN=$1
-MESHES=$2
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/flexmodal-rd.XXXXXX") || exit 1
-trap 'rm -rf "$WORK"' EXIT
-N=0
-FAILED=0
+HERE=$(cd "$(dirname "$0")" && pwd) || exit 1
+. "$HERE/lib.sh"
+fm_cli_setup rd "$@"
 for c in steel_cable:tip_force:tip_deflection steel_cable:tip_force:root_moment \
   steel_cable_motor:hub_torque:hub_angle steel_cable_motor:hub_torque:tip_position \
   stepped_link:tip_force:tip_deflection "stepped_link:tip_force:point[1].deflection" \
@@ -93,8 +90,6 @@ done
 # --plot: the figure lands with the other outputs (PNG, SVG); as every --plot,
 # it is refused on an input (the deck), on the file -o names, and when the run
 # is refused for bad input nothing lands
-pass() { N=$((N + 1)); echo "ok $N - $1"; }
-fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
 "$BIN" response "$MESHES/steel_cable_motor.ini" --input hub_torque --output hub_angle \
   --points 50 --plot "$WORK/b.png" --format json -o "$WORK/b.json" 2>"$WORK/err"
 rc=$?
@@ -133,5 +128,4 @@ for bad in "--plot $WORK/x.txt:--plot expects a .png or .svg" \
   else fail "$args" "rc $rc $(cat "$WORK/err")"; fi
 done
 
-echo "1..$N"
-[ $FAILED -eq 0 ]
+fm_cli_done

@@ -13,16 +13,10 @@
 #
 # usage: tests/cli/statespace.sh PATH/TO/flexmodal [--octave]
 set -u
-BIN=$1
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac # the Octave part runs in the work directory
-OCTAVE=${2:-}
 HERE=$(cd "$(dirname "$0")" && pwd) || exit 1
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/flexmodal-ss.XXXXXX") || exit 1
-trap 'rm -rf "$WORK"' EXIT
-N=0
-FAILED=0
-pass() { N=$((N + 1)); echo "ok $N - $1"; }
-fail() { N=$((N + 1)); FAILED=$((FAILED + 1)); echo "not ok $N - $1: $2"; }
+. "$HERE/lib.sh"
+fm_cli_setup ss "${1:-}" # the Octave part runs in the work directory: BIN is absolute
+OCTAVE=${2:-}
 
 # Table 1 on a free hub with a motor of jm = 1e-4 kg m^2 (torque-driven)
 cat >"$WORK/free.ini" <<'INI'
@@ -264,5 +258,4 @@ bad "--mat without .mat" "--mat expects a .mat file" --input tip_force --output 
 bad "--format text" "--format expects json or csv" --input tip_force --output tip_deflection \
   --format text
 
-echo "1..$N"
-[ $FAILED -eq 0 ]
+fm_cli_done
