@@ -18,7 +18,8 @@ static void help(void) {
   puts("usage: flexmodal response [DECK] --input I --output O [options]\n"
        "\n"
        "The frequency response of one input/output pair two ways: exact, from the\n"
-       "dynamic stiffness of the distributed link (no modes, no mesh; undamped), and the\n"
+       "dynamic stiffness of the distributed link (no modes, no mesh; undamped unless\n"
+       "--eta), and the\n"
        "reduced plant's of `statespace` (C (i omega I - A)^-1 B + D), with the reduced\n"
        "model's relative magnitude error per frequency and its maximum over the band\n"
        "below half the highest kept mode's frequency.  Modal damping has no exact\n"
@@ -32,6 +33,15 @@ static void help(void) {
        "  --points N       log-spaced frequencies (default 200)\n"
        "  --modes N        kept modes of the reduced plant ([analysis] modes)\n"
        "  --zeta Z         the reduced plant's modal damping (default 0)\n"
+       "  --eta E          hysteretic (structural) damping of loss factor 0 <= E < 1 in\n"
+       "                   both: the exact link's EI -> EI (1 + i E) in every segment\n"
+       "                   (cables, springs, hub and axial force undamped), the reduced\n"
+       "                   model's elastic modes 1/(w_i^2 (1 + i E) - w^2) and its\n"
+       "                   static correction over 1 + i E.  Frequency domain only: it\n"
+       "                   has no state-space realisation (statespace and simulate take\n"
+       "                   --zeta; zeta = E/2 gives the same peak at a resonance).  The\n"
+       "                   exact response is then finite at the natural frequencies; the\n"
+       "                   zeros listed stay the undamped link's\n"
        "  --no-static-correction   the reduced plant without it\n"
        "  --elements N     elements of every segment\n"
        "  --format FMT     text (default), json or csv\n"
@@ -46,8 +56,8 @@ static void help(void) {
        "+-sigma (non-minimum phase), roots of the exact transfer on the real s axis.\n"
        "\n"
        "Magnitude per unit input (the output's unit over the input's), phase in degrees.\n"
-       "At an exact natural frequency the exact response is infinite: the row has no\n"
-       "exact value (stderr counts them).\n"
+       "At an exact natural frequency the undamped exact response is infinite: the row\n"
+       "has no exact value (stderr counts them).\n"
        "\n"
        "exit status: 0 ok, 1 internal/I/O error, 2 bad input (an unknown input or output,\n"
        "an output the hub configuration has not, an empty or non-finite range), 3 a\n"
@@ -124,6 +134,7 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
 
 static char *render(const fm_response *r, const char *deck, const char *in, const char *out,
                     int fmt) {
+  const char *damping = r->eta > 0.0 ? "hysteretic" : "none";
   char *buf = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&buf, &len);
@@ -132,9 +143,9 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
   if (fmt == FM_FMT_JSON) {
     fprintf(f,
             "{\n  \"deck\": \"%s\",\n  \"input\": \"%s\",\n  \"output\": \"%s\",\n  "
-            "\"exact_damping\": \"none\",\n  \"modes\": %d,\n  \"band_hz\": %.17g,\n  "
-            "\"max_error\": ",
-            deck, in, out, r->plant->nmodes, r->band_hz);
+            "\"exact_damping\": \"%s\",\n  \"eta\": %.17g,\n  \"modes\": %d,\n  "
+            "\"band_hz\": %.17g,\n  \"max_error\": ",
+            deck, in, out, damping, r->eta, r->plant->nmodes, r->band_hz);
     if (isnan(r->max_err))
       fputs("null", f);
     else
@@ -163,7 +174,7 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
     }
     fputs("  ]\n}\n", f);
   } else if (fmt == FM_FMT_CSV) {
-    fputs("hz,exact_mag,exact_phase_deg,reduced_mag,reduced_phase_deg,rel_error\n", f);
+    fputs("hz,exact_mag,exact_phase_deg,reduced_mag,reduced_phase_deg,rel_error,eta\n", f);
     for (int k = 0; k < r->n; k++) {
       fprintf(f, "%.17g,", r->hz[k]);
       if (isnan(r->err[k]))
@@ -173,11 +184,17 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fprintf(f, "%.17g,%.17g,", cabs(r->reduced[k]), deg(r->reduced[k]));
       if (!isnan(r->err[k]))
         fprintf(f, "%.17g", r->err[k]);
-      fputc('\n', f);
+      fprintf(f, ",%.17g\n", r->eta);
     }
   } else {
-    fprintf(f, "# %s: %s -> %s, exact (undamped) beside the reduced plant (%d modes)\n", deck, in,
-            out, r->plant->nmodes);
+    if (r->eta > 0.0)
+      fprintf(f,
+              "# %s: %s -> %s, exact (hysteretic, eta = %g: EI (1 + i eta)) beside the "
+              "reduced plant (%d modes, eta = %g; zeros undamped)\n",
+              deck, in, out, r->eta, r->plant->nmodes, r->eta);
+    else
+      fprintf(f, "# %s: %s -> %s, exact (undamped) beside the reduced plant (%d modes)\n", deck,
+              in, out, r->plant->nmodes);
     fprintf(f, "%14s %14s %10s %14s %10s %10s\n", "Hz", "exact |G|", "phase", "reduced |G|",
             "phase", "rel err");
     for (int k = 0; k < r->n; k++) {
@@ -210,11 +227,12 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
 }
 
 int fm_cmd_response(int argc, char **argv) {
-  enum { O_INPUT = 256, O_OUTPUT, O_ZETA, O_NOSC, O_ELEMENTS, O_FROM, O_TO, O_POINTS };
+  enum { O_INPUT = 256, O_OUTPUT, O_ZETA, O_NOSC, O_ELEMENTS, O_FROM, O_TO, O_POINTS, O_ETA };
   static const struct option opts[] = {{"input", required_argument, 0, O_INPUT},
                                        {"output", required_argument, 0, O_OUTPUT},
                                        {"modes", required_argument, 0, 'm'},
                                        {"zeta", required_argument, 0, O_ZETA},
+                                       {"eta", required_argument, 0, O_ETA},
                                        {"no-static-correction", no_argument, 0, O_NOSC},
                                        {"elements", required_argument, 0, O_ELEMENTS},
                                        {"from", required_argument, 0, O_FROM},
@@ -232,7 +250,7 @@ int fm_cmd_response(int argc, char **argv) {
   po.static_correction = 1;
   int have_input = 0, c;
   long elements = 0, points = 200;
-  double from = NAN, to = NAN;
+  double from = NAN, to = NAN, eta = 0.0;
   const char *in_name = "", *out_name = "";
   optind = 1;
   opterr = 0;
@@ -268,6 +286,11 @@ int fm_cmd_response(int argc, char **argv) {
     case O_ZETA:
       if (!fm_cli_number("response", "--zeta", optarg, 0.0, 10.0, "a damping ratio in [0, 10]",
                          &po.zeta[0]))
+        return FM_EINPUT;
+      break;
+    case O_ETA:
+      if (!fm_cli_number("response", "--eta", optarg, 0.0, nextafter(1.0, 0.0),
+                         "a loss factor 0 <= E < 1", &eta))
         return FM_EINPUT;
       break;
     case O_NOSC:
@@ -319,7 +342,8 @@ int fm_cmd_response(int argc, char **argv) {
   po.tol = deck.model.tol;
   if (deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0)
     fprintf(stderr, "flexmodal response: the deck's [damping] is not applied: the exact "
-                    "response is undamped, and --zeta (default 0) damps the reduced one\n");
+                    "response is undamped (or hysteretic with --eta), and --zeta (default 0) "
+                    "damps the reduced one\n");
   if (isnan(from) || isnan(to)) { /* the default band from the plant's modes */
     fm_plant *p = NULL;
     if (fm_plant_new(&l, &po, &p, &err))
@@ -333,7 +357,7 @@ int fm_cmd_response(int argc, char **argv) {
     if (!(to > from))
       to = from;
   }
-  if (fm_response_new(&l, &po, from, to, (int)points, &r, &err))
+  if (fm_response_new_damped(&l, &po, eta, from, to, (int)points, &r, &err))
     goto plant_fail;
   if (!(text = render(r, deck.path, in_name, out_name, co.format))) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the response");
@@ -351,8 +375,9 @@ int fm_cmd_response(int argc, char **argv) {
             r->nsingular);
   fprintf(stderr,
           "flexmodal response: %d modes; max relative magnitude error of the reduced model "
-          "below %.6g Hz: %.3g (exact undamped, reduced zeta %g)\n",
-          r->plant->nmodes, r->band_hz, r->max_err, po.zeta[0]);
+          "below %.6g Hz: %.3g (exact %s, reduced zeta %g%s)\n",
+          r->plant->nmodes, r->band_hz, r->max_err, eta > 0.0 ? "hysteretic" : "undamped",
+          po.zeta[0], eta > 0.0 ? " and the same eta" : "");
   if (!r->plant->checks_ok) {
     fputs("flexmodal: numerical checks failed\n", stderr);
     rc = FM_ENUM;

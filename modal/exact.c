@@ -11,6 +11,7 @@
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define CC1 4.7300407448627040 /* first root of cos x cosh x = 1 (clamped-clamped) */
 #define MAX_PIECES (FM_MAX_SEGMENTS + FM_MAX_POINTS)
@@ -33,6 +34,8 @@ typedef struct {
   int ppc[FM_MAX_POINTS]; /* the piece at whose far node each point sits */
   int real_s;             /* 1: the parameter omega is s = omega real (lambda =
                              -omega^2: fm_exact_real_axis), 0: s = i omega */
+  double eta;             /* hysteretic loss factor of EI (0: undamped;
+                             fm_exact_harmonic_damped, s = i omega only) */
 } ctx;
 
 /* Cut the link at segment ends and at points; points within 1e-12 L of a
@@ -43,6 +46,7 @@ static void layout(const fm_link *l, double n, ctx *c) {
   c->n = n;
   c->ax = fm_link_axial(l);
   c->real_s = 0;
+  c->eta = 0.0;
   c->npc = 0;
   fm_link_tip_mass(l, c->mt);
   fm_link_cable_stiffness(l, c->kc);
@@ -172,8 +176,10 @@ typedef struct {
   int seg0;             /* its segment */
 } dofmap;
 
-static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a, int nd,
-                     dofmap *map) {
+/* ai: NULL, or (c->eta != 0) the imaginary part of the damped assembly
+ * (zeroed, nd x nd): the members' bending terms times i eta, nothing else. */
+static void assemble(const ctx *c, const long *nsub, double omega, double kt, double *a,
+                     double *ai, int nd, dofmap *map) {
   const fm_link *l = c->l;
   double w2 = c->real_s ? -(omega * omega) : omega * omega, len = fm_link_length(l);
   int dof = 0, th0 = -1;
@@ -199,6 +205,12 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
         add(a, nd, w, t, -6.0 * h * k0);
         add(a, nd, t, w, -6.0 * h * k0);
         add(a, nd, t, t, 4.0 * h * h * k0);
+        if (ai) { /* EI (1 + i eta): the static (bending) part only */
+          add(ai, nd, w, w, c->eta * 12.0 * k0);
+          add(ai, nd, w, t, c->eta * -6.0 * h * k0);
+          add(ai, nd, t, w, c->eta * -6.0 * h * k0);
+          add(ai, nd, t, t, c->eta * 4.0 * h * h * k0);
+        }
         wb = xd_axpy(xd_axpy(xd(w), 1.0, wp), h, tp);
         tb = xd_axpy(xd(t), 1.0, tp);
         const double cm = s->rho * h / 420.0, cg = 1.0 / (30.0 * h), h2 = h * h;
@@ -210,6 +222,15 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
         for (int r = 0; r < 4; r++)
           for (int q = 0; q < 4; q++)
             add_x(a, nd, id[r], id[q], -w2 * cm * m0[4 * r + q] - c->n * cg * g0[4 * r + q]);
+      } else if (ai) {
+        double complex kz[16];
+        fm_exact_beam_member_damped(s->ei, s->rho, c->n, h, omega, c->eta, kz);
+        const xdof id[4] = {wp, tp, wb, tb};
+        for (int r = 0; r < 4; r++)
+          for (int q = 0; q < 4; q++) {
+            add_x(a, nd, id[r], id[q], creal(kz[4 * r + q]));
+            add_x(ai, nd, id[r], id[q], cimag(kz[4 * r + q]));
+          }
       } else {
         double kb[16];
         if (c->real_s)
@@ -304,7 +325,7 @@ static fm_status negcount(const ctx *c, double omega, double kt, long *neg, fm_e
     st = fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
     goto done;
   }
-  assemble(c, nsub, omega, kt, a, n, NULL);
+  assemble(c, nsub, omega, kt, a, NULL, n, NULL);
   lapack_int info = LAPACKE_dsytrf(LAPACK_COL_MAJOR, 'L', n, a, n, ipiv);
   if (info < 0) {
     st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
@@ -568,14 +589,30 @@ static void rigid_static_force(const ctx *c, const dofmap *map, double *f, doubl
   }
 }
 
-/* The response at s = i omega (real_s 0) or s = omega real (real_s 1). */
-static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_exact_load *q,
-                          fm_exact_state *out, fm_error *err) {
-  double *a = NULL, *f = NULL;
+/* The state's amplitudes (all but the root moment) from the solution f. */
+static void extract(const fm_link *l, const ctx *c, const dofmap *map, const double *f,
+                    fm_exact_state *out) {
+  out->theta0 = map->th0 >= 0 ? f[map->th0] : 0.0;
+  out->w_tip = xdot(map->wl, f);
+  out->theta_tip = xdot(map->tl, f);
+  out->npts = l->npts;
+  for (int i = 0; i < l->npts; i++)
+    out->w_pt[i] = xdot(map->wpc[c->ppc[i]], f);
+}
+
+/* The response at s = i omega (real_s 0) or s = omega real (real_s 1);
+ * eta > 0 (s = i omega only): hysteretic, the complex solution's parts in
+ * *out and *im (im NULL when eta = 0). */
+static fm_status harmonic(const fm_link *l, double omega, int real_s, double eta,
+                          const fm_exact_load *q, fm_exact_state *out, fm_exact_state *im,
+                          fm_error *err) {
+  double *a = NULL, *f = NULL, *ai = NULL;
+  double complex *az = NULL, *fz = NULL;
   lapack_int *ipiv = NULL;
   ctx *c = malloc(sizeof *c);
   dofmap *map = malloc(sizeof *map);
   fm_status st = FM_OK;
+  const int damped = eta != 0.0;
   if (!c || !map) {
     st = fm_fail(err, FM_ESYS, "exact response: out of memory");
     goto fail;
@@ -584,6 +621,13 @@ static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_e
       !isfinite(q->hub_acc)) {
     st =
         fm_fail(err, FM_EINPUT, "exact response: omega (%g rad/s) and loads must be finite", omega);
+    goto fail;
+  }
+  if (!(eta >= 0.0 && eta < INFINITY) || (damped && (real_s || !im))) {
+    st = fm_fail(err, FM_EINPUT,
+                 "exact response: the loss factor eta must be finite and >= 0 (got %g), on the "
+                 "imaginary axis",
+                 eta);
     goto fail;
   }
   if (q->torque != 0.0 && !isfinite(l->kt)) {
@@ -611,6 +655,7 @@ static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_e
   if (st)
     goto fail;
   c->real_s = real_s;
+  c->eta = eta;
   long nsub[MAX_PIECES];
   int n = 0;
   st = plan(c, omega, lm.kt, nsub, &n, err);
@@ -619,11 +664,16 @@ static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_e
   a = calloc((size_t)n * (size_t)n, sizeof *a);
   f = calloc((size_t)n, sizeof *f);
   ipiv = malloc((size_t)n * sizeof *ipiv);
-  if (!a || !f || !ipiv) {
+  if (damped) {
+    ai = calloc((size_t)n * (size_t)n, sizeof *ai);
+    az = malloc((size_t)n * (size_t)n * sizeof *az);
+    fz = malloc((size_t)n * sizeof *fz);
+  }
+  if (!a || !f || !ipiv || (damped && (!ai || !az || !fz))) {
     st = fm_fail(err, FM_ESYS, "exact response: out of memory (%d DOFs)", n);
     goto fail;
   }
-  assemble(c, nsub, omega, lm.kt, a, n, map);
+  assemble(c, nsub, omega, lm.kt, a, ai, n, map);
   if (map->th0 >= 0)
     f[map->th0] += q->torque;
   for (int k = 0; k < map->wl.n; k++)
@@ -639,38 +689,76 @@ static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_e
     a[(size_t)t + (size_t)t * (size_t)n] = 1.0;
     f[t] = theta;
   }
-  lapack_int info = LAPACKE_dsysv(LAPACK_COL_MAJOR, 'L', n, 1, a, n, ipiv, f, n);
+  lapack_int info;
+  if (!damped)
+    info = LAPACKE_dsysv(LAPACK_COL_MAJOR, 'L', n, 1, a, n, ipiv, f, n);
+  else {
+    /* the prescribed hub column of a moving hub: its imaginary part (the
+     * first member's bending) goes to the right as well */
+    for (size_t i = 0; i < (size_t)n * (size_t)n; i++)
+      az[i] = a[i] + I * ai[i];
+    for (int i = 0; i < n; i++)
+      fz[i] = f[i];
+    if (moving) {
+      const int t = map->th0;
+      for (int i = 0; i < n; i++) {
+        fz[i] -= I * ai[(size_t)i + (size_t)t * (size_t)n] * f[t];
+        az[(size_t)i + (size_t)t * (size_t)n] = az[(size_t)t + (size_t)i * (size_t)n] = 0.0;
+      }
+      az[(size_t)t + (size_t)t * (size_t)n] = 1.0;
+      fz[t] = f[t];
+    }
+    info = LAPACKE_zsysv(LAPACK_COL_MAJOR, 'L', n, 1, (lapack_complex_double *)az, n, ipiv,
+                         (lapack_complex_double *)fz, n);
+  }
   if (info != 0) {
     st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
                  "exact response: the dynamic stiffness is singular at omega = %.17g rad/s (a "
-                 "natural frequency; dsysv info %d)",
-                 omega, (int)info);
+                 "natural frequency; %s info %d)",
+                 omega, damped ? "zsysv" : "dsysv", (int)info);
     goto fail;
   }
+  if (damped)
+    for (int i = 0; i < n; i++) {
+      f[i] = creal(fz[i]);
+      ai[i] = cimag(fz[i]); /* the imaginary part, reusing ai's first column */
+    }
   for (int i = 0; i < n; i++)
-    if (!isfinite(f[i])) {
+    if (!isfinite(f[i]) || (damped && !isfinite(ai[i]))) {
       st = fm_fail(err, FM_ENUM, "exact response: not finite at omega = %.17g rad/s", omega);
       goto fail;
     }
-  out->theta0 = map->th0 >= 0 ? f[map->th0] : 0.0;
-  out->w_tip = xdot(map->wl, f);
-  out->theta_tip = xdot(map->tl, f);
-  out->npts = l->npts;
-  for (int i = 0; i < l->npts; i++)
-    out->w_pt[i] = xdot(map->wpc[c->ppc[i]], f);
+  extract(l, c, map, f, out);
+  if (damped)
+    extract(l, c, map, ai, im);
   /* root moment EI w''(0+): minus the first member's generalised end force on theta_0 */
   double d[4], kb[16];
   const fm_segment *s0 = &l->seg[map->seg0];
   for (int r = 0; r < 4; r++)
     d[r] = xdot(map->m0[r], f);
-  if (real_s)
-    fm_exact_beam_member_real(s0->ei, s0->rho, c->n, map->h0, omega, kb);
-  else
-    fm_exact_beam_member(s0->ei, s0->rho, c->n, map->h0, omega, kb);
-  out->root_moment = -(kb[4] * d[0] + kb[5] * d[1] + kb[6] * d[2] + kb[7] * d[3]);
+  if (damped) {
+    /* the complex moment EI (1 + i eta) w''(0+) over 1 + i eta */
+    double complex kz[16], dz[4];
+    fm_exact_beam_member_damped(s0->ei, s0->rho, c->n, map->h0, omega, eta, kz);
+    for (int r = 0; r < 4; r++)
+      dz[r] = d[r] + I * xdot(map->m0[r], ai);
+    double complex m0 =
+        -(kz[4] * dz[0] + kz[5] * dz[1] + kz[6] * dz[2] + kz[7] * dz[3]) / (1.0 + I * eta);
+    out->root_moment = creal(m0);
+    im->root_moment = cimag(m0);
+  } else {
+    if (real_s)
+      fm_exact_beam_member_real(s0->ei, s0->rho, c->n, map->h0, omega, kb);
+    else
+      fm_exact_beam_member(s0->ei, s0->rho, c->n, map->h0, omega, kb);
+    out->root_moment = -(kb[4] * d[0] + kb[5] * d[1] + kb[6] * d[2] + kb[7] * d[3]);
+  }
 fail:
   free(a);
   free(f);
+  free(ai);
+  free(az);
+  free(fz);
   free(ipiv);
   free(map);
   free(c);
@@ -680,15 +768,32 @@ fail:
 fm_status fm_exact_harmonic(const fm_link *l, double omega, double torque, double force,
                             fm_exact_state *out, fm_error *err) {
   const fm_exact_load q = {torque, force, 0.0};
-  return harmonic(l, omega, 0, &q, out, err);
+  return harmonic(l, omega, 0, 0.0, &q, out, NULL, err);
 }
 
 fm_status fm_exact_harmonic_load(const fm_link *l, double omega, const fm_exact_load *q,
                                  fm_exact_state *out, fm_error *err) {
-  return harmonic(l, omega, 0, q, out, err);
+  return harmonic(l, omega, 0, 0.0, q, out, NULL, err);
 }
 
 fm_status fm_exact_real_axis(const fm_link *l, double sigma, const fm_exact_load *q,
                              fm_exact_state *out, fm_error *err) {
-  return harmonic(l, sigma, 1, q, out, err);
+  return harmonic(l, sigma, 1, 0.0, q, out, NULL, err);
+}
+
+fm_status fm_exact_harmonic_damped(const fm_link *l, double omega, double eta,
+                                   const fm_exact_load *q, fm_exact_state *re, fm_exact_state *im,
+                                   fm_error *err) {
+  if (!(eta >= 0.0 && eta < INFINITY))
+    return fm_fail(err, FM_EINPUT,
+                   "exact response: the loss factor eta must be finite and >= 0 (got %g)", eta);
+  if (eta == 0.0) {
+    fm_status st = harmonic(l, omega, 0, 0.0, q, re, NULL, err);
+    if (!st) {
+      memset(im, 0, sizeof *im);
+      im->npts = re->npts;
+    }
+    return st;
+  }
+  return harmonic(l, omega, 0, eta, q, re, im, err);
 }

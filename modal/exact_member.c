@@ -132,3 +132,82 @@ void fm_exact_rod_member_real(double ea, double rho, double h, double sigma, dou
   k[0] = k[3] = kd;
   k[1] = k[2] = ko;
 }
+
+/* Hysteretic damping (fm_exact_beam_member_damped): the same transfer matrix
+ * with EI -> EI (1 + i eta), so m = rho omega^2 h^4 / (EI (1 + i eta)) and
+ * v = N h^2 / (EI (1 + i eta)) are complex.  The Taylor series and the
+ * squaring are the real ones' in complex arithmetic (no hyperbolic or
+ * trigonometric closed form, no sign of m assumed: the complex wavenumbers
+ * beta^4 = m / h^4 come out of exp(A) as they are). */
+static void mat4_mul_z(const double complex a[16], const double complex b[16],
+                       double complex c[16]) {
+  double complex t[16];
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double complex s = 0.0;
+      for (int k = 0; k < 4; k++)
+        s += a[4 * i + k] * b[4 * k + j];
+      t[4 * i + j] = s;
+    }
+  memcpy(c, t, sizeof t);
+}
+
+static void transfer_z(double complex m, double complex v, double complex phi[16]) {
+  double complex a[16] = {0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, m, 0, -v, 0};
+  double nrm = fmax(1.0, cabs(m) + cabs(v)), sc = 1.0;
+  int s = 0;
+  while (nrm * sc > 0.25 && s < 200) {
+    sc *= 0.5;
+    s++;
+  }
+  for (int i = 0; i < 16; i++)
+    a[i] *= sc;
+  double complex term[16], e[16];
+  for (int i = 0; i < 16; i++)
+    e[i] = (i % 5 == 0) ? 1.0 : 0.0;
+  memcpy(term, e, sizeof e);
+  for (int k = 1; k <= 30; k++) {
+    mat4_mul_z(term, a, term);
+    double tn = 0.0;
+    for (int i = 0; i < 16; i++) {
+      term[i] /= (double)k;
+      e[i] += term[i];
+      tn = fmax(tn, cabs(term[i]));
+    }
+    if (tn < 1e-20)
+      break;
+  }
+  for (int i = 0; i < s; i++)
+    mat4_mul_z(e, e, e);
+  memcpy(phi, e, sizeof e);
+}
+
+void fm_exact_beam_member_damped(double ei, double rho, double n, double h, double omega,
+                                 double eta, double complex k[16]) {
+  const double complex eic = ei * (1.0 + I * eta);
+  const double complex m = rho * omega * omega * h * h * h * h / eic, v = n * h * h / eic;
+  double complex phi[16];
+  transfer_z(m, v, phi);
+  double complex p11 = phi[2], p12 = phi[3], p21 = phi[6], p22 = phi[7];
+  double complex det = p11 * p22 - p12 * p21;
+  double complex inv[4] = {p22 / det, -p12 / det, -p21 / det, p11 / det};
+  double complex knd[16];
+  for (int j = 0; j < 4; j++) {
+    double d[4] = {0, 0, 0, 0};
+    d[j] = 1.0;
+    double a0 = d[0], a1 = d[1], b0 = d[2], b1 = d[3];
+    double complex r0 = b0 - (phi[0] * a0 + phi[1] * a1), r1 = b1 - (phi[4] * a0 + phi[5] * a1);
+    double complex q0 = inv[0] * r0 + inv[1] * r1, q1 = inv[2] * r0 + inv[3] * r1;
+    double complex z2 = phi[8] * a0 + phi[9] * a1 + phi[10] * q0 + phi[11] * q1;
+    double complex z3 = phi[12] * a0 + phi[13] * a1 + phi[14] * q0 + phi[15] * q1;
+    knd[0 * 4 + j] = q1 + v * a1;
+    knd[1 * 4 + j] = -q0;
+    knd[2 * 4 + j] = -(z3 + v * b1);
+    knd[3 * 4 + j] = z2;
+  }
+  const double t[4] = {1.0, h, 1.0, h};
+  const double complex s = eic / (h * h * h);
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++)
+      k[4 * i + j] = s * t[i] * t[j] * 0.5 * (knd[4 * i + j] + knd[4 * j + i]);
+}

@@ -49,6 +49,8 @@
 #include "fm_base.h"
 #include "fm_link.h"
 
+#include <complex.h>
+
 /* Largest global dynamic stiffness (DOFs) the dense count factors. */
 #define FM_EXACT_MAX_DOFS 2000
 
@@ -74,8 +76,8 @@ fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, doub
  * w absolute (L theta_0 + the deflection in the hub frame).  FM_ENUM at a
  * natural frequency (singular D) or when omega needs more than
  * FM_EXACT_MAX_DOFS; FM_EINPUT for a non-finite omega or load or a torque on
- * a clamped hub.  At omega = 0 a free hub (kt = 0) is singular.  Not yet:
- * structural damping (complex EI); the hub acceleration: see
+ * a clamped hub.  At omega = 0 a free hub (kt = 0) is singular.  Structural
+ * damping: fm_exact_harmonic_damped; the hub acceleration: see
  * fm_exact_real_axis. */
 typedef struct {
   double theta0;              /* hub angle, rad (0 when clamped) */
@@ -100,6 +102,22 @@ typedef struct {
 /* As fm_exact_harmonic at s = i omega (rad/s) with the loads q. */
 fm_status fm_exact_harmonic_load(const fm_link *l, double omega, const fm_exact_load *q,
                                  fm_exact_state *out, fm_error *err);
+
+/* As fm_exact_harmonic_load with hysteretic (structural) damping of loss
+ * factor eta (finite, 0 <= eta; 0 is fm_exact_harmonic_load itself, bit for
+ * bit): EI -> EI (1 + i eta) in every segment's bending (the beam-columns'
+ * complex wavenumbers beta^4 = rho omega^2 / (EI (1 + i eta)); the axial
+ * force's geometric stiffness, the rods (EA), the cables, the points'
+ * springs and the hub spring stay real).  The response is complex: *re and
+ * *im are the parts of each amplitude (re + i im, per unit load in phase
+ * with it); root_moment is EI w''(0+) with the nominal (real) EI, what a
+ * strain gauge at the root reads (the complex bending moment over
+ * 1 + i eta).  With eta > 0 D(omega) is regular at the natural frequencies
+ * (the response is finite there), except a rigid mode's omega = 0.
+ * FM_EINPUT for a bad eta (and the cases of fm_exact_harmonic_load). */
+fm_status fm_exact_harmonic_damped(const fm_link *l, double omega, double eta,
+                                   const fm_exact_load *q, fm_exact_state *re, fm_exact_state *im,
+                                   fm_error *err);
 
 /* The same on the real s axis, s = sigma >= 0 (1/s): lambda = omega^2 =
  * -sigma^2 (responses in e^{sigma t}), where the members' functions are
@@ -159,6 +177,11 @@ void fm_exact_rod_member(double ea, double rho, double h, double omega, double k
 
 /* The two members on the real s axis, s = sigma (1/s): lambda = -sigma^2
  * (the rod's sin and cos become sinh and cosh). */
+/* fm_exact_beam_member with the hysteretic EI (1 + i eta) (eta finite):
+ * complex symmetric; the axial force's part (N) stays real. */
+void fm_exact_beam_member_damped(double ei, double rho, double n, double h, double omega,
+                                 double eta, double complex k[16]);
+
 void fm_exact_beam_member_real(double ei, double rho, double n, double h, double sigma,
                                double k[16]);
 void fm_exact_rod_member_real(double ea, double rho, double h, double sigma, double k[4]);

@@ -5,7 +5,18 @@
  * (fm_exact_harmonic: no modes, no mesh), with the reduced model's error.
  *
  * The exact response is undamped (modal damping has no exact counterpart);
- * compare it with a reduced model at zeta = 0, the default.  Inputs
+ * compare it with a reduced model at zeta = 0, the default.  Or both carry
+ * hysteretic (structural) damping of loss factor eta, frequency domain only
+ * (fm_response_new_damped): the exact one EI -> EI (1 + i eta) in every
+ * segment (fm_exact_harmonic_damped), the reduced one each elastic mode's
+ * term 1 / (omega_i^2 (1 + i eta) - omega^2) (the rigid mode undamped) and
+ * the static correction's residual flexibility over 1 + i eta (the truncated
+ * modes damped alike).  The modal form damps each mode's whole stiffness
+ * (cables, point springs, hub spring, the axial force's geometric stiffness
+ * too), the exact one only EI: where those carry a share of a mode's strain
+ * energy the two differ by about that share of the damping (the error
+ * column shows it); on a link whose stiffness is bending alone they agree.
+ * The zeros stay the undamped link's.  Inputs
  * hub_torque and tip_force (a hub that turns or a clamped one), and
  * hub_acceleration (a clamped hub: the base-excited link).
  */
@@ -43,6 +54,7 @@ typedef struct {
   double complex *rzeros;  /* them, rad/s, Im >= 0, ascending |s| */
   int *zmatch;             /* per exact zero, the nearest reduced zero's index
                               (-1: the reduced plant has none) [nezeros] */
+  double eta;              /* the hysteretic loss factor of both (0: undamped) */
   fm_plant *plant;         /* the reduced plant (one output) */
 } fm_response;
 
@@ -52,6 +64,12 @@ typedef struct {
  * --input, --output) for bad input, FM_ENUM when a solver fails. */
 fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from, double to, int n,
                           fm_response **out, fm_error *err);
+/* The same with hysteretic damping of loss factor eta (0 <= eta < 1,
+ * FM_EINPUT naming --eta otherwise; eta = 0 is fm_response_new, bit for
+ * bit): exact[] is finite at the natural frequencies (nsingular 0 but at a
+ * rigid mode's omega = 0, which the band excludes). */
+fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, double eta, double from,
+                                 double to, int n, fm_response **out, fm_error *err);
 void fm_response_free(fm_response *r);
 
 #endif

@@ -58,6 +58,46 @@ static fm_status reduced_output(const fm_plant *p, double omega, double complex 
   return FM_OK;
 }
 
+/* The reduced plant's first output with hysteretic damping eta, in the
+ * frequency domain (fm_response.h): each elastic block's stiffness entry
+ * -omega_i of A_i times (1 + i eta), so that the modal coordinate's term is
+ * 1 / (omega_i^2 (1 + i eta) - omega^2) (the rigid block untouched); an
+ * acceleration output's stiffness part of C (C[2i] = -g omega_i, from
+ * eta'' = -omega_i^2 eta + ...) likewise; a displacement output's D (the
+ * static correction's residual flexibility) over 1 + i eta.  Scratch as
+ * reduced_output's. */
+static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, double eta,
+                                       double omega, double complex *a, double complex *x,
+                                       lapack_int *piv, double complex *g, fm_error *err) {
+  const int n = p->nx;
+  const double complex h = 1.0 + I * eta;
+  const int acc = kind == FM_OUT_TIP_ACCELERATION, disp = kind != FM_OUT_HUB_RATE && !acc;
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++)
+      a[(size_t)i + (size_t)j * (size_t)n] = -p->a[(size_t)i * (size_t)n + (size_t)j];
+    a[(size_t)i + (size_t)i * (size_t)n] += I * omega;
+    x[i] = p->b[i];
+  }
+  for (int m = p->nrigid; m < p->nmodes; m++) {
+    const size_t r0 = 2 * (size_t)m, r1 = r0 + 1;
+    a[r1 + r0 * (size_t)n] *= h;
+  }
+  lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n, piv,
+                                  (lapack_complex_double *)x, n);
+  if (info != 0)
+    return fm_fail(err, info < 0 ? FM_ESYS : FM_ENUM,
+                   "response: the damped reduced model is singular at %.17g rad/s (zgesv info "
+                   "%d)",
+                   omega, (int)info);
+  double complex s = disp ? p->d[0] / h : p->d[0];
+  for (int i = 0; i < n; i++) {
+    const int stiff = acc && i % 2 == 0 && i / 2 >= p->nrigid;
+    s += (stiff ? p->c[i] * h : p->c[i]) * x[i];
+  }
+  *g = s;
+  return FM_OK;
+}
+
 static double tip_position(const fm_exact_state *s, void *ctx) {
   (void)ctx;
   return s->w_tip;
@@ -108,7 +148,15 @@ static fm_status zeros(const fm_link *l, const fm_plant_opts *o, const fm_exact_
 
 fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from, double to, int n,
                           fm_response **out, fm_error *err) {
+  return fm_response_new_damped(l, o, 0.0, from, to, n, out, err);
+}
+
+fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, double eta, double from,
+                                 double to, int n, fm_response **out, fm_error *err) {
   *out = NULL;
+  if (!(eta >= 0.0 && eta < 1.0))
+    return fm_fail(err, FM_EINPUT,
+                   "--eta: expected a loss factor 0 <= eta < 1 (hysteretic damping), got %g", eta);
   if (!(from > 0.0 && from < INFINITY))
     return fm_fail(err, FM_EINPUT, "--from: expected a finite frequency > 0 Hz (got %g)", from);
   if (!(to >= from && to < INFINITY))
@@ -143,6 +191,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
     st = fm_fail(err, FM_ESYS, "response: out of memory (%d points)", n);
     goto fail;
   }
+  r->eta = eta;
   r->band_hz = 0.5 * r->plant->hz[r->plant->nmodes - 1];
   r->max_err = NAN;
   const fm_exact_load q = {o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0,
@@ -152,12 +201,15 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
     double hz = n == 1 ? from : from * pow(to / from, (double)k / (double)(n - 1));
     double omega = 2.0 * FM_PI * hz;
     r->hz[k] = hz;
-    st = reduced_output(r->plant, omega, a, x, piv, &r->reduced[k], err);
+    st = eta == 0.0 ? reduced_output(r->plant, omega, a, x, piv, &r->reduced[k], err)
+                    : reduced_output_damped(r->plant, o->out[0].kind, eta, omega, a, x, piv,
+                                            &r->reduced[k], err);
     if (st)
       goto fail;
-    fm_exact_state s;
+    fm_exact_state s, si;
     fm_error e2 = {0};
-    fm_status se = fm_exact_harmonic_load(l, omega, &q, &s, &e2);
+    fm_status se = eta == 0.0 ? fm_exact_harmonic_load(l, omega, &q, &s, &e2)
+                              : fm_exact_harmonic_damped(l, omega, eta, &q, &s, &si, &e2);
     if (se == FM_ENUM && strstr(e2.msg, "singular")) {
       r->exact[k] = NAN;
       r->err[k] = NAN;
@@ -170,6 +222,8 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       goto fail;
     }
     r->exact[k] = exact_output(l, &o->out[0], &s, omega);
+    if (eta != 0.0) /* the outputs are linear in the state: re + i im */
+      r->exact[k] += I * exact_output(l, &o->out[0], &si, omega);
     double me = cabs(r->exact[k]);
     r->err[k] = fabs(cabs(r->reduced[k]) - me) / me;
     if (hz < r->band_hz && (isnan(r->max_err) || r->err[k] > r->max_err))
