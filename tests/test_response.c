@@ -124,12 +124,60 @@ static void damped_ok(const fm_link *l, double omega, double eta, const fm_exact
   *wl = re.w_tip + I * im.w_tip;
 }
 
+/* Row d (derivative order) at x of (sin bx, cos bx, sinh bx, cosh bx),
+ * complex b. */
+static void zbasis(double complex b, double x, int d, double complex row[4]) {
+  const double complex s = csin(b * x), c = ccos(b * x), sh = csinh(b * x), ch = ccosh(b * x);
+  const double complex tr[4][4] = {
+      {s, c, sh, ch}, {c, -s, ch, sh}, {-s, -c, sh, ch}, {-c, s, ch, sh}};
+  for (int j = 0; j < 4; j++)
+    row[j] = cpow(b, d) * tr[d][j];
+}
+
+/* a x = r, 4x4 complex, Gauss with partial pivoting (a, r overwritten) */
+static void zsolve4(double complex a[4][4], double complex r[4], double complex x[4]) {
+  for (int k = 0; k < 4; k++) {
+    int p = k;
+    for (int i = k + 1; i < 4; i++)
+      if (cabs(a[i][k]) > cabs(a[p][k]))
+        p = i;
+    for (int j = 0; j < 4; j++) {
+      double complex t = a[k][j];
+      a[k][j] = a[p][j];
+      a[p][j] = t;
+    }
+    double complex t = r[k];
+    r[k] = r[p];
+    r[p] = t;
+    for (int i = k + 1; i < 4; i++) {
+      double complex f = a[i][k] / a[k][k];
+      for (int j = k; j < 4; j++)
+        a[i][j] -= f * a[k][j];
+      r[i] -= f * r[k];
+    }
+  }
+  for (int i = 3; i >= 0; i--) {
+    double complex v = r[i];
+    for (int j = i + 1; j < 4; j++)
+      v -= a[i][j] * x[j];
+    x[i] = v / a[i][i];
+  }
+}
+
+static double complex zsum(const double complex row[4], const double complex c[4]) {
+  return row[0] * c[0] + row[1] * c[1] + row[2] * c[2] + row[3] * c[3];
+}
+
 /* The uniform cantilever with a tip force: w(L)/F = (sin x cosh x - cos x
  * sinh x) / (EI* b^3 (1 + cos x cosh x)), x = b L, with the complex EI* = EI
  * (1 + i eta) and b^4 = rho omega^2 / EI* (the principal fourth root; the
  * expression is even in b -> i b), at and between the undamped natural
- * frequencies, 1e-10; and eta = 1e-9 against the undamped solver between
- * modes, to 1e-8 (the first-order change). */
+ * frequencies, 1e-10; the tip slope, a point's w and the root moment EI
+ * w''(0+) (the nominal EI: a strain gauge's reading) from the complex
+ * Euler-Bernoulli solution with its four end conditions (w(0) = w'(0) = 0,
+ * EI* w''(L) = 0, EI* w'''(L) = -F) solved here, 1e-9; and eta = 1e-9
+ * against the undamped solver between modes, to 1e-8 (the first-order
+ * change). */
 START_TEST(cantilever_closed_form) {
   const double len = 1.3, ei = 2.7, rho = 0.9, eta = 0.03;
   fm_link l;
@@ -137,6 +185,8 @@ START_TEST(cantilever_closed_form) {
   l.nseg = 1;
   l.seg[0] = (fm_segment){len, ei, rho, INFINITY, 10};
   l.kt = INFINITY;
+  l.npts = 1;
+  l.pts[0] = (fm_point){0.55, 0.0, 0.0, 0.0};
   fm_error e = {0};
   ck_assert_int_eq(fm_link_check(&l, &e), FM_OK);
   double wn[3];
@@ -147,6 +197,8 @@ START_TEST(cantilever_closed_form) {
   for (size_t i = 0; i < sizeof om / sizeof *om; i++) {
     double complex th, wl;
     damped_ok(&l, om[i], eta, &q, &th, &wl);
+    fm_exact_state re, im;
+    ck_assert_int_eq(fm_exact_harmonic_damped(&l, om[i], eta, &q, &re, &im, &e), FM_OK);
     const double complex eis = ei * (1.0 + I * eta), b = cpow(rho * om[i] * om[i] / eis, 0.25),
                          x = b * len;
     const double complex want = (csin(x) * ccosh(x) - ccos(x) * csinh(x)) /
@@ -157,6 +209,25 @@ START_TEST(cantilever_closed_form) {
            eta, om[i], creal(wl), cimag(wl), creal(want), cimag(want), r);
     worst = fmax(worst, r);
     ck_assert(th == 0.0);
+    double complex a[4][4], rhs[4] = {0, 0, 0, -1.0 / eis}, c[4], row[4];
+    zbasis(b, 0.0, 0, a[0]);
+    zbasis(b, 0.0, 1, a[1]);
+    zbasis(b, len, 2, a[2]);
+    zbasis(b, len, 3, a[3]);
+    zsolve4(a, rhs, c);
+    zbasis(b, len, 1, row);
+    const double complex slope = zsum(row, c);
+    zbasis(b, 0.55, 0, row);
+    const double complex wp = zsum(row, c);
+    zbasis(b, 0.0, 2, row);
+    const double complex m0 = ei * zsum(row, c);
+    const double rs = cabs(re.theta_tip + I * im.theta_tip - slope) / cabs(slope);
+    const double rp = cabs(re.w_pt[0] + I * im.w_pt[0] - wp) / cabs(wp);
+    const double rm = cabs(re.root_moment + I * im.root_moment - m0) / cabs(m0);
+    printf("  tip slope %.1e, w(0.55) %.1e, root moment %.12e%+.12ei vs %.12e%+.12ei (%.1e)\n",
+           rs, rp, re.root_moment, im.root_moment, creal(m0), cimag(m0), rm);
+    ck_assert_msg(rs < 1e-9 && rp < 1e-9 && rm < 1e-9,
+                  "omega %g: slope %.2e, w(x_p) %.2e, root moment %.2e > 1e-9", om[i], rs, rp, rm);
   }
   ck_assert_msg(worst < 1e-10, "damped cantilever vs closed form: %.2e > 1e-10", worst);
   /* a tiny eta: the complex path next to the real one */
