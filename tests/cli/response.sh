@@ -10,7 +10,8 @@
 # zeros against modal's clamped analytic frequencies (1e-9); the real zero
 # pair of hub_torque -> tip_position in the JSON beside the reduced one; the
 # hub_acceleration response at omega -> 0 against statespace's static gain
-# (1e-6).  The exact solver
+# (1e-6); --eta against the damped cantilever's closed form, its JSON, CSV
+# and bad values.  The exact solver
 # itself is checked against closed forms in test_exact.
 #
 # usage: tests/cli/response.sh PATH/TO/flexmodal MESHES_DIR
@@ -188,6 +189,76 @@ assert abs(e / g - 1) < 1e-6, (e, g)
 PY
 then pass "hub_acceleration: exact tip deflection at omega -> 0 is statespace's static gain (1e-6)"
 else fail "hub_acceleration static" "$(cat "$WORK/err")"; fi
+
+# --eta (hysteretic damping, EI (1 + i eta)): the cantilever's exact w(L)/F
+# against its closed form with the complex wavenumber (Python's cmath), at
+# omega -> 0 (L^3 / (3 EI (1 + i eta))), at the first natural frequency
+# (finite now, no singular point) and between modes, 1e-9 in magnitude and
+# 1e-7 deg in phase; the JSON and the CSV carry eta; --eta 0 is the
+# undamped output byte for byte
+F1=$(python3 -c '
+import math
+lo, hi = 1.8, 1.9  # the first root of 1 + cos x cosh x: the undamped f_1
+for _ in range(200):
+    mid = 0.5 * (lo + hi)
+    if (1 + math.cos(lo) * math.cosh(lo)) * (1 + math.cos(mid) * math.cosh(mid)) <= 0: hi = mid
+    else: lo = mid
+print(repr(lo ** 2 / 0.6 ** 2 * math.sqrt(0.1775 / 0.164) / (2 * math.pi)))')
+for f in 1e-7 "$F1" 5.0 18.29; do
+  "$BIN" response "$WORK/cantilever.ini" --input tip_force --output tip_deflection --from $f \
+    --to $f --points 1 --eta 0.03 --format json -o "$WORK/eta_$f.json" 2>"$WORK/err" || break
+done
+rc=$?
+if [ $rc -eq 0 ] && python3 - "$WORK" "$F1" <<'PY'
+import cmath, json, math, sys
+L, EI, rho, eta = 0.6, 0.1775, 0.164, 0.03
+for tag in ("1e-7", sys.argv[2], "5.0", "18.29"):
+    r = json.load(open(sys.argv[1] + "/eta_%s.json" % tag))
+    assert r["eta"] == eta and r["exact_damping"] == "hysteretic" and r["singular_points"] == 0, r
+    p = r["points"][0]
+    f = p["hz"]
+    assert f == float(tag), (f, tag)
+    w = 2 * math.pi * f
+    eis = EI * (1 + 1j * eta)
+    b = (rho * w * w / eis) ** 0.25
+    x = b * L
+    g = (cmath.sin(x) * cmath.cosh(x) - cmath.cos(x) * cmath.sinh(x)) / (eis * b ** 3 * (1 + cmath.cos(x) * cmath.cosh(x)))
+    if tag == "1e-7":
+        assert abs(g / (L ** 3 / (3 * eis)) - 1) < 1e-9, g
+    ph = math.degrees(cmath.phase(g))
+    assert abs(p["exact_mag"] / abs(g) - 1) < 1e-9, (f, p["exact_mag"], abs(g))
+    assert abs(p["exact_phase_deg"] - ph) < 1e-7, (f, p["exact_phase_deg"], ph)
+PY
+then pass "--eta 0.03: cantilever w(L)/F against the complex-wavenumber closed form (1e-9), finite at f_1"
+else fail "--eta cantilever" "exit $rc: $(cat "$WORK/err")"; fi
+
+"$BIN" response "$WORK/motor.ini" --input hub_torque --output tip_position --modes 6 --points 20 \
+  --eta 0.02 --format csv -o "$WORK/eta.csv" 2>"$WORK/err"
+rc=$?
+if [ $rc -le 3 ] && python3 - "$WORK/eta.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 20 and all(float(r["eta"]) == 0.02 for r in rows), rows[:2]
+assert all(r["exact_mag"] != "" for r in rows), rows
+PY
+then pass "--eta: the CSV carries eta in every row"
+else fail "--eta csv" "exit $rc: $(cat "$WORK/err")"; fi
+
+"$BIN" response "$WORK/motor.ini" --input hub_torque --output tip_position --modes 6 --points 30 \
+  --format json -o "$WORK/e0a.json" 2>"$WORK/err"
+"$BIN" response "$WORK/motor.ini" --input hub_torque --output tip_position --modes 6 --points 30 \
+  --eta 0 --format json -o "$WORK/e0b.json" 2>>"$WORK/err"
+if cmp -s "$WORK/e0a.json" "$WORK/e0b.json" && grep -q '"eta": 0,' "$WORK/e0a.json"; then
+  pass "--eta 0: the undamped output byte for byte"
+else fail "--eta 0" "outputs differ: $(cat "$WORK/err")"; fi
+
+bad "--eta negative" "--eta expects a loss factor 0 <= E < 1, got '-0.01'" --input tip_force \
+  --output tip_deflection --eta -0.01
+bad "--eta 1" "--eta expects a loss factor 0 <= E < 1, got '1'" --input tip_force \
+  --output tip_deflection --eta 1
+bad "--eta nan" "--eta expects a loss factor 0 <= E < 1, got 'nan'" --input tip_force \
+  --output tip_deflection --eta nan
+bad "--eta text" "--eta expects a loss factor" --input tip_force --output tip_deflection --eta x
 
 echo "1..$N"
 [ $FAILED -eq 0 ]
