@@ -132,8 +132,23 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
   fputc('\n', f);
 }
 
+/* With --eta: the stiffness that is not bending (the exact link leaves it
+ * undamped, the reduced model's modal loss factor damps it with the rest);
+ * NULL when there is none. */
+static const char *eta_note(const fm_link *l, double eta) {
+  int springs = l->has_cable || (isfinite(l->kt) && l->kt > 0.0) || fm_link_compression(l) != 0.0;
+  for (int i = 0; i < l->npts; i++)
+    springs |= l->pts[i].k > 0.0;
+  return eta > 0.0 && springs
+             ? "the link has stiffness besides EI (cables, hub or point springs, axial force): "
+               "the exact response damps EI only, the reduced model each mode's whole "
+               "stiffness; near resonances they differ by about the modes' non-bending "
+               "share of strain energy"
+             : NULL;
+}
+
 static char *render(const fm_response *r, const char *deck, const char *in, const char *out,
-                    int fmt) {
+                    int fmt, const char *note) {
   const char *damping = r->eta > 0.0 ? "hysteretic" : "none";
   char *buf = NULL;
   size_t len = 0;
@@ -150,6 +165,10 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fputs("null", f);
     else
       fprintf(f, "%.17g", r->max_err);
+    if (note)
+      fprintf(f, ",\n  \"eta_note\": \"%s\"", note);
+    else
+      fputs(",\n  \"eta_note\": null", f);
     fputs(",\n  \"exact_zeros_hz\": [", f);
     for (int i = 0; i < r->nzeros; i++)
       fprintf(f, "%s%.17g", i ? ", " : "", r->zeros_hz[i]);
@@ -359,7 +378,8 @@ int fm_cmd_response(int argc, char **argv) {
   }
   if (fm_response_new_damped(&l, &po, eta, from, to, (int)points, &r, &err))
     goto plant_fail;
-  if (!(text = render(r, deck.path, in_name, out_name, co.format))) {
+  const char *note = eta_note(&l, eta);
+  if (!(text = render(r, deck.path, in_name, out_name, co.format, note))) {
     fm_fail(&err, FM_ESYS, "out of memory rendering the response");
     goto fail;
   }
@@ -378,6 +398,8 @@ int fm_cmd_response(int argc, char **argv) {
           "below %.6g Hz: %.3g (exact %s, reduced zeta %g%s)\n",
           r->plant->nmodes, r->band_hz, r->max_err, eta > 0.0 ? "hysteretic" : "undamped",
           po.zeta[0], eta > 0.0 ? " and the same eta" : "");
+  if (note)
+    fprintf(stderr, "flexmodal response: --eta: %s\n", note);
   if (!r->plant->checks_ok) {
     fputs("flexmodal: numerical checks failed\n", stderr);
     rc = FM_ENUM;
