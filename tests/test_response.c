@@ -68,8 +68,8 @@ static fe_dense fe_build(const fm_link *l) {
   ck_assert_int_eq(fe->nel, fe->nnodes - 1);
   for (int el = 0; el < fe->nel; el++) {
     const double h = fe->x[el + 1] - fe->x[el], s = fe->el_ei[el] / (h * h * h), h2 = h * h;
-    const double ke[16] = {12,     6 * h, -12,     6 * h,  6 * h, 4 * h2, -6 * h, 2 * h2,
-                           -12, -6 * h, 12,     -6 * h, 6 * h, 2 * h2, -6 * h, 4 * h2};
+    const double ke[16] = {12,  6 * h,  -12, 6 * h,  6 * h, 4 * h2, -6 * h, 2 * h2,
+                           -12, -6 * h, 12,  -6 * h, 6 * h, 2 * h2, -6 * h, 4 * h2};
     const int dof[4] = {fe->dof_w[el], fe->dof_t[el], fe->dof_w[el + 1], fe->dof_t[el + 1]};
     for (int r = 0; r < 4; r++)
       for (int c = 0; c < 4; c++)
@@ -104,8 +104,8 @@ static void fe_solve(const fe_dense *d, double omega, double eta_b, double eta_r
   lapack_int *piv = malloc(nn * sizeof *piv);
   ck_assert(a && piv);
   for (size_t i = 0; i < nn * nn; i++)
-    a[i] = d->k[i] + I * (eta_b * d->kb[i] + eta_r * (d->k[i] - d->kb[i])) -
-           omega * omega * d->m[i];
+    a[i] =
+        d->k[i] + I * (eta_b * d->kb[i] + eta_r * (d->k[i] - d->kb[i])) - omega * omega * d->m[i];
   memcpy(x, b, nn * sizeof *x);
   ck_assert_int_eq(LAPACKE_zgesv(LAPACK_COL_MAJOR, d->n, 1, (lapack_complex_double *)a, d->n, piv,
                                  (lapack_complex_double *)x, d->n),
@@ -201,8 +201,8 @@ START_TEST(cantilever_closed_form) {
     ck_assert_int_eq(fm_exact_harmonic_damped(&l, om[i], eta, &q, &re, &im, &e), FM_OK);
     const double complex eis = ei * (1.0 + I * eta), b = cpow(rho * om[i] * om[i] / eis, 0.25),
                          x = b * len;
-    const double complex want = (csin(x) * ccosh(x) - ccos(x) * csinh(x)) /
-                                (eis * b * b * b * (1.0 + ccos(x) * ccosh(x)));
+    const double complex want =
+        (csin(x) * ccosh(x) - ccos(x) * csinh(x)) / (eis * b * b * b * (1.0 + ccos(x) * ccosh(x)));
     const double r = cabs(wl - want) / cabs(want);
     printf("cantilever eta %g, omega %.10g: w(L)/F %.12e%+.12ei, closed form %.12e%+.12ei "
            "(%.1e)\n",
@@ -224,8 +224,8 @@ START_TEST(cantilever_closed_form) {
     const double rs = cabs(re.theta_tip + I * im.theta_tip - slope) / cabs(slope);
     const double rp = cabs(re.w_pt[0] + I * im.w_pt[0] - wp) / cabs(wp);
     const double rm = cabs(re.root_moment + I * im.root_moment - m0) / cabs(m0);
-    printf("  tip slope %.1e, w(0.55) %.1e, root moment %.12e%+.12ei vs %.12e%+.12ei (%.1e)\n",
-           rs, rp, re.root_moment, im.root_moment, creal(m0), cimag(m0), rm);
+    printf("  tip slope %.1e, w(0.55) %.1e, root moment %.12e%+.12ei vs %.12e%+.12ei (%.1e)\n", rs,
+           rp, re.root_moment, im.root_moment, creal(m0), cimag(m0), rm);
     ck_assert_msg(rs < 1e-9 && rp < 1e-9 && rm < 1e-9,
                   "omega %g: slope %.2e, w(x_p) %.2e, root moment %.2e > 1e-9", om[i], rs, rp, rm);
   }
@@ -315,8 +315,8 @@ static void fe_compare(int clamped, int in, double eta, int nom, const double *o
   printf("eta %g, input %d: max rel |exact - FE| at 12, 25, 50, 100 elements per segment: %.3e "
          "%.3e %.3e %.3e; Richardson(25, 50) %.3e between the natural frequencies, %.3e at them\n",
          eta, in, e[0], e[1], e[2], e[3], er[0], er[1]);
-  ck_assert_msg(e[1] < e[0] / 10.0 && e[2] < e[1] / 10.0, "no h^4 fall: %.3e %.3e %.3e", e[0],
-                e[1], e[2]);
+  ck_assert_msg(e[1] < e[0] / 10.0 && e[2] < e[1] / 10.0, "no h^4 fall: %.3e %.3e %.3e", e[0], e[1],
+                e[2]);
   ck_assert_msg(e[2] < 3e-6, "50 elements per segment: %.3e > 3e-6", e[2]);
   ck_assert_msg(er[0] < 3e-8 && er[1] < 1e-6,
                 "exact vs extrapolated FE: %.3e (> 3e-8?) between, %.3e (> 1e-6?) at the natural "
@@ -429,10 +429,10 @@ START_TEST(reduced_all_modes) {
   for (int k = 0; k < 9; k++) {
     const double w = 2.0 * PI * hz[k];
     fe_solve(&d, w, eta, 0.0, b, x);
-    const double complex fo[4] = {x[fe->dof_t[0]], x[fe->dof_w[t]], -w * w * x[fe->dof_w[t]],
-                                  ei * (-4.0 * h1 * x[fe->dof_t[0]] + 6.0 * x[fe->dof_w[1]] -
-                                        2.0 * h1 * x[fe->dof_t[1]]) /
-                                      (h1 * h1)};
+    const double complex fo[4] = {
+        x[fe->dof_t[0]], x[fe->dof_w[t]], -w * w * x[fe->dof_w[t]],
+        ei * (-4.0 * h1 * x[fe->dof_t[0]] + 6.0 * x[fe->dof_w[1]] - 2.0 * h1 * x[fe->dof_t[1]]) /
+            (h1 * h1)};
     for (int o = 0; o < 4; o++) {
       fm_response *r = respond(&l, FM_IN_HUB_TORQUE, outs[o], n, eta, hz[k], hz[k], 1);
       const double rel = cabs(r->reduced[0] - fo[o]) / cabs(fo[o]);
@@ -481,11 +481,11 @@ START_TEST(reduced_static_correction) {
     const double share = fabs(r->plant->d[0]) / cabs(fo[o]);
     printf("3 modes + static correction, eta %g, %.6g Hz, output %d: reduced %.12e%+.12ei FE "
            "%.12e%+.12ei (%.1e; the residual's share %.2e)\n",
-           eta, hz, o, creal(r->reduced[0]), cimag(r->reduced[0]), creal(fo[o]), cimag(fo[o]),
-           rel, share);
+           eta, hz, o, creal(r->reduced[0]), cimag(r->reduced[0]), creal(fo[o]), cimag(fo[o]), rel,
+           share);
     ck_assert_msg(rel < 1e-6, "output %d: %.3e > 1e-6", o, rel);
-    ck_assert_msg(eta * share > 10.0 * 1e-6, "output %d: the residual (%.2e) too small to tell",
-                  o, share);
+    ck_assert_msg(eta * share > 10.0 * 1e-6, "output %d: the residual (%.2e) too small to tell", o,
+                  share);
     fm_response_free(r);
   }
   free(b);
