@@ -185,8 +185,10 @@ START_TEST(cantilever_closed_form) {
   l.nseg = 1;
   l.seg[0] = (fm_segment){len, ei, rho, INFINITY, 10};
   l.kt = INFINITY;
-  l.npts = 1;
+  l.npts = 2; /* the second, massless, cuts a 1e-4 m piece at the tip: the exact
+                 solver's short-member (relative DOF) branch, damped too */
   l.pts[0] = (fm_point){0.55, 0.0, 0.0, 0.0};
+  l.pts[1] = (fm_point){len - 1e-4, 0.0, 0.0, 0.0};
   fm_error e = {0};
   ck_assert_int_eq(fm_link_check(&l, &e), FM_OK);
   double wn[3];
