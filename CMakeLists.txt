@@ -79,7 +79,7 @@ set(FM_SOURCES
   modal/exact.c modal/exact_member.c
   modal/analytic.c modal/brent.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
   modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c modal/study_link.c
-  modal/sweep_link.c modal/shapes.c modal/plant.c modal/plant_zeros.c modal/exact_zeros.c modal/response.c
+  modal/sweep_link.c modal/shapes.c modal/plant.c modal/plant_zeros.c modal/exact_zeros.c modal/inertia.c modal/response.c
   modal/identify.c modal/identify_pencil.c modal/pencil.c modal/stabilize.c modal/fit.c
   modal/fit_link.c modal/gap.c
   modal/transient.c modal/integrate.c modal/transient_post.c modal/transient_err.c modal/link_modes.c modal/link_sturm.c modal/link_run.c

@@ -2,10 +2,12 @@
  * of an extended link (fm_exact.h): the link cut into pieces (segment ends,
  * point positions), each piece subdivided for the frequency at hand so that
  * every sub-member's clamped-clamped count J0 is zero, the global dynamic
- * stiffness assembled densely and its inertia taken from a Bunch-Kaufman
- * LDL^T.  Roots are bracketed and then bisected on the count alone: slower
- * than Brent on a determinant, but it cannot skip or merge distinct roots. */
+ * stiffness assembled and its inertia taken from an LDL^T (banded, or
+ * Bunch-Kaufman where the band's would not be stable: fm_inertia.h).  Roots
+ * are bracketed and then bisected on the count alone: slower than Brent on a
+ * determinant, but it cannot skip or merge distinct roots. */
 #include "fm_exact.h"
+#include "fm_inertia.h"
 
 #include <float.h>
 #include <lapacke.h>
@@ -14,6 +16,8 @@
 
 #define CC1 4.7300407448627040 /* first root of cos x cosh x = 1 (clamped-clamped) */
 #define MAX_PIECES (FM_MAX_SEGMENTS + FM_MAX_POINTS)
+/* above this many DOFs the count tries the banded LDL^T first (fm_inertia.h) */
+#define FM_EXACT_BANDED_MIN 64
 
 /* One piece of the link between two nodes, and what sits at its far node. */
 typedef struct {
@@ -97,16 +101,6 @@ static long subdivide(const ctx *c, const piece *p, double omega) {
 static void add(double *a, int ld, int i, int j, double v) {
   if (i >= 0 && j >= 0)
     a[(size_t)i + (size_t)j * (size_t)ld] += v;
-}
-
-/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
-static int negcount2(double a, double b, double d) {
-  double det = a * d - b * b;
-  if (det < 0.0)
-    return 1;
-  if (det > 0.0)
-    return a < 0.0 ? 2 : 0;
-  return (a + d) < 0.0 ? 1 : 0;
 }
 
 /* A DOF of the assembly as a combination of the solver's DOFs: the far node
@@ -299,36 +293,19 @@ static fm_status negcount(const ctx *c, double omega, double kt, long *neg, fm_e
   if (st)
     return st;
   double *a = calloc((size_t)n * (size_t)n, sizeof *a);
-  lapack_int *ipiv = malloc((size_t)n * sizeof *ipiv);
-  if (!a || !ipiv) {
-    st = fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
-    goto done;
-  }
+  if (!a)
+    return fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
   assemble(c, nsub, omega, kt, a, n, NULL);
-  lapack_int info = LAPACKE_dsytrf(LAPACK_COL_MAJOR, 'L', n, a, n, ipiv);
-  if (info < 0) {
-    st = fm_fail(err, info == LAPACK_WORK_MEMORY_ERROR ? FM_ESYS : FM_ENUM,
-                 "exact count: dsytrf failed (info %d) at omega = %g rad/s", (int)info, omega);
-    goto done;
+  /* a chain of members: banded but for theta_0 and the rigid segments' u */
+  int rc = n > FM_EXACT_BANDED_MIN ? fm_inertia_banded(a, n, neg) : 1;
+  if (rc < 0)
+    st = fm_fail(err, FM_ESYS, "exact count: out of memory (%d DOFs)", n);
+  else if (rc > 0) {
+    fm_error e;
+    if ((st = fm_inertia_dense(a, n, neg, &e)))
+      st = fm_fail(err, st, "exact count at omega = %g rad/s: %s", omega, e.msg);
   }
-  /* info > 0: an exactly zero pivot (omega is a root); it is not negative */
-  long cnt = 0;
-  for (int k = 0; k < n;) {
-    double d = a[(size_t)k + (size_t)k * (size_t)n];
-    if (ipiv[k] > 0 || k + 1 == n) {
-      cnt += d < 0.0;
-      k++;
-    } else {
-      double b = a[(size_t)(k + 1) + (size_t)k * (size_t)n];
-      double e = a[(size_t)(k + 1) + (size_t)(k + 1) * (size_t)n];
-      cnt += negcount2(d, b, e);
-      k += 2;
-    }
-  }
-  *neg = cnt;
-done:
   free(a);
-  free(ipiv);
   return st;
 }
 

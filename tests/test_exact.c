@@ -140,6 +140,43 @@ START_TEST(cantilever) {
 }
 END_TEST
 
+/* The uniform cantilever's 300 lowest modes (omega = x^2 at L = EI = rho = 1)
+ * against the roots of 1 + cos x cosh x = 0, written cos x + 1/cosh x = 0
+ * (no overflow) and bisected to an ulp near (2i - 1) pi / 2: 1e-12.  At mode
+ * 300 the count assembles some 500 DOFs, so the banded LDL^T of
+ * fm_inertia.h is the one counting (dense below 64 DOFs). */
+static double cantilever_root(int i) {
+  double lo = (2.0 * i - 1.0) * FM_PI / 2.0 - 0.5, hi = lo + 1.0;
+  double glo = cos(lo) + 1.0 / cosh(lo);
+  for (int it = 0; it < 200 && hi - lo > 2.0 * DBL_EPSILON * hi; it++) {
+    double mid = 0.5 * (lo + hi), g = cos(mid) + 1.0 / cosh(mid);
+    if ((g > 0.0) == (glo > 0.0)) {
+      lo = mid;
+      glo = g;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+START_TEST(cantilever_many_modes) {
+  enum { N = 300 };
+  fm_link l = plain(1.0, 1.0, 1.0);
+  static double w[N];
+  int nr = -1;
+  modes_ok(&l, N, w, &nr);
+  double worst = 0.0;
+  for (int i = 0; i < N; i++) {
+    double x = cantilever_root(i + 1), r = rel(w[i], x * x);
+    worst = fmax(worst, r);
+    ck_assert_msg(r <= 1e-12, "cantilever mode %d: omega %.17g vs x^2 %.17g, rel %.2e > 1e-12",
+                  i + 1, w[i], x * x, r);
+  }
+  printf("cantilever, 300 modes: worst rel. difference %.2e\n", worst);
+}
+END_TEST
+
 /* Pinned-free beam whose hinge carries the rotary inertia J, G = J/(rho L^3),
  * x = bL (derived from EI w''(0) + omega^2 J w'(0) = 0, w(0) = 0 and the free
  * end): (cos x sinh x - sin x cosh x) - G x^3 (1 + cos x cosh x) = 0,
@@ -536,6 +573,7 @@ static Suite *suite(void) {
   tcase_add_test(t, paper_cases);
   tcase_add_test(t, redundant_descriptions);
   tcase_add_test(t, cantilever);
+  tcase_add_test(t, cantilever_many_modes);
   tcase_add_test(t, pinned_free_hub_inertia);
   tcase_add_test(t, beam_column);
   tcase_add_test(t, axial_rod);
