@@ -88,8 +88,10 @@ int fm_inertia_banded(const double *a, int n, long *neg) {
         kd = p - q;
   const size_t ldb = (size_t)kd + 1;
   band = calloc(ldb * (size_t)(nb > 0 ? nb : 1), sizeof *band); /* B(i, j) at [i - j + j ldb] */
-  cb = calloc((size_t)(nb > 0 ? nb : 1) * (size_t)(nw > 0 ? nw : 1), sizeof *cb); /* C(i, p) at [i + p nb] */
-  db = calloc((size_t)(nw > 0 ? nw : 1) * (size_t)(nw > 0 ? nw : 1), sizeof *db); /* D, column-major */
+  cb = calloc((size_t)(nb > 0 ? nb : 1) * (size_t)(nw > 0 ? nw : 1),
+              sizeof *cb); /* C(i, p) at [i + p nb] */
+  db = calloc((size_t)(nw > 0 ? nw : 1) * (size_t)(nw > 0 ? nw : 1),
+              sizeof *db); /* D, column-major */
   if (!band || !cb || !db) {
     rc = -1;
     goto done;
