@@ -187,6 +187,10 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
     const piece *p = &c->pc[i];
     const fm_segment *s = &l->seg[p->seg];
     double h = p->h / (double)nsub[i];
+    /* the sub-members of a piece are alike: their matrices are made once */
+    double kb[16], kr[4];
+    double complex kz[16];
+    int got_b = 0, got_z = 0, got_r = 0;
     for (long j = 0; j < nsub[i]; j++) {
       int w = dof++, t = dof++, u = up;
       if (c->ax && isfinite(s->ea))
@@ -217,8 +221,10 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
           for (int q = 0; q < 4; q++)
             add_x(a, nd, id[r], id[q], -w2 * cm * m0[4 * r + q] - c->n * cg * g0[4 * r + q]);
       } else if (ai) {
-        double complex kz[16];
-        fm_exact_beam_member_damped(s->ei, s->rho, c->n, h, omega, c->eta, kz);
+        if (!got_z) {
+          fm_exact_beam_member_damped(s->ei, s->rho, c->n, h, omega, c->eta, kz);
+          got_z = 1;
+        }
         const xdof id[4] = {wp, tp, wb, tb};
         for (int r = 0; r < 4; r++)
           for (int q = 0; q < 4; q++) {
@@ -226,22 +232,26 @@ static void assemble(const ctx *c, const long *nsub, double omega, double kt, do
             add_x(ai, nd, id[r], id[q], cimag(kz[4 * r + q]));
           }
       } else {
-        double kb[16];
-        if (c->real_s)
-          fm_exact_beam_member_real(s->ei, s->rho, c->n, h, omega, kb);
-        else
-          fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
+        if (!got_b) {
+          if (c->real_s)
+            fm_exact_beam_member_real(s->ei, s->rho, c->n, h, omega, kb);
+          else
+            fm_exact_beam_member(s->ei, s->rho, c->n, h, omega, kb);
+          got_b = 1;
+        }
         const xdof id[4] = {wp, tp, wb, tb};
         for (int r = 0; r < 4; r++)
           for (int q = 0; q < 4; q++)
             add_x(a, nd, id[r], id[q], kb[4 * r + q]);
       }
       if (c->ax && isfinite(s->ea)) {
-        double kr[4];
-        if (c->real_s)
-          fm_exact_rod_member_real(s->ea, s->rho, h, omega, kr);
-        else
-          fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
+        if (!got_r) {
+          if (c->real_s)
+            fm_exact_rod_member_real(s->ea, s->rho, h, omega, kr);
+          else
+            fm_exact_rod_member(s->ea, s->rho, h, omega, kr);
+          got_r = 1;
+        }
         const int iu[2] = {up, u};
         for (int r = 0; r < 2; r++)
           for (int q = 0; q < 2; q++)

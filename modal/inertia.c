@@ -3,6 +3,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,9 +58,17 @@ int fm_inertia_banded(const double *a, int n, long *neg) {
   if (!reach || !order)
     goto done;
   double amax = 0.0;
-  for (int j = 0; j < n; j++)
-    for (int i = j; i < n; i++) {
-      double v = a[(size_t)i + (size_t)j * (size_t)n];
+  for (int j = 0; j < n; j++) {
+    const double *col = a + (size_t)j * (size_t)n;
+    const int top = j + FM_INERTIA_BAND < n ? j + FM_INERTIA_BAND + 1 : n;
+    uint64_t far = 0; /* any nonzero below the band (the sign bit shifted out) */
+    for (int i = top; i < n; i++) {
+      uint64_t bits;
+      memcpy(&bits, &col[i], sizeof bits);
+      far |= bits << 1;
+    }
+    for (int i = j; i < (far ? n : top); i++) {
+      double v = col[i];
       if (v != 0.0) {
         amax = fmax(amax, fabs(v));
         if (i - j > reach[j])
@@ -68,6 +77,7 @@ int fm_inertia_banded(const double *a, int n, long *neg) {
           reach[i] = i - j;
       }
     }
+  }
   rc = 1;
   int nb = 0, nw = 0;
   for (int j = 0; j < n; j++)
