@@ -18,7 +18,8 @@ static void help(void) {
   puts("usage: flexmodal response [DECK] --input I --output O [options]\n"
        "\n"
        "The frequency response of one input/output pair two ways: exact, from the\n"
-       "dynamic stiffness of the distributed link (no modes, no mesh; undamped), and the\n"
+       "dynamic stiffness of the distributed link (no modes, no mesh; undamped but for\n"
+       "the deck's [hub] friction, which both sides carry), and the\n"
        "reduced plant's of `statespace` (C (i omega I - A)^-1 B + D), with the reduced\n"
        "model's relative magnitude error per frequency and its maximum over the band\n"
        "below half the highest kept mode's frequency.  Modal damping has no exact\n"
@@ -176,8 +177,8 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fputc('\n', f);
     }
   } else {
-    fprintf(f, "# %s: %s -> %s, exact (undamped) beside the reduced plant (%d modes)\n", deck, in,
-            out, r->plant->nmodes);
+    fprintf(f, "# %s: %s -> %s, exact (undamped%s) beside the reduced plant (%d modes)\n", deck,
+            in, out, r->friction > 0.0 ? " but for the hub friction" : "", r->plant->nmodes);
     fprintf(f, "%14s %14s %10s %14s %10s %10s\n", "Hz", "exact |G|", "phase", "reduced |G|",
             "phase", "rel err");
     for (int k = 0; k < r->n; k++) {
@@ -351,8 +352,9 @@ int fm_cmd_response(int argc, char **argv) {
             r->nsingular);
   fprintf(stderr,
           "flexmodal response: %d modes; max relative magnitude error of the reduced model "
-          "below %.6g Hz: %.3g (exact undamped, reduced zeta %g)\n",
-          r->plant->nmodes, r->band_hz, r->max_err, po.zeta[0]);
+          "below %.6g Hz: %.3g (exact undamped%s, reduced zeta %g)\n",
+          r->plant->nmodes, r->band_hz, r->max_err,
+          r->friction > 0.0 ? " but for the hub friction" : "", po.zeta[0]);
   if (!r->plant->checks_ok) {
     fputs("flexmodal: numerical checks failed\n", stderr);
     rc = FM_ENUM;

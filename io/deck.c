@@ -48,7 +48,7 @@ enum {
   K_ANGLE, K_START, K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT,
   K_BASIS, K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, K_COMPRESSION, K_RTOL,
   K_SEG_LENGTH, K_SEG_EI, K_SEG_RHO, K_SEG_E, K_SEG_DENSITY, K_SEG_WIDTH, K_SEG_THICK, K_SEG_EA,
-  K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM, NKEYS
+  K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM, K_HUB_FRICTION, NKEYS
 };
 static const struct {
   int sec;
@@ -111,6 +111,7 @@ static const struct {
     [K_HUB_TYPE] = {SEC_HUB, "type", WORD, "clamped|compliant|free"},
     [K_HUB_KT] = {SEC_HUB, "kt", POS, "N m/rad"},
     [K_HUB_JM] = {SEC_HUB, "jm", NONNEG, "kg m^2"},
+    [K_HUB_FRICTION] = {SEC_HUB, "friction", NONNEG, "N m s/rad"},
 };
 #define MAX_MODES 100000L
 
@@ -802,16 +803,17 @@ static fm_status finish_points(parser *p, fm_deck *d) {
 static fm_status finish_hub(parser *p, fm_deck *d) {
   fm_link *l = &d->link;
   l->kt = INFINITY;
-  int hl = p->sec_line[SEC_HUB], ktl = p->key_line[K_HUB_KT], jml = p->key_line[K_HUB_JM];
+  int hl = p->sec_line[SEC_HUB], ktl = p->key_line[K_HUB_KT], jml = p->key_line[K_HUB_JM],
+      frl = p->key_line[K_HUB_FRICTION];
   if (!hl)
     return FM_OK;
   d->line_hub = hl;
   const char *type = p->word[K_HUB_TYPE];
   if (!strcmp(type, "clamped")) {
-    if (ktl || jml)
-      return perr(p, ktl ? ktl : jml,
+    if (ktl || jml || frl)
+      return perr(p, ktl ? ktl : jml ? jml : frl,
                   "'%s' does not apply to type = clamped (the link's root does not turn)",
-                  ktl ? "kt" : "jm");
+                  ktl ? "kt" : jml ? "jm" : "friction");
     return FM_OK;
   }
   if (!strcmp(type, "free")) {
@@ -822,9 +824,12 @@ static fm_status finish_hub(parser *p, fm_deck *d) {
     l->kt = p->val[K_HUB_KT];
   else if (!strcmp(type, "compliant"))
     return perr(p, hl, "[hub] type = compliant needs 'kt' (N m/rad)");
-  else if (jml)
-    return perr(p, jml, "'jm' needs a hub that turns: give 'kt' (N m/rad) or type = free");
+  else if (jml || frl)
+    return perr(p, jml ? jml : frl,
+                "'%s' needs a hub that turns: give 'kt' (N m/rad) or type = free",
+                jml ? "jm" : "friction");
   l->jm = p->val[K_HUB_JM];
+  l->friction = p->val[K_HUB_FRICTION];
   return FM_OK;
 }
 

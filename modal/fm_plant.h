@@ -31,6 +31,26 @@
  * inertia relief (b balanced against the rigid inertia, the result made
  * M-orthogonal to r), so that the reduced model's static gain (free hub:
  * without the rigid mode) equals the full model's.
+ *
+ * Viscous hub friction (fm_link.friction, c in N m s/rad, a hub that turns):
+ * the FE damping matrix c e e^T on theta_0 is not proportional: in modal
+ * coordinates phi_i^T C phi_j = c h_i h_j (h_i the theta_0 of phi_i), so A's
+ * velocity rows carry a full damping block coupling every kept mode, the
+ * rigid one included (its pole moves from 0 to about -c / J), on top of the
+ * diagonal zeta / Rayleigh terms; the acceleration outputs' C rows with it.
+ * With every mode kept the poles are the full FE model's damped
+ * eigenvalues.  A damper leaves the statics alone: a compliant hub's static
+ * gain, and D's residual flexibility, are those without it.  For a free
+ * hub the "elastic static compliance" above is the quasi-static deflection
+ * of the accelerating link at zero hub rate (inertia relief, the damper's
+ * torque c theta_0' still zero, as when starting from rest); under a
+ * constant torque the hub then tends to the rate T / c and, the friction
+ * balancing the torque at the hub, the link to no deflection.  The damper
+ * acts as -c theta_0' on the hub torque's own DOF, so for hub_torque it is
+ * the state feedback -B c (hub rate) and the plant's transmission zeros
+ * are those without it.  The truncated modes' share of the damper force is
+ * left out of D (it is a rate feedthrough, c theta_0' times their
+ * flexibility at the hub).
  */
 #ifndef FM_PLANT_H
 #define FM_PLANT_H

@@ -5,7 +5,10 @@
  * (fm_exact_harmonic: no modes, no mesh), with the reduced model's error.
  *
  * The exact response is undamped (modal damping has no exact counterpart);
- * compare it with a reduced model at zeta = 0, the default.  Inputs
+ * compare it with a reduced model at zeta = 0, the default.  The one
+ * exception is the viscous hub friction (fm_link.friction), a discrete
+ * damper both sides have: the exact side closes it around the undamped
+ * dynamic stiffness (i omega c on theta_0, exactly, by a rank-one update).  Inputs
  * hub_torque and tip_force (a hub that turns or a clamped one), and
  * hub_acceleration (a clamped hub: the base-excited link).
  */
@@ -43,6 +46,7 @@ typedef struct {
   double complex *rzeros;  /* them, rad/s, Im >= 0, ascending |s| */
   int *zmatch;             /* per exact zero, the nearest reduced zero's index
                               (-1: the reduced plant has none) [nezeros] */
+  double friction;         /* the hub friction both sides carry, N m s/rad (fm_link) */
   fm_plant *plant;         /* the reduced plant (one output) */
 } fm_response;
 

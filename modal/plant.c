@@ -122,6 +122,25 @@ static double dot(const double *x, const double *y, int n) {
   return s;
 }
 
+/* u := the full model's static response to the load in u: K^{-1} u, or
+ * (free hub, rig the rigid rotation r, mr = M r, jr = r^T M r) the elastic
+ * flexibility with inertia relief, u balanced against the rigid inertia and
+ * the result made M-orthogonal to r. */
+static void static_solve(const fm_linkflex *fl, const double *rig, const double *mr, double jr,
+                         int n, double *u, double *work) {
+  if (rig) {
+    double rb = dot(rig, u, n);
+    for (int i = 0; i < n; i++)
+      u[i] -= mr[i] * rb / jr;
+  }
+  fm_linkflex_solve(fl, u, work);
+  if (rig) {
+    double rmu = dot(mr, u, n);
+    for (int i = 0; i < n; i++)
+      u[i] -= rig[i] * rmu / jr;
+  }
+}
+
 /* What the hub configuration does not have: FM_EINPUT naming the option. */
 static fm_status check_pair(const fm_link *l, const fm_plant_opts *o, fm_error *err) {
   const int clamped = isinf(l->kt);
@@ -303,20 +322,39 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
       }
     }
   }
+  /* viscous hub friction c: the FE damping c e e^T on theta_0 (e its unit
+   * vector) is not proportional, phi_i^T C phi_j = c h_i h_j (h_i = phi_i's
+   * theta_0), so every kept mode's velocity row gets -c h_i h_j on every
+   * kept mode's rate (the rigid one's too), and the acceleration outputs,
+   * c^T q'' = sum_i g_i eta_i'', the same through their rows */
+  const double cf = l->friction;
+  if (cf > 0.0) {
+    const int d0 = fe->dof_t[0];
+    double *h = malloc((size_t)nm * sizeof *h);
+    if (!h) {
+      fm_fail(err, FM_ESYS, "out of memory");
+      goto fail;
+    }
+    for (int i = 0; i < nm; i++)
+      h[i] = (i < nr ? phi0 : x + (size_t)i * nz)[d0];
+    for (int i = 0; i < nm; i++) {
+      const size_t r1 = 2 * (size_t)i + 1;
+      for (int j = 0; j < nm; j++)
+        p->a[r1 * nx + 2 * (size_t)j + 1] -= cf * h[i] * h[j];
+      for (int k = 0; k < ny; k++) {
+        if (kind[k] != ACC)
+          continue;
+        const double g = dot(i < nr ? phi0 : x + (size_t)i * nz, cv + (size_t)k * nz, n);
+        for (int j = 0; j < nm; j++)
+          p->c[(size_t)k * nx + 2 * (size_t)j + 1] -= g * cf * h[i] * h[j];
+      }
+    }
+    free(h);
+  }
   /* the full model's static gain: u = K^{-1} b, or (free hub) the elastic
    * flexibility with inertia relief */
   memcpy(u, bv, nz * sizeof *u);
-  if (nr) {
-    double rb = dot(rig, bv, n);
-    for (int i = 0; i < n; i++)
-      u[i] -= mr[i] * rb / jr;
-  }
-  fm_linkflex_solve(fl, u, work);
-  if (nr) {
-    double rmu = dot(mr, u, n);
-    for (int i = 0; i < n; i++)
-      u[i] -= rig[i] * rmu / jr;
-  }
+  static_solve(fl, rig, mr, jr, n, u, work);
   /* the full model's and the reduced model's static gains, the latter from the
    * matrices: D + sum over the elastic blocks of C_i (-A_i^{-1}) B_i =
    * D + C[2i] beta_i / omega_i (the rigid block's is left out: the free hub's
@@ -347,6 +385,32 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
     if (kind[k] == DISP && fabs(full) > 0.0) {
       p->dc_err = fmax(p->dc_err, fabs(p->dc_reduced[k] - full) / fabs(full));
       p->dc_err_uncorr = fmax(p->dc_err_uncorr, fabs(p->dc_uncorr[k] - full) / fabs(full));
+    }
+  }
+  /* the truncated modes' share of the hub damper's torque -c theta_0': a
+   * displacement output k gains -c r_k theta_0' (theta_0' = sum_j h_j
+   * eta_j', the kept modes' hub rate), r_k = c_k^T (G - sum_kept phi phi^T /
+   * omega^2) e its residual flexibility to a hub torque (D_k itself for
+   * hub_torque), so that the damper acts on the truncated modes as the
+   * input does (for hub_torque the damper is then the state feedback
+   * u -> u - c theta_0' of the corrected plant, whose zeros it keeps) */
+  if (cf > 0.0 && o->static_correction) {
+    const int d0 = fe->dof_t[0];
+    memset(u, 0, nz * sizeof *u);
+    u[d0] = 1.0;
+    static_solve(fl, rig, mr, jr, n, u, work);
+    for (int k = 0; k < ny; k++) {
+      if (kind[k] != DISP)
+        continue;
+      const double *ck = cv + (size_t)k * nz;
+      double rk = dot(ck, u, n);
+      for (int i = nr; i < nm; i++) {
+        const double *ph = x + (size_t)i * nz;
+        rk -= dot(ph, ck, n) * ph[d0] / lam[i];
+      }
+      for (int j = 0; j < nm; j++)
+        p->c[(size_t)k * nx + 2 * (size_t)j + 1] -=
+            cf * rk * (j < nr ? phi0 : x + (size_t)j * nz)[d0];
     }
   }
   *out = p;

@@ -32,6 +32,32 @@ static double complex exact_output(const fm_link *l, const fm_plant_output *o,
   return NAN;
 }
 
+/* The viscous hub friction c (fm_link.friction) closed around the undamped
+ * exact response: the damped dynamic stiffness D + i omega c e e^T (e on
+ * theta_0) is D's rank-one update, so (Sherman-Morrison, no approximation)
+ * the damper's torque is tau = -i omega c theta_0 of the damped state,
+ * tau = -i omega c theta_q / (1 + i omega c theta_t), theta_q the undamped
+ * hub angle under the load q (*s) and theta_t under a unit torque, and the
+ * output *y (undamped, per unit input, on entry) gains y_t tau, y_t the
+ * output under the unit torque.  The undamped D is real and symmetric
+ * (fm_exact_harmonic_load); at its natural frequencies it is singular, and
+ * so is this (FM_ENUM), though the damped link is not. */
+static fm_status hub_friction(const fm_link *l, const fm_plant_output *o, const fm_exact_load *q,
+                              const fm_exact_state *s, double omega, double complex *y,
+                              fm_error *err) {
+  const double complex ic = I * omega * l->friction;
+  fm_exact_state t = *s;
+  if (q->torque != 1.0 || q->force != 0.0 || q->hub_acc != 0.0) {
+    const fm_exact_load qt = {1.0, 0.0, 0.0};
+    fm_status st = fm_exact_harmonic_load(l, omega, &qt, &t, err);
+    if (st)
+      return st;
+  }
+  const double complex tau = -ic * s->theta0 / (1.0 + ic * t.theta0);
+  *y += exact_output(l, o, &t, omega) * tau;
+  return FM_OK;
+}
+
 /* C (i omega I - A)^-1 B + D of the plant's first output; a is nx x nx
  * complex scratch, x nx, piv nx. */
 static fm_status reduced_output(const fm_plant *p, double omega, double complex *a,
@@ -143,6 +169,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
     st = fm_fail(err, FM_ESYS, "response: out of memory (%d points)", n);
     goto fail;
   }
+  r->friction = l->friction;
   r->band_hz = 0.5 * r->plant->hz[r->plant->nmodes - 1];
   r->max_err = NAN;
   const fm_exact_load q = {o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0,
@@ -170,6 +197,20 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       goto fail;
     }
     r->exact[k] = exact_output(l, &o->out[0], &s, omega);
+    if (l->friction > 0.0) {
+      se = hub_friction(l, &o->out[0], &q, &s, omega, &r->exact[k], &e2);
+      if (se == FM_ENUM && strstr(e2.msg, "singular")) {
+        r->exact[k] = NAN;
+        r->err[k] = NAN;
+        r->nsingular++;
+        continue;
+      }
+      if (se) {
+        *err = e2;
+        st = se;
+        goto fail;
+      }
+    }
     double me = cabs(r->exact[k]);
     r->err[k] = fabs(cabs(r->reduced[k]) - me) / me;
     if (hz < r->band_hz && (isnan(r->max_err) || r->err[k] > r->max_err))

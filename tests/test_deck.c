@@ -108,6 +108,12 @@ static const struct {
      "[hub] type = compliant needs 'kt'"},
     {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\njm = 1\n", 6, "'jm' needs a hub that turns"},
     {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\nkt = 0\n", 6, "'kt' must be > 0"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\ntype = clamped\nfriction = 1\n", 7,
+     "'friction' does not apply to type = clamped"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\nfriction = 1\n", 6,
+     "'friction' needs a hub that turns"},
+    {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\ntype = free\nfriction = -1\n", 7,
+     "'friction' must be >= 0"},
     {"[link]\nlength = 1\nEI = 1\nrho = 1\n[hub]\n[hub]\n", 6, "duplicate section [hub]"},
     {"[link]\nlength = 1\nEI = 1\nrho = 1\n[payload]\noffset_y = inf\n", 6, "finite"},
     {"[link]\nlength = 1\nEI = 1\nrho = 1\n[payload]\nx = 1\n", 6,
@@ -287,7 +293,7 @@ START_TEST(extended_axial) {
                      "thickness = 1e-3\n"
                      "[segment]\nlength = 0.3\nEI = 0.3\nrho = 0.2\nEA = 4e6\nelements = 5\n"
                      "[point]\nx = 0.6\ninertia = 1e-6\n[point]\nx = 0.1\nmass = 0.002\n"
-                     "[hub]\ntype = free\njm = 2e-4\n";
+                     "[hub]\ntype = free\njm = 2e-4\nfriction = 3e-3\n";
   fm_deck d;
   fm_error e = {0};
   ck_assert_msg(read_mem(text, &d, &e) == FM_OK, "%s", e.msg);
@@ -304,6 +310,7 @@ START_TEST(extended_axial) {
                 "points sorted by x: %g (line %d), %g (line %d)", l->pts[0].x, d.line_point[0],
                 l->pts[1].x, d.line_point[1]);
   ck_assert(l->kt == 0.0 && l->jm == 2e-4 && d.extended && d.line_axial == 2);
+  ck_assert_msg(l->friction == 3e-3, "[hub] friction %.17g, want 3e-3 N m s/rad", l->friction);
   /* the [link] forms: EA alone makes the link flexible; axial = flexible takes E w t */
   ck_assert_msg(read_mem("[link]\nlength = 0.6\nEI = 0.1775\nrho = 0.164\nEA = 4.3e6\n", &d, &e) ==
                     FM_OK,
