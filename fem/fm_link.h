@@ -69,7 +69,7 @@ typedef struct {
   double kt;     /* hub torsional spring, N m/rad: INFINITY clamped, 0 free */
   double jm;     /* hub inertia on the link side of kt, kg m^2 (ignored when clamped) */
   double friction; /* viscous hub friction c, N m s/rad (>= 0; the torque -c dtheta_0/dt
-                      on theta_0; 0 when clamped) */
+                      on theta_0; ignored when clamped) */
   double mp, jp; /* payload mass (kg) and rotary inertia about its centre (kg m^2) */
   double ex, ey; /* payload centre offset from the tip node, along / across, m */
   int has_cable;

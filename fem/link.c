@@ -116,10 +116,9 @@ fm_status fm_link_check(const fm_link *l, fm_error *err) {
     return fm_fail(err, FM_EINPUT, "hub stiffness kt must be >= 0 or infinite (got %g)", l->kt);
   if (!nonneg(l->jm))
     return fm_fail(err, FM_EINPUT, "hub inertia jm must be finite and >= 0 (got %g)", l->jm);
-  if (!nonneg(l->friction) || (isinf(l->kt) && l->friction != 0.0))
-    return fm_fail(err, FM_EINPUT,
-                   "hub friction must be finite and >= 0 on a hub that turns (got %g N m s/rad%s)",
-                   l->friction, isinf(l->kt) ? ", clamped hub" : "");
+  if (!nonneg(l->friction))
+    return fm_fail(err, FM_EINPUT, "hub friction must be finite and >= 0 (got %g N m s/rad)",
+                   l->friction);
   if (!nonneg(l->mp) || !nonneg(l->jp))
     return fm_fail(err, FM_EINPUT,
                    "payload mass and inertia must be finite and >= 0 (got %g kg, %g kg m^2)", l->mp,

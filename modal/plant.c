@@ -327,7 +327,7 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
    * theta_0), so every kept mode's velocity row gets -c h_i h_j on every
    * kept mode's rate (the rigid one's too), and the acceleration outputs,
    * c^T q'' = sum_i g_i eta_i'', the same through their rows */
-  const double cf = l->friction;
+  const double cf = isinf(l->kt) ? 0.0 : l->friction; /* a clamped hub's is moot */
   if (cf > 0.0) {
     const int d0 = fe->dof_t[0];
     double *h = malloc((size_t)nm * sizeof *h);

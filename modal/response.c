@@ -169,7 +169,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
     st = fm_fail(err, FM_ESYS, "response: out of memory (%d points)", n);
     goto fail;
   }
-  r->friction = l->friction;
+  r->friction = isinf(l->kt) ? 0.0 : l->friction; /* a clamped hub's is moot */
   r->band_hz = 0.5 * r->plant->hz[r->plant->nmodes - 1];
   r->max_err = NAN;
   const fm_exact_load q = {o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0,
@@ -197,7 +197,7 @@ fm_status fm_response_new(const fm_link *l, const fm_plant_opts *o, double from,
       goto fail;
     }
     r->exact[k] = exact_output(l, &o->out[0], &s, omega);
-    if (l->friction > 0.0) {
+    if (r->friction > 0.0) {
       se = hub_friction(l, &o->out[0], &q, &s, omega, &r->exact[k], &e2);
       if (se == FM_ENUM && strstr(e2.msg, "singular")) {
         r->exact[k] = NAN;

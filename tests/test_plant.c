@@ -404,6 +404,55 @@ END_TEST
  * [0 I; -M^-1 K -M^-1 C] on the same mesh by dgeev (no modes, no ratio
  * formula), to 1e-9 relative; on a free hub, whose rigid rotation gives the
  * poles 0 and -alpha, and on the clamped link.  Measured below 1e-11. */
+/* The FE model's M and K, dense and full (row-major n x n, zeroed by the
+ * caller), from the coordinate lists (one triangle). */
+static void dense_mk(const fm_linkfe *fe, double *m, double *k) {
+  const size_t n = (size_t)fe->n;
+  for (long q = 0; q < fe->nz; q++) {
+    size_t i = (size_t)fe->ri[q], c = (size_t)fe->ci[q];
+    m[i * n + c] += fe->mv[q];
+    k[i * n + c] += fe->kv[q];
+    if (i != c) {
+      m[c * n + i] += fe->mv[q];
+      k[c * n + i] += fe->kv[q];
+    }
+  }
+}
+
+/* The eigenvalues (wr, wi, 2n) of the full FE model's first-order form
+ * [0 I; -M^-1 K, -M^-1 C] by dgeev, C = alpha M + beta K + c e e^T (e on
+ * theta_0: the hub friction) */
+static void full_model_eigs(const fm_linkfe *fe, double alpha, double beta, double c, double *wr,
+                            double *wi) {
+  const size_t n = (size_t)fe->n, N = 2 * n;
+  double *m = calloc(n * n, sizeof *m), *k = calloc(n * n, sizeof *k);
+  double *a = calloc(N * N, sizeof *a);
+  double *rhs = malloc(n * 2 * n * sizeof *rhs);
+  dense_mk(fe, m, k);
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = 0; j < n; j++) {
+      rhs[i * 2 * n + j] = k[i * n + j];
+      rhs[i * 2 * n + n + j] = alpha * m[i * n + j] + beta * k[i * n + j];
+    }
+  const size_t d0 = (size_t)fe->dof_t[0];
+  rhs[d0 * 2 * n + n + d0] += c;
+  ck_assert_int_eq(
+      LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', (int)n, (int)(2 * n), m, (int)n, rhs, (int)(2 * n)), 0);
+  for (size_t i = 0; i < n; i++) {
+    a[i * N + n + i] = 1.0;
+    for (size_t j = 0; j < n; j++) {
+      a[(n + i) * N + j] = -rhs[i * 2 * n + j];
+      a[(n + i) * N + n + j] = -rhs[i * 2 * n + n + j];
+    }
+  }
+  ck_assert_int_eq(
+      LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', (int)N, a, (int)N, wr, wi, NULL, 1, NULL, 1), 0);
+  free(m);
+  free(k);
+  free(a);
+  free(rhs);
+}
+
 START_TEST(rayleigh_against_full_model) {
   for (int hub = 0; hub < 2; hub++) {
     fm_link l = table1(1, 12);
@@ -425,15 +474,7 @@ START_TEST(rayleigh_against_full_model) {
     double *m = calloc(n * n, sizeof *m), *k = calloc(n * n, sizeof *k);
     double *a = calloc(N * N, sizeof *a), *wr = malloc(N * sizeof *wr),
            *wi = malloc(N * sizeof *wi);
-    for (long q = 0; q < fe->nz; q++) {
-      size_t i = (size_t)fe->ri[q], c = (size_t)fe->ci[q];
-      m[i * n + c] += fe->mv[q];
-      k[i * n + c] += fe->kv[q];
-      if (i != c) {
-        m[c * n + i] += fe->mv[q];
-        k[c * n + i] += fe->kv[q];
-      }
-    }
+    dense_mk(fe, m, k);
     /* X = M^-1 [K C] by Cholesky, then the first-order form */
     double *rhs = malloc(n * 2 * n * sizeof *rhs);
     for (size_t i = 0; i < n; i++)
@@ -505,6 +546,122 @@ START_TEST(rayleigh_against_full_model) {
 END_TEST
 
 /* What a hub configuration has not: FM_EINPUT naming the option. */
+/* Viscous hub friction c (non-proportional: phi^T C phi is full) with every
+ * mode kept: the plant's poles against the damped eigenvalues of the full
+ * FE model [0 I; -M^-1 K, -M^-1 C], C = c e e^T on theta_0 (dgeev), Table 1
+ * with its cables on 12 elements, a free motor (jm = 1e-4) and a compliant
+ * hub (kt = 5 N m/rad), c = 0.05 N m s/rad (the free hub's rigid pole goes
+ * to -2.64 1/s, about -c / J);
+ * poles to 1e-10 of |s|, slow ones (|s| < 10 1/s) to 1e-8 absolute (the
+ * full model's dgeev leaves eps ||A|| ~ 1e-9 on them).
+ * And, with 6 modes: the compliant hub's static gain from the matrices,
+ * D - C A^-1 B (dgesv), against the undamped full model's K^-1 b (the
+ * plant's dc_full, which c does not enter) to 1e-10; the hub_torque ->
+ * tip_position zeros with c against those without, to 1e-9 of |s| (the
+ * damper is the state feedback u - c theta_0' of the corrected plant). */
+START_TEST(friction_against_full_model) {
+  for (int hub = 0; hub < 2; hub++) {
+    fm_link l = table1(1, 12);
+    l.kt = hub ? 5.0 : 0.0;
+    l.jm = 1e-4;
+    l.friction = 0.05;
+    fm_error e = {0};
+    ck_assert_msg(fm_link_check(&l, &e) == FM_OK, "%s", e.msg);
+    fm_linkfe *fe = fm_linkfe_new(&l, &e);
+    ck_assert_msg(fe != NULL, "%s", e.msg);
+    const size_t n = (size_t)fe->n, N = 2 * n;
+    fm_plant_opts o = opts(FM_IN_HUB_TORQUE, (int)n);
+    add_out(&o, FM_OUT_TIP_POSITION, 0);
+    fm_plant *p = build(&l, &o);
+    double *wr = malloc(N * sizeof *wr), *wi = malloc(N * sizeof *wi);
+    full_model_eigs(fe, 0.0, 0.0, l.friction, wr, wi);
+    const size_t ux = (size_t)p->nx;
+    double *pa = malloc(ux * ux * sizeof *pa), *pr = malloc(ux * sizeof *pr),
+           *pi = malloc(ux * sizeof *pi);
+    memcpy(pa, p->a, ux * ux * sizeof *pa);
+    ck_assert_int_eq(
+        LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', p->nx, pa, p->nx, pr, pi, NULL, 1, NULL, 1), 0);
+    double worst = 0.0, worst_slow = 0.0, slowest = INFINITY, zmax = 0.0;
+    for (size_t i = 0; i < ux; i++) {
+      double complex s = pr[i] + I * pi[i];
+      double best = INFINITY;
+      for (size_t j = 0; j < N; j++)
+        best = fmin(best, cabs(s - (wr[j] + I * wi[j])));
+      if (cabs(s) >= 10.0)
+        worst = fmax(worst, best / cabs(s));
+      else
+        worst_slow = fmax(worst_slow, best);
+      if (cabs(s) > 1e-6)
+        slowest = fmin(slowest, cabs(s));
+      if (fabs(cimag(s)) > 0.0)
+        zmax = fmax(zmax, -creal(s) / cabs(s));
+    }
+    printf("friction %g N m s/rad, %s hub, all %d modes: plant poles vs the full FE model's, "
+           "worst rel %.2e, slow abs %.2e; slowest nonzero pole %.6g 1/s, max elastic zeta %.3g\n",
+           l.friction, hub ? "compliant" : "free", (int)n, worst, worst_slow, slowest, zmax);
+    ck_assert_msg(worst < 1e-10 && worst_slow < 1e-8,
+                  "friction, %s hub: plant poles vs the full FE model's: rel %.2e (tol 1e-10), "
+                  "slow abs %.2e (tol 1e-8)",
+                  hub ? "compliant" : "free", worst, worst_slow);
+    fm_plant_free(p);
+    free(pa);
+    free(pr);
+    free(pi);
+    free(wr);
+    free(wi);
+    fm_linkfe_free(fe);
+    /* six modes: statics and zeros */
+    fm_link l0 = l;
+    l0.friction = 0.0;
+    fm_plant_opts o6 = opts(FM_IN_HUB_TORQUE, 6);
+    add_out(&o6, FM_OUT_TIP_POSITION, 0);
+    fm_plant *pf = build(&l, &o6), *p0 = build(&l0, &o6);
+    if (hub) {
+      const int nx = pf->nx;
+      double *am = malloc((size_t)nx * (size_t)nx * sizeof *am);
+      double *xb = malloc((size_t)nx * sizeof *xb);
+      lapack_int *piv = malloc((size_t)nx * sizeof *piv);
+      memcpy(am, pf->a, (size_t)nx * (size_t)nx * sizeof *am);
+      for (int i = 0; i < nx; i++)
+        xb[i] = -pf->b[i];
+      ck_assert_int_eq(LAPACKE_dgesv(LAPACK_ROW_MAJOR, nx, 1, am, nx, piv, xb, 1), 0);
+      double dc = pf->d[0];
+      for (int i = 0; i < nx; i++)
+        dc += pf->c[i] * xb[i];
+      const double rel = fabs(dc / p0->dc_full[0] - 1.0);
+      printf("friction, compliant hub: static gain D - C A^-1 B %.15e vs full K^-1 b %.15e (rel "
+             "%.1e)\n",
+             dc, p0->dc_full[0], rel);
+      ck_assert_msg(rel < 1e-10, "friction: static gain %.17g vs K^-1 b %.17g, rel %.2e > 1e-10",
+                    dc, p0->dc_full[0], rel);
+      free(am);
+      free(xb);
+      free(piv);
+    }
+    double complex *zf = NULL, *z0 = NULL;
+    int nzf = 0, nz0 = 0;
+    ck_assert_int_eq(fm_plant_zeros(pf, 0, &zf, &nzf, &e), FM_OK);
+    ck_assert_int_eq(fm_plant_zeros(p0, 0, &z0, &nz0, &e), FM_OK);
+    ck_assert_int_eq(nzf, nz0);
+    double zw = 0.0;
+    for (int i = 0; i < nzf; i++) {
+      double best = INFINITY;
+      for (int j = 0; j < nz0; j++)
+        best = fmin(best, cabs(zf[i] - z0[j]) / cabs(z0[j]));
+      zw = fmax(zw, best);
+    }
+    printf("friction, %s hub: %d reduced zeros with c vs without, worst rel %.2e\n",
+           hub ? "compliant" : "free", nzf, zw);
+    ck_assert_msg(zw < 1e-9, "friction, %s hub: zeros moved by rel %.2e > 1e-9",
+                  hub ? "compliant" : "free", zw);
+    free(zf);
+    free(z0);
+    fm_plant_free(pf);
+    fm_plant_free(p0);
+  }
+}
+END_TEST
+
 START_TEST(bad_pairs) {
   fm_link clamped = table1(1, 20), free_hub = clamped;
   free_hub.kt = 0.0;
@@ -559,6 +716,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, static_free_hub_closed);
   tcase_add_test(tc, damping);
   tcase_add_test(tc, rayleigh_against_full_model);
+  tcase_add_test(tc, friction_against_full_model);
   tcase_add_test(tc, bad_pairs);
   suite_add_tcase(s, tc);
   return s;

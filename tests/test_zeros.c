@@ -24,6 +24,7 @@
 #include "fm_response.h"
 #include "fm_test.h"
 
+#include <complex.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -318,6 +319,94 @@ START_TEST(rod_real) {
 }
 END_TEST
 
+/* The viscous hub friction c on the exact side (i omega c on theta_0,
+ * closed around the undamped dynamic stiffness) against the FE model's
+ * harmonic solve (K + i omega C - omega^2 M) u = b, C = c e e^T on theta_0
+ * (dense zgesv, 200 elements per segment): the all-features link on its
+ * compliant hub and the Table 1 link on a free motor, hub torque and tip
+ * force, hub angle and tip position, at a third and two thirds of the first
+ * elastic frequency and between the first two; c puts the hub's damping
+ * where it shows (c omega |theta| ~ 0.1 - 1).  Two figures: the response
+ * itself, to 5e-7 (the 200-element mesh's own error here, 1.8e-7 at most
+ * with c = 0), and the damper's share d = 1 - y(c) / y(0) (0.002 to 0.4
+ * here; the mesh's error on it is that of theta_0, up to 2.3e-7), to 4e-7
+ * relative: c moved by 1e-6 moves d by about 1e-6 of itself. */
+START_TEST(friction_harmonic) {
+  for (int link = 0; link < 2; link++) {
+    fm_link l = link ? motor(1, 200) : fm_test_all_features(200), l0 = l;
+    l.friction = link ? 0.05 : 0.5;
+    fm_error e = {0};
+    ck_assert_msg(fm_link_check(&l, &e) == FM_OK, "%s", e.msg);
+    double wm[3];
+    int nrig = 0;
+    ck_assert_int_eq(fm_exact_modes(&l, 3, wm, &nrig, &e), FM_OK);
+    const double w1 = wm[nrig], w2 = wm[nrig + 1];
+    const double hz[] = {w1 / 3.0 / (2.0 * FM_PI), 2.0 * w1 / 3.0 / (2.0 * FM_PI),
+                         sqrt(w1 * w2) / (2.0 * FM_PI)};
+    fm_linkfe *fe = fm_linkfe_new(&l, &e);
+    ck_assert_msg(fe != NULL, "%s", e.msg);
+    const int n = fe->n, t = fe->nnodes - 1, d0 = fe->dof_t[0];
+    const size_t nn = (size_t)n;
+    double worst = 0.0, worst_f = 0.0;
+    for (int k = 0; k < 3; k++)
+      for (int in = 0; in < 2; in++) {
+        const double w = 2.0 * FM_PI * hz[k];
+        double complex fev[2][2]; /* [with c, without][hub angle, tip position] */
+        for (int damped = 0; damped < 2; damped++) {
+          double complex *a = calloc(nn * nn, sizeof *a), *u = calloc(nn, sizeof *u);
+          lapack_int *piv = malloc(nn * sizeof *piv);
+          for (long q = 0; q < fe->nz; q++) {
+            size_t i = (size_t)fe->ri[q], c = (size_t)fe->ci[q];
+            double v = fe->kv[q] - w * w * fe->mv[q];
+            a[i + c * nn] += v;
+            if (i != c)
+              a[c + i * nn] += v;
+          }
+          if (!damped)
+            a[(size_t)d0 + (size_t)d0 * nn] += I * w * l.friction;
+          u[in ? fe->dof_w[t] : d0] = 1.0;
+          ck_assert_int_eq(LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n,
+                                         piv, (lapack_complex_double *)u, n),
+                           0);
+          fev[damped][0] = u[d0];
+          fev[damped][1] = u[fe->dof_w[t]];
+          free(a);
+          free(u);
+          free(piv);
+        }
+        const fm_plant_kind outs[] = {FM_OUT_HUB_ANGLE, FM_OUT_TIP_POSITION};
+        const fm_plant_input inp = in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE;
+        for (int o = 0; o < 2; o++) {
+          fm_response *r = respond(&l, inp, outs[o], 6, hz[k]);
+          fm_response *r0 = respond(&l0, inp, outs[o], 6, hz[k]);
+          ck_assert_int_eq(r->nsingular + r0->nsingular, 0);
+          const double rel = cabs(r->exact[0] - fev[0][o]) / cabs(fev[0][o]);
+          const double complex fx = 1.0 - r->exact[0] / r0->exact[0],
+                               ff = 1.0 - fev[0][o] / fev[1][o];
+          const double relf = cabs(fx - ff) / cabs(ff);
+          printf("friction %g N m s/rad, %s, %.6g Hz, input %d, output %d: exact %.10e%+.10ei FE "
+                 "%.10e%+.10ei (rel %.1e); damper share 1 - y(c)/y(0) exact %.10e%+.10ei FE %.10e%+.10ei "
+                 "(rel %.1e)\n",
+                 l.friction, link ? "free motor" : "all features", hz[k], in, o,
+                 creal(r->exact[0]), cimag(r->exact[0]), creal(fev[0][o]), cimag(fev[0][o]), rel,
+                 creal(fx), cimag(fx), creal(ff), cimag(ff), relf);
+          ck_assert_msg(rel < 5e-7 && relf < 4e-7,
+                        "friction: %.6g Hz input %d output %d: exact vs FE (200 el) rel %.2e (tol "
+                        "5e-7), damper share rel %.2e (tol 4e-7)",
+                        hz[k], in, o, rel, relf);
+          worst = fmax(worst, rel);
+          worst_f = fmax(worst_f, relf);
+          fm_response_free(r);
+          fm_response_free(r0);
+        }
+      }
+    printf("friction, %s: worst exact vs FE %.2e, damper share %.2e\n",
+           link ? "free motor" : "all features", worst, worst_f);
+    fm_linkfe_free(fe);
+  }
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("zeros");
   TCase *tc = tcase_create("core");
@@ -328,6 +417,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, rod_real);
   tcase_add_test(tc, hub_acc_static);
   tcase_add_test(tc, hub_acc_modal);
+  tcase_add_test(tc, friction_harmonic);
   suite_add_tcase(s, tc);
   return s;
 }
