@@ -258,8 +258,8 @@ int fm_cmd_response(int argc, char **argv) {
       if (!fm_plant_output_parse(optarg, &po.out[0])) {
         fprintf(stderr,
                 "flexmodal response: --output expects one of hub_angle, hub_rate, "
-                "tip_deflection, tip_position, tip_acceleration, root_moment or "
-                "point[i].deflection, got '%s'\n",
+                "tip_deflection, tip_position, tip_acceleration, root_moment, "
+                "cable_tension or point[i].deflection, got '%s'\n",
                 Q(optarg));
         return FM_EINPUT;
       }

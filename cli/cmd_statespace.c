@@ -27,7 +27,11 @@ static void help(void) {
        "Outputs: hub_angle (rad), hub_rate (rad/s) and tip_position (m, L theta_0 + w(L))\n"
        "of a hub that turns; tip_deflection (m, w(L) in the hub frame), tip_acceleration\n"
        "(m/s^2, absolute), root_moment (N m, EI w''(0+) of the first element),\n"
-       "point[i].deflection (m, the deck's point i from 1, in the hub frame).\n"
+       "cable_tension (N, with a [cable]: the tension change of the cable anchored at\n"
+       "+D on the hub's bar, linearised, k (L u_L - D w_L + D L theta_0) / sqrt(L^2 +\n"
+       "D^2): it tightens as the tip moves toward -y; with t0 = 0 the +D cable alone\n"
+       "is taut in the linear model, negative: slack), point[i].deflection (m, the\n"
+       "deck's point i from 1, in the hub frame).\n"
        "\n"
        "options:\n"
        "  --input I                 hub_torque, hub_acceleration or tip_force\n"
@@ -72,7 +76,8 @@ static int parse_outputs(const char *arg, fm_plant_opts *o) {
     if (!fm_plant_output_parse(t, &o->out[o->nout])) {
       fprintf(stderr,
               "flexmodal statespace: --output expects hub_angle, hub_rate, tip_deflection, "
-              "tip_position, tip_acceleration, root_moment or point[i].deflection, got '%s'\n",
+              "tip_position, tip_acceleration, root_moment, cable_tension or "
+              "point[i].deflection, got '%s'\n",
               Q(t));
       return 0;
     }

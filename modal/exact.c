@@ -655,6 +655,7 @@ static fm_status harmonic(const fm_link *l, double omega, int real_s, const fm_e
   out->theta0 = map->th0 >= 0 ? f[map->th0] : 0.0;
   out->w_tip = xdot(map->wl, f);
   out->theta_tip = xdot(map->tl, f);
+  out->u_tip = c->ax && map->ul >= 0 ? f[map->ul] : 0.0;
   out->npts = l->npts;
   for (int i = 0; i < l->npts; i++)
     out->w_pt[i] = xdot(map->wpc[c->ppc[i]], f);

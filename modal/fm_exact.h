@@ -80,6 +80,7 @@ fm_status fm_exact_modes_force(const fm_link *l, double n_comp, int nmodes, doub
 typedef struct {
   double theta0;              /* hub angle, rad (0 when clamped) */
   double w_tip, theta_tip;    /* tip displacement (m) and slope (rad) */
+  double u_tip;               /* tip axial displacement, m (0 when axially rigid) */
   int npts;                   /* the link's points */
   double w_pt[FM_MAX_POINTS]; /* w at each point, m */
   double root_moment;         /* EI w''(0+), N m */

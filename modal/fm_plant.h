@@ -32,6 +32,19 @@
  * M-orthogonal to r), so that the reduced model's static gain (free hub:
  * without the rigid mode) equals the full model's.
  *
+ * cable_tension (N): the tension change of the cable anchored at (0, +D) on
+ * the hub's bar (it runs to the tip at (L, 0)), linearised about the
+ * undeformed link: dT = k (L u_L - D w_L + D L theta_0) / l0, l0 =
+ * sqrt(L^2 + D^2), k the cable's stiffness (fm_link_cable_stiffness's
+ * gradient g), u_L the tip's axial displacement (0 on an axially rigid
+ * link), w_L absolute: it tightens as the tip moves toward -y or the hub
+ * turns by +theta_0.  With a pre-tension t0 > 0 both cables are taut and the
+ * -D cable's change is k (L u_L + D w_L - D L theta_0) / l0; with t0 = 0 the
+ * linear model is the paper's, where the +D cable alone is taut, so a
+ * negative value means it has gone slack (by the symmetry of that model,
+ * |dT| is then the -D cable's tension under the mirrored motion).  Needs a
+ * [cable].
+ *
  * Viscous hub friction (fm_link.friction, c in N m s/rad, a hub that turns):
  * the FE damping matrix c e e^T on theta_0 is not proportional: in modal
  * coordinates phi_i^T C phi_j = c h_i h_j (h_i the theta_0 of phi_i), so A's
@@ -73,6 +86,7 @@ typedef enum {
   FM_OUT_TIP_POSITION,   /* w(L) = L theta_0 + the deflection */
   FM_OUT_TIP_ACCELERATION,
   FM_OUT_ROOT_MOMENT,     /* EI w''(0+) of the first element */
+  FM_OUT_CABLE_TENSION,   /* the +D cable's tension change, linearised (below) */
   FM_OUT_POINT_DEFLECTION /* w(x_i) - x_i theta_0 of the deck's point i */
 } fm_plant_kind;
 

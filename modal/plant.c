@@ -13,8 +13,8 @@ static const char *const IN_NAME[] = {"hub_torque", "hub_acceleration", "tip_for
 static const char *const IN_UNIT[] = {"N m", "rad/s^2", "N"};
 static const char *const OUT_NAME[] = {"hub_angle",       "hub_rate",         "tip_deflection",
                                        "tip_position",    "tip_acceleration", "root_moment",
-                                       "point.deflection"};
-static const char *const OUT_UNIT[] = {"rad", "rad/s", "m", "m", "m/s^2", "N m", "m"};
+                                       "cable_tension",   "point.deflection"};
+static const char *const OUT_UNIT[] = {"rad", "rad/s", "m", "m", "m/s^2", "N m", "N", "m"};
 
 int fm_plant_input_parse(const char *s, fm_plant_input *in) {
   for (int i = 0; i < 3; i++)
@@ -104,6 +104,16 @@ static int output_vector(const fm_linkfe *fe, const fm_plant_output *o, double *
     c[fe->dof_t[1]] += -2.0 * ei / h;
     return DISP;
   }
+  case FM_OUT_CABLE_TENSION: { /* k g . (u_L, w_L, theta_0), g of the +D cable */
+    const fm_link *l = &fe->link;
+    const double l0 = hypot(len, l->d);
+    if (fe->dof_u[t] >= 0) /* an axially flexible link */
+      c[fe->dof_u[t]] = l->k * len / l0;
+    c[fe->dof_w[t]] = -l->k * l->d / l0;
+    if (d0 >= 0)
+      c[d0] = l->k * l->d * len / l0;
+    return DISP;
+  }
   case FM_OUT_POINT_DEFLECTION: {
     int j = fe->pt_node[o->point];
     c[fe->dof_w[j]] = 1.0;
@@ -166,6 +176,8 @@ static fm_status check_pair(const fm_link *l, const fm_plant_opts *o, fm_error *
                      nm,
                      o->input == FM_IN_HUB_ACCELERATION ? "the hub's motion is the input"
                                                         : "it does not turn");
+    if (k == FM_OUT_CABLE_TENSION && !l->has_cable)
+      return fm_fail(err, FM_EINPUT, "--output %s: the deck has no [cable]", nm);
     if (k == FM_OUT_POINT_DEFLECTION && o->out[i].point >= l->npts)
       return fm_fail(err, FM_EINPUT, "--output %s: the link has %d point%s", nm, l->npts,
                      l->npts == 1 ? "" : "s");

@@ -26,6 +26,10 @@ static double complex exact_output(const fm_link *l, const fm_plant_output *o,
     return -omega * omega * s->w_tip;
   case FM_OUT_ROOT_MOMENT:
     return s->root_moment;
+  case FM_OUT_CABLE_TENSION: { /* fm_plant.h: the +D cable, linearised */
+    const double l0 = hypot(len, l->d);
+    return l->k * (len * s->u_tip - l->d * s->w_tip + l->d * len * s->theta0) / l0;
+  }
   case FM_OUT_POINT_DEFLECTION:
     return s->w_pt[o->point] - l->pts[o->point].x * s->theta0;
   }

@@ -6,6 +6,7 @@
  * (free hub) the elastic compliance summed over every mode of a dense
  * eigensolve; the bad pairs a hub configuration has not.
  */
+#include "fm_cable.h"
 #include "fm_linkfe.h"
 #include "fm_plant.h"
 #include "fm_test.h"
@@ -662,6 +663,91 @@ START_TEST(friction_against_full_model) {
 }
 END_TEST
 
+/* cable_tension against the true geometry: the full FE model's static
+ * response q = K^-1 b to a tip force or hub torque of +-F (dense dposv),
+ * (u_L, w_L, theta_0) put into the cable's true length l = |P| (fm_cables_eval3,
+ * no linearisation) and the +D cable's tension k (l - l_n) differenced,
+ * (T(+F) - T(-F)) / 2F, against the plant's static gain of cable_tension
+ * (c^T K^-1 b, the C row's functional) to 1e-7: the pre-tensioned
+ * all-features link (both cables taut; axial rods, so u_L counts; a
+ * compliant hub, so theta_0 does).  The paper's t0 = 0 Table 1 link on a
+ * compliant hub one-sided (F toward -y, the +D cable stretched; Richardson
+ * on F and F/2) to 1e-7;
+ * there a hub torque turns the link rigidly with the bar the cables hang
+ * on, which stretches neither to first order: the gain is 0 (to 1e-12 of
+ * the tip force's) and the one-sided difference is second order (O(F)).
+ * With the static correction the reduced model's gain (6 modes) equals it
+ * to 1e-10. */
+START_TEST(cable_tension_geometry) {
+  for (int deck = 0; deck < 2; deck++)
+    for (int in = 0; in < 2; in++) {
+      fm_link l = deck ? table1(1, 40) : fm_test_all_features(20);
+      if (deck) {
+        l.kt = 20.0;
+        l.jm = 1e-4;
+      }
+      fm_plant_opts o = opts(in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE, 6);
+      add_out(&o, FM_OUT_CABLE_TENSION, 0);
+      fm_plant *p = build(&l, &o);
+      fm_error e = {0};
+      fm_linkfe *fe = fm_linkfe_new(&l, &e);
+      ck_assert_msg(fe != NULL, "%s", e.msg);
+      const size_t n = (size_t)fe->n;
+      const int t = fe->nnodes - 1;
+      double *m = calloc(n * n, sizeof *m), *k = calloc(n * n, sizeof *k),
+             *q = calloc(n, sizeof *q);
+      dense_mk(fe, m, k);
+      q[in ? fe->dof_w[t] : fe->dof_t[0]] = 1.0;
+      ck_assert_int_eq(LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', (int)n, 1, k, (int)n, q, 1), 0);
+      const double len = fm_link_length(&l);
+      const fm_cables cab = fm_cables_make(1, l.k, l.d, len, l.t0);
+      /* F: a tip deflection of about 1e-6 m */
+      const double f = 1e-6 / fabs(q[fe->dof_w[t]]);
+      double tt[4][2]; /* at F, -F, F/2, -F/2 */
+      for (int sg = 0; sg < 4; sg++) {
+        const double a = (sg & 1 ? -f : f) / (sg & 2 ? 2.0 : 1.0);
+        const double u = fe->dof_u[t] >= 0 ? a * q[fe->dof_u[t]] : 0.0;
+        fm_cables_eval3(&cab, u, a * q[fe->dof_w[t]], a * q[fe->dof_t[0]], NULL, NULL, NULL,
+                        tt[sg]);
+      }
+      double fd;
+      if (l.t0 > 0.0)
+        fd = (tt[0][0] - tt[1][0]) / (2.0 * f);
+      else { /* one-sided, on the sign of F that stretches the +D cable, and
+                * Richardson on F, F/2 (the one-sided difference is O(F)) */
+        const int sg = tt[0][0] > 0.0 ? 0 : 1;
+        const double s1 = sg ? -1.0 : 1.0;
+        fd = 2.0 * tt[sg + 2][0] / (s1 * f / 2.0) - tt[sg][0] / (s1 * f);
+      }
+      const double rel = fabs(p->dc_full[0] / fd - 1.0),
+                   relr = fabs(p->dc_reduced[0] / p->dc_full[0] - 1.0);
+      const double tol = 1e-7;
+      if (deck && !in) { /* the rigid rotation: no first-order stretch */
+        printf("cable_tension, Table 1 t0 = 0, kt 20, hub torque: static gain %.3e N/(N m) "
+               "(the rigid turn stretches no cable), one-sided FD %.3e at F = %.3g N m\n",
+               p->dc_full[0], fd, f);
+        ck_assert_msg(fabs(p->dc_full[0]) < 1e-12 * l.k && fabs(fd) < 1e-3 * l.k * f / 1e-6,
+                      "cable_tension, hub torque on the t0 = 0 link: gain %.3e, FD %.3e", p->dc_full[0], fd);
+        goto next;
+      }
+      printf("cable_tension, %s, %s: static gain %.12e N per unit input, geometry FD %.12e (rel "
+             "%.1e); reduced (6 modes) rel %.1e\n",
+             deck ? "Table 1 t0 = 0, kt 20" : "all features t0 0.2 N", in ? "tip force" : "hub torque",
+             p->dc_full[0], fd, rel, relr);
+      ck_assert_msg(rel < tol && relr < 1e-10,
+                    "cable_tension: %.15e vs the true length's FD %.15e, rel %.2e (tol %.0e); "
+                    "reduced rel %.2e (tol 1e-10)",
+                    p->dc_full[0], fd, rel, tol, relr);
+    next:
+      free(m);
+      free(k);
+      free(q);
+      fm_linkfe_free(fe);
+      fm_plant_free(p);
+    }
+}
+END_TEST
+
 START_TEST(bad_pairs) {
   fm_link clamped = table1(1, 20), free_hub = clamped;
   free_hub.kt = 0.0;
@@ -717,6 +803,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, damping);
   tcase_add_test(tc, rayleigh_against_full_model);
   tcase_add_test(tc, friction_against_full_model);
+  tcase_add_test(tc, cable_tension_geometry);
   tcase_add_test(tc, bad_pairs);
   suite_add_tcase(s, tc);
   return s;

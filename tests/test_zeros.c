@@ -407,6 +407,34 @@ START_TEST(friction_harmonic) {
 }
 END_TEST
 
+/* cable_tension on the exact side (the +D cable's k g . (u_L, w_L,
+ * theta_0) of the exact state) against the reduced plant's (30 modes, with
+ * the static correction) on the all-features link (pre-tension, axial rods:
+ * u_L counts; a compliant hub: theta_0 does), hub torque and tip force, at
+ * a tenth and a half of the first frequency and between the first two:
+ * 1e-8 (1.7e-10 seen). */
+START_TEST(cable_tension_exact) {
+  fm_link l = fm_test_all_features(100);
+  double wm[2];
+  fm_error e = {0};
+  ck_assert_int_eq(fm_exact_modes(&l, 2, wm, NULL, &e), FM_OK);
+  const double hz[] = {wm[0] / 10.0 / (2.0 * FM_PI), wm[0] / 2.0 / (2.0 * FM_PI),
+                       sqrt(wm[0] * wm[1]) / (2.0 * FM_PI)};
+  double worst = 0.0;
+  for (int in = 0; in < 2; in++)
+    for (int k = 0; k < 3; k++) {
+      fm_response *r = respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE, FM_OUT_CABLE_TENSION,
+                               30, hz[k]);
+      ck_assert_int_eq(r->nsingular, 0);
+      printf("cable_tension, input %d, %.6g Hz: exact %.12e reduced %.12e (rel %.1e)\n", in, hz[k],
+             creal(r->exact[0]), creal(r->reduced[0]), r->err[0]);
+      worst = fmax(worst, r->err[0]);
+      fm_response_free(r);
+    }
+  ck_assert_msg(worst < 1e-8, "cable_tension: exact vs 30-mode reduced rel %.2e > 1e-8", worst);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("zeros");
   TCase *tc = tcase_create("core");
@@ -418,6 +446,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, hub_acc_static);
   tcase_add_test(tc, hub_acc_modal);
   tcase_add_test(tc, friction_harmonic);
+  tcase_add_test(tc, cable_tension_exact);
   suite_add_tcase(s, tc);
   return s;
 }
