@@ -120,7 +120,7 @@ add_dependencies(flexmodal flexmodal-plot)
 
 add_executable(flexmodal-cli cli/main.c cli/cmd_modal.c cli/cmd_converge.c cli/cmd_sweep.c
   cli/cmd_shapes.c cli/cmd_validate.c cli/cmd_identify.c cli/cmd_simulate.c cli/cmd_fit.c
-  cli/cmd_gap.c cli/cmd_statespace.c cli/cmd_response.c cli/args.c)
+  cli/cmd_gap.c cli/cmd_statespace.c cli/cmd_response.c cli/plant_opts.c cli/args.c)
 set_target_properties(flexmodal-cli PROPERTIES OUTPUT_NAME flexmodal)
 target_compile_definitions(flexmodal-cli PRIVATE
   FM_DEFAULT_DECK="${CMAKE_INSTALL_FULL_DATADIR}/flexmodal/meshes/steel_cable.ini"

@@ -312,15 +312,7 @@ int fm_cmd_response(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  fm_link l = deck.link;
-  if (elements)
-    for (int i = 0; i < l.nseg; i++)
-      l.seg[i].elements = elements;
-  po.modes = co.modes ? (int)co.modes : deck.model.modes;
-  po.tol = deck.model.tol;
-  if (deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0)
-    fprintf(stderr, "flexmodal response: the deck's [damping] is not applied: the exact "
-                    "response is undamped, and --zeta (default 0) damps the reduced one\n");
+  fm_link l = fm_cli_plant_setup("response", &deck, &co, elements, 0, 0, &po);
   if (isnan(from) || isnan(to)) { /* the default band from the plant's modes */
     fm_plant *p = NULL;
     if (fm_plant_new(&l, &po, &p, &err))
@@ -361,10 +353,7 @@ int fm_cmd_response(int argc, char **argv) {
   }
   goto done;
 plant_fail:
-  if (err.status == FM_EINPUT && !strncmp(err.msg, "--input", 7) && deck.line_hub)
-    fprintf(stderr, "flexmodal: %s:%d: [hub] is here\n", deck.path, deck.line_hub);
-  if (strncmp(err.msg, "--", 2))
-    fm_deck_locate(&deck, &err);
+  fm_cli_plant_fail(&deck, &err);
 fail:
   rc = fm_cli_report(&err);
 done:

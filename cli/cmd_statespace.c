@@ -210,26 +210,9 @@ int fm_cmd_statespace(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  fm_link l = deck.link;
-  if (elements)
-    for (int i = 0; i < l.nseg; i++)
-      l.seg[i].elements = elements;
-  po.modes = co.modes ? (int)co.modes : deck.model.modes;
-  po.tol = deck.model.tol;
-  /* the deck's [damping] unless --zeta says otherwise (an option overrides
-   * the deck, as everywhere) */
-  const int deck_damped = deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0;
-  if (!zeta_given) {
-    po.zeta[0] = deck.sim.zeta;
-    po.ray_a = deck.sim.ray_a;
-    po.ray_b = deck.sim.ray_b;
-  } else if (deck_damped)
-    fprintf(stderr, "flexmodal statespace: --zeta replaces the deck's [damping]\n");
+  fm_link l = fm_cli_plant_setup("statespace", &deck, &co, elements, zeta_given, 1, &po);
   if (fm_plant_new(&l, &po, &p, &err)) {
-    if (err.status == FM_EINPUT && !strncmp(err.msg, "--input", 7) && deck.line_hub)
-      fprintf(stderr, "flexmodal: %s:%d: [hub] is here\n", deck.path, deck.line_hub);
-    if (strncmp(err.msg, "--", 2))
-      fm_deck_locate(&deck, &err);
+    fm_cli_plant_fail(&deck, &err);
     goto fail;
   }
   if (mat) {

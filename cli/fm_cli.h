@@ -8,6 +8,7 @@
 
 #include "fm_base.h"
 #include "fm_io.h"
+#include "fm_plant.h"
 
 /* Parse a whole number in [lo, hi] from an option value; on failure print
  * "flexmodal CMD: OPT expects ..." to stderr and return 0. */
@@ -42,6 +43,21 @@ typedef struct {
   fm_outset *os;      /* the command's outputs (fm_cli_outset), freed by the command */
   int id_out, id_plot; /* -o (or stdout) and --plot in os */
 } fm_cli_common;
+
+/* statespace and response (cli/plant_opts.c): the deck's link with every
+ * segment meshed by `elements` (0: as the deck says), and in *po (its input,
+ * outputs, --zeta and --no-static-correction already set by the command)
+ * the kept modes (--modes, else [analysis] modes) and the deck's tolerance.
+ * apply_damping 1 (statespace): the deck's [damping] (zeta, alpha_m,
+ * beta_k) unless --zeta was given (zeta_given; a note on stderr that it
+ * replaces a damped deck's); 0 (response, whose exact side is undamped): a
+ * note that a damped deck's [damping] is not applied. */
+fm_link fm_cli_plant_setup(const char *cmd, const fm_deck *deck, const fm_cli_common *co,
+                           long elements, int zeta_given, int apply_damping, fm_plant_opts *po);
+/* After fm_plant_new or fm_response_new failed with *err: the deck's [hub]
+ * line for a bad --input, and the deck's line for a message not about an
+ * option (fm_deck_locate). */
+void fm_cli_plant_fail(const fm_deck *deck, fm_error *err);
 
 /* Handle one of the shared options (c from getopt_long: 'f' --format, 'p'
  * --plot, 'o' --output, 'm' --modes); 1 if handled, 0 if not c's, -1 on a bad

@@ -84,6 +84,8 @@ static char *render_json(const fm_plant *p, const char *deck) {
     cJSON_AddItemToObject(o, "zeta", num(p->zeta[i]));
     cJSON_AddItemToArray(md, o);
   }
+  /* the viscous hub friction, N m s/rad: a full damping block in A */
+  cJSON_AddItemToObject(root, "hub_friction", num(p->friction));
   cJSON *ry = cJSON_AddObjectToObject(root, "rayleigh");
   if (ry) { /* C = alpha_m M + beta_k K, in the zeta above; a rigid mode's rate by alpha_m */
     cJSON_AddItemToObject(ry, "alpha_m", num(p->opts.ray_a));

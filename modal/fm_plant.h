@@ -125,6 +125,7 @@ typedef struct {
   double *dc_uncorr;    /* the reduced model's without the static correction [ny] */
   double dc_err;        /* max |dc_reduced - dc_full| / |dc_full| over displacements */
   double dc_err_uncorr; /* the same without the correction */
+  double friction;      /* the hub friction in A, N m s/rad (0: none, or a clamped hub) */
   fm_link_result *run;  /* the modal run (checks, exact frequencies) */
   int checks_ok;        /* the run's checks passed and FE agrees with exact to opts.tol */
   fm_plant_opts opts;

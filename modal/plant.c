@@ -340,6 +340,7 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
    * kept mode's rate (the rigid one's too), and the acceleration outputs,
    * c^T q'' = sum_i g_i eta_i'', the same through their rows */
   const double cf = isinf(l->kt) ? 0.0 : l->friction; /* a clamped hub's is moot */
+  p->friction = cf;
   if (cf > 0.0) {
     const int d0 = fe->dof_t[0];
     double *h = malloc((size_t)nm * sizeof *h);

@@ -189,5 +189,34 @@ PY
 then pass "hub_acceleration: exact tip deflection at omega -> 0 is statespace's static gain (1e-6)"
 else fail "hub_acceleration static" "$(cat "$WORK/err")"; fi
 
+# the deck's [damping], through the one place both commands build their plant
+# options (cli/plant_opts.c): response notes it is not applied, statespace
+# applies it (zeta of mode 2 = alpha_m / (2 omega_2) + its zeta) unless --zeta
+# replaces it, with a note
+{ cat "$WORK/motor.ini"; printf '[damping]\nalpha_m = 0.5\n'; } >"$WORK/damped.ini"
+"$BIN" response "$WORK/damped.ini" --input hub_torque --output hub_angle --from 1 --to 2 \
+  --points 2 -o "$WORK/d.txt" 2>"$WORK/derr"
+rc=$?
+"$BIN" statespace "$WORK/damped.ini" --input hub_torque --output hub_angle -o "$WORK/d.json" \
+  2>"$WORK/serr"
+rc2=$?
+"$BIN" statespace "$WORK/damped.ini" --input hub_torque --output hub_angle --zeta 0.01 \
+  -o "$WORK/dz.json" 2>"$WORK/zerr"
+rc3=$?
+if [ $rc -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ] &&
+  grep -q "flexmodal response: the deck's \[damping\] is not applied: the exact response is undamped, and --zeta (default 0) damps the reduced one" "$WORK/derr" &&
+  ! grep -q "damping" "$WORK/serr" &&
+  grep -q "flexmodal statespace: --zeta replaces the deck's \[damping\]" "$WORK/zerr" &&
+  python3 - "$WORK/d.json" "$WORK/dz.json" <<'PY'
+import json, math, sys
+d, z = (json.load(open(f)) for f in sys.argv[1:3])
+m, mz = d["modes"][1], z["modes"][1]
+w = 2 * math.pi * m["hz"]
+assert abs(m["zeta"] / (0.5 / (2 * w)) - 1) < 1e-12, (m["zeta"], 0.5 / (2 * w))
+assert mz["zeta"] == 0.01 and z["rayleigh"]["alpha_m"] == 0, (mz, z["rayleigh"])
+PY
+then pass "[damping]: response notes it is not applied; statespace applies it (alpha_m / (2 omega), 1e-12), --zeta replaces it with a note"
+else fail "[damping] in response and statespace" "$(cat "$WORK/derr" "$WORK/serr" "$WORK/zerr")"; fi
+
 echo "1..$N"
 [ $FAILED -eq 0 ]
