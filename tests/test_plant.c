@@ -484,7 +484,8 @@ START_TEST(rayleigh_against_full_model) {
         rhs[i * 2 * n + n + j] = alpha * m[i * n + j] + beta * k[i * n + j];
       }
     ck_assert_int_eq(
-        LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', (int)n, (int)(2 * n), m, (int)n, rhs, (int)(2 * n)), 0);
+        LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', (int)n, (int)(2 * n), m, (int)n, rhs, (int)(2 * n)),
+        0);
     for (size_t i = 0; i < n; i++) {
       a[i * N + n + i] = 1.0;
       for (size_t j = 0; j < n; j++) {
@@ -714,7 +715,7 @@ START_TEST(cable_tension_geometry) {
       if (l.t0 > 0.0)
         fd = (tt[0][0] - tt[1][0]) / (2.0 * f);
       else { /* one-sided, on the sign of F that stretches the +D cable, and
-                * Richardson on F, F/2 (the one-sided difference is O(F)) */
+              * Richardson on F, F/2 (the one-sided difference is O(F)) */
         const int sg = tt[0][0] > 0.0 ? 0 : 1;
         const double s1 = sg ? -1.0 : 1.0;
         fd = 2.0 * tt[sg + 2][0] / (s1 * f / 2.0) - tt[sg][0] / (s1 * f);
@@ -727,13 +728,14 @@ START_TEST(cable_tension_geometry) {
                "(the rigid turn stretches no cable), one-sided FD %.3e at F = %.3g N m\n",
                p->dc_full[0], fd, f);
         ck_assert_msg(fabs(p->dc_full[0]) < 1e-12 * l.k && fabs(fd) < 1e-3 * l.k * f / 1e-6,
-                      "cable_tension, hub torque on the t0 = 0 link: gain %.3e, FD %.3e", p->dc_full[0], fd);
+                      "cable_tension, hub torque on the t0 = 0 link: gain %.3e, FD %.3e",
+                      p->dc_full[0], fd);
         goto next;
       }
       printf("cable_tension, %s, %s: static gain %.12e N per unit input, geometry FD %.12e (rel "
              "%.1e); reduced (6 modes) rel %.1e\n",
-             deck ? "Table 1 t0 = 0, kt 20" : "all features t0 0.2 N", in ? "tip force" : "hub torque",
-             p->dc_full[0], fd, rel, relr);
+             deck ? "Table 1 t0 = 0, kt 20" : "all features t0 0.2 N",
+             in ? "tip force" : "hub torque", p->dc_full[0], fd, rel, relr);
       ck_assert_msg(rel < tol && relr < 1e-10,
                     "cable_tension: %.15e vs the true length's FD %.15e, rel %.2e (tol %.0e); "
                     "reduced rel %.2e (tol 1e-10)",

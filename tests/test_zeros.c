@@ -365,8 +365,8 @@ START_TEST(friction_harmonic) {
           if (!damped)
             a[(size_t)d0 + (size_t)d0 * nn] += I * w * l.friction;
           u[in ? fe->dof_w[t] : d0] = 1.0;
-          ck_assert_int_eq(LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n,
-                                         piv, (lapack_complex_double *)u, n),
+          ck_assert_int_eq(LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n, piv,
+                                         (lapack_complex_double *)u, n),
                            0);
           fev[damped][0] = u[d0];
           fev[damped][1] = u[fe->dof_w[t]];
@@ -385,11 +385,12 @@ START_TEST(friction_harmonic) {
                                ff = 1.0 - fev[0][o] / fev[1][o];
           const double relf = cabs(fx - ff) / cabs(ff);
           printf("friction %g N m s/rad, %s, %.6g Hz, input %d, output %d: exact %.10e%+.10ei FE "
-                 "%.10e%+.10ei (rel %.1e); damper share 1 - y(c)/y(0) exact %.10e%+.10ei FE %.10e%+.10ei "
+                 "%.10e%+.10ei (rel %.1e); damper share 1 - y(c)/y(0) exact %.10e%+.10ei FE "
+                 "%.10e%+.10ei "
                  "(rel %.1e)\n",
-                 l.friction, link ? "free motor" : "all features", hz[k], in, o,
-                 creal(r->exact[0]), cimag(r->exact[0]), creal(fev[0][o]), cimag(fev[0][o]), rel,
-                 creal(fx), cimag(fx), creal(ff), cimag(ff), relf);
+                 l.friction, link ? "free motor" : "all features", hz[k], in, o, creal(r->exact[0]),
+                 cimag(r->exact[0]), creal(fev[0][o]), cimag(fev[0][o]), rel, creal(fx), cimag(fx),
+                 creal(ff), cimag(ff), relf);
           ck_assert_msg(rel < 5e-7 && relf < 4e-7,
                         "friction: %.6g Hz input %d output %d: exact vs FE (200 el) rel %.2e (tol "
                         "5e-7), damper share rel %.2e (tol 4e-7)",
@@ -423,8 +424,8 @@ START_TEST(cable_tension_exact) {
   double worst = 0.0;
   for (int in = 0; in < 2; in++)
     for (int k = 0; k < 3; k++) {
-      fm_response *r = respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE, FM_OUT_CABLE_TENSION,
-                               30, hz[k]);
+      fm_response *r =
+          respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE, FM_OUT_CABLE_TENSION, 30, hz[k]);
       ck_assert_int_eq(r->nsingular, 0);
       printf("cable_tension, input %d, %.6g Hz: exact %.12e reduced %.12e (rel %.1e)\n", in, hz[k],
              creal(r->exact[0]), creal(r->reduced[0]), r->err[0]);
