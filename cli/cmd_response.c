@@ -19,7 +19,7 @@ static void help(void) {
        "\n"
        "The frequency response of one input/output pair two ways: exact, from the\n"
        "dynamic stiffness of the distributed link (no modes, no mesh; undamped unless\n"
-       "--eta), and the\n"
+       "--eta, but for the deck's [hub] friction, which both sides carry), and the\n"
        "reduced plant's of `statespace` (C (i omega I - A)^-1 B + D), with the reduced\n"
        "model's relative magnitude error per frequency and its maximum over the band\n"
        "below half the highest kept mode's frequency.  Modal damping has no exact\n"
@@ -206,14 +206,15 @@ static char *render(const fm_response *r, const char *deck, const char *in, cons
       fprintf(f, ",%.17g\n", r->eta);
     }
   } else {
+    const char *fr = r->friction > 0.0 ? ", and the hub friction" : "";
     if (r->eta > 0.0)
       fprintf(f,
-              "# %s: %s -> %s, exact (hysteretic, eta = %g: EI (1 + i eta)) beside the "
+              "# %s: %s -> %s, exact (hysteretic, eta = %g: EI (1 + i eta)%s) beside the "
               "reduced plant (%d modes, eta = %g; zeros undamped)\n",
-              deck, in, out, r->eta, r->plant->nmodes, r->eta);
+              deck, in, out, r->eta, fr, r->plant->nmodes, r->eta);
     else
-      fprintf(f, "# %s: %s -> %s, exact (undamped) beside the reduced plant (%d modes)\n", deck,
-              in, out, r->plant->nmodes);
+      fprintf(f, "# %s: %s -> %s, exact (undamped%s) beside the reduced plant (%d modes)\n", deck,
+              in, out, r->friction > 0.0 ? " but for the hub friction" : "", r->plant->nmodes);
     fprintf(f, "%14s %14s %10s %14s %10s %10s\n", "Hz", "exact |G|", "phase", "reduced |G|",
             "phase", "rel err");
     for (int k = 0; k < r->n; k++) {
@@ -294,8 +295,8 @@ int fm_cmd_response(int argc, char **argv) {
       if (!fm_plant_output_parse(optarg, &po.out[0])) {
         fprintf(stderr,
                 "flexmodal response: --output expects one of hub_angle, hub_rate, "
-                "tip_deflection, tip_position, tip_acceleration, root_moment or "
-                "point[i].deflection, got '%s'\n",
+                "tip_deflection, tip_position, tip_acceleration, root_moment, "
+                "cable_tension or point[i].deflection, got '%s'\n",
                 Q(optarg));
         return FM_EINPUT;
       }
@@ -353,16 +354,7 @@ int fm_cmd_response(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  fm_link l = deck.link;
-  if (elements)
-    for (int i = 0; i < l.nseg; i++)
-      l.seg[i].elements = elements;
-  po.modes = co.modes ? (int)co.modes : deck.model.modes;
-  po.tol = deck.model.tol;
-  if (deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0)
-    fprintf(stderr, "flexmodal response: the deck's [damping] is not applied: the exact "
-                    "response is undamped (or hysteretic with --eta), and --zeta (default 0) "
-                    "damps the reduced one\n");
+  fm_link l = fm_cli_plant_setup("response", &deck, &co, elements, 0, 0, &po);
   if (isnan(from) || isnan(to)) { /* the default band from the plant's modes */
     fm_plant *p = NULL;
     if (fm_plant_new(&l, &po, &p, &err))
@@ -395,8 +387,10 @@ int fm_cmd_response(int argc, char **argv) {
             r->nsingular);
   fprintf(stderr,
           "flexmodal response: %d modes; max relative magnitude error of the reduced model "
-          "below %.6g Hz: %.3g (exact %s, reduced zeta %g%s)\n",
+          "below %.6g Hz: %.3g (exact %s%s, reduced zeta %g%s)\n",
           r->plant->nmodes, r->band_hz, r->max_err, eta > 0.0 ? "hysteretic" : "undamped",
+          r->friction > 0.0 ? (eta > 0.0 ? " and the hub friction" : " but for the hub friction")
+                            : "",
           po.zeta[0], eta > 0.0 ? " and the same eta" : "");
   if (note)
     fprintf(stderr, "flexmodal response: --eta: %s\n", note);
@@ -406,10 +400,7 @@ int fm_cmd_response(int argc, char **argv) {
   }
   goto done;
 plant_fail:
-  if (err.status == FM_EINPUT && !strncmp(err.msg, "--input", 7) && deck.line_hub)
-    fprintf(stderr, "flexmodal: %s:%d: [hub] is here\n", deck.path, deck.line_hub);
-  if (strncmp(err.msg, "--", 2))
-    fm_deck_locate(&deck, &err);
+  fm_cli_plant_fail(&deck, &err);
 fail:
   rc = fm_cli_report(&err);
 done:

@@ -27,7 +27,11 @@ static void help(void) {
        "Outputs: hub_angle (rad), hub_rate (rad/s) and tip_position (m, L theta_0 + w(L))\n"
        "of a hub that turns; tip_deflection (m, w(L) in the hub frame), tip_acceleration\n"
        "(m/s^2, absolute), root_moment (N m, EI w''(0+) of the first element),\n"
-       "point[i].deflection (m, the deck's point i from 1, in the hub frame).\n"
+       "cable_tension (N, with a [cable]: the tension change of the cable anchored at\n"
+       "+D on the hub's bar, linearised, k (L u_L - D w_L + D L theta_0) / sqrt(L^2 +\n"
+       "D^2): it tightens as the tip moves toward -y; with t0 = 0 the +D cable alone\n"
+       "is taut in the linear model, negative: slack), point[i].deflection (m, the\n"
+       "deck's point i from 1, in the hub frame).\n"
        "\n"
        "options:\n"
        "  --input I                 hub_torque, hub_acceleration or tip_force\n"
@@ -72,7 +76,8 @@ static int parse_outputs(const char *arg, fm_plant_opts *o) {
     if (!fm_plant_output_parse(t, &o->out[o->nout])) {
       fprintf(stderr,
               "flexmodal statespace: --output expects hub_angle, hub_rate, tip_deflection, "
-              "tip_position, tip_acceleration, root_moment or point[i].deflection, got '%s'\n",
+              "tip_position, tip_acceleration, root_moment, cable_tension or "
+              "point[i].deflection, got '%s'\n",
               Q(t));
       return 0;
     }
@@ -205,26 +210,9 @@ int fm_cmd_statespace(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err) || fm_cli_outputs_check(&co, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
-  fm_link l = deck.link;
-  if (elements)
-    for (int i = 0; i < l.nseg; i++)
-      l.seg[i].elements = elements;
-  po.modes = co.modes ? (int)co.modes : deck.model.modes;
-  po.tol = deck.model.tol;
-  /* the deck's [damping] unless --zeta says otherwise (an option overrides
-   * the deck, as everywhere) */
-  const int deck_damped = deck.sim.zeta > 0.0 || deck.sim.ray_a > 0.0 || deck.sim.ray_b > 0.0;
-  if (!zeta_given) {
-    po.zeta[0] = deck.sim.zeta;
-    po.ray_a = deck.sim.ray_a;
-    po.ray_b = deck.sim.ray_b;
-  } else if (deck_damped)
-    fprintf(stderr, "flexmodal statespace: --zeta replaces the deck's [damping]\n");
+  fm_link l = fm_cli_plant_setup("statespace", &deck, &co, elements, zeta_given, 1, &po);
   if (fm_plant_new(&l, &po, &p, &err)) {
-    if (err.status == FM_EINPUT && !strncmp(err.msg, "--input", 7) && deck.line_hub)
-      fprintf(stderr, "flexmodal: %s:%d: [hub] is here\n", deck.path, deck.line_hub);
-    if (strncmp(err.msg, "--", 2))
-      fm_deck_locate(&deck, &err);
+    fm_cli_plant_fail(&deck, &err);
     goto fail;
   }
   if (mat) {

@@ -31,6 +31,39 @@
  * inertia relief (b balanced against the rigid inertia, the result made
  * M-orthogonal to r), so that the reduced model's static gain (free hub:
  * without the rigid mode) equals the full model's.
+ *
+ * cable_tension (N): the tension change of the cable anchored at (0, +D) on
+ * the hub's bar (it runs to the tip at (L, 0)), linearised about the
+ * undeformed link: dT = k (L u_L - D w_L + D L theta_0) / l0, l0 =
+ * sqrt(L^2 + D^2), k the cable's stiffness (fm_link_cable_stiffness's
+ * gradient g), u_L the tip's axial displacement (0 on an axially rigid
+ * link), w_L absolute: it tightens as the tip moves toward -y or the hub
+ * turns by +theta_0.  With a pre-tension t0 > 0 both cables are taut and the
+ * -D cable's change is k (L u_L + D w_L - D L theta_0) / l0; with t0 = 0 the
+ * linear model is the paper's, where the +D cable alone is taut, so a
+ * negative value means it has gone slack (by the symmetry of that model,
+ * |dT| is then the -D cable's tension under the mirrored motion).  Needs a
+ * [cable].
+ *
+ * Viscous hub friction (fm_link.friction, c in N m s/rad, a hub that turns):
+ * the FE damping matrix c e e^T on theta_0 is not proportional: in modal
+ * coordinates phi_i^T C phi_j = c h_i h_j (h_i the theta_0 of phi_i), so A's
+ * velocity rows carry a full damping block coupling every kept mode, the
+ * rigid one included (its pole moves from 0 to about -c / J), on top of the
+ * diagonal zeta / Rayleigh terms; the acceleration outputs' C rows with it.
+ * With every mode kept the poles are the full FE model's damped
+ * eigenvalues.  A damper leaves the statics alone: a compliant hub's static
+ * gain, and D's residual flexibility, are those without it.  For a free
+ * hub the "elastic static compliance" above is the quasi-static deflection
+ * of the accelerating link at zero hub rate (inertia relief, the damper's
+ * torque c theta_0' still zero, as when starting from rest); under a
+ * constant torque the hub then tends to the rate T / c and, the friction
+ * balancing the torque at the hub, the link to no deflection.  The damper
+ * acts as -c theta_0' on the hub torque's own DOF, so for hub_torque it is
+ * the state feedback -B c (hub rate) and the plant's transmission zeros
+ * are those without it.  The truncated modes' share of the damper force is
+ * left out of D (it is a rate feedthrough, c theta_0' times their
+ * flexibility at the hub).
  */
 #ifndef FM_PLANT_H
 #define FM_PLANT_H
@@ -53,6 +86,7 @@ typedef enum {
   FM_OUT_TIP_POSITION,   /* w(L) = L theta_0 + the deflection */
   FM_OUT_TIP_ACCELERATION,
   FM_OUT_ROOT_MOMENT,     /* EI w''(0+) of the first element */
+  FM_OUT_CABLE_TENSION,   /* the +D cable's tension change, linearised (below) */
   FM_OUT_POINT_DEFLECTION /* w(x_i) - x_i theta_0 of the deck's point i */
 } fm_plant_kind;
 
@@ -91,6 +125,7 @@ typedef struct {
   double *dc_uncorr;    /* the reduced model's without the static correction [ny] */
   double dc_err;        /* max |dc_reduced - dc_full| / |dc_full| over displacements */
   double dc_err_uncorr; /* the same without the correction */
+  double friction;      /* the hub friction in A, N m s/rad (0: none, or a clamped hub) */
   fm_link_result *run;  /* the modal run (checks, exact frequencies) */
   int checks_ok;        /* the run's checks passed and FE agrees with exact to opts.tol */
   fm_plant_opts opts;

@@ -16,7 +16,10 @@
  * too), the exact one only EI: where those carry a share of a mode's strain
  * energy the two differ by about that share of the damping (the error
  * column shows it); on a link whose stiffness is bending alone they agree.
- * The zeros stay the undamped link's.  Inputs
+ * The zeros stay the undamped link's.  The one discrete damper both sides
+ * have is the viscous hub friction (fm_link.friction): the exact side closes
+ * it around its dynamic stiffness (i omega c on theta_0, exactly, by a
+ * rank-one update), undamped or hysteretic.  Inputs
  * hub_torque and tip_force (a hub that turns or a clamped one), and
  * hub_acceleration (a clamped hub: the base-excited link).
  */
@@ -55,6 +58,7 @@ typedef struct {
   int *zmatch;             /* per exact zero, the nearest reduced zero's index
                               (-1: the reduced plant has none) [nezeros] */
   double eta;              /* the hysteretic loss factor of both (0: undamped) */
+  double friction;         /* the hub friction both sides carry, N m s/rad (fm_link) */
   fm_plant *plant;         /* the reduced plant (one output) */
 } fm_response;
 

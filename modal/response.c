@@ -26,10 +26,49 @@ static double complex exact_output(const fm_link *l, const fm_plant_output *o,
     return -omega * omega * s->w_tip;
   case FM_OUT_ROOT_MOMENT:
     return s->root_moment;
+  case FM_OUT_CABLE_TENSION: { /* fm_plant.h: the +D cable, linearised */
+    const double l0 = hypot(len, l->d);
+    return l->k * (len * s->u_tip - l->d * s->w_tip + l->d * len * s->theta0) / l0;
+  }
   case FM_OUT_POINT_DEFLECTION:
     return s->w_pt[o->point] - l->pts[o->point].x * s->theta0;
   }
   return NAN;
+}
+
+/* The viscous hub friction c (fm_link.friction) closed around the undamped
+ * exact response: the damped dynamic stiffness D + i omega c e e^T (e on
+ * theta_0) is D's rank-one update, so (Sherman-Morrison, no approximation)
+ * the damper's torque is tau = -i omega c theta_0 of the damped state,
+ * tau = -i omega c theta_q / (1 + i omega c theta_t), theta_q the undamped
+ * hub angle under the load q (*s) and theta_t under a unit torque, and the
+ * output *y (undamped, per unit input, on entry) gains y_t tau, y_t the
+ * output under the unit torque.  With eta > 0 D is the hysteretic one
+ * (fm_exact_harmonic_damped; *si the imaginary parts) and the same holds in
+ * complex arithmetic.  The undamped D is real and symmetric
+ * (fm_exact_harmonic_load); at its natural frequencies it is singular, and
+ * so is this (FM_ENUM), though the damped link is not. */
+static fm_status hub_friction(const fm_link *l, const fm_plant_output *o, const fm_exact_load *q,
+                              double eta, const fm_exact_state *s, const fm_exact_state *si,
+                              double omega, double complex *y, fm_error *err) {
+  const double complex ic = I * omega * l->friction;
+  fm_exact_state t = *s, ti = eta != 0.0 ? *si : *s;
+  if (q->torque != 1.0 || q->force != 0.0 || q->hub_acc != 0.0) {
+    const fm_exact_load qt = {1.0, 0.0, 0.0};
+    fm_status st = eta == 0.0 ? fm_exact_harmonic_load(l, omega, &qt, &t, err)
+                              : fm_exact_harmonic_damped(l, omega, eta, &qt, &t, &ti, err);
+    if (st)
+      return st;
+  }
+  /* the states are complex with eta: re + i im */
+  const double complex th_q = s->theta0 + (eta != 0.0 ? I * si->theta0 : 0.0);
+  const double complex th_t = t.theta0 + (eta != 0.0 ? I * ti.theta0 : 0.0);
+  double complex yt = exact_output(l, o, &t, omega);
+  if (eta != 0.0)
+    yt += I * exact_output(l, o, &ti, omega);
+  const double complex tau = -ic * th_q / (1.0 + ic * th_t);
+  *y += yt * tau;
+  return FM_OK;
 }
 
 /* C (i omega I - A)^-1 B + D of the plant's first output; a is nx x nx
@@ -192,6 +231,7 @@ fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, doubl
     goto fail;
   }
   r->eta = eta;
+  r->friction = isinf(l->kt) ? 0.0 : l->friction; /* a clamped hub's is moot */
   r->band_hz = 0.5 * r->plant->hz[r->plant->nmodes - 1];
   r->max_err = NAN;
   const fm_exact_load q = {o->input == FM_IN_HUB_TORQUE ? 1.0 : 0.0,
@@ -224,6 +264,20 @@ fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, doubl
     r->exact[k] = exact_output(l, &o->out[0], &s, omega);
     if (eta != 0.0) /* the outputs are linear in the state: re + i im */
       r->exact[k] += I * exact_output(l, &o->out[0], &si, omega);
+    if (r->friction > 0.0) {
+      se = hub_friction(l, &o->out[0], &q, eta, &s, &si, omega, &r->exact[k], &e2);
+      if (se == FM_ENUM && strstr(e2.msg, "singular")) {
+        r->exact[k] = NAN;
+        r->err[k] = NAN;
+        r->nsingular++;
+        continue;
+      }
+      if (se) {
+        *err = e2;
+        st = se;
+        goto fail;
+      }
+    }
     double me = cabs(r->exact[k]);
     r->err[k] = fabs(cabs(r->reduced[k]) - me) / me;
     if (hz < r->band_hz && (isnan(r->max_err) || r->err[k] > r->max_err))

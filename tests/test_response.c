@@ -563,6 +563,66 @@ START_TEST(finite_at_resonance) {
 }
 END_TEST
 
+/* (e) Hysteretic damping and the viscous hub friction together (the exact
+ * side closes the damper around the hysteretic dynamic stiffness): the
+ * all-features link (kt = 50 N m/rad, jm), c = 0.5 N m s/rad, eta = 0.03,
+ * against the FE model (K + i eta K_b + i omega c e e^T - omega^2 M) x = b
+ * at 50 elements per segment (its own error about 1e-6 at a resonance, see
+ * fe_reference), hub_torque -> hub_angle and tip_force -> tip_position at
+ * 0.5 f_1, f_1 and between f_2 and f_3: 1e-6 (measured 1.8e-7 at most; the
+ * damper closed on the undamped hub angle: 5e-6).  The damper's share there is
+ * asserted above 1e-2, so a response that left it out would fail. */
+START_TEST(eta_with_friction) {
+  const double eta = 0.03, c = 0.5, hz[3] = {1.0876, 2.1753, 11.0};
+  fm_link l = fm_test_all_features(50);
+  l.friction = c;
+  fe_dense d = fe_build(&l);
+  const fm_linkfe *fe = d.fe;
+  const size_t nn = (size_t)d.n;
+  const int t = fe->nnodes - 1, th = fe->dof_t[0], wl = fe->dof_w[t];
+  ck_assert_int_ge(th, 0);
+  double complex *a = malloc(nn * nn * sizeof *a), *x = malloc(nn * sizeof *x);
+  lapack_int *piv = malloc(nn * sizeof *piv);
+  ck_assert(a && x && piv);
+  for (int in = 0; in < 2; in++)
+    for (int k = 0; k < 3; k++) {
+      const double omega = 2.0 * FM_PI * hz[k];
+      for (size_t i = 0; i < nn * nn; i++)
+        a[i] = d.k[i] + I * eta * d.kb[i] - omega * omega * d.m[i];
+      a[(size_t)th + (size_t)th * nn] += I * omega * c;
+      memset(x, 0, nn * sizeof *x);
+      x[in ? wl : th] = 1.0;
+      ck_assert_int_eq(LAPACKE_zgesv(LAPACK_COL_MAJOR, d.n, 1, (lapack_complex_double *)a, d.n, piv,
+                                     (lapack_complex_double *)x, d.n),
+                       0);
+      const double complex want = in ? x[wl] : x[th];
+      fm_response *r =
+          respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
+                  in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
+      fm_link l0 = l;
+      l0.friction = 0.0;
+      fm_response *r0 =
+          respond(&l0, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
+                  in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
+      double err = cabs(r->exact[0] - want) / cabs(want);
+      double share = cabs(r0->exact[0] - r->exact[0]) / cabs(r->exact[0]);
+      printf("eta %g, friction %g, %s at %g Hz: exact vs FE %.2e, the damper's share %.2e\n", eta,
+             c, in ? "tip_force -> tip_position" : "hub_torque -> hub_angle", hz[k], err, share);
+      ck_assert_msg(err <= 1e-6, "%g Hz, input %d: exact %.12g%+.12gi vs FE %.12g%+.12gi (%.2e)",
+                    hz[k], in, creal(r->exact[0]), cimag(r->exact[0]), creal(want), cimag(want),
+                    err);
+      ck_assert_msg(share > 1e-2, "%g Hz: the damper's share %.2e is too small to test", hz[k],
+                    share);
+      fm_response_free(r);
+      fm_response_free(r0);
+    }
+  free(a);
+  free(x);
+  free(piv);
+  fe_free(&d);
+}
+END_TEST
+
 static Suite *suite(void) {
   setvbuf(stdout, NULL, _IOLBF, 0); /* a failing test's figures still print */
   Suite *s = suite_create("response");
@@ -575,6 +635,7 @@ static Suite *suite(void) {
   tcase_add_test(t, reduced_static_correction);
   tcase_add_test(t, eta_zero_identical);
   tcase_add_test(t, finite_at_resonance);
+  tcase_add_test(t, eta_with_friction);
   suite_add_tcase(s, t);
   return s;
 }
