@@ -132,18 +132,18 @@ static void render_zeros(FILE *f, const fm_response *r, int fmt) {
   fputc('\n', f);
 }
 
-/* With --eta: the stiffness that is not bending (the exact link leaves it
- * undamped, the reduced model's modal loss factor damps it with the rest);
- * NULL when there is none. */
+/* With --eta: the stiffness that is not bending (both sides leave it
+ * undamped; the reduced model's residual flexibility is damped as if it
+ * were bending); NULL when there is none. */
 static const char *eta_note(const fm_link *l, double eta) {
   int springs = l->has_cable || (isfinite(l->kt) && l->kt > 0.0) || fm_link_compression(l) != 0.0;
   for (int i = 0; i < l->npts; i++)
     springs |= l->pts[i].k > 0.0;
   return eta > 0.0 && springs
-             ? "the link has stiffness besides EI (cables, hub or point springs, axial force): "
-               "the exact response damps EI only, the reduced model each mode's whole "
-               "stiffness; near resonances they differ by about the modes' non-bending "
-               "share of strain energy"
+             ? "the link has stiffness besides EI (cables, hub or point springs, axial force), "
+               "left undamped: the exact response damps EI alone, the reduced model its "
+               "kept modes' projection Phi^T K_b Phi (the modes coupled) and the truncated "
+               "modes' residual flexibility by 1 / (1 + i eta)"
              : NULL;
 }
 

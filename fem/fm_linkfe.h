@@ -65,6 +65,9 @@ double fm_linkfe_energy(const fm_linkfe *fe, const double *x);
 /* The same, and (geo not NULL) x^T G x, G the geometric stiffness of a unit
  * compression (K = K_1 - N G), from the same pass. */
 double fm_linkfe_energy_geo(const fm_linkfe *fe, const double *x, double *geo);
+/* x^T K_b x, the bending part alone (sum over the elements of
+ * (EI/h)(3 (p+q)^2 + (p-q)^2), as in fm_linkfe_energy), N m. */
+double fm_linkfe_energy_bending(const fm_linkfe *fe, const double *x);
 /* A scale of the lowest eigenvalues, EI / (m L^3) with the weakest EI and
  * the link's whole mass (segments, points, payload), rad^2/s^2 (for shifts
  * and thresholds). */

@@ -316,6 +316,17 @@ double fm_linkfe_energy_geo(const fm_linkfe *fe, const double *x, double *geo) {
   return sum;
 }
 
+double fm_linkfe_energy_bending(const fm_linkfe *fe, const double *x) {
+  double sum = 0.0;
+  for (int e = 0; e < fe->nel; e++) {
+    double h = fe->x[e + 1] - fe->x[e];
+    double c = (at(x, fe->dof_w[e + 1]) - at(x, fe->dof_w[e])) / h;
+    double p = at(x, fe->dof_t[e]) - c, q = at(x, fe->dof_t[e + 1]) - c;
+    sum += fe->el_ei[e] / h * (3.0 * (p + q) * (p + q) + (p - q) * (p - q));
+  }
+  return sum;
+}
+
 double fm_linkfe_lambda_scale(const fm_linkfe *fe) {
   const fm_link *l = &fe->link;
   double len = fe->x[fe->nnodes - 1], mass = l->mp;

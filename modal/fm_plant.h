@@ -119,6 +119,11 @@ typedef struct {
   double *d;            /* ny */
   double *hz;           /* the kept modes' frequencies, Hz [nmodes] (rigid: 0) */
   double *zeta;         /* their damping ratios [nmodes] */
+  double *kb_modal;     /* phi_i^T K_b phi_j of the kept modes (K_b: the bending
+                           stiffness alone, EI), row-major [nmodes x nmodes], 0 on the
+                           rigid mode's row and column; its diagonal over omega_i^2 is
+                           mode i's bending share of its strain energy (a hysteretic EI's
+                           damping in the modal basis: fm_response_new_damped) */
   double *dc_full;      /* the full model's static gain of each output [ny] (free
                            hub: elastic, with inertia relief; rates 0) */
   double *dc_reduced;   /* the reduced model's, as built [ny] */

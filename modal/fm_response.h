@@ -8,14 +8,14 @@
  * compare it with a reduced model at zeta = 0, the default.  Or both carry
  * hysteretic (structural) damping of loss factor eta, frequency domain only
  * (fm_response_new_damped): the exact one EI -> EI (1 + i eta) in every
- * segment (fm_exact_harmonic_damped), the reduced one each elastic mode's
- * term 1 / (omega_i^2 (1 + i eta) - omega^2) (the rigid mode undamped) and
- * the static correction's residual flexibility over 1 + i eta (the truncated
- * modes damped alike).  The modal form damps each mode's whole stiffness
- * (cables, point springs, hub spring, the axial force's geometric stiffness
- * too), the exact one only EI: where those carry a share of a mode's strain
- * energy the two differ by about that share of the damping (the error
- * column shows it); on a link whose stiffness is bending alone they agree.
+ * segment (fm_exact_harmonic_damped), the reduced one the same EI in its
+ * kept modes, i eta Phi^T K_b Phi (fm_plant.kb_modal, K_b the bending
+ * stiffness alone: full where cables, springs or the axial force carry part
+ * of a mode's strain energy, diagonal, 1 / (omega_i^2 (1 + i eta) - omega^2),
+ * on a link of bending alone; the rigid mode undamped) and the static
+ * correction's residual flexibility over 1 + i eta (the truncated modes,
+ * mostly bending).  With every mode kept the two agree with the FE model's
+ * (K + i eta K_b - omega^2 M) x = b.
  * The zeros stay the undamped link's.  The one discrete damper both sides
  * have is the viscous hub friction (fm_link.friction): the exact side closes
  * it around its dynamic stiffness (i omega c on theta_0, exactly, by a

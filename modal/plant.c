@@ -68,6 +68,7 @@ void fm_plant_free(fm_plant *p) {
   free(p->d);
   free(p->hz);
   free(p->zeta);
+  free(p->kb_modal);
   free(p->dc_full);
   free(p->dc_reduced);
   free(p->dc_uncorr);
@@ -197,7 +198,7 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
   fm_linkfe *fe = NULL;
   fm_linkflex *fl = NULL;
   double *lam = NULL, *x = NULL, *bv = NULL, *cv = NULL, *u = NULL, *work = NULL, *mr = NULL,
-         *phi0 = NULL, *beta = NULL;
+         *phi0 = NULL, *beta = NULL, *pol = NULL;
   int *kind = NULL;
   if (!p)
     return fm_fail(err, FM_ESYS, "out of memory");
@@ -250,6 +251,7 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
   u = malloc(nz * sizeof *u);
   mr = malloc(nz * sizeof *mr);
   phi0 = malloc(nz * sizeof *phi0);
+  pol = malloc(2 * nz * sizeof *pol);
   beta = malloc((size_t)nm * sizeof *beta);
   kind = malloc((size_t)ny * sizeof *kind);
   p->a = calloc(nx * nx, sizeof *p->a);
@@ -258,11 +260,12 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
   p->d = calloc((size_t)ny, sizeof *p->d);
   p->hz = malloc((size_t)nm * sizeof *p->hz);
   p->zeta = malloc((size_t)nm * sizeof *p->zeta);
+  p->kb_modal = calloc((size_t)nm * (size_t)nm, sizeof *p->kb_modal);
   p->dc_full = calloc((size_t)ny, sizeof *p->dc_full);
   p->dc_reduced = calloc((size_t)ny, sizeof *p->dc_reduced);
   p->dc_uncorr = calloc((size_t)ny, sizeof *p->dc_uncorr);
-  if (!lam || !x || !bv || !cv || !u || !mr || !phi0 || !beta || !kind || !p->a || !p->b || !p->c ||
-      !p->d || !p->hz || !p->zeta || !p->dc_full || !p->dc_reduced || !p->dc_uncorr) {
+  if (!lam || !x || !bv || !cv || !u || !mr || !phi0 || !pol || !beta || !kind || !p->a || !p->b || !p->c ||
+      !p->d || !p->hz || !p->zeta || !p->kb_modal || !p->dc_full || !p->dc_reduced || !p->dc_uncorr) {
     fm_fail(err, FM_ESYS, "out of memory for a plant of %d modes on %d DOFs", nm, n);
     goto fail;
   }
@@ -307,6 +310,20 @@ fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out,
                                   0.5 * o->ray_b * om;
     p->hz[i] = om / (2.0 * FM_PI);
     p->zeta[i] = z;
+    if (i >= nr) /* K_b's modal matrix by polarization of the energy (sums of squares) */
+      for (int j = nr; j <= i; j++) {
+        double bij = fm_linkfe_energy_bending(fe, ph);
+        if (j < i) {
+          const double *pj = x + (size_t)j * nz;
+          for (int q = 0; q < n; q++) {
+            pol[q] = ph[q] + pj[q];
+            pol[nz + (size_t)q] = ph[q] - pj[q];
+          }
+          bij = 0.25 * (fm_linkfe_energy_bending(fe, pol) - fm_linkfe_energy_bending(fe, pol + nz));
+        }
+        p->kb_modal[(size_t)i * (size_t)nm + (size_t)j] = bij;
+        p->kb_modal[(size_t)j * (size_t)nm + (size_t)i] = bij;
+      }
     beta[i] = dot(ph, bv, n);
     const size_t r0 = 2 * (size_t)i, r1 = r0 + 1;
     if (i < nr) {
@@ -439,6 +456,7 @@ fail:
   free(work);
   free(mr);
   free(phi0);
+  free(pol);
   free(beta);
   free(kind);
   if (*out)

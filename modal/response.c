@@ -98,12 +98,15 @@ static fm_status reduced_output(const fm_plant *p, double omega, double complex 
 }
 
 /* The reduced plant's first output with hysteretic damping eta, in the
- * frequency domain (fm_response.h): each elastic block's stiffness entry
- * -omega_i of A_i times (1 + i eta), so that the modal coordinate's term is
- * 1 / (omega_i^2 (1 + i eta) - omega^2) (the rigid block untouched); an
- * acceleration output's stiffness part of C (C[2i] = -g omega_i, from
- * eta'' = -omega_i^2 eta + ...) likewise; a displacement output's D (the
- * static correction's residual flexibility) over 1 + i eta.  Scratch as
+ * frequency domain (fm_response.h): as only EI is damped, the kept modes'
+ * equations gain i eta Phi^T K_b Phi (fm_plant.kb_modal; the Galerkin
+ * projection of i eta K_b, which couples the modes where cables or springs
+ * carry part of their strain energy; on a link of bending alone it is
+ * diagonal and mode i's term is 1 / (omega_i^2 (1 + i eta) - omega^2)), the
+ * rigid mode untouched; an acceleration output's stiffness part of C
+ * (C[2i] = -g omega_i, from eta'' = -omega_i^2 eta + ...) likewise; a
+ * displacement output's D (the static correction's residual flexibility,
+ * the truncated modes', mostly bending) over 1 + i eta.  Scratch as
  * reduced_output's. */
 static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, double eta,
                                        double omega, double complex *a, double complex *x,
@@ -117,10 +120,15 @@ static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, do
     a[(size_t)i + (size_t)i * (size_t)n] += I * omega;
     x[i] = p->b[i];
   }
-  for (int m = p->nrigid; m < p->nmodes; m++) {
-    const size_t r0 = 2 * (size_t)m, r1 = r0 + 1;
-    a[r1 + r0 * (size_t)n] *= h;
-  }
+  /* eta'' gains -i eta sum_j B_ij eta_j, B = Phi^T K_b Phi (fm_plant.kb_modal),
+   * eta_j = x[2j] / omega_j */
+  const int nm = p->nmodes;
+  for (int i = p->nrigid; i < nm; i++)
+    for (int j = p->nrigid; j < nm; j++) {
+      const double om = 2.0 * FM_PI * p->hz[j];
+      a[(2 * (size_t)i + 1) + 2 * (size_t)j * (size_t)n] +=
+          I * eta * p->kb_modal[(size_t)i * (size_t)nm + (size_t)j] / om;
+    }
   lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n, piv,
                                   (lapack_complex_double *)x, n);
   if (info != 0)
@@ -129,10 +137,15 @@ static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, do
                    "%d)",
                    omega, (int)info);
   double complex s = disp ? p->d[0] / h : p->d[0];
-  for (int i = 0; i < n; i++) {
-    const int stiff = acc && i % 2 == 0 && i / 2 >= p->nrigid;
-    s += (stiff ? p->c[i] * h : p->c[i]) * x[i];
-  }
+  for (int i = 0; i < n; i++)
+    s += p->c[i] * x[i];
+  if (acc) /* the acceleration's stiffness part: C[2i] = -g_i omega_i holds g_i */
+    for (int i = p->nrigid; i < nm; i++) {
+      const double gi = -p->c[2 * i] / (2.0 * FM_PI * p->hz[i]);
+      for (int j = p->nrigid; j < nm; j++)
+        s += -I * eta * gi * p->kb_modal[(size_t)i * (size_t)nm + (size_t)j] /
+             (2.0 * FM_PI * p->hz[j]) * x[2 * j];
+    }
   *g = s;
   return FM_OK;
 }

@@ -405,14 +405,17 @@ static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind o
  * system on the same mesh, at each of the first four modes' frequencies and
  * between them: hub_torque -> hub_angle, tip_position, tip_acceleration,
  * root_moment (c^T x with the first element's EI), 1e-9 relative. */
-START_TEST(reduced_all_modes) {
+static void all_modes_check(int cable) {
   const double eta = 0.04;
-  fm_link l = table1(0, 16);
+  fm_link l = table1(cable, 16);
   l.kt = 0.0;
   l.jm = 1e-4;
   fe_dense d = fe_build(&l);
   const fm_linkfe *fe = d.fe;
-  ck_assert_msg(rest_share(&d) < 1e-12, "K - K_b: %.3e", rest_share(&d));
+  if (cable) /* the cables carry a share of the strain energy: K_b's modal matrix is full */
+    ck_assert_msg(rest_share(&d) > 1e-3, "K - K_b: %.3e", rest_share(&d));
+  else
+    ck_assert_msg(rest_share(&d) < 1e-12, "K - K_b: %.3e", rest_share(&d));
   const int t = fe->nnodes - 1, n = d.n;
   const fm_plant_kind outs[] = {FM_OUT_HUB_ANGLE, FM_OUT_TIP_POSITION, FM_OUT_TIP_ACCELERATION,
                                 FM_OUT_ROOT_MOMENT};
@@ -446,11 +449,20 @@ START_TEST(reduced_all_modes) {
       fm_response_free(r);
     }
   }
-  ck_assert_msg(worst < 1e-9, "reduced (all modes) vs FE: %.3e > 1e-9", worst);
+  ck_assert_msg(worst < 1e-9, "reduced (all modes, cable %d) vs FE: %.3e > 1e-9", cable, worst);
   free(b);
   free(x);
   fe_free(&d);
 }
+
+START_TEST(reduced_all_modes) { all_modes_check(0); }
+END_TEST
+
+/* (b') The same with the cables (Table 1 on the motor): the hysteretic EI in
+ * the modal basis is i eta Phi^T K_b Phi, full, not i eta Omega^2 (which
+ * would damp the cables' share too: 0.45 off at the peaks of the README's
+ * 10-mode example before); with every mode kept it is exact, 1e-9. */
+START_TEST(reduced_all_modes_cables) { all_modes_check(1); }
 END_TEST
 
 /* (b) The static correction's residual flexibility damped too: a clamped
@@ -632,6 +644,7 @@ static Suite *suite(void) {
   tcase_add_test(t, fe_reference);
   tcase_add_test(t, fe_reference_hub_acc);
   tcase_add_test(t, reduced_all_modes);
+  tcase_add_test(t, reduced_all_modes_cables);
   tcase_add_test(t, reduced_static_correction);
   tcase_add_test(t, eta_zero_identical);
   tcase_add_test(t, finite_at_resonance);
