@@ -68,6 +68,8 @@ typedef struct {
   fm_point pts[FM_MAX_POINTS];
   double kt;     /* hub torsional spring, N m/rad: INFINITY clamped, 0 free */
   double jm;     /* hub inertia on the link side of kt, kg m^2 (ignored when clamped) */
+  double friction; /* viscous friction of the hub, N m s/rad (>= 0; 0 default; torque drives
+                     of a free hub, fm_transient.h) */
   double mp, jp; /* payload mass (kg) and rotary inertia about its centre (kg m^2) */
   double ex, ey; /* payload centre offset from the tip node, along / across, m */
   int has_cable;

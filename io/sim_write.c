@@ -115,6 +115,21 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
     fprintf(f, "  steps with both taut / slack   %ld / %ld; taut cable alternated %ld times\n",
             r->both_taut, r->both_slack, r->alternations);
   }
+  if (r->driven) {
+    fprintf(f, "\nmotor (%s; the hub free, the motor's work W = int tau theta_dot dt):\n",
+            r->driven == FM_DRIVE_PID ? "PID on the [motion] reference" : "torque table");
+    fprintf(f, "  peak torque                    %.6g N m at t = %.4g s\n", r->torque_peak,
+            r->t_torque_peak);
+    if (r->driven == FM_DRIVE_PID) {
+      fprintf(f, "  tracking error, peak in move   %.6g deg\n", r->track_peak * 180.0 / FM_PI);
+      fprintf(f, "  tracking error at t_end        %.6g deg\n", r->track_final * 180.0 / FM_PI);
+    }
+    fprintf(f, "  residual tip deflection        peak %.6g mm, rms %.6g mm (after the move)\n",
+            1e3 * r->resid_peak, 1e3 * r->resid_rms);
+    if (o->drive.torque_limit > 0.0 && isfinite(o->drive.torque_limit))
+      fprintf(f, "  saturation time                %.6g s (%ld steps at +-%g N m)\n",
+              r->sat_time, r->sat_steps, o->drive.torque_limit);
+  }
   fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
           r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
@@ -147,6 +162,10 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
             r->f_ident, r->zeta_ident, r->modal_hz[0], r->f_rel);
   return fm_memstream_finish(f, &buf);
 }
+
+/* The history's columns: the controller's (theta_ref, its terms) with a
+ * torque drive only. */
+static int history_ncol(const fm_sim_result *r) { return r->driven ? FM_H_NCOL : FM_H_THREF; }
 
 static cJSON *num(double x) { return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull(); }
 
@@ -212,6 +231,22 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(s, "alternations", (double)r->alternations);
     cJSON_AddItemToObject(s, "energy_drift", num(r->energy_drift));
     cJSON_AddItemToObject(s, "energy_balance_error", num(r->balance_err));
+    if (r->driven) {
+      cJSON *dj = cJSON_AddObjectToObject(s, "drive");
+      if (dj) {
+        cJSON_AddStringToObject(dj, "kind", r->driven == FM_DRIVE_PID ? "pid" : "torque_table");
+        cJSON_AddItemToObject(dj, "torque_peak_N_m", num(r->torque_peak));
+        cJSON_AddItemToObject(dj, "torque_peak_time_s", num(r->t_torque_peak));
+        cJSON_AddItemToObject(dj, "tracking_error_peak_move_rad", num(r->track_peak));
+        cJSON_AddItemToObject(dj, "tracking_error_final_rad", num(r->track_final));
+        cJSON_AddItemToObject(dj, "residual_tip_peak_m", num(r->resid_peak));
+        cJSON_AddItemToObject(dj, "residual_tip_rms_m", num(r->resid_rms));
+        cJSON_AddItemToObject(dj, "saturation_time_s", num(r->sat_time));
+        cJSON_AddNumberToObject(dj, "saturation_steps", (double)r->sat_steps);
+        cJSON_AddItemToObject(dj, "torque_limit_N_m",
+                              num(o->drive.torque_limit > 0.0 ? o->drive.torque_limit : NAN));
+      }
+    }
     cJSON_AddItemToObject(s, "identified_hz", num(r->f_ident));
     cJSON_AddItemToObject(s, "identified_zeta", num(r->zeta_ident));
     cJSON_AddItemToObject(s, "modal_f1_hz", num(r->nmodal ? r->modal_hz[0] : NAN));
@@ -245,7 +280,9 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(ee, "histories", r->tries);
     cJSON_AddItemToObject(ee, "rel_error", num(r->err_rel));
     cJSON_AddBoolToObject(ee, "met", r->err_ok);
-    for (int c = FM_H_W; c < FM_H_NCOL; c++) {
+    for (int c = r->driven ? FM_H_THETA : FM_H_W; c < history_ncol(r); c++) {
+      if (c == FM_H_THREF)
+        continue;
       cJSON *q = cJSON_AddObjectToObject(ee, fm_history_names[c]);
       if (!q)
         continue;
@@ -268,15 +305,15 @@ char *fm_render_history(const fm_sim_result *r) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
+  const int nc = history_ncol(r);
   fprintf(f, "# units:");
-  for (int c = 0; c < FM_H_NCOL; c++)
-    fprintf(f, " %s [%s]%s", fm_history_names[c], fm_history_units[c],
-            c + 1 < FM_H_NCOL ? "," : "\n");
-  for (int c = 0; c < FM_H_NCOL; c++)
-    fprintf(f, "%s%c", fm_history_names[c], c + 1 < FM_H_NCOL ? ',' : '\n');
+  for (int c = 0; c < nc; c++)
+    fprintf(f, " %s [%s]%s", fm_history_names[c], fm_history_units[c], c + 1 < nc ? "," : "\n");
+  for (int c = 0; c < nc; c++)
+    fprintf(f, "%s%c", fm_history_names[c], c + 1 < nc ? ',' : '\n');
   for (long k = 0; k < r->nout; k++)
-    for (int c = 0; c < FM_H_NCOL; c++)
-      fprintf(f, "%.10g%c", r->h[c][k], c + 1 < FM_H_NCOL ? ',' : '\n');
+    for (int c = 0; c < nc; c++)
+      fprintf(f, "%.10g%c", r->h[c][k], c + 1 < nc ? ',' : '\n');
   return fm_memstream_finish(f, &buf);
 }
 
@@ -295,20 +332,21 @@ char *fm_render_sim(const fm_sim_result *r, const fm_deck *deck, const fm_model 
 
 fm_status fm_plot_sim(const fm_sim_result *r, const char *path, fm_error *err) {
   long n = r->nout, stride = n > 4000 ? (n + 3999) / 4000 : 1, np = (n + stride - 1) / stride;
-  double *buf = malloc((size_t)np * 4 * sizeof(double));
+  double *buf = malloc((size_t)np * 5 * sizeof(double));
   if (!buf)
     return fm_fail(err, FM_ESYS, "out of memory for the plot");
-  double *t = buf, *d = buf + np, *a = buf + 2 * np, *b = buf + 3 * np;
+  double *t = buf, *d = buf + np, *a = buf + 2 * np, *b = buf + 3 * np, *tq = buf + 4 * np;
   for (long i = 0; i < np; i++) {
     long k = i * stride;
     t[i] = r->h[FM_H_T][k];
     d[i] = 1e3 * r->h[FM_H_DRTP][k];
     a[i] = r->h[FM_H_T1][k];
     b[i] = r->h[FM_H_T2][k];
+    tq[i] = r->h[FM_H_TORQUE][k];
   }
   fm_series s1[] = {{"d_rtp", (int)np, t, d, 0}};
   fm_series s2[] = {{"+D cable", (int)np, t, a, 0}, {"-D cable", (int)np, t, b, 0}};
-  fm_panel p[3] = {
+  fm_panel p[4] = {
       {"Payload deviation from its rigid position", "t [s]", "d_rtp [mm]", 0, 0, 0, NULL, 1, s1},
       {"Cable tensions (tension-only)", "t [s]", "tension [N]", 0, 0, 0, NULL, 2, s2},
       {0}};
@@ -327,6 +365,9 @@ fm_status fm_plot_sim(const fm_sim_result *r, const char *path, fm_error *err) {
                       0, NULL, 1, s3};
     np3 = 3;
   }
+  fm_series s4[] = {{"tau", (int)np, t, tq, 0}};
+  if (r->driven)
+    p[np3++] = (fm_panel){"Motor torque", "t [s]", "torque [N m]", 0, 0, 0, NULL, 1, s4};
   fm_status st = fm_plot(path, p, np3, 1, 900, 300 * np3, err);
   free(buf);
   return st;

@@ -46,6 +46,29 @@
 #include "fm_model.h"
 #include "fm_motion.h"
 
+/* What drives the hub (issue 15).  FM_DRIVE_MOTION: the motor angle theta(t)
+ * is the [motion] profile (prescribed).  With a torque drive the hub is free
+ * (fm_link kt = 0): the motor and hub angle theta is a state, the link is
+ * clamped to the hub (its root slope is theta), and the angular momentum
+ *   d/dt [fth^T q' + thd (irig + jm + q^T M_th q)] = tau - c thd
+ * (c: fm_link friction, N m s/rad) joins the turning-frame equations; tau is
+ *   FM_DRIVE_PID:   kp e + kd e' + ki int_0^t e + kw w(L), e = theta_ref - theta,
+ *                   theta_ref(t) and its rate the [motion] profile;
+ *   FM_DRIVE_TABLE: the table tau(t_i) linearly interpolated, 0 after its end,
+ * each clipped to +-torque_limit. */
+typedef enum { FM_DRIVE_MOTION = 0, FM_DRIVE_PID, FM_DRIVE_TABLE } fm_drive_kind;
+typedef struct {
+  fm_drive_kind kind;
+  double kp;            /* N m/rad */
+  double kd;            /* N m s/rad */
+  double ki;            /* N m/(rad s) */
+  double kw;            /* tip-deflection feedback, N m/m: + kw w(L) in tau */
+  double torque_limit;  /* |tau| <= torque_limit, N m (INFINITY or 0: none) */
+  int ntab;             /* FM_DRIVE_TABLE: points (>= 2) */
+  const double *tab_t;  /* s, strictly increasing, from >= 0 (borrowed) */
+  const double *tab_tau; /* N m (borrowed) */
+} fm_drive;
+
 typedef struct {
   double t_end;        /* end of the run, s (> 0) */
   double dt;           /* time step, s; 0: chosen to meet rtol, or (rtol 0) the default,
@@ -80,7 +103,8 @@ typedef struct {
                           step regardless */
   double settle_tol;   /* |d_rtp| band for the settling time, m; 0: 2 % of the peak
                           |d_rtp| after the move */
-  fm_motion motion;    /* hub rotation (borrowed) */
+  fm_motion motion;    /* hub rotation (borrowed); with a PID drive the reference */
+  fm_drive drive;      /* FM_DRIVE_MOTION (zeroed): the motion is prescribed */
 } fm_sim_opts;
 
 /* Defaults: 10 s after... t_end 0 (must be set), dt 0, alpha 0, full basis,
@@ -112,7 +136,14 @@ enum {
   FM_H_TOTAL,    /* kinetic + strain + cable, J */
   FM_H_WORK,     /* work done by the hub torque since t = 0, J */
   FM_H_DISS,     /* energy dissipated by damping since t = 0, J */
-  FM_H_TORQUE,   /* torque the hub exerts on link and payload, N m */
+  FM_H_TORQUE,   /* torque the hub exerts on link and payload, N m; with a torque
+                    drive the motor's torque tau (after the limit) */
+  FM_H_THREF,    /* the controller's reference theta_ref, rad (the motion; torque
+                    drives only, like the columns below) */
+  FM_H_TAU_P,    /* kp e, N m (before the limit) */
+  FM_H_TAU_D,    /* kd e', N m */
+  FM_H_TAU_I,    /* ki int e, N m */
+  FM_H_TAU_W,    /* kw w(L), N m */
   FM_H_NCOL
 };
 extern const char *const fm_history_names[FM_H_NCOL];
@@ -190,9 +221,23 @@ typedef struct {
   double err_rel;            /* the history's relative error: the largest err_rel_rms and
                                 err_rel_free of w_tip and d_rtp (what rtol bounds) */
   int err_ok;                /* err_rel <= rtol (1 with a fixed step) */
+  /* torque drive (driven 0: a prescribed motion, the figures below 0) */
+  int driven;                /* fm_drive_kind of the run */
+  double torque_peak;        /* max |tau|, N m */
+  double t_torque_peak;      /* when, s */
+  double track_peak;         /* max |theta_ref - theta| while the reference moves, rad */
+  double track_final;        /* theta_ref - theta at t_end, rad */
+  double resid_peak;         /* max |w(L)| after the move, m */
+  double resid_rms;          /* rms w(L) after the move, m */
+  double sat_time;           /* time at the limit, s: the steps whose |tau| is within
+                                FM_SIM_SAT_TOL of torque_limit, each counted dt */
+  long sat_steps;            /* those steps */
   int nwarn;
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
+
+/* A history step is at the torque limit when |tau| >= (1 - this) torque_limit. */
+#define FM_SIM_SAT_TOL 1e-9
 
 /* The CLI's default tolerance on err_rel.  The estimate is 1.2 .. 8 times the
  * true error (FM_SIM_ERR_FACTOR); on the paper's move (p >= 2.3: at least 2.9

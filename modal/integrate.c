@@ -44,7 +44,11 @@ typedef struct {
   double *q, *v, *a;       /* state at the current time */
   double *q1, *v1, *a1;    /* trial state at the end of the step */
   double *r, *f, *fold, *tmp, *gq;
+  double *mq, *bcol, *ccol; /* driven: Mth q, the Newton matrix's border column and row */
   double power, cvv;       /* torque x theta-dot and v^T C v at the current time */
+  /* driven (fm_drive): the hub's state, the controller's integral, the torque */
+  double th, thd, thdd, z, th1, thd1, thdd1, z1;
+  double tau, tau1, terms[4], terms1[4], ref, ref1;
   double work, diss;       /* their integrals since t = 0, J */
   long substeps, iters, taken;
   int newton_max;
@@ -169,10 +173,11 @@ static int small_solve(int m, double *a, double *b) {
   return 0;
 }
 
-/* Solve (B + U S U^T) x = b in place: B = ss->J (band, factored here), U the
- * columns (gq, e, e0) of the cables' arguments, S = s1 hess (Woodbury: the
- * columns couple the tip, and theta_0 with it, beyond the band). */
-static int newton_solve(integ *it, const double *hess, double s1, double *b) {
+/* Solve (B + U S U^T) x = b in place for nrhs right-hand sides (columns of
+ * n in b): B = ss->J (band, factored here), U the columns (gq, e, e0) of the
+ * cables' arguments, S = s1 hess (Woodbury: the columns couple the tip, and
+ * theta_0 with it, beyond the band). */
+static int newton_solve(integ *it, const double *hess, double s1, double *b, int nrhs) {
   const fm_simsys *ss = it->ss;
   const int n = ss->n, m = ss->e0 ? 3 : 2;
   int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, ss->kd, ss->J->ab, ss->kd + 1);
@@ -189,35 +194,95 @@ static int newton_solve(integ *it, const double *hess, double s1, double *b) {
                                n)))
       return info;
   }
-  if ((info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, 1, ss->J->ab, ss->kd + 1, b, n)))
+  if ((info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, nrhs, ss->J->ab, ss->kd + 1, b,
+                             n)))
     return info;
   if (!any)
     return 0;
   /* cap = I + S U^T Z, rhs = S U^T y */
-  double utz[9], uty[3], cap[9], rhs[3];
-  for (int a = 0; a < m; a++) {
-    uty[a] = dot(u[a], b, n);
+  double utz[9], cap0[9];
+  for (int a = 0; a < m; a++)
     for (int c = 0; c < m; c++)
       utz[m * a + c] = dot(u[a], ss->z + (size_t)c * (size_t)n, n);
-  }
-  for (int a = 0; a < m; a++) {
-    rhs[a] = 0.0;
+  for (int a = 0; a < m; a++)
     for (int c = 0; c < m; c++) {
-      double sac = s1 * hess[3 * a + c], v = 0.0;
-      rhs[a] += sac * uty[c];
+      double v = 0.0;
       for (int k = 0; k < m; k++)
         v += s1 * hess[3 * a + k] * utz[m * k + c];
-      cap[m * a + c] = (a == c) + v;
+      cap0[m * a + c] = (a == c) + v;
+    }
+  for (int j = 0; j < nrhs; j++) {
+    double *bj = b + (size_t)j * (size_t)n, uty[3], cap[9], rhs[3];
+    memcpy(cap, cap0, sizeof cap);
+    for (int a = 0; a < m; a++)
+      uty[a] = dot(u[a], bj, n);
+    for (int a = 0; a < m; a++) {
+      rhs[a] = 0.0;
+      for (int c = 0; c < m; c++)
+        rhs[a] += s1 * hess[3 * a + c] * uty[c];
+    }
+    if (small_solve(m, cap, rhs))
+      return -1;
+    for (int c = 0; c < m; c++) {
+      const double *zc = ss->z + (size_t)c * (size_t)n;
+      for (int i = 0; i < n; i++)
+        bj[i] -= zc[i] * rhs[c];
     }
   }
-  if (small_solve(m, cap, rhs))
-    return -1;
-  for (int c = 0; c < m; c++) {
-    const double *zc = ss->z + (size_t)c * (size_t)n;
-    for (int i = 0; i < n; i++)
-      b[i] -= zc[i] * rhs[c];
-  }
   return 0;
+}
+
+/* The motor torque of a driven hub at time t and hub state (th, thd), tip
+ * deflection w and error integral z (fm_drive): the law's terms into
+ * terms[4] (kp e, kd e', ki z, kw w; 0 with a table), the reference into
+ * *ref (0 with a table); dtau[4] = d tau / d(th, thd, z, w), 0 at the limit;
+ * *sat = 1 at the limit. */
+static double drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
+                           double thd, double z, double w, double terms[4], double *ref,
+                           double dtau[4], int *sat) {
+  const fm_drive *d = &ss->drive;
+  double raw;
+  for (int k = 0; k < 4; k++)
+    terms[k] = dtau[k] = 0.0;
+  *ref = 0.0;
+  if (d->kind == FM_DRIVE_PID) {
+    double r, rd, rdd;
+    fm_motion_eval(mo, t, &r, &rd, &rdd);
+    *ref = r;
+    terms[0] = d->kp * (r - th);
+    terms[1] = d->kd * (rd - thd);
+    terms[2] = d->ki * z;
+    terms[3] = d->kw * w;
+    raw = terms[0] + terms[1] + terms[2] + terms[3];
+    dtau[0] = -d->kp;
+    dtau[1] = -d->kd;
+    dtau[2] = d->ki;
+    dtau[3] = d->kw;
+  } else { /* the table, linear between its points, 0 after it ends (and before it starts) */
+    const double *tt = d->tab_t, *tq = d->tab_tau;
+    int nt = d->ntab;
+    raw = 0.0;
+    if (t >= tt[0] && t <= tt[nt - 1]) {
+      int lo = 0, hi = nt - 1;
+      while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (tt[mid] <= t)
+          lo = mid;
+        else
+          hi = mid;
+      }
+      double f = (t - tt[lo]) / (tt[hi] - tt[lo]);
+      raw = tq[lo] + f * (tq[hi] - tq[lo]);
+    }
+  }
+  double lim = d->torque_limit > 0.0 ? d->torque_limit : INFINITY;
+  *sat = fabs(raw) >= lim;
+  if (*sat) {
+    for (int k = 0; k < 4; k++)
+      dtau[k] = 0.0;
+    return copysign(lim, raw);
+  }
+  return raw;
 }
 
 /* One HHT step of length h from t: the trial state in q1, v1, a1.
@@ -270,7 +335,7 @@ static int step(integ *it, double t, double h) {
     for (size_t k = 0; k < nb; k++)
       J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k] -
              sg * ss->G1->ab[k];
-    if (newton_solve(it, hess, s1, it->r))
+    if (newton_solve(it, hess, s1, it->r, 1))
       return -1;
     for (int i = 0; i < n; i++)
       it->q1[i] += it->r[i];
@@ -290,15 +355,137 @@ static int step(integ *it, double t, double h) {
   return -1;
 }
 
+/* The reference's error e = theta_ref - theta at t (0 unless a PID drive). */
+static double track_error(const integ *it, double t, double th) {
+  if (it->ss->drive.kind != FM_DRIVE_PID)
+    return 0.0;
+  double r, rd, rdd;
+  fm_motion_eval(it->mo, t, &r, &rd, &rdd);
+  return r - th;
+}
+
+/* One HHT step of a driven hub (fm_drive): the unknowns are q and theta at
+ * t + h; the hub's row
+ *   R_th = fth^T a + I(q) thdd + (1 + al) g(t + h) - al g(t),
+ *   I(q) = irig + jm + q^T Mth q,  g = 2 thd q^T Mth v + c thd - tau,
+ * borders the band rows of q, which carry fth thdd as inertia; Newton's
+ * matrix [J b; c^T d] is solved by bordering (two solves with the band and
+ * the cables' Woodbury, then a scalar).  0 on convergence, -1 if not. */
+static int step_driven(integ *it, double t, double h) {
+  const fm_simsys *ss = it->ss;
+  const int n = ss->n;
+  const double al = it->alpha, be = it->beta, ga = it->gamma, s1 = 1.0 + al;
+  const double len = ss->length, jtot = ss->irig + ss->jm, cf = ss->friction;
+  double grad[3], hess[9], dtau[4];
+  int sat;
+  internal_force(it, it->q, it->v, it->thd, it->fold, grad, hess, NULL);
+  fm_band_mv(ss->Mth, it->q, it->mq);
+  const double g0 = 2.0 * it->thd * dot(it->v, it->mq, n) + cf * it->thd - it->tau;
+  const double e0 = track_error(it, t, it->th);
+  for (int i = 0; i < n; i++)
+    it->q1[i] = it->q[i] + h * it->v[i] + 0.5 * h * h * it->a[i];
+  it->th1 = it->th + h * it->thd + 0.5 * h * h * it->thdd;
+  const double c0 = 1.0 / (be * h * h), c1 = ga / (be * h), ca = 1.0 / (2.0 * be) - 1.0;
+  const size_t nb = (size_t)(ss->kd + 1) * (size_t)n;
+  double rprev = INFINITY;
+  int taut_prev = -1, sat_prev = -1;
+  for (int iter = 1; iter <= NEWTON_MAXIT; iter++) {
+    for (int i = 0; i < n; i++) {
+      it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
+      it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
+    }
+    it->thdd1 = c0 * (it->th1 - it->th - h * it->thd) - ca * it->thdd;
+    it->thd1 = it->thd + h * ((1.0 - ga) * it->thdd + ga * it->thdd1);
+    it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
+    int taut;
+    internal_force(it, it->q1, it->v1, it->thd1, it->f, grad, hess, &taut);
+    double w1 = dot(ss->e, it->q1, n);
+    it->tau1 = drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, w1, it->terms1,
+                            &it->ref1, dtau, &sat);
+    fm_band_mv(ss->Mth, it->q1, it->mq);
+    const double qmq = dot(it->q1, it->mq, n), qmv = dot(it->v1, it->mq, n);
+    const double inert = jtot + qmq;
+    fm_band_mv(ss->M, it->a1, it->r);
+    for (int i = 0; i < n; i++)
+      it->r[i] = -(it->r[i] + ss->fth[i] * it->thdd1 + s1 * it->f[i] - al * it->fold[i]);
+    const double g1 = 2.0 * it->thd1 * qmv + cf * it->thd1 - it->tau1;
+    const double rth = -(dot(ss->fth, it->a1, n) + inert * it->thdd1 + s1 * g1 - al * g0);
+    double rn = fmax(amax(it->r, n), fabs(rth) / len);
+    if (rn == 0.0 || (iter > 2 && taut == taut_prev && sat == sat_prev && rn > 0.25 * rprev)) {
+      it->iters += iter - 1;
+      it->taken++;
+      if (iter - 1 > it->newton_max)
+        it->newton_max = iter - 1;
+      return 0;
+    }
+    rprev = rn;
+    taut_prev = taut;
+    sat_prev = sat;
+    double *J = ss->J->ab;
+    const double sth = s1 * it->thd1 * it->thd1, sg = s1 * grad[0];
+    for (size_t k = 0; k < nb; k++)
+      J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k] -
+             sg * ss->G1->ab[k];
+    /* the border: b = dR_q/dth, c = dR_th/dq, d = dR_th/dth */
+    fm_band_mv(ss->Mth, it->v1, it->tmp);
+    for (int i = 0; i < n; i++) {
+      it->bcol[i] = c0 * ss->fth[i] - s1 * 2.0 * it->thd1 * c1 * it->mq[i];
+      it->ccol[i] = c0 * ss->fth[i] + 2.0 * it->thdd1 * it->mq[i] +
+                    s1 * (2.0 * it->thd1 * (it->tmp[i] + c1 * it->mq[i]) - dtau[3] * ss->e[i]);
+    }
+    const double dtot = dtau[0] + dtau[1] * c1 - dtau[2] * 0.5 * h *
+                                                      (ss->drive.kind == FM_DRIVE_PID);
+    const double dd = c0 * inert + s1 * (c1 * (2.0 * qmv + cf) - dtot);
+    if (newton_solve(it, hess, s1, it->r, 2)) /* r and bcol: adjacent columns */
+      return -1;
+    const double den = dd - dot(it->ccol, it->bcol, n);
+    if (!(fabs(den) > 0.0))
+      return -1;
+    const double dth = (rth - dot(it->ccol, it->r, n)) / den;
+    for (int i = 0; i < n; i++) {
+      it->r[i] -= it->bcol[i] * dth;
+      it->q1[i] += it->r[i];
+    }
+    it->th1 += dth;
+    double dq = fmax(amax(it->r, n), fabs(dth) * len);
+    double qn = fmax(amax(it->q1, n), fabs(it->th1) * len);
+    if (dq <= NEWTON_TOL * qn || dq == 0.0) {
+      for (int i = 0; i < n; i++) {
+        it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
+        it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
+      }
+      it->thdd1 = c0 * (it->th1 - it->th - h * it->thd) - ca * it->thdd;
+      it->thd1 = it->thd + h * ((1.0 - ga) * it->thdd + ga * it->thdd1);
+      it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
+      it->tau1 = drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, dot(ss->e, it->q1, n),
+                              it->terms1, &it->ref1, dtau, &sat);
+      it->iters += iter;
+      it->taken++;
+      if (iter > it->newton_max)
+        it->newton_max = iter;
+      return 0;
+    }
+  }
+  return -1;
+}
+
 /* Accept the trial state at time t (end of a step of length h). */
 static void commit(integ *it, double t, double h) {
   double *sw;
   sw = it->q, it->q = it->q1, it->q1 = sw;
   sw = it->v, it->v = it->v1, it->v1 = sw;
   sw = it->a, it->a = it->a1, it->a1 = sw;
-  double th, thd, thdd;
-  fm_motion_eval(it->mo, t, &th, &thd, &thdd);
-  double p = torque(it, it->q, it->v, it->a, thd, thdd) * thd, c = vcv(it, it->v);
+  double th, thd, thdd, p, c = vcv(it, it->v);
+  if (it->ss->driven) { /* the motor's work and the friction's loss */
+    it->th = it->th1, it->thd = it->thd1, it->thdd = it->thdd1, it->z = it->z1;
+    it->tau = it->tau1, it->ref = it->ref1;
+    memcpy(it->terms, it->terms1, sizeof it->terms);
+    p = it->tau * it->thd;
+    c += it->ss->friction * it->thd * it->thd;
+  } else {
+    fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+    p = torque(it, it->q, it->v, it->a, thd, thdd) * thd;
+  }
   it->work += 0.5 * h * (it->power + p);
   it->diss += 0.5 * h * (it->cvv + c);
   it->power = p;
@@ -307,7 +494,7 @@ static void commit(integ *it, double t, double h) {
 
 /* Advance from t by h, halving where Newton fails. */
 static int advance(integ *it, double t, double h, int depth) {
-  if (step(it, t, h) == 0) {
+  if ((it->ss->driven ? step_driven(it, t, h) : step(it, t, h)) == 0) {
     commit(it, t + h, h);
     return 0;
   }
@@ -323,7 +510,10 @@ static void record(integ *it, double *const *hist, long k, double t) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
   double th, thd, thdd, ten[2], vc, u, w, th0;
-  fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+  if (ss->driven)
+    th = it->th, thd = it->thd, thdd = it->thdd;
+  else
+    fm_motion_eval(it->mo, t, &th, &thd, &thdd);
   tip_state(it, it->q, &u, &w, &th0);
   fm_cables_eval3(&ss->cables, u, w, th0, NULL, NULL, &vc, ten);
   hist[FM_RUN_UC][k] = u;
@@ -334,7 +524,7 @@ static void record(integ *it, double *const *hist, long k, double t) {
   double kin = 0.5 * dot(it->v, it->tmp, n) + thd * dot(ss->fth, it->v, n) +
                0.5 * thd * thd * ss->irig;
   fm_band_mv(ss->Mth, it->q, it->tmp);
-  kin += 0.5 * thd * thd * dot(it->q, it->tmp, n);
+  kin += 0.5 * thd * thd * (dot(it->q, it->tmp, n) + ss->jm);
   fm_band_mv(ss->K, it->q, it->tmp);
   double strain = 0.5 * dot(it->q, it->tmp, n);
   double *const *h = hist;
@@ -353,7 +543,12 @@ static void record(integ *it, double *const *hist, long k, double t) {
   h[FM_H_TOTAL][k] = kin + strain + vc;
   h[FM_H_WORK][k] = it->work;
   h[FM_H_DISS][k] = it->diss;
-  h[FM_H_TORQUE][k] = torque(it, it->q, it->v, it->a, thd, thdd);
+  h[FM_H_TORQUE][k] = ss->driven ? it->tau : torque(it, it->q, it->v, it->a, thd, thdd);
+  h[FM_H_THREF][k] = ss->driven ? it->ref : 0.0;
+  h[FM_H_TAU_P][k] = ss->driven ? it->terms[0] : 0.0;
+  h[FM_H_TAU_D][k] = ss->driven ? it->terms[1] : 0.0;
+  h[FM_H_TAU_I][k] = ss->driven ? it->terms[2] : 0.0;
+  h[FM_H_TAU_W][k] = ss->driven ? it->terms[3] : 0.0;
 }
 
 /* 1 when the state (q, v, a) is finite. */
@@ -386,6 +581,8 @@ static int finite_row(double *const *h, long k) {
 static fm_status diverged(fm_error *err, double t, const integ *it) {
   double th, thd, thdd;
   fm_motion_eval(it->mo, t, &th, &thd, &thdd);
+  if (it->ss->driven)
+    th = it->th, thd = it->thd, thdd = it->thdd;
   return fm_fail(err, FM_ENUM,
                  "diverged at t = %.6g s: the state is no longer finite (hub angle %.3g rad, "
                  "rate %.3g rad/s, acceleration %.3g rad/s^2); the motion is beyond what "
@@ -443,7 +640,7 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
                                double *const *h, run_stats *rs, fm_error *err) {
   int n = ss->n;
   fm_status st = FM_OK;
-  double *buf = fm_calloc((size_t)n * 11, sizeof(double));
+  double *buf = fm_calloc((size_t)n * 15, sizeof(double));
   if (!buf)
     return fm_fail(err, FM_ESYS, "out of memory for the integrator");
   integ it = {.ss = ss, .mo = &o->motion, .alpha = o->hht_alpha};
@@ -457,6 +654,9 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
   it.v1 = p, p += n;
   it.a1 = p, p += n;
   it.r = p, p += n;
+  it.bcol = p, p += n; /* right after r: newton_solve's second column */
+  it.ccol = p, p += n;
+  it.mq = p, p += n;
   it.f = p, p += n;
   it.fold = p, p += n;
   it.gq = p, p += n;
@@ -466,15 +666,43 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
     it.q[i] = o->w0 * ss->shape0[i];
   double th, thd, thdd, g3[3], h9[9];
   fm_motion_eval(it.mo, 0.0, &th, &thd, &thdd);
+  if (ss->driven) /* at rest: the hub's acceleration is solved for below */
+    thd = thdd = 0.0;
   internal_force(&it, it.q, it.v, thd, it.a, g3, h9, NULL);
   for (int i = 0; i < n; i++)
     it.a[i] = -(it.a[i] + thdd * ss->fth[i]);
   memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));
-  if (band_solve(ss->J, it.a)) {
-    st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
-    goto done;
+  if (ss->driven) { /* [M fth; fth^T I] [a; thdd] = [-f; tau - c thd] at rest */
+    double dtau[4];
+    int sat;
+    it.th = ss->drive.kind == FM_DRIVE_PID ? th : 0.0; /* on the reference */
+    it.thd = 0.0;
+    it.tau = drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n), it.terms, &it.ref,
+                          dtau, &sat);
+    memcpy(it.bcol, ss->fth, (size_t)n * sizeof(double));
+    int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, ss->kd, ss->J->ab, ss->kd + 1);
+    if (!info) {
+      memcpy(it.r, it.a, (size_t)n * sizeof(double));
+      info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, 2, ss->J->ab, ss->kd + 1, it.r, n);
+    }
+    fm_band_mv(ss->Mth, it.q, it.mq);
+    double inert = ss->irig + ss->jm + dot(it.q, it.mq, n);
+    double den = inert - dot(ss->fth, it.bcol, n);
+    if (info || !(den > 0.0)) {
+      st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
+      goto done;
+    }
+    it.thdd = (it.tau - dot(ss->fth, it.r, n)) / den;
+    for (int i = 0; i < n; i++)
+      it.a[i] = it.r[i] - it.bcol[i] * it.thdd;
+    it.power = 0.0;
+  } else {
+    if (band_solve(ss->J, it.a)) {
+      st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
+      goto done;
+    }
+    it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
   }
-  it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
   it.cvv = vcv(&it, it.v);
   record(&it, h, 0, 0.0);
   for (long i = 1; i <= nsteps; i++) {
@@ -587,6 +815,7 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   if (!r)
     return fm_fail(err, FM_ESYS, "out of memory for the simulation result");
   r->fund = -1;
+  r->driven = o->drive.kind;
   r->rtol = o->dt > 0.0 ? 0.0 : o->rtol;
   fm_simsys *ss = NULL;
   if ((st = fm_simsys_build(l, o, &ss, r, err)))
@@ -633,9 +862,9 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     r->nsteps = nsteps;
     r->dt = o->t_end / (double)nsteps;
     if (o->extrapolate)
-      fm_sim_extrapolate(ss, y, nsteps, fm_motion_end(&o->motion), r);
+      fm_sim_extrapolate(ss, y, nsteps, fm_sim_move_end(o), r);
     else
-      fm_sim_step_doubling(y, nsteps, fm_motion_end(&o->motion), r);
+      fm_sim_step_doubling(ss, y, nsteps, fm_sim_move_end(o), r);
     if (!(r->rtol > 0.0) || r->err_rel <= r->rtol || r->tries >= FM_SIM_MAX_TRIES)
       break;
     if (!even_steps(o->t_end, 0.5 * r->dt)) {

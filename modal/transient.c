@@ -21,9 +21,11 @@
 
 const char *const fm_history_names[FM_H_NCOL] = {
     "t",       "theta", "theta_dot", "w_tip", "slope_tip", "d_rtp", "T1", "T2",
-    "kinetic", "strain", "cable",    "total", "work",      "dissipated", "torque"};
-const char *const fm_history_units[FM_H_NCOL] = {"s", "rad", "rad/s", "m", "rad", "m", "N", "N",
-                                                 "J", "J",   "J",     "J", "J",   "J", "N m"};
+    "kinetic", "strain", "cable",    "total", "work",      "dissipated", "torque",
+    "theta_ref", "tau_p", "tau_d", "tau_i", "tau_w"};
+const char *const fm_history_units[FM_H_NCOL] = {
+    "s", "rad", "rad/s", "m", "rad", "m", "N", "N", "J", "J", "J", "J", "J", "J", "N m",
+    "rad", "N m", "N m", "N m", "N m"};
 
 fm_sim_opts fm_sim_opts_default(void) {
   fm_sim_opts o;
@@ -103,8 +105,39 @@ fm_status fm_sim_opts_check_link(const fm_link *l, const fm_sim_opts *o, fm_erro
     if (!isfinite(mo->angle) || !isfinite(mo->start) || mo->start < 0.0)
       return fm_fail(err, FM_EINPUT, "motion 'angle' and 'start' (>= 0 s) must be finite");
   }
+  const fm_drive *dr = &o->drive;
+  if (!(l->friction >= 0.0) || !isfinite(l->friction))
+    return fm_fail(err, FM_EINPUT, "hub: 'friction' must be >= 0 N m s/rad, got %g", l->friction);
+  if (dr->kind != FM_DRIVE_MOTION) {
+    if (l->kt != 0.0)
+      return fm_fail(err, FM_EINPUT,
+                     "hub: a motor torque ([control] or [motor] torque) drives a free hub: give "
+                     "[hub] type = free (the hub here is %s)",
+                     isinf(l->kt) ? "clamped" : "compliant");
+    if (dr->kind == FM_DRIVE_PID &&
+        (!isfinite(dr->kp) || !isfinite(dr->kd) || !isfinite(dr->ki) || !isfinite(dr->kw) ||
+         dr->kp < 0.0 || dr->kd < 0.0 || dr->ki < 0.0))
+      return fm_fail(err, FM_EINPUT,
+                     "control: 'kp', 'kd', 'ki' must be finite and >= 0, 'kw' finite");
+    if (dr->kind == FM_DRIVE_PID && !(dr->kp > 0.0))
+      return fm_fail(err, FM_EINPUT, "control: 'kp' must be > 0 N m/rad (nothing else holds "
+                                     "the free hub to its reference)");
+    if (!(dr->torque_limit >= 0.0))
+      return fm_fail(err, FM_EINPUT, "motor: 'torque_limit' must be > 0 N m");
+    if (dr->kind == FM_DRIVE_TABLE) {
+      if (dr->ntab < 2 || !dr->tab_t || !dr->tab_tau)
+        return fm_fail(err, FM_EINPUT, "motor: a torque table needs at least 2 rows");
+      for (int i = 0; i < dr->ntab; i++)
+        if (!isfinite(dr->tab_t[i]) || !isfinite(dr->tab_tau[i]) || dr->tab_t[i] < 0.0 ||
+            (i && !(dr->tab_t[i] > dr->tab_t[i - 1])))
+          return fm_fail(err, FM_EINPUT,
+                         "motor: the torque table's times must be finite, >= 0 and increase "
+                         "strictly, its torques finite (row %d)",
+                         i + 1);
+    }
+  }
   /* what the turning-frame equations cannot hold (fm_simulate_link) */
-  if (l->kt == 0.0)
+  if (l->kt == 0.0 && dr->kind == FM_DRIVE_MOTION)
     return fm_fail(err, FM_EINPUT,
                    "hub: a free hub (kt = 0) cannot follow a prescribed [motion]: nothing "
                    "connects the motor to the link root; give the hub spring kt > 0 (a motor "
@@ -220,6 +253,11 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
   fm_status st = FM_OK;
   fm_link l = *link, ls;
   l.t0 = l.has_cable ? o->t0 : 0.0;
+  const int driven = o->drive.kind != FM_DRIVE_MOTION;
+  if (driven) { /* the link clamped to the free hub, whose angle is a state */
+    l.kt = INFINITY;
+    l.jm = 0.0;
+  }
   ls = l; /* the structure without the cables: the same DOFs (no axial DOF, checked) */
   ls.has_cable = 0;
   ls.t0 = 0.0;
@@ -256,6 +294,10 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
     return fm_fail(err, FM_ESYS, "out of memory setting up the simulation");
   double len = fm_link_length(&l);
   ss->cables = fm_cables_make(l.has_cable, l.k, l.d, len, l.t0);
+  ss->driven = driven;
+  ss->drive = o->drive;
+  ss->jm = driven ? link->jm : 0.0;
+  ss->friction = link->friction;
   ss->compression = o->compression < 0 ? l.t0 > 0.0 : o->compression != 0;
   res->compression = l.has_cable && ss->compression;
   res->k_lin = fm_cables_linear(&ss->cables);

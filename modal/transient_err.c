@@ -28,6 +28,17 @@
 
 #include <math.h>
 
+/* 1 for a column every run has the same (time, a prescribed motion, the
+ * reference), whose error is 0; a torque drive's torque-table columns are
+ * the law's terms (0). */
+static int prescribed(const fm_simsys *ss, int c) {
+  if (c == FM_H_T || c == FM_H_THREF)
+    return 1;
+  if (c >= FM_H_THREF && !ss->driven)
+    return 1;
+  return !ss->driven && (c == FM_H_THETA || c == FM_H_THD);
+}
+
 /* No estimate: every figure NAN, err_rel infinite (rtol is not met). */
 static void no_estimate(fm_sim_result *r) {
   for (int c = 0; c < FM_H_NCOL; c++)
@@ -45,8 +56,11 @@ static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *con
   for (int c = 0; c < FM_H_NCOL; c++)
     out[c] = x[c];
   out[FM_H_T] = a[FM_H_T][ia]; /* the prescribed columns are the same in every run */
-  out[FM_H_THETA] = a[FM_H_THETA][ia];
-  out[FM_H_THD] = a[FM_H_THD][ia];
+  out[FM_H_THREF] = a[FM_H_THREF][ia];
+  if (!ss->driven) {
+    out[FM_H_THETA] = a[FM_H_THETA][ia];
+    out[FM_H_THD] = a[FM_H_THD][ia];
+  }
   double ten[2];
   fm_cables_eval3(&ss->cables, x[FM_RUN_UC], x[FM_H_W], x[FM_RUN_TH0], NULL, NULL, NULL, ten);
   out[FM_H_DRTP] = fm_sim_drtp(ss->length, x[FM_H_W], x[FM_RUN_UF]);
@@ -90,14 +104,14 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
   long m = nh / 2 + 1;
   r->err_rel = 0.0;
   for (int c = 0; c < FM_H_NCOL; c++) {
-    if (c == FM_H_T || c == FM_H_THETA || c == FM_H_THD) { /* prescribed */
+    if (prescribed(ss, c)) {
       r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = 0.0;
       continue;
     }
     r->err_rms[c] = sqrt(se[c] / (double)m);
     r->err_rel_rms[c] = sy[c] > 0.0 ? sqrt(se[c] / sy[c]) : 0.0;
     r->err_rel_free[c] = nf > 1 && syf[c] > 0.0 ? sqrt(sef[c] / syf[c]) : 0.0;
-    if (c == FM_H_W || c == FM_H_DRTP)
+    if (c == FM_H_W || c == FM_H_DRTP || (ss->driven && c == FM_H_THETA))
       r->err_rel = fmax(r->err_rel, fmax(r->err_rel_rms[c], r->err_rel_free[c]));
   }
 }
@@ -106,7 +120,8 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
  * so the error of y_dt is (y_2dt - y_dt) / 3 to leading order; counted twice
  * (FM_SIM_ERR_PLAIN = 2/3: measured 1.9 .. 3 times the true error on the
  * paper's move against dt/16). */
-void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r) {
+void fm_sim_step_doubling(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh, double t_move,
+                          fm_sim_result *r) {
   double *const *f = y[0], *const *hc = y[1];
   for (int c = 0; c < FM_H_NCOL; c++)
     for (long k = 0; k <= nh; k++)
@@ -121,7 +136,7 @@ void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_
   r->err_rel = 0.0;
   for (int c = 0; c < FM_H_NCOL; c++) {
     r->err_rms[c] = r->err_max[c] = r->err_rel_rms[c] = r->err_rel_free[c] = 0.0;
-    if (c == FM_H_T || c == FM_H_THETA || c == FM_H_THD)
+    if (prescribed(ss, c))
       continue;
     const double *yy = r->h[c];
     double se = 0.0, sy = 0.0, sef = 0.0, syf = 0.0, emax = 0.0;
@@ -141,7 +156,7 @@ void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_
     r->err_max[c] = emax;
     r->err_rel_rms[c] = sy > 0.0 ? sqrt(se / sy) : 0.0;
     r->err_rel_free[c] = nf > 1 && syf > 0.0 ? sqrt(sef / syf) : 0.0;
-    if (c == FM_H_W || c == FM_H_DRTP)
+    if (c == FM_H_W || c == FM_H_DRTP || (ss->driven && c == FM_H_THETA))
       r->err_rel = fmax(r->err_rel, fmax(r->err_rel_rms[c], r->err_rel_free[c]));
   }
 }

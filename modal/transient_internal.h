@@ -35,6 +35,11 @@ typedef struct {
   double *z;          /* Newton's work: 3 columns of n (Woodbury) */
   double *shape0;     /* unknowns of a unit tip deflection (cantilever tip-load shape) */
   double omega_res;   /* rad/s of the mode the default step resolves */
+  int driven;         /* a torque drive (fm_drive): theta is a state, the link clamped to
+                         the hub */
+  fm_drive drive;     /* its law (a copy; the table borrowed) */
+  double jm;          /* the hub's inertia, kg m^2 (driven: not in irig) */
+  double friction;    /* the hub's viscous friction, N m s/rad */
   fm_cables cables;
 } fm_simsys;
 
@@ -72,7 +77,10 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
                         double t_move, fm_sim_result *r);
 /* The plain history: r->h (nh + 1 rows) is y[0] (nh steps of dt), its error
  * estimated against y[1] (nh / 2 steps of 2 dt) (transient_err.c). */
-void fm_sim_step_doubling(double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r);
+void fm_sim_step_doubling(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r);
+
+/* The move's end, s: the [motion] profile's, a torque table's last time. */
+double fm_sim_move_end(const fm_sim_opts *o);
 
 /* Fill the summary of a completed history (transient_post.c). */
 fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result *r,

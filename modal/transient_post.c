@@ -8,13 +8,49 @@
 #include <math.h>
 #include <stdlib.h>
 
+double fm_sim_move_end(const fm_sim_opts *o) {
+  if (o->drive.kind == FM_DRIVE_TABLE && o->drive.ntab > 0)
+    return o->drive.tab_t[o->drive.ntab - 1];
+  return fm_motion_end(&o->motion);
+}
+
+/* A torque drive's figures (fm_sim_result): kf the first step after the move. */
+static void drive_summary(const fm_sim_opts *o, fm_sim_result *r, long kf) {
+  const long n = r->nout;
+  const double *t = r->h[FM_H_T], *tau = r->h[FM_H_TORQUE], *w = r->h[FM_H_W];
+  const double *th = r->h[FM_H_THETA], *ref = r->h[FM_H_THREF];
+  const double lim = o->drive.torque_limit > 0.0 ? o->drive.torque_limit : INFINITY;
+  const int pid = o->drive.kind == FM_DRIVE_PID;
+  r->driven = o->drive.kind;
+  r->torque_peak = r->t_torque_peak = r->track_peak = r->resid_peak = r->resid_rms = 0.0;
+  r->sat_steps = 0;
+  double ss = 0.0;
+  for (long k = 0; k < n; k++) {
+    if (fabs(tau[k]) > r->torque_peak) {
+      r->torque_peak = fabs(tau[k]);
+      r->t_torque_peak = t[k];
+    }
+    if (fabs(tau[k]) >= (1.0 - FM_SIM_SAT_TOL) * lim)
+      r->sat_steps++;
+    if (pid && k < kf && fabs(ref[k] - th[k]) > r->track_peak)
+      r->track_peak = fabs(ref[k] - th[k]);
+    if (k >= kf) {
+      r->resid_peak = fmax(r->resid_peak, fabs(w[k]));
+      ss += w[k] * w[k];
+    }
+  }
+  r->sat_time = (double)r->sat_steps * r->dt;
+  r->resid_rms = kf < n ? sqrt(ss / (double)(n - kf)) : 0.0;
+  r->track_final = pid ? ref[n - 1] - th[n - 1] : 0.0;
+}
+
 fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result *r,
                            fm_error *err) {
   const double len = fm_link_length(l);
   const long n = r->nout;
   double *t = r->h[FM_H_T], *d = r->h[FM_H_DRTP], *t1 = r->h[FM_H_T1], *t2 = r->h[FM_H_T2];
   double *e = r->h[FM_H_TOTAL], *w = r->h[FM_H_WORK], *ds = r->h[FM_H_DISS];
-  r->t_move_end = fm_motion_end(&o->motion);
+  r->t_move_end = fm_sim_move_end(o);
   long kf = 0; /* first kept step at or after the move's end */
   while (kf < n && t[kf] < r->t_move_end * (1.0 - 1e-12))
     kf++;
@@ -134,6 +170,8 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
                    "much, which this run leaves out (the paper's model, T0 = 0); "
                    "--compression on includes it",
                 fmax(r->tmax[0], r->tmax[1]));
+  if (o->drive.kind != FM_DRIVE_MOTION)
+    drive_summary(o, r, kf);
   /* identification of the free vibration */
   r->f_ident = r->zeta_ident = r->f_rel = NAN;
   long nfree = n - kf; /* every step is in the record here (thinned after) */
@@ -163,9 +201,15 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
     fm_sim_warn(r, "identification of d_rtp failed: %s", e2.msg);
     return FM_OK;
   }
-  /* mode 1 in the signal: the component nearest the linearised f1, within 10 % */
-  double best = 0.1;
-  for (int i = 0; r->nmodal && i < r->id->ncomp; i++) {
+  /* mode 1 in the signal: the component nearest the linearised f1, within 10 %;
+   * a driven hub's: the strongest (the linearised f1 is the held motor's) */
+  double best = 0.1, amax = 0.0;
+  for (int i = 0; r->driven && i < r->id->ncomp; i++)
+    if (fabs(r->id->comp[i].amplitude) > amax) {
+      amax = fabs(r->id->comp[i].amplitude);
+      r->fund = i;
+    }
+  for (int i = 0; !r->driven && r->nmodal && i < r->id->ncomp; i++) {
     double dev = fabs(r->id->comp[i].freq / r->modal_hz[0] - 1.0);
     if (dev < best) {
       best = dev;
@@ -179,7 +223,7 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   if (r->fund >= 0) {
     r->f_ident = r->id->comp[r->fund].freq;
     r->zeta_ident = r->id->comp[r->fund].zeta;
-    if (r->nmodal)
+    if (r->nmodal && !r->driven)
       r->f_rel = (r->f_ident - r->modal_hz[0]) / r->modal_hz[0];
   }
   if (!r->id->fit_converged)
