@@ -16,9 +16,13 @@ static void help(void) {
        "\n"
        "Transient response to the hub motion of the deck's [motion] section (default: the\n"
        "paper's move, 0 -> 90 degrees in 1 s, quintic profile), in the frame turning with\n"
-       "the hub; the two cables are tension-only springs of true length.  Prints the\n"
-       "summary: overshoot, settling, peak cable tensions, energy checks, and the frequency\n"
-       "and damping identified from d_rtp after the move beside the linearised modal one.\n"
+       "the hub; the two cables are tension-only springs of true length.  With [hub] type =\n"
+       "free and [control] (a PID on the [motion] reference) or [motor] torque = FILE.csv\n"
+       "(open loop) the motor's torque drives the hub, whose angle is then a state; the\n"
+       "summary adds peak torque, tracking error, residual vibration and saturation time.\n"
+       "Prints the summary: overshoot, settling, peak cable tensions, energy checks, and the\n"
+       "frequency and damping identified from d_rtp after the move beside the linearised\n"
+       "modal one.\n"
        "\n"
        "  --t-end T      end time, s (default: [simulate] t_end, else the move's end + 10 s)\n"
        "  --dt DT        fixed time step of the history, s (its error is estimated and\n"
@@ -28,7 +32,9 @@ static void help(void) {
        "                 the estimate meets it (default 2e-3; overrides [simulate] rtol/dt)\n"
        "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
        "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
-       "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg)\n"
+       "                 (+ theta_ref, tau_p, tau_d, tau_i, tau_w with a torque drive)\n"
+       "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg); the\n"
+       "                 motor torque with a torque drive\n"
        "  --format       of the summary on stdout (or -o FILE): text, json, or csv (the\n"
        "                 history)\n"
        "  --elements N   Hermite elements (overrides [mesh] elements)\n"
@@ -173,9 +179,11 @@ int fm_cmd_simulate(int argc, char **argv) {
   if (fm_deck_read(co.deck, &deck, &err))
     goto fail;
   fm_outset_input(co.os, deck.motion_table, "[motion] table");
+  fm_outset_input(co.os, deck.torque_table, "[motor] torque");
   if (out)
     id_hist = fm_outset_output(co.os, out, "--out");
-  if (fm_cli_outputs_check(&co, &err) || fm_deck_motion(&deck, &err))
+  if (fm_cli_outputs_check(&co, &err) || fm_deck_motion(&deck, &err) ||
+      fm_deck_torque(&deck, &err))
     goto fail;
   fm_cli_deck_label(&deck, co.bundled);
   fm_model m = deck.model;
@@ -256,7 +264,7 @@ int fm_cmd_simulate(int argc, char **argv) {
   rc = fm_cli_emit(&co, text);
   for (int i = 0; i < r->nwarn; i++)
     fprintf(stderr, "flexmodal: warning: %s\n", r->warn[i]);
-  if (!rc && isnan(r->f_ident)) {
+  if (!rc && isnan(r->f_ident) && !r->driven) { /* a driven hub has no held-motor f1 to meet */
     fputs("flexmodal: no frequency could be identified from d_rtp after the move\n", stderr);
     if (!relax)
       rc = FM_ENUM;
@@ -265,7 +273,8 @@ int fm_cmd_simulate(int argc, char **argv) {
     rc = relax ? FM_OK : FM_ENUM;
   if (!rc && !r->err_ok) /* rtol not met: the warning above says by how much */
     rc = relax ? FM_OK : FM_ENUM;
-  if (rc == FM_ENUM || (relax && (!r->balance_ok || !r->err_ok || isnan(r->f_ident))))
+  if (rc == FM_ENUM ||
+      (relax && (!r->balance_ok || !r->err_ok || (isnan(r->f_ident) && !r->driven))))
     fprintf(stderr, "flexmodal: %s\n",
             relax ? "numerical checks failed (--relax: exit 0)" : "numerical checks failed");
   goto done;
@@ -276,6 +285,7 @@ done:
   free(hist);
   fm_sim_result_free(r);
   fm_motion_clear(&deck.sim.motion);
+  fm_deck_torque_clear(&deck);
   fm_outset_free(co.os);
   return rc;
 }

@@ -27,11 +27,12 @@
 
 enum {
   SEC_LINK, SEC_PAYLOAD, SEC_CABLE, SEC_MESH, SEC_ANALYSIS, SEC_MOTION, SEC_DAMPING,
-  SEC_SIMULATE, SEC_SEGMENT, SEC_POINT, SEC_HUB, NSEC
+  SEC_SIMULATE, SEC_SEGMENT, SEC_POINT, SEC_HUB, SEC_CONTROL, SEC_MOTOR, NSEC
 };
 static const char *const SECTIONS[NSEC] = {"link",     "payload", "cable",   "mesh",
                                            "analysis", "motion",  "damping", "simulate",
-                                           "segment",  "point",   "hub"};
+                                           "segment",  "point",   "hub",     "control",
+                                           "motor"};
 /* [segment] and [point] may repeat: each one is an instance (parser.seg, .pt). */
 static int repeatable(int sec) {
   return sec == SEC_SEGMENT || sec == SEC_POINT;
@@ -48,7 +49,8 @@ enum {
   K_ANGLE, K_START, K_DURATION, K_TABLE, K_ALPHA_M, K_BETA_K, K_RATIO, K_T_END, K_DT, K_HHT,
   K_BASIS, K_RESOLVE, K_CENTRIFUGAL, K_W0, K_EVERY, K_SETTLE, K_COMPRESSION, K_RTOL,
   K_SEG_LENGTH, K_SEG_EI, K_SEG_RHO, K_SEG_E, K_SEG_DENSITY, K_SEG_WIDTH, K_SEG_THICK, K_SEG_EA,
-  K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM, NKEYS
+  K_SEG_ELEMENTS, K_PT_X, K_PT_MASS, K_PT_INERTIA, K_PT_K, K_HUB_TYPE, K_HUB_KT, K_HUB_JM,
+  K_HUB_FRICTION, K_CTL_KP, K_CTL_KD, K_CTL_KI, K_CTL_KW, K_MOT_LIMIT, K_MOT_TORQUE, NKEYS
 };
 static const struct {
   int sec;
@@ -111,6 +113,13 @@ static const struct {
     [K_HUB_TYPE] = {SEC_HUB, "type", WORD, "clamped|compliant|free"},
     [K_HUB_KT] = {SEC_HUB, "kt", POS, "N m/rad"},
     [K_HUB_JM] = {SEC_HUB, "jm", NONNEG, "kg m^2"},
+    [K_HUB_FRICTION] = {SEC_HUB, "friction", NONNEG, "N m s/rad"},
+    [K_CTL_KP] = {SEC_CONTROL, "kp", POS, "N m/rad"},
+    [K_CTL_KD] = {SEC_CONTROL, "kd", NONNEG, "N m s/rad"},
+    [K_CTL_KI] = {SEC_CONTROL, "ki", NONNEG, "N m/(rad s)"},
+    [K_CTL_KW] = {SEC_CONTROL, "tip_gain", ANY, "N m/m"},
+    [K_MOT_LIMIT] = {SEC_MOTOR, "torque_limit", POS, "N m"},
+    [K_MOT_TORQUE] = {SEC_MOTOR, "torque", PATH, ""},
 };
 #define MAX_MODES 100000L
 
@@ -131,6 +140,7 @@ typedef struct {
   double val[NKEYS];
   char word[NKEYS][16];     /* WORD keys' values */
   char table[4096];         /* [motion] table as written */
+  char torque[4096];        /* [motor] torque as written */
   long bytes;              /* bytes read so far */
   int nonblank;            /* any non-comment content seen */
   int nseg, npt;           /* [segment] and [point] sections so far */
@@ -481,12 +491,13 @@ static int handler(void *user, const char *section, const char *name, const char
            "this tool accepts", KEYS[key].name, Q(value));
       return 0;
     }
+    char *dst = key == K_MOT_TORQUE ? p->torque : p->table;
     if (strlen(value) >= sizeof p->table) {
       perr(p, p->line, "'%s' is longer than %zu characters", KEYS[key].name,
            sizeof p->table - 1);
       return 0;
     }
-    snprintf(p->table, sizeof p->table, "%s", value);
+    snprintf(dst, sizeof p->table, "%s", value);
     return 1;
   }
   return parse_number(p, key, value, &val[key]);
@@ -803,17 +814,19 @@ static fm_status finish_hub(parser *p, fm_deck *d) {
   fm_link *l = &d->link;
   l->kt = INFINITY;
   int hl = p->sec_line[SEC_HUB], ktl = p->key_line[K_HUB_KT], jml = p->key_line[K_HUB_JM];
+  int frl = p->key_line[K_HUB_FRICTION];
   if (!hl)
     return FM_OK;
   d->line_hub = hl;
   const char *type = p->word[K_HUB_TYPE];
   if (!strcmp(type, "clamped")) {
-    if (ktl || jml)
-      return perr(p, ktl ? ktl : jml,
+    if (ktl || jml || frl)
+      return perr(p, ktl ? ktl : jml ? jml : frl,
                   "'%s' does not apply to type = clamped (the link's root does not turn)",
-                  ktl ? "kt" : "jm");
+                  ktl ? "kt" : jml ? "jm" : "friction");
     return FM_OK;
   }
+  l->friction = p->val[K_HUB_FRICTION];
   if (!strcmp(type, "free")) {
     if (ktl)
       return perr(p, ktl, "'kt' does not apply to type = free (a free hub has kt = 0)");
@@ -824,7 +837,64 @@ static fm_status finish_hub(parser *p, fm_deck *d) {
     return perr(p, hl, "[hub] type = compliant needs 'kt' (N m/rad)");
   else if (jml)
     return perr(p, jml, "'jm' needs a hub that turns: give 'kt' (N m/rad) or type = free");
+  else if (frl)
+    return perr(p, frl, "'friction' needs a hub that turns: give 'kt' (N m/rad) or type = free");
   l->jm = p->val[K_HUB_JM];
+  return FM_OK;
+}
+
+/* [control] and [motor]: the motor's torque (fm_drive) into d->sim.drive;
+ * after finish_hub (a torque drives a free hub). */
+static fm_status finish_drive(parser *p, fm_deck *d) {
+  fm_drive *dr = &d->sim.drive;
+  int cl = p->sec_line[SEC_CONTROL], ml = p->sec_line[SEC_MOTOR], tl = p->key_line[K_MOT_TORQUE];
+  int ll = p->key_line[K_MOT_LIMIT];
+  memset(dr, 0, sizeof *dr);
+  d->line_control = cl;
+  d->line_motor = ml;
+  d->line_torque = tl;
+  d->torque_table[0] = '\0';
+  if (!cl && !ml)
+    return FM_OK;
+  if (cl && tl)
+    return perr(p, tl,
+                "'torque' (an open-loop torque table) and [control] (line %d) both drive the "
+                "motor: give one of them",
+                cl);
+  if (!cl && !tl)
+    return perr(p, ll ? ll : ml,
+                "[motor] needs 'torque = FILE.csv' (open loop) or a [control] section: "
+                "'torque_limit' alone drives nothing");
+  int head = cl ? cl : tl;
+  if (d->link.kt != 0.0)
+    return perr(p, head,
+                "%s drives the hub with a motor torque: it needs [hub] type = free (the hub "
+                "here is %s)",
+                cl ? "[control]" : "[motor] torque",
+                isinf(d->link.kt) ? "clamped" : "compliant, held by kt");
+  dr->torque_limit = ll ? p->val[K_MOT_LIMIT] : 0.0;
+  if (cl) {
+    if (!p->key_line[K_CTL_KP])
+      return perr(p, cl, "[control] needs 'kp' (N m/rad)");
+    dr->kind = FM_DRIVE_PID;
+    dr->kp = p->val[K_CTL_KP];
+    dr->kd = p->val[K_CTL_KD];
+    dr->ki = p->val[K_CTL_KI];
+    dr->kw = p->val[K_CTL_KW];
+    return FM_OK;
+  }
+  dr->kind = FM_DRIVE_TABLE;
+  if (p->sec_line[SEC_MOTION])
+    return perr(p, p->sec_line[SEC_MOTION],
+                "[motion] does not apply to an open-loop torque table ([motor] torque, line "
+                "%d): the hub's angle is the response",
+                tl);
+  const char *slash = strrchr(d->path, '/');
+  if (p->torque[0] == '/' || !slash || !strcmp(d->path, "<stdin>"))
+    snprintf(d->torque_table, sizeof d->torque_table, "%s", p->torque);
+  else if (snprintf(d->torque_table, sizeof d->torque_table, "%.*s/%s", (int)(slash - d->path),
+                    d->path, p->torque) >= (int)sizeof d->torque_table)
+    return perr(p, tl, "the torque table's path is too long");
   return FM_OK;
 }
 
@@ -880,7 +950,7 @@ static fm_status finish(parser *p, fm_deck *d, int last) {
   if ((st = finish_sim(p, d)))
     return st;
   l->t0 = d->sim.t0;
-  if ((st = finish_points(p, d)) || (st = finish_hub(p, d)))
+  if ((st = finish_points(p, d)) || (st = finish_hub(p, d)) || (st = finish_drive(p, d)))
     return st;
   int ol = p->key_line[K_OFFX], oyl = p->key_line[K_OFFY];
   d->line_offset = ol && (!oyl || ol < oyl) ? ol : oyl;

@@ -49,7 +49,21 @@ typedef struct {
   int line_hub;         /* [hub] header (0: none) */
   int line_offset;      /* first of offset_x / offset_y (0: none) */
   int line_axial;       /* [link] axial, else the first EA (0: none) */
+  /* the motor (fm_transient.h, fm_drive; sim.drive): [control] (a PID on the [motion]
+     reference) or [motor] torque = FILE.csv (open loop), [motor] torque_limit */
+  char torque_table[4096]; /* [motor] torque, relative to the deck's directory ("" none) */
+  int line_torque;      /* its deck line (0: none) */
+  int line_control;     /* [control] header (0: none) */
+  int line_motor;       /* [motor] header (0: none) */
+  double *torque_t, *torque_tau; /* the table once fm_deck_torque loaded it (its own) */
 } fm_deck;
+
+/* Load the [motor] torque table (columns t [s], torque [N m]; times >= 0,
+ * strictly increasing, at least 2 rows) into deck->sim.drive; bad rows
+ * "TABLE:LINE: ..." (FM_EINPUT).  A deck without one: FM_OK, nothing done.
+ * Free with fm_deck_torque_clear. */
+fm_status fm_deck_torque(fm_deck *deck, fm_error *err);
+void fm_deck_torque_clear(fm_deck *deck);
 
 /* Read a deck.  path "-" reads standard input.  On failure FM_EINPUT (or
  * FM_ESYS) and err->msg = "FILE:LINE: ..." (FILE alone when there is no line,

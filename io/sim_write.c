@@ -21,7 +21,7 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
     const fm_link *l = &d->link;
     fprintf(f, "link     extended model (`flexmodal modal` lists it): L = %g m, %d segment(s), "
                "%d point(s), hub %s, payload mp = %g kg, Jp = %g kg m^2, offset_x = %g m\n",
-            fm_link_length(l), l->nseg, l->npts, isinf(l->kt) ? "clamped" : "compliant", l->mp,
+            fm_link_length(l), l->nseg, l->npts, isinf(l->kt) ? "clamped" : l->kt == 0.0 ? "free" : "compliant", l->mp,
             l->jp, l->ex);
   } else
     fprintf(f, "link     L = %g m, EI = %g N m^2, rho = %g kg/m; payload mp = %g kg, Jp = %g kg m^2\n",
@@ -38,7 +38,21 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
               r->k_wth0, r->k_th0, o->t0 > 0.0 ? "both taut" : "one taut, as kc");
   } else
     fprintf(f, "cables   none\n");
-  if (mo->profile == FM_PROFILE_HOLD)
+  const fm_drive *dr = &o->drive;
+  const double fr = d ? d->link.friction : 0.0, jmv = d ? d->link.jm : 0.0;
+  if (dr->kind == FM_DRIVE_TABLE)
+    fprintf(f, "motor    torque table of %d points over [%g, %g] s (linear, 0 after), limit %g N "
+               "m, friction %g N m s/rad, jm %g kg m^2\n",
+            dr->ntab, dr->tab_t[0], dr->tab_t[dr->ntab - 1],
+            dr->torque_limit > 0.0 ? dr->torque_limit : INFINITY, fr, jmv);
+  if (dr->kind == FM_DRIVE_PID)
+    fprintf(f, "control  PID: kp %g N m/rad, kd %g N m s/rad, ki %g N m/(rad s), tip gain %g N m/m; "
+               "limit %g N m, friction %g N m s/rad, jm %g kg m^2; the reference:\n",
+            dr->kp, dr->kd, dr->ki, dr->kw, dr->torque_limit > 0.0 ? dr->torque_limit : INFINITY,
+            fr, jmv);
+  if (dr->kind == FM_DRIVE_TABLE)
+    ; /* no [motion] */
+  else if (mo->profile == FM_PROFILE_HOLD)
     fprintf(f, "motion   hub held (initial tip deflection %g m)\n", o->w0);
   else if (mo->profile == FM_PROFILE_TABLE)
     fprintf(f, "motion   table of %d points, %g -> %g deg over [%g, %g] s (clamped cubic spline)\n",
@@ -75,7 +89,7 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
   else
     fprintf(f, "error    fixed step: estimated relative rms error of the history %.3g\n",
             r->err_rel);
-  fprintf(f, "modal    linearised model:");
+  fprintf(f, "modal    linearised model%s:", r->driven ? " with the motor held (the link clamped)" : "");
   for (int i = 0; i < r->nmodal && i < 5; i++)
     fprintf(f, " %.6g", r->modal_hz[i]);
   fprintf(f, " Hz\n");
@@ -130,8 +144,8 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
       fprintf(f, "  saturation time                %.6g s (%ld steps at +-%g N m)\n",
               r->sat_time, r->sat_steps, o->drive.torque_limit);
   }
-  fprintf(f, "  energy drift (E + dissipated)  %.3g (relative to E at the move's end)\n",
-          r->energy_drift);
+  fprintf(f, "  energy drift (E + dissipated%s)%s %.3g (relative to E at the move's end)\n",
+          r->driven ? " - W" : "", r->driven ? "" : "    ", r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
   if (isfinite(r->err_rel))
     fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
@@ -157,7 +171,11 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
       fprintf(f, "  %4d  %12.6g  %14.9g  %10.2g  %10.3g  %12.4g\n", i + 1, id->comp[i].freq_fft,
               id->comp[i].freq, id->comp[i].freq_se, id->comp[i].zeta, id->comp[i].amplitude);
   }
-  if (!isnan(r->f_ident))
+  if (!isnan(r->f_ident) && r->driven)
+    fprintf(f, "  the strongest lightly damped component (zeta < 0.3) %.9g Hz, zeta %.3g (the closed "
+               "loop's; the held motor's f1 is %.9g Hz)\n",
+            r->f_ident, r->zeta_ident, r->modal_hz[0]);
+  else if (!isnan(r->f_ident))
     fprintf(f, "  mode 1 (component nearest the linearised f1) %.9g Hz, zeta %.3g;\n  linearised modal f1 %.9g Hz: rel. diff %.2e\n",
             r->f_ident, r->zeta_ident, r->modal_hz[0], r->f_rel);
   return fm_memstream_finish(f, &buf);

@@ -140,8 +140,8 @@ fm_status fm_sim_opts_check_link(const fm_link *l, const fm_sim_opts *o, fm_erro
   if (l->kt == 0.0 && dr->kind == FM_DRIVE_MOTION)
     return fm_fail(err, FM_EINPUT,
                    "hub: a free hub (kt = 0) cannot follow a prescribed [motion]: nothing "
-                   "connects the motor to the link root; give the hub spring kt > 0 (a motor "
-                   "torque that drives a free hub is issue 15)");
+                   "connects the motor to the link root; give the hub spring kt > 0, or drive "
+                   "the free hub by a motor torque ([control] or [motor] torque)");
   if (l->ey != 0.0)
     return fm_fail(err, FM_EINPUT,
                    "payload offset_y = %g m puts the payload's centre off the link's axis: in "

@@ -118,9 +118,11 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   /* energy checks */
   r->energy_drift = NAN;
   if (kf < n && e[kf] > 0.0) {
-    double ref = e[kf] + ds[kf], worst = 0.0;
+    /* a driven hub's motor works after the move too: E + D - W */
+    const int drv = o->drive.kind != FM_DRIVE_MOTION;
+    double ref = e[kf] + ds[kf] - (drv ? w[kf] : 0.0), worst = 0.0;
     for (long k = kf; k < n; k++) {
-      double dev = fabs(e[k] + ds[k] - ref);
+      double dev = fabs(e[k] + ds[k] - (drv ? w[k] : 0.0) - ref);
       worst = dev > worst ? dev : worst;
     }
     r->energy_drift = worst / e[kf];
@@ -205,7 +207,7 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
    * a driven hub's: the strongest (the linearised f1 is the held motor's) */
   double best = 0.1, amax = 0.0;
   for (int i = 0; r->driven && i < r->id->ncomp; i++)
-    if (fabs(r->id->comp[i].amplitude) > amax) {
+    if (fabs(r->id->comp[i].amplitude) > amax && fabs(r->id->comp[i].zeta) < 0.3) {
       amax = fabs(r->id->comp[i].amplitude);
       r->fund = i;
     }
