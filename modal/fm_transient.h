@@ -55,7 +55,8 @@
  *   FM_DRIVE_PID:   kp e + kd e' + ki int_0^t e + kw w(L), e = theta_ref - theta,
  *                   theta_ref(t) and its rate the [motion] profile;
  *   FM_DRIVE_TABLE: the table tau(t_i) linearly interpolated, 0 after its end,
- * each clipped to +-torque_limit. */
+ * each clipped to +-torque_limit.  The hub starts at rest at theta = 0 (a
+ * reference that starts elsewhere, a [motion] table, is a step). */
 typedef enum { FM_DRIVE_MOTION = 0, FM_DRIVE_PID, FM_DRIVE_TABLE } fm_drive_kind;
 typedef struct {
   fm_drive_kind kind;
@@ -229,9 +230,11 @@ typedef struct {
   double track_final;        /* theta_ref - theta at t_end, rad */
   double resid_peak;         /* max |w(L)| after the move, m */
   double resid_rms;          /* rms w(L) after the move, m */
-  double sat_time;           /* time at the limit, s: the steps whose |tau| is within
-                                FM_SIM_SAT_TOL of torque_limit, each counted dt */
-  long sat_steps;            /* those steps */
+  double sat_time;           /* time at the limit, s: the trapezoidal integral of the
+                                indicator |tau| >= (1 - FM_SIM_SAT_TOL) torque_limit over
+                                the history's steps (a run at the limit throughout:
+                                t_end; one arc [0, t1]: t1 to dt / 2) */
+  long sat_steps;            /* the history's steps at the limit */
   int nwarn;
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;

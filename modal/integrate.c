@@ -237,7 +237,7 @@ static int newton_solve(integ *it, const double *hess, double s1, double *b, int
  * terms[4] (kp e, kd e', ki z, kw w; 0 with a table), the reference into
  * *ref (0 with a table); dtau[4] = d tau / d(th, thd, z, w), 0 at the limit;
  * *sat = 1 at the limit. */
-static double drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
+double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
                            double thd, double z, double w, double terms[4], double *ref,
                            double dtau[4], int *sat) {
   const fm_drive *d = &ss->drive;
@@ -400,7 +400,7 @@ static int step_driven(integ *it, double t, double h) {
     int taut;
     internal_force(it, it->q1, it->v1, it->thd1, it->f, grad, hess, &taut);
     double w1 = dot(ss->e, it->q1, n);
-    it->tau1 = drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, w1, it->terms1,
+    it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, w1, it->terms1,
                             &it->ref1, dtau, &sat);
     fm_band_mv(ss->Mth, it->q1, it->mq);
     const double qmq = dot(it->q1, it->mq, n), qmv = dot(it->v1, it->mq, n);
@@ -457,7 +457,7 @@ static int step_driven(integ *it, double t, double h) {
       it->thdd1 = c0 * (it->th1 - it->th - h * it->thd) - ca * it->thdd;
       it->thd1 = it->thd + h * ((1.0 - ga) * it->thdd + ga * it->thdd1);
       it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
-      it->tau1 = drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, dot(ss->e, it->q1, n),
+      it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, dot(ss->e, it->q1, n),
                               it->terms1, &it->ref1, dtau, &sat);
       it->iters += iter;
       it->taken++;
@@ -549,6 +549,7 @@ static void record(integ *it, double *const *hist, long k, double t) {
   h[FM_H_TAU_D][k] = ss->driven ? it->terms[1] : 0.0;
   h[FM_H_TAU_I][k] = ss->driven ? it->terms[2] : 0.0;
   h[FM_H_TAU_W][k] = ss->driven ? it->terms[3] : 0.0;
+  hist[FM_RUN_Z][k] = ss->driven ? it->z : 0.0;
 }
 
 /* 1 when the state (q, v, a) is finite. */
@@ -675,9 +676,9 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
   if (ss->driven) { /* [M fth; fth^T I] [a; thdd] = [-f; tau - c thd] at rest */
     double dtau[4];
     int sat;
-    it.th = ss->drive.kind == FM_DRIVE_PID ? th : 0.0; /* on the reference */
+    it.th = 0.0; /* at rest at 0: a reference that starts elsewhere (a table) is a step */
     it.thd = 0.0;
-    it.tau = drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n), it.terms, &it.ref,
+    it.tau = fm_sim_drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n), it.terms, &it.ref,
                           dtau, &sat);
     memcpy(it.bcol, ss->fth, (size_t)n * sizeof(double));
     int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, ss->kd, ss->J->ab, ss->kd + 1);

@@ -298,6 +298,7 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
   ss->drive = o->drive;
   ss->jm = driven ? link->jm : 0.0;
   ss->friction = link->friction;
+  ss->motion = &o->motion;
   ss->compression = o->compression < 0 ? l.t0 > 0.0 : o->compression != 0;
   res->compression = l.has_cable && ss->compression;
   res->k_lin = fm_cables_linear(&ss->cables);

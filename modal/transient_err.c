@@ -20,7 +20,8 @@
  * Every column is extrapolated so, the energies included (so the runs'
  * energy balances combine into the history's), but d_rtp and the tensions,
  * which are evaluated at the extrapolated tip state (so that a slack cable
- * carries exactly 0 N).
+ * carries exactly 0 N), and a driven hub's torque and its terms, the law at
+ * the extrapolated state (so that the torque limit holds exactly).
  */
 #include "fm_transient.h"
 
@@ -64,6 +65,16 @@ static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *con
   double ten[2];
   fm_cables_eval3(&ss->cables, x[FM_RUN_UC], x[FM_H_W], x[FM_RUN_TH0], NULL, NULL, NULL, ten);
   out[FM_H_DRTP] = fm_sim_drtp(ss->length, x[FM_H_W], x[FM_RUN_UF]);
+  if (ss->driven) { /* the law at the extrapolated state: the limit holds exactly */
+    double terms[4], ref, dtau[4];
+    int sat;
+    out[FM_H_TORQUE] = fm_sim_drive_torque(ss, ss->motion, out[FM_H_T], x[FM_H_THETA],
+                                           x[FM_H_THD], x[FM_RUN_Z], x[FM_H_W], terms, &ref,
+                                           dtau, &sat);
+    out[FM_H_THREF] = ref;
+    for (int k = 0; k < 4; k++)
+      out[FM_H_TAU_P + k] = terms[k];
+  }
   out[FM_H_T1] = ten[0];
   out[FM_H_T2] = ten[1];
 }

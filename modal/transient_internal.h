@@ -40,6 +40,7 @@ typedef struct {
   fm_drive drive;     /* its law (a copy; the table borrowed) */
   double jm;          /* the hub's inertia, kg m^2 (driven: not in irig) */
   double friction;    /* the hub's viscous friction, N m s/rad */
+  const fm_motion *motion; /* the motion or the reference (borrowed from the options) */
   fm_cables cables;
 } fm_simsys;
 
@@ -59,6 +60,7 @@ enum {
   FM_RUN_UF = FM_H_NCOL, /* the tip's foreshortening -q^T G1 q / 2, m */
   FM_RUN_UC,             /* u the cables see (the foreshortening, or 0: compression off), m */
   FM_RUN_TH0,            /* theta_0, rad (0: clamped hub) */
+  FM_RUN_Z,              /* the controller's int_0^t (theta_ref - theta) dt, rad s */
   FM_RUN_NCOL
 };
 
@@ -78,6 +80,15 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
 /* The plain history: r->h (nh + 1 rows) is y[0] (nh steps of dt), its error
  * estimated against y[1] (nh / 2 steps of 2 dt) (transient_err.c). */
 void fm_sim_step_doubling(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r);
+
+/* The motor torque of a driven hub at time t and hub state (th, thd), tip
+ * deflection w and error integral z (fm_drive; integrate.c): the law's
+ * terms into terms[4] (kp e, kd e', ki z, kw w; 0 with a table), the
+ * reference into *ref (0 with a table); dtau[4] = d tau / d(th, thd, z, w),
+ * 0 at the limit; *sat = 1 at the limit. */
+double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
+                           double thd, double z, double w, double terms[4], double *ref,
+                           double dtau[4], int *sat);
 
 /* The move's end, s: the [motion] profile's, a torque table's last time. */
 double fm_sim_move_end(const fm_sim_opts *o);

@@ -24,14 +24,19 @@ static void drive_summary(const fm_sim_opts *o, fm_sim_result *r, long kf) {
   r->driven = o->drive.kind;
   r->torque_peak = r->t_torque_peak = r->track_peak = r->resid_peak = r->resid_rms = 0.0;
   r->sat_steps = 0;
+  r->sat_time = 0.0;
   double ss = 0.0;
+  int prev = 0;
   for (long k = 0; k < n; k++) {
     if (fabs(tau[k]) > r->torque_peak) {
       r->torque_peak = fabs(tau[k]);
       r->t_torque_peak = t[k];
     }
-    if (fabs(tau[k]) >= (1.0 - FM_SIM_SAT_TOL) * lim)
-      r->sat_steps++;
+    int at = fabs(tau[k]) >= (1.0 - FM_SIM_SAT_TOL) * lim;
+    r->sat_steps += at;
+    if (k && (at || prev)) /* the interval from the last step, half for each end at it */
+      r->sat_time += 0.5 * (t[k] - t[k - 1]) * (at + prev);
+    prev = at;
     if (pid && k < kf && fabs(ref[k] - th[k]) > r->track_peak)
       r->track_peak = fabs(ref[k] - th[k]);
     if (k >= kf) {
@@ -39,7 +44,6 @@ static void drive_summary(const fm_sim_opts *o, fm_sim_result *r, long kf) {
       ss += w[k] * w[k];
     }
   }
-  r->sat_time = (double)r->sat_steps * r->dt;
   r->resid_rms = kf < n ? sqrt(ss / (double)(n - kf)) : 0.0;
   r->track_final = pid ? ref[n - 1] - th[n - 1] : 0.0;
 }

@@ -18,11 +18,6 @@
 #define KD 0.3    /* N m s/rad */
 #define MOVE_DEG 10.0
 #define T_END 2.0
-/* kd scale in simulate's controller (1: the law; the planted error of the
- * report is 1.01, which the 1 % rms comparison catches) */
-#ifndef KD_PLANT
-#define KD_PLANT 1.0
-#endif
 
 /* meshes/steel_cable_motor.ini: the Table 1 link with cables on a free hub,
  * jm = 1e-4 kg m^2. */
@@ -128,7 +123,7 @@ static void against_plant(double t0, double move_t, double *eth, double *ew) {
   o.motion = fm_motion_smooth(FM_PROFILE_QUINTIC, MOVE_DEG * FM_PI / 180.0, 0.0, move_t);
   o.drive.kind = FM_DRIVE_PID;
   o.drive.kp = KP;
-  o.drive.kd = KD * KD_PLANT;
+  o.drive.kd = KD;
   fm_sim_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
@@ -153,10 +148,10 @@ static void against_plant(double t0, double move_t, double *eth, double *ew) {
   double wpk = 0.0;
   for (long k = 0; k < n; k++)
     wpk = fmax(wpk, fabs(w[k]));
-  printf("PD on the free hub (kp %g, kd %g x %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
+  printf("PD on the free hub (kp %g, kd %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
          "hub angle rel. rms %.3e, tip deflection rel. rms %.3e (plant's peak %.4g mm); final "
          "theta %.6f deg, peak torque %.5g N m, energy balance %.2e, est. error %.2e\n",
-         KP, KD, KD_PLANT, MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
+         KP, KD, MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
          r->h[FM_H_THETA][n - 1] * 180.0 / FM_PI, r->torque_peak, r->balance_err, r->err_rel);
   fflush(stdout);
   ck_assert_msg(r->balance_err < 1e-6, "energy balance %.3e", r->balance_err);
@@ -192,12 +187,132 @@ START_TEST(pd_against_plant_taut) {
 }
 END_TEST
 
+/* A stiff link (EI x 1e4: mode 1 at 270 Hz, held motor) with no cables on
+ * the motor deck's hub, 10 elements: nearly rigid, J = j_total. */
+static fm_link stiff_link(void) {
+  fm_link l = motor_deck();
+  l.seg[0].ei *= 1e4;
+  l.seg[0].elements = 10;
+  l.has_cable = 0;
+  return l;
+}
+
+/* A fixed step (Richardson history) of 1e-4 s: the stiff link's vibration,
+ * which a step of torque rings at 600 Hz (pinned-free), is not what is
+ * measured, and error control would resolve it (40000 steps); stiffness
+ * damping beta_k = 1e-4 s (zeta 0.19 at 600 Hz) lets the ring decay, which
+ * would otherwise chatter the PD's kd theta' across the limit. */
+static fm_sim_result *run_drive(const fm_link *l, fm_sim_opts *o) {
+  fm_sim_result *r = NULL;
+  fm_error e = {0};
+  o->dt = 1e-4;
+  o->extrapolate = 1;
+  o->ray_b = 1e-4;
+  ck_assert_msg(fm_simulate_link(l, o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+  return r;
+}
+
+/* 6: a constant torque from a table on the stiff link: theta = tau t^2 /
+ * (2 J), J = jm + rho L^3 / 3 + mp L^2 + Jp, to 1e-4 of theta(t_end) at
+ * every step (the link's compliance rings the hub; the departure is
+ * printed); jm left out of J (0.5 %) fails it. */
+START_TEST(torque_table_constant) {
+  fm_link l = stiff_link();
+  const double tau0 = 0.02, tt[2] = {0.0, 10.0}, tq[2] = {tau0, tau0};
+  fm_sim_opts o = fm_sim_opts_default();
+  o.t_end = 0.5;
+  o.drive.kind = FM_DRIVE_TABLE;
+  o.drive.ntab = 2;
+  o.drive.tab_t = tt;
+  o.drive.tab_tau = tq;
+  fm_sim_result *r = run_drive(&l, &o);
+  double jt = j_total(&l), worst = 0.0, t = r->h[FM_H_T][r->nout - 1];
+  double scale = tau0 * t * t / (2.0 * jt);
+  for (long k = 0; k < r->nout; k++) {
+    double tk = r->h[FM_H_T][k], ex = tau0 * tk * tk / (2.0 * jt);
+    worst = fmax(worst, fabs(r->h[FM_H_THETA][k] - ex) / scale);
+    ck_assert_double_eq_tol(r->h[FM_H_TORQUE][k], tau0, 1e-15);
+  }
+  printf("torque table %g N m on the stiff link (J = %.6g kg m^2): theta(%g s) = %.9g rad, "
+         "tau t^2/(2 J) = %.9g rad; worst departure over the run %.2e of theta(t_end); energy balance "
+         "%.2e; %ld steps of %.3g s\n",
+         tau0, jt, t, r->h[FM_H_THETA][r->nout - 1], tau0 * t * t / (2.0 * jt), worst,
+         r->balance_err, r->nsteps, r->dt);
+  fflush(stdout);
+  ck_assert_msg(worst < 1e-4, "theta departs from tau t^2/(2 J) by %.3e", worst);
+  ck_assert_msg(r->balance_err < 1e-6, "energy balance %.3e", r->balance_err);
+  /* the work is the kinetic energy of the rigid spin: tau theta = 1/2 J thd^2 */
+  long n = r->nout - 1;
+  ck_assert_double_eq_tol(r->h[FM_H_WORK][n], tau0 * r->h[FM_H_THETA][n],
+                          1e-6 * r->h[FM_H_WORK][n]);
+  fm_sim_result_free(r);
+}
+END_TEST
+
+/* 5: a saturated move.  A step reference of A = 10 degrees (a [motion]
+ * table at A from t = 0; the hub starts at 0), PD kp = 1 N m/rad, kd = 2
+ * N m s/rad, limit tau0 = 0.01 N m, the stiff link.  Saturated from t = 0
+ * while kp (A - theta) - kd theta' >= tau0, where theta = tau0 t^2 / (2 J):
+ * the arc ends at t1, the root of (kp tau0 / 2J) t^2 + (kd tau0 / J) t +
+ * tau0 - kp A = 0; after it the loop (overdamped) stays inside the limit.
+ * Asserted: theta on the arc (1e-3 of theta(t1): the stiff link's elastic
+ * lag, 2.4e-4), the saturation time against t1 (dt),
+ * and against the history's own count, the energy balance. */
+START_TEST(saturated_step) {
+  fm_link l = stiff_link();
+  const double a = MOVE_DEG * FM_PI / 180.0, kp = 1.0, kd = 2.0, tau0 = 0.01;
+  const double mt[2] = {0.0, 0.5}, mth[2] = {a, a};
+  fm_sim_opts o = fm_sim_opts_default();
+  fm_error e = {0};
+  ck_assert(fm_motion_table(&o.motion, mt, mth, 2, &e) == FM_OK);
+  o.t_end = 1.0;
+  o.drive.kind = FM_DRIVE_PID;
+  o.drive.kp = kp;
+  o.drive.kd = kd;
+  o.drive.torque_limit = tau0;
+  fm_sim_result *r = run_drive(&l, &o);
+  double jt = j_total(&l);
+  double qa = kp * tau0 / (2.0 * jt), qb = kd * tau0 / jt, qc = tau0 - kp * a;
+  double t1 = (-qb + sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+  long count = 0, last = -1;
+  double worst = 0.0;
+  for (long k = 0; k < r->nout; k++) {
+    double t = r->h[FM_H_T][k];
+    if (fabs(r->h[FM_H_TORQUE][k]) >= (1.0 - FM_SIM_SAT_TOL) * tau0) {
+      count++;
+      last = k;
+    }
+    if (t < t1) /* relative to theta(t1) */
+      worst = fmax(worst, fabs(r->h[FM_H_THETA][k] - tau0 * t * t / (2.0 * jt)) /
+                              (tau0 * t1 * t1 / (2.0 * jt)));
+  }
+  printf("saturated step (%g deg, kp %g, kd %g, limit %g N m): saturation time %.6g s (%ld steps "
+         "of %.4g s; the history's own count %ld, last at t = %.6g s), analytic t1 = %.6g s; "
+         "theta on the arc within %.2e of theta(t1) of tau t^2/(2 J); peak torque %.6g N m; energy balance "
+         "%.2e\n",
+         MOVE_DEG, kp, kd, tau0, r->sat_time, r->sat_steps, r->dt, count,
+         last >= 0 ? r->h[FM_H_T][last] : NAN, t1, worst, r->torque_peak, r->balance_err);
+  fflush(stdout);
+  ck_assert_int_eq(r->sat_steps, count);
+  ck_assert_int_eq(count, last + 1); /* one arc, from t = 0 */
+  ck_assert_msg(fabs(r->sat_time - t1) <= r->dt, "saturation %.6g s, t1 %.6g s", r->sat_time, t1);
+  ck_assert_msg(worst < 1e-3, "theta on the arc departs by %.3e", worst);
+  ck_assert_double_eq_tol(r->torque_peak, tau0, 1e-12);
+  /* the torque's kink at the switch: the trapezoidal work is first order there */
+  ck_assert_msg(r->balance_err < 1e-5, "energy balance %.3e", r->balance_err);
+  fm_sim_result_free(r);
+  fm_motion_clear(&o.motion);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("drive");
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 300);
   tcase_add_test(tc, pd_against_plant);
   tcase_add_test(tc, pd_against_plant_taut);
+  tcase_add_test(tc, torque_table_constant);
+  tcase_add_test(tc, saturated_step);
   suite_add_tcase(s, tc);
   return s;
 }
