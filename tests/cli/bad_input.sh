@@ -892,6 +892,69 @@ FH=$(grep -n '^\[hub\]' "$WORK/sim_freehub.ini" | cut -d: -f1)
 expect "simulate refuses a free hub at [hub]" 2 \
   "flexmodal: $WORK/sim_freehub.ini:$FH: hub: a free hub (kt = 0) cannot follow a prescribed [motion]" \
   simulate "$WORK/sim_freehub.ini"
+# the motor (issue 15, part 2): [hub] friction, [control], [motor]; every bad
+# key at its line, a torque table's bad rows at the table's line
+L4=$((GL + 4)) L5=$((GL + 5)) L6=$((GL + 6))
+sbad "friction on a clamped hub" frclamp $L3 "'friction' does not apply to type = clamped" \
+  '[hub]\ntype = clamped\nfriction = 0.1\n'
+sbad "friction on a hub that does not turn" frnone $L2 "'friction' needs a hub that turns" \
+  '[hub]\nfriction = 0.1\n'
+sbad "negative friction" frneg $L3 "'friction' must be >= 0" '[hub]\ntype = free\nfriction = -1\n'
+sbad "[control] on a clamped hub" ctlclamp $L1 "[control] drives the hub with a motor torque: it needs [hub] type = free (the hub here is clamped)" \
+  '[control]\nkp = 1\n'
+sbad "[control] on a compliant hub" ctlcomp $L3 "[control] drives the hub with a motor torque: it needs [hub] type = free (the hub here is compliant, held by kt)" \
+  '[hub]\nkt = 50\n[control]\nkp = 1\n'
+sbad "[control] without kp" ctlnokp $L4 "[control] needs 'kp' (N m/rad)" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkd = 0.1\n'
+sbad "kp = 0" ctlkp0 $L5 "'kp' must be > 0" '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 0\n'
+sbad "negative kd" ctlkd $L6 "'kd' must be >= 0" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\nkd = -0.1\n'
+sbad "tip_gain not a number" ctlkw $L6 "'tip_gain'" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\ntip_gain = lots\n'
+sbad "unknown key in [control]" ctltypo $L5 "unknown key 'kq' in [control]" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkq = 1\n'
+sbad "torque_limit alone" motlim $L5 "[motor] needs 'torque = FILE.csv' (open loop) or a [control] section: 'torque_limit' alone drives nothing" \
+  '[hub]\ntype = free\njm = 1e-4\n[motor]\ntorque_limit = 0.1\n'
+sbad "zero torque_limit" motlim0 $((GL + 7)) "'torque_limit' must be > 0" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\n[motor]\ntorque_limit = 0\n'
+sbad "a torque table and [control] both" motboth $((GL + 7)) "'torque' (an open-loop torque table) and [control] (line $L4) both drive the motor" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\n[motor]\ntorque = tq.csv\n'
+sbad "[motion] with a torque table" motmotion $L1 "[motion] does not apply to an open-loop torque table" \
+  '[motion]\nangle = 10\n[hub]\ntype = free\njm = 1e-4\n[motor]\ntorque = tq.csv\n'
+TQ=$WORK/tq.csv
+sdeck tq '[hub]\ntype = free\njm = 1e-4\n[motor]\ntorque = tq.csv\ntorque_limit = 0.05\n[simulate]\nt_end = 1\n'
+qbad() {
+  q_desc=$1 q_line=$2 q_msg=$3 q_body=$4
+  printf '%b' "$q_body" >"$TQ"
+  expect "simulate: torque table, $q_desc" 2 "flexmodal: $TQ:$q_line: $q_msg" \
+    simulate "$WORK/sim_tq.ini"
+}
+rm -f "$TQ"
+expect "simulate: torque table missing" 2 "flexmodal: $TQ: cannot read table" \
+  simulate "$WORK/sim_tq.ini"
+qbad "times not increasing" 4 "times must increase strictly" 't,torque\n0,0.01\n0.5,0.01\n0.5,0\n1,0\n'
+qbad "no torque column" 1 "a torque table needs columns 't' (s) and 'torque' (N m)" \
+  't,tau\n0,0\n1,0.01\n'
+qbad "one row" 2 "a torque table needs at least 2 rows" 't,torque\n0,0.01\n'
+qbad "a word for a number" 3 "field 2 ('torque') is not a number: 'some'" 't,torque\n0,0\n0.5,some\n1,0\n'
+qbad "negative time" 2 "time -1 s is negative" 't,torque\n-1,0\n1,0.01\n'
+# controls: the torque table and the PD deck run, print the motor's figures
+printf 't,torque\n0,0\n0.1,0.01\n0.3,-0.01\n0.4,0\n' >"$TQ"
+run simulate "$WORK/sim_tq.ini" --elements 20 --out "$WORK/tq_hist.csv"
+why_rc 0
+grep -q '^motor    torque table of 4 points over \[0, 0.4\] s' "$WORK/out" || add_why "no torque table in the summary"
+grep -q '^  peak torque                    0\.0099[89][0-9]* N m at t = 0\.1 s\|^  peak torque                    0\.01 N m at t = 0\.1 s' "$WORK/out" ||
+  add_why "peak torque not the table's 0.01 N m at t = 0.1 s (to the step)"
+head -3 "$WORK/tq_hist.csv" | grep -q ',torque,theta_ref,tau_p,tau_d,tau_i,tau_w$' || add_why "no controller columns in the history"
+if [ -n "$WHY" ]; then fail "control: simulate with a torque table" "$WHY; stderr: $(said)"
+else pass "control: simulate with a torque table"; fi
+run simulate "$MESHES/pd_motor.ini" --elements 20 --t-end 2
+why_rc 0
+grep -q '^  tracking error, peak in move' "$WORK/out" || add_why "no tracking error"
+grep -q '^  saturation time                0 s' "$WORK/out" || add_why "no saturation time"
+if [ -n "$WHY" ]; then fail "control: simulate meshes/pd_motor.ini" "$WHY; stderr: $(said)"
+else pass "control: simulate meshes/pd_motor.ini"; fi
+
 # shapes of every deck: the extended link's vectors, u and the hub rotation in the CSV
 for d in stepped_link steel_cable_rig; do
   expect_ok "shapes takes $d.ini" shapes "$MESHES/$d.ini"
