@@ -366,6 +366,22 @@ def _(c):
                 sim_text(c.run("simulate", "--elements", "40")))
 
 
+@fig("simulate-motor")
+def _(c):
+    """`flexmodal simulate meshes/pd_motor.ini`: its control and motion lines and the
+    motor's block of the summary, verbatim."""
+    lines = c.run("simulate", "meshes/pd_motor.ini").splitlines()
+    keep = [l for l in lines if l.startswith(("control ", "motion "))]
+    i = next(k for k, l in enumerate(lines) if l.startswith("motor ("))
+    keep.append("...")
+    keep.append(lines[i])
+    for l in lines[i + 1:]:
+        if not l.startswith("  ") or l.startswith("  energy"):
+            break
+        keep.append(l)
+    return code("$ ./build/flexmodal simulate meshes/pd_motor.ini\n" + "\n".join(keep))
+
+
 def sim(c, deck=None, *args, stdin=None):
     """The plain HHT history at the default step (`--history hht`: what the library's
     fm_simulate returns by default, which tests/test_transient.c and test_trajectory.c

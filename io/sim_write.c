@@ -144,8 +144,8 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
       fprintf(f, "  saturation time                %.6g s (%ld steps at +-%g N m)\n",
               r->sat_time, r->sat_steps, o->drive.torque_limit);
   }
-  fprintf(f, "  energy drift (E + dissipated%s)%s %.3g (relative to E at the move's end)\n",
-          r->driven ? " - W" : "", r->driven ? "" : "    ", r->energy_drift);
+  fprintf(f, "  energy drift (E + dissipated%s %.3g (relative to E at the move's end)\n",
+          r->driven ? " - W)" : ") ", r->energy_drift);
   fprintf(f, "  energy balance E - E0 - W + D  %.3g of max E\n", r->balance_err);
   if (isfinite(r->err_rel))
     fprintf(f, "\nestimated error of the history (%s; relative rms over the whole run / after "
