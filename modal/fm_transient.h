@@ -1,7 +1,9 @@
 /*
  * fm_transient.h -- the link's response to a prescribed motor rotation
- * theta(t) (paper Sect. 4): the extended link's FE model (fem/fm_linkfe.h,
- * the one model; the paper's link is its one-segment clamped case), written
+ * theta(t) (paper Sect. 4), or to a motor torque driving a free hub
+ * (fm_drive: theta a state, a PID law or a torque table): the extended
+ * link's FE model (fem/fm_linkfe.h, the one model; the paper's link is its
+ * one-segment clamped case), written
  * in the frame that turns with the motor, with tension-only cables of true
  * length.
  *
@@ -286,11 +288,13 @@ typedef struct {
  * foreshortening, so that their pull compresses the link in the force, the
  * Newton matrix and the energy.  Refused (FM_EINPUT, the message names the
  * feature): a free hub (kt = 0: nothing holds the link to a prescribed
- * motor angle), an offset ey across the tip's axis and an axially flexible
- * link coupled to bending (the turning-frame equations here are those of
- * masses on the link's axis with no axial inertia: an off-axis payload or
- * an axial DOF brings centrifugal and Coriolis terms they do not have), a
- * pre-tension that buckles the link (the message starts "pre-tension").
+ * motor angle) unless o->drive drives it by a torque (then the hub must be
+ * free: FM_EINPUT for a clamped or compliant one, "hub: ..."), an offset ey
+ * across the tip's axis and an axially flexible link coupled to bending
+ * (the turning-frame equations here are those of masses on the link's axis
+ * with no axial inertia: an off-axis payload or an axial DOF brings
+ * centrifugal and Coriolis terms they do not have), a pre-tension that
+ * buckles the link (the message starts "pre-tension").
  * FM_OK with *out set when the run completed (read warn and balance_ok);
  * FM_EINPUT for bad options or a smooth move shorter than the step (the
  * message starts "motion 'duration'"), FM_ENUM when Newton fails even on the

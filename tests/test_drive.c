@@ -39,12 +39,14 @@ static double j_total(const fm_link *l) {
   return l->seg[0].rho * len * len * len / 3.0 + l->mp * a * a + l->jp + l->jm;
 }
 
-/* The linear closed loop of the reduced plant: x' = A x + B tau, tau = kp
- * (r - y_angle) + kd (r' - y_rate), integrated by RK4 with nsub substeps per
+/* The linear closed loop of the reduced plant: x' = A x + B tau, z' = r -
+ * y_angle, tau = kp (r - y_angle) + kd (r' - y_rate) + ki z + kw y_tip,
+ * integrated by RK4 (the state x and z, z last) with nsub substeps per
  * history step dt; hub angle and tip deflection at every step into th, w. */
-static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, double kp, double kd,
+static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, const double gain[4],
                               double dt, long nsteps, double *th, double *w) {
-  const int nx = p->nx;
+  const double kp = gain[0], kd = gain[1], ki = gain[2], kw = gain[3];
+  const int nx = p->nx + 1, np = p->nx;
   double omax = 0.0;
   for (int i = 0; i < p->nmodes; i++)
     omax = fmax(omax, 2.0 * FM_PI * p->hz[i]);
@@ -54,11 +56,11 @@ static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, double kp,
   double h = dt / nsub;
   double *x = calloc((size_t)nx * 6, sizeof(double));
   double *k[4] = {x + nx, x + 2 * nx, x + 3 * nx, x + 4 * nx}, *xs = x + 5 * nx;
-  const double *ca = p->c, *cr = p->c + nx, *cw = p->c + 2 * nx;
+  const double *ca = p->c, *cr = p->c + np, *cw = p->c + 2 * np;
   ck_assert(p->d[0] == 0.0 && p->d[1] == 0.0 && p->d[2] == 0.0);
   for (long s = 0; s <= nsteps; s++) {
     double ya = 0.0, yw = 0.0;
-    for (int i = 0; i < nx; i++) {
+    for (int i = 0; i < np; i++) {
       ya += ca[i] * x[i];
       yw += cw[i] * x[i];
     }
@@ -76,19 +78,21 @@ static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, double kp,
             xs[i] = x[i] + cs[st] * h * k[st - 1][i];
           xi = xs;
         }
-        double r, rd, rdd, a = 0.0, v = 0.0;
+        double r, rd, rdd, a = 0.0, v = 0.0, y = 0.0;
         fm_motion_eval(mo, t + cs[st] * h, &r, &rd, &rdd);
-        for (int i = 0; i < nx; i++) {
+        for (int i = 0; i < np; i++) {
           a += ca[i] * xi[i];
           v += cr[i] * xi[i];
+          y += cw[i] * xi[i];
         }
-        double tau = kp * (r - a) + kd * (rd - v);
-        for (int i = 0; i < nx; i++) {
+        double tau = kp * (r - a) + kd * (rd - v) + ki * xi[np] + kw * y;
+        for (int i = 0; i < np; i++) {
           double acc = p->b[i] * tau;
-          for (int m = 0; m < nx; m++)
-            acc += p->a[(size_t)i * (size_t)nx + (size_t)m] * xi[m];
+          for (int m = 0; m < np; m++)
+            acc += p->a[(size_t)i * (size_t)np + (size_t)m] * xi[m];
           k[st][i] = acc;
         }
+        k[st][np] = r - a;
       }
       for (int i = 0; i < nx; i++)
         x[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
@@ -111,7 +115,8 @@ static double rel_rms(const double *a, const double *b, long n) {
  * D-free outputs); the relative rms differences of hub angle and tip
  * deflection into eth, ew; the energy balance with the motor's work and
  * the error control are asserted. */
-static void against_plant(double t0, double move_t, double *eth, double *ew) {
+static void against_plant(double t0, double move_t, const double gain[4], double *eth,
+                          double *ew) {
   fm_link l = motor_deck();
   l.seg[0].elements = 40;
   l.t0 = t0;
@@ -122,8 +127,10 @@ static void against_plant(double t0, double move_t, double *eth, double *ew) {
   o.t0 = t0;
   o.motion = fm_motion_smooth(FM_PROFILE_QUINTIC, MOVE_DEG * FM_PI / 180.0, 0.0, move_t);
   o.drive.kind = FM_DRIVE_PID;
-  o.drive.kp = KP;
-  o.drive.kd = KD;
+  o.drive.kp = gain[0];
+  o.drive.kd = gain[1];
+  o.drive.ki = gain[2];
+  o.drive.kw = gain[3];
   fm_sim_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
@@ -142,16 +149,31 @@ static void against_plant(double t0, double move_t, double *eth, double *ew) {
   ck_assert_msg(fm_plant_new(&l, &po, &p, &e) == FM_OK, "plant: %s", e.msg);
   long n = r->nout;
   double *th = malloc((size_t)n * sizeof(double)), *w = malloc((size_t)n * sizeof(double));
-  plant_closed_loop(p, &o.motion, KP, KD, r->dt, n - 1, th, w);
+  plant_closed_loop(p, &o.motion, gain, r->dt, n - 1, th, w);
   *eth = rel_rms(r->h[FM_H_THETA], th, n);
   *ew = rel_rms(r->h[FM_H_W], w, n);
-  double wpk = 0.0;
-  for (long k = 0; k < n; k++)
+  /* the summary's figures against the plant's: the tracking error's peak
+   * during the move, the residual tip deflection's peak after it */
+  double wpk = 0.0, trk = 0.0, res = 0.0;
+  for (long k = 0; k < n; k++) {
+    double t = r->h[FM_H_T][k], ref, rd, rdd;
+    fm_motion_eval(&o.motion, t, &ref, &rd, &rdd);
     wpk = fmax(wpk, fabs(w[k]));
-  printf("PD on the free hub (kp %g, kd %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
+    if (t < move_t * (1.0 - 1e-12))
+      trk = fmax(trk, fabs(ref - th[k]));
+    else
+      res = fmax(res, fabs(w[k]));
+  }
+  double etrk = fabs(r->track_peak / trk - 1.0), eres = fabs(r->resid_peak / res - 1.0);
+  printf("  tracking error peak %.6g deg (plant %.6g: %.1e), residual tip peak %.6g mm (plant "
+         "%.6g: %.1e)\n",
+         r->track_peak * 180.0 / FM_PI, trk * 180.0 / FM_PI, etrk, 1e3 * r->resid_peak,
+         1e3 * res, eres);
+  ck_assert_msg(etrk < 1e-3 && eres < 2e-2, "tracking %.2e, residual %.2e", etrk, eres);
+  printf("PID on the free hub (kp %g, kd %g, ki %g, tip gain %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
          "hub angle rel. rms %.3e, tip deflection rel. rms %.3e (plant's peak %.4g mm); final "
          "theta %.6f deg, peak torque %.5g N m, energy balance %.2e, est. error %.2e\n",
-         KP, KD, MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
+         gain[0], gain[1], gain[2], gain[3], MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
          r->h[FM_H_THETA][n - 1] * 180.0 / FM_PI, r->torque_peak, r->balance_err, r->err_rel);
   fflush(stdout);
   ck_assert_msg(r->balance_err < 1e-6, "energy balance %.3e", r->balance_err);
@@ -169,8 +191,8 @@ static void against_plant(double t0, double move_t, double *eth, double *ew) {
  * 1.5 mm), and the angle's bound is held at 5e-5 so that a 1 % error in a
  * gain (kd x 1.01: 2.8e-4) fails. */
 START_TEST(pd_against_plant) {
-  double eth, ew;
-  against_plant(0.0, 1.0, &eth, &ew);
+  double eth, ew, gain[4] = {KP, KD, 0.0, 0.0};
+  against_plant(0.0, 1.0, gain, &eth, &ew);
   ck_assert_msg(eth < 0.01 && ew < 0.01, "hub angle %.3e, tip %.3e rel. rms: beyond 1 %%", eth,
                 ew);
   ck_assert_msg(eth < 5e-5, "hub angle %.3e rel. rms", eth);
@@ -181,8 +203,18 @@ END_TEST
  * plant is the tangent model: 2.2e-7 (angle) and 2.6e-4 (tip); bounds 5e-5
  * and 1e-3 (kd x 1.01: 2.7e-4 and 2.8e-3). */
 START_TEST(pd_against_plant_taut) {
-  double eth, ew;
-  against_plant(0.5, 1.0, &eth, &ew);
+  double eth, ew, gain[4] = {KP, KD, 0.0, 0.0};
+  against_plant(0.5, 1.0, gain, &eth, &ew);
+  ck_assert_msg(eth < 5e-5 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
+}
+END_TEST
+
+/* The integral term and the tip-deflection feedback against the same
+ * closed loop (ki = 0.5 N m/(rad s), tip gain -5 N m/m: about 10 % of the
+ * torque), both cables taut: the same bounds. */
+START_TEST(pid_tip_against_plant) {
+  double eth, ew, gain[4] = {KP, KD, 0.5, -5.0};
+  against_plant(0.5, 1.0, gain, &eth, &ew);
   ck_assert_msg(eth < 5e-5 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
 }
 END_TEST
@@ -311,6 +343,7 @@ static Suite *suite(void) {
   tcase_set_timeout(tc, 300);
   tcase_add_test(tc, pd_against_plant);
   tcase_add_test(tc, pd_against_plant_taut);
+  tcase_add_test(tc, pid_tip_against_plant);
   tcase_add_test(tc, torque_table_constant);
   tcase_add_test(tc, saturated_step);
   suite_add_tcase(s, tc);
