@@ -211,11 +211,12 @@ END_TEST
 
 /* The integral term and the tip-deflection feedback against the same
  * closed loop (ki = 0.5 N m/(rad s), tip gain -5 N m/m: about 10 % of the
- * torque), both cables taut: the same bounds. */
+ * torque), both cables taut: 4.4e-7 (angle) and 2.6e-4 (tip); the angle's
+ * bound 5e-6 fails ki x 1.01 (3.3e-5) and the tip gain x 1.01 (1.8e-5). */
 START_TEST(pid_tip_against_plant) {
   double eth, ew, gain[4] = {KP, KD, 0.5, -5.0};
   against_plant(0.5, 1.0, gain, &eth, &ew);
-  ck_assert_msg(eth < 5e-5 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
+  ck_assert_msg(eth < 5e-6 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
 }
 END_TEST
 
