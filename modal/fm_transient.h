@@ -1,7 +1,9 @@
 /*
  * fm_transient.h -- the link's response to a prescribed motor rotation
- * theta(t) (paper Sect. 4): the extended link's FE model (fem/fm_linkfe.h,
- * the one model; the paper's link is its one-segment clamped case), written
+ * theta(t) (paper Sect. 4), or to a motor torque driving a free hub
+ * (fm_drive: theta a state, a PID law or a torque table): the extended
+ * link's FE model (fem/fm_linkfe.h, the one model; the paper's link is its
+ * one-segment clamped case), written
  * in the frame that turns with the motor, with tension-only cables of true
  * length.
  *
@@ -46,6 +48,30 @@
 #include "fm_model.h"
 #include "fm_motion.h"
 
+/* What drives the hub (issue 15).  FM_DRIVE_MOTION: the motor angle theta(t)
+ * is the [motion] profile (prescribed).  With a torque drive the hub is free
+ * (fm_link kt = 0): the motor and hub angle theta is a state, the link is
+ * clamped to the hub (its root slope is theta), and the angular momentum
+ *   d/dt [fth^T q' + thd (irig + jm + q^T M_th q)] = tau - c thd
+ * (c: fm_link friction, N m s/rad) joins the turning-frame equations; tau is
+ *   FM_DRIVE_PID:   kp e + kd e' + ki int_0^t e + kw w(L), e = theta_ref - theta,
+ *                   theta_ref(t) and its rate the [motion] profile;
+ *   FM_DRIVE_TABLE: the table tau(t_i) linearly interpolated, 0 after its end,
+ * each clipped to +-torque_limit.  The hub starts at rest at theta = 0 (a
+ * reference that starts elsewhere, a [motion] table, is a step). */
+typedef enum { FM_DRIVE_MOTION = 0, FM_DRIVE_PID, FM_DRIVE_TABLE } fm_drive_kind;
+typedef struct {
+  fm_drive_kind kind;
+  double kp;            /* N m/rad */
+  double kd;            /* N m s/rad */
+  double ki;            /* N m/(rad s) */
+  double kw;            /* tip-deflection feedback, N m/m: + kw w(L) in tau */
+  double torque_limit;  /* |tau| <= torque_limit, N m (INFINITY or 0: none) */
+  int ntab;             /* FM_DRIVE_TABLE: points (>= 2) */
+  const double *tab_t;  /* s, strictly increasing, from >= 0 (borrowed) */
+  const double *tab_tau; /* N m (borrowed) */
+} fm_drive;
+
 typedef struct {
   double t_end;        /* end of the run, s (> 0) */
   double dt;           /* time step, s; 0: chosen to meet rtol, or (rtol 0) the default,
@@ -80,7 +106,8 @@ typedef struct {
                           step regardless */
   double settle_tol;   /* |d_rtp| band for the settling time, m; 0: 2 % of the peak
                           |d_rtp| after the move */
-  fm_motion motion;    /* hub rotation (borrowed) */
+  fm_motion motion;    /* hub rotation (borrowed); with a PID drive the reference */
+  fm_drive drive;      /* FM_DRIVE_MOTION (zeroed): the motion is prescribed */
 } fm_sim_opts;
 
 /* Defaults: 10 s after... t_end 0 (must be set), dt 0, alpha 0, full basis,
@@ -112,7 +139,14 @@ enum {
   FM_H_TOTAL,    /* kinetic + strain + cable, J */
   FM_H_WORK,     /* work done by the hub torque since t = 0, J */
   FM_H_DISS,     /* energy dissipated by damping since t = 0, J */
-  FM_H_TORQUE,   /* torque the hub exerts on link and payload, N m */
+  FM_H_TORQUE,   /* torque the hub exerts on link and payload, N m; with a torque
+                    drive the motor's torque tau (after the limit) */
+  FM_H_THREF,    /* the controller's reference theta_ref, rad (the motion; torque
+                    drives only, like the columns below) */
+  FM_H_TAU_P,    /* kp e, N m (before the limit) */
+  FM_H_TAU_D,    /* kd e', N m */
+  FM_H_TAU_I,    /* ki int e, N m */
+  FM_H_TAU_W,    /* kw w(L), N m */
   FM_H_NCOL
 };
 extern const char *const fm_history_names[FM_H_NCOL];
@@ -190,9 +224,25 @@ typedef struct {
   double err_rel;            /* the history's relative error: the largest err_rel_rms and
                                 err_rel_free of w_tip and d_rtp (what rtol bounds) */
   int err_ok;                /* err_rel <= rtol (1 with a fixed step) */
+  /* torque drive (driven 0: a prescribed motion, the figures below 0) */
+  int driven;                /* fm_drive_kind of the run */
+  double torque_peak;        /* max |tau|, N m */
+  double t_torque_peak;      /* when, s */
+  double track_peak;         /* max |theta_ref - theta| while the reference moves, rad */
+  double track_final;        /* theta_ref - theta at t_end, rad */
+  double resid_peak;         /* max |w(L)| after the move, m */
+  double resid_rms;          /* rms w(L) after the move, m */
+  double sat_time;           /* time at the limit, s: the trapezoidal integral of the
+                                indicator |tau| >= (1 - FM_SIM_SAT_TOL) torque_limit over
+                                the history's steps (a run at the limit throughout:
+                                t_end; one arc [0, t1]: t1 to dt / 2) */
+  long sat_steps;            /* the history's steps at the limit */
   int nwarn;
   char warn[FM_SIM_MAX_WARN][256];
 } fm_sim_result;
+
+/* A history step is at the torque limit when |tau| >= (1 - this) torque_limit. */
+#define FM_SIM_SAT_TOL 1e-9
 
 /* The CLI's default tolerance on err_rel.  The estimate is 1.2 .. 8 times the
  * true error (FM_SIM_ERR_FACTOR); on the paper's move (p >= 2.3: at least 2.9
@@ -238,11 +288,13 @@ typedef struct {
  * foreshortening, so that their pull compresses the link in the force, the
  * Newton matrix and the energy.  Refused (FM_EINPUT, the message names the
  * feature): a free hub (kt = 0: nothing holds the link to a prescribed
- * motor angle), an offset ey across the tip's axis and an axially flexible
- * link coupled to bending (the turning-frame equations here are those of
- * masses on the link's axis with no axial inertia: an off-axis payload or
- * an axial DOF brings centrifugal and Coriolis terms they do not have), a
- * pre-tension that buckles the link (the message starts "pre-tension").
+ * motor angle) unless o->drive drives it by a torque (then the hub must be
+ * free: FM_EINPUT for a clamped or compliant one, "hub: ..."), an offset ey
+ * across the tip's axis and an axially flexible link coupled to bending
+ * (the turning-frame equations here are those of masses on the link's axis
+ * with no axial inertia: an off-axis payload or an axial DOF brings
+ * centrifugal and Coriolis terms they do not have), a pre-tension that
+ * buckles the link (the message starts "pre-tension").
  * FM_OK with *out set when the run completed (read warn and balance_ok);
  * FM_EINPUT for bad options or a smooth move shorter than the step (the
  * message starts "motion 'duration'"), FM_ENUM when Newton fails even on the
