@@ -366,6 +366,18 @@ def _(c):
                 sim_text(c.run("simulate", "--elements", "40")))
 
 
+@fig("response-eta")
+def _(c):
+    """`response --eta 0.02`, hub_torque -> tip_position, 10 modes, 400 elements, Table 1
+    on the motor with cables and without: the largest error of the reduced model below
+    half its 10th frequency, and the diagonal modal loss factor's figure it replaced."""
+    r = [c.json("response", f"meshes/{d}.ini", "--input", "hub_torque", "--output",
+                "tip_position", "--modes", "10", "--eta", "0.02", "--elements", "400")
+         for d in ("steel_cable_motor", "steel_nocable_motor")]
+    return (f"largest error below {r[0]['band_hz']:.0f} Hz of {e1(r[0]['max_error'])} "
+            f"({e1(r[1]['max_error'])} without cables")
+
+
 @fig("simulate-motor")
 def _(c):
     """`flexmodal simulate meshes/pd_motor.ini`: its control and motion lines and the
