@@ -265,9 +265,7 @@ int fm_cmd_response(int argc, char **argv) {
   fm_cli_common co = {0};
   co.format = FM_FMT_TEXT;
   static fm_plant_opts po;
-  memset(&po, 0, sizeof po);
-  po.nzeta = 1;
-  po.static_correction = 1;
+  fm_plant_opts_init(&po, FM_IN_HUB_TORQUE, 0);
   int have_input = 0, c;
   long elements = 0, points = 200;
   double from = NAN, to = NAN, eta = 0.0;

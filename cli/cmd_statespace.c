@@ -131,9 +131,7 @@ int fm_cmd_statespace(int argc, char **argv) {
   fm_cli_common co = {0};
   co.format = FM_FMT_JSON;
   static fm_plant_opts po; /* large (the zeta list) */
-  memset(&po, 0, sizeof po);
-  po.nzeta = 1;
-  po.static_correction = 1;
+  fm_plant_opts_init(&po, FM_IN_HUB_TORQUE, 0);
   int have_input = 0, relax = 0, zeta_given = 0, c;
   long elements = 0;
   const char *mat = NULL;

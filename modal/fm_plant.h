@@ -152,6 +152,11 @@ const char *fm_plant_output_unit(const fm_plant_output *o);
  * hub_rate / tip_position on a clamped hub, a point the link has not, more
  * modes than DOFs, a --zeta list of the wrong length; FM_ENUM when a solver
  * fails.  The modal run's checks are in (*out)->run. */
+/* *o cleared to the defaults: the input in, modes kept (0: the caller's to set),
+ * zeta 0 for every mode, no Rayleigh terms, the static correction on, no
+ * outputs yet (o->out, o->nout are the caller's). */
+void fm_plant_opts_init(fm_plant_opts *o, fm_plant_input in, int modes);
+
 fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out, fm_error *err);
 void fm_plant_free(fm_plant *p);
 

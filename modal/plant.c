@@ -186,6 +186,14 @@ static fm_status check_pair(const fm_link *l, const fm_plant_opts *o, fm_error *
   return FM_OK;
 }
 
+void fm_plant_opts_init(fm_plant_opts *o, fm_plant_input in, int modes) {
+  memset(o, 0, sizeof *o);
+  o->input = in;
+  o->modes = modes;
+  o->nzeta = 1;
+  o->static_correction = 1;
+}
+
 fm_status fm_plant_new(const fm_link *l, const fm_plant_opts *o, fm_plant **out, fm_error *err) {
   *out = NULL;
   fm_status st = check_pair(l, o, err);

@@ -135,15 +135,12 @@ static void against_plant(double t0, double move_t, const double gain[4], double
   fm_error e = {0};
   ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
 
-  fm_plant_opts po = {0};
-  po.input = FM_IN_HUB_TORQUE;
+  fm_plant_opts po;
+  fm_plant_opts_init(&po, FM_IN_HUB_TORQUE, 12);
   po.nout = 3;
   po.out[0].kind = FM_OUT_HUB_ANGLE;
   po.out[1].kind = FM_OUT_HUB_RATE;
   po.out[2].kind = FM_OUT_TIP_DEFLECTION;
-  po.modes = 12;
-  po.nzeta = 1;
-  po.zeta[0] = 0.0;
   po.static_correction = 0;
   fm_plant *p = NULL;
   ck_assert_msg(fm_plant_new(&l, &po, &p, &e) == FM_OK, "plant: %s", e.msg);

@@ -319,12 +319,8 @@ START_TEST(oom_plant) {
   l.kt = 0.0;
   l.jm = 1e-4;
   fm_plant_opts o;
-  memset(&o, 0, sizeof o);
-  o.input = FM_IN_HUB_TORQUE;
-  o.modes = 3;
-  o.nzeta = 1;
+  fm_plant_opts_init(&o, FM_IN_HUB_TORQUE, 3);
   o.zeta[0] = 0.01;
-  o.static_correction = 1;
   o.nout = 3;
   o.out[0].kind = FM_OUT_HUB_ANGLE;
   o.out[1].kind = FM_OUT_TIP_POSITION;

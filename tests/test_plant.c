@@ -24,11 +24,7 @@ static fm_link table1(int cable, long el) {
 
 static fm_plant_opts opts(fm_plant_input in, int modes) {
   fm_plant_opts o;
-  memset(&o, 0, sizeof o);
-  o.input = in;
-  o.modes = modes;
-  o.nzeta = 1;
-  o.static_correction = 1;
+  fm_plant_opts_init(&o, in, modes);
   return o;
 }
 

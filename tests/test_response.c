@@ -385,11 +385,7 @@ END_TEST
 static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind out, int modes,
                             double eta, double from, double to, int n) {
   fm_plant_opts o;
-  memset(&o, 0, sizeof o);
-  o.input = in;
-  o.modes = modes;
-  o.nzeta = 1;
-  o.static_correction = 1;
+  fm_plant_opts_init(&o, in, modes);
   o.nout = 1;
   o.out[0] = (fm_plant_output){out, 0};
   fm_response *r = NULL;
@@ -529,11 +525,7 @@ START_TEST(eta_zero_identical) {
   lm.kt = 0.0;
   lm.jm = 1e-4;
   fm_plant_opts o;
-  memset(&o, 0, sizeof o);
-  o.input = FM_IN_HUB_TORQUE;
-  o.modes = 6;
-  o.nzeta = 1;
-  o.static_correction = 1;
+  fm_plant_opts_init(&o, FM_IN_HUB_TORQUE, 6);
   o.nout = 1;
   o.out[0] = (fm_plant_output){FM_OUT_TIP_POSITION, 0};
   fm_response *a = NULL, *b = NULL;

@@ -45,11 +45,7 @@ static fm_link motor(int cable, long el) { /* torque-driven: free hub, jm = 1e-4
 static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind out, int modes,
                             double hz) {
   fm_plant_opts o;
-  memset(&o, 0, sizeof o);
-  o.input = in;
-  o.modes = modes;
-  o.nzeta = 1;
-  o.static_correction = 1;
+  fm_plant_opts_init(&o, in, modes);
   o.nout = 1;
   o.out[0] = (fm_plant_output){out, 0};
   fm_response *r = NULL;
