@@ -2,6 +2,7 @@
  * (fm_analytic.h). */
 #include "fm_analytic.h"
 #include "fm_brent.h"
+#include "fm_inertia.h"
 
 #include <float.h>
 #include <math.h>
@@ -49,16 +50,6 @@ double fm_det_eval(const fm_det_params *p, double x) {
   return (ich + c) + q * sm - g * (c * t + s) - g * q * dl;
 }
 
-/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
-static int negcount2(double a, double b, double d) {
-  double det = a * d - b * b;
-  if (det < 0.0)
-    return 1;
-  if (det > 0.0)
-    return a < 0.0 ? 2 : 0;
-  return (a + d) < 0.0 ? 1 : 0;
-}
-
 long fm_det_count(const fm_det_params *p, double x) {
   double c = cos(x), s = sin(x), t = tanh(x), sm, dl; /* dl = (1 - cos cosh)/cosh: */
   cancelling(x, &sm, &dl);                            /* the clamped-clamped determinant */
@@ -69,7 +60,7 @@ long fm_det_count(const fm_det_params *p, double x) {
    * EI b): P + dl * Q, P from the member, Q the payload and cable terms. */
   double qw = p->kc_nd / (x * x * x) - p->mp_nd * x, qt = -p->gamma_p * x * x * x;
   double a = (c * t + s) + dl * qw, b = s * t, d = sm + dl * qt;
-  int neg = negcount2(a, b, d);
+  int neg = fm_negcount2(a, b, d);
   if (dl < 0.0) /* the matrix was multiplied by a negative number */
     neg = 2 - neg - (a * d - b * b == 0.0 ? 1 : 0);
   return j0 + neg;

@@ -9,6 +9,9 @@
 
 #include "fm_base.h"
 
+/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
+int fm_negcount2(double a, double b, double d);
+
 /* Negative eigenvalues of the symmetric n x n a (column-major, ld n, the
  * lower triangle read), from LAPACK's Bunch-Kaufman LDL^T (dsytrf), which
  * overwrites a.  An exactly zero pivot (a singular a) is not counted.

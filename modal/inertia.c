@@ -7,8 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Negative eigenvalues of the symmetric 2x2 [[a, b], [b, d]]. */
-static int negcount2(double a, double b, double d) {
+int fm_negcount2(double a, double b, double d) {
   double det = a * d - b * b;
   if (det < 0.0)
     return 1;
@@ -40,7 +39,7 @@ fm_status fm_inertia_dense(double *a, int n, long *neg, fm_error *err) {
     } else {
       double b = a[(size_t)(k + 1) + (size_t)k * (size_t)n];
       double e = a[(size_t)(k + 1) + (size_t)(k + 1) * (size_t)n];
-      cnt += negcount2(d, b, e);
+      cnt += fm_negcount2(d, b, e);
       k += 2;
     }
   }

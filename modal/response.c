@@ -71,6 +71,23 @@ static fm_status hub_friction(const fm_link *l, const fm_plant_output *o, const 
   return FM_OK;
 }
 
+/* The exact response per unit input at omega (rad/s): undamped, or
+ * hysteretic with eta > 0, and with the hub friction closed around it when
+ * friction > 0 (a hub that turns). */
+static fm_status exact_point(const fm_link *l, const fm_plant_output *o, const fm_exact_load *q,
+                             double eta, double friction, double omega, double complex *y,
+                             fm_error *err) {
+  fm_exact_state s, si;
+  fm_status st = eta == 0.0 ? fm_exact_harmonic_load(l, omega, q, &s, err)
+                            : fm_exact_harmonic_damped(l, omega, eta, q, &s, &si, err);
+  if (st)
+    return st;
+  *y = exact_output(l, o, &s, omega);
+  if (eta != 0.0) /* the outputs are linear in the state: re + i im */
+    *y += I * exact_output(l, o, &si, omega);
+  return friction > 0.0 ? hub_friction(l, o, q, eta, &s, &si, omega, y, err) : FM_OK;
+}
+
 /* C (i omega I - A)^-1 B + D of the plant's first output; a is nx x nx
  * complex scratch, x nx, piv nx. */
 static fm_status reduced_output(const fm_plant *p, double omega, double complex *a,
@@ -259,10 +276,8 @@ fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, doubl
                                             &r->reduced[k], err);
     if (st)
       goto fail;
-    fm_exact_state s, si;
     fm_error e2 = {0};
-    fm_status se = eta == 0.0 ? fm_exact_harmonic_load(l, omega, &q, &s, &e2)
-                              : fm_exact_harmonic_damped(l, omega, eta, &q, &s, &si, &e2);
+    fm_status se = exact_point(l, &o->out[0], &q, eta, r->friction, omega, &r->exact[k], &e2);
     if (se == FM_ENUM && strstr(e2.msg, "singular")) {
       r->exact[k] = NAN;
       r->err[k] = NAN;
@@ -273,23 +288,6 @@ fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, doubl
       *err = e2;
       st = se;
       goto fail;
-    }
-    r->exact[k] = exact_output(l, &o->out[0], &s, omega);
-    if (eta != 0.0) /* the outputs are linear in the state: re + i im */
-      r->exact[k] += I * exact_output(l, &o->out[0], &si, omega);
-    if (r->friction > 0.0) {
-      se = hub_friction(l, &o->out[0], &q, eta, &s, &si, omega, &r->exact[k], &e2);
-      if (se == FM_ENUM && strstr(e2.msg, "singular")) {
-        r->exact[k] = NAN;
-        r->err[k] = NAN;
-        r->nsingular++;
-        continue;
-      }
-      if (se) {
-        *err = e2;
-        st = se;
-        goto fail;
-      }
     }
     double me = cabs(r->exact[k]);
     r->err[k] = fabs(cabs(r->reduced[k]) - me) / me;
