@@ -6,7 +6,8 @@
 # written together, and the bad inputs (exit 2, the option named, nothing
 # written).  With octave and its control package: Octave's pole and dcgain on
 # the .mat (tests/octave/check_plant.m), its freqresp/bode against `response`'s
-# reduced magnitude and phase (1e-9) and its lsim against `simulate` of a small
+# reduced magnitude and phase (1e-9), its zero against the reduced zeros
+# (1e-8) and its lsim against `simulate` of a small
 # move, without cables and with pre-tensioned ones (1e-6 of the peak;
 # tests/octave/check_response.m); exit 77 (skipped)
 # without them, with the reason.

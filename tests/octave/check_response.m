@@ -8,6 +8,9 @@
 %         (magnitude and phase both: a phase error dphi alone gives dphi rad);
 %         the magnitude in dB to 1e-7 dB and the phase to 1e-7 deg are the
 %         same statement, printed for the reader.
+%   zero: zero(ss(A,B,C,D)) against the JSON's reduced_zeros, each within
+%         1e-8 relative (measured 1e-10), and no Octave zero below twice
+%         their largest that flexmodal does not list.
 %   lsim: the motion-driven plant (hub_acceleration -> tip_deflection) under
 %         the hub acceleration of a quintic move, lsim with first-order hold
 %         on a grid of dt, against the w_tip column of `flexmodal simulate
@@ -44,6 +47,31 @@ for f = 1:rows(bode_files)
   bm = bm(:);
   fails += report(max(abs(bm ./ mag - 1)) < 1e-9, sprintf("%s: bode's magnitude, 1e-9", name), ...
                   max(abs(bm ./ mag - 1)));
+  % zero: Octave's transmission zeros of the same plant against response's
+  % reduced_zeros (flexmodal's dggev of the Rosenbrock pencil, Im >= 0 listed):
+  % each of flexmodal's has an Octave zero within 1e-8 of its modulus, and
+  % each finite Octave zero with Im >= 0 up to twice the largest of them is
+  % one of flexmodal's (no zero missed or invented)
+  zo = zero(sys);
+  zo = zo(isfinite(zo));
+  zo = zo(imag(zo) >= -1e-9 * abs(zo));
+  zf = zeros(0, 1);
+  if isstruct(j.reduced_zeros)
+    zf = [j.reduced_zeros.re](:) + 1i * [j.reduced_zeros.im](:);
+  end
+  ez = 0;
+  for q = zf.'
+    ez = max(ez, min([abs(zo - q); Inf]) / abs(q));
+  end
+  zmax = max([abs(zf); 0]);
+  zin = zo(abs(zo) <= 2 * zmax);
+  eo = 0;
+  for q = zin.'
+    eo = max(eo, min([abs(zf - q); Inf]) / abs(q));
+  end
+  fails += report(!isempty(zf) && ez < 1e-8 && eo < 1e-8, ...
+                  sprintf("%s: Octave's zero against response's %d reduced zeros, 1e-8 (both ways; Octave's own: %d below 2 |z|max)", ...
+                          name, numel(zf), numel(zin)), max(ez, eo));
 end
 for f = 1:rows(lsim_files)
   x = load(lsim_files{f, 1});
