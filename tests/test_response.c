@@ -451,14 +451,18 @@ static void all_modes_check(int cable) {
   fe_free(&d);
 }
 
-START_TEST(reduced_all_modes) { all_modes_check(0); }
+START_TEST(reduced_all_modes) {
+  all_modes_check(0);
+}
 END_TEST
 
 /* (b') The same with the cables (Table 1 on the motor): the hysteretic EI in
  * the modal basis is i eta Phi^T K_b Phi, full, not i eta Omega^2 (which
  * would damp the cables' share too: 0.45 off at the peaks of the README's
  * 10-mode example before); with every mode kept it is exact, 1e-9. */
-START_TEST(reduced_all_modes_cables) { all_modes_check(1); }
+START_TEST(reduced_all_modes_cables) {
+  all_modes_check(1);
+}
 END_TEST
 
 /* (b) The static correction's residual flexibility damped too: a clamped
@@ -534,7 +538,8 @@ START_TEST(eta_zero_identical) {
   ck_assert(!memcmp(a->exact, b->exact, 40 * sizeof *a->exact));
   ck_assert(!memcmp(a->reduced, b->reduced, 40 * sizeof *a->reduced));
   ck_assert(a->nezeros == b->nezeros && a->nrzeros == b->nrzeros);
-  ck_assert(!memcmp(a->ezeros, b->ezeros, (size_t)a->nezeros * sizeof *a->ezeros));
+  ck_assert(a->nezeros == 0 ||
+            !memcmp(a->ezeros, b->ezeros, (size_t)a->nezeros * sizeof *a->ezeros));
   ck_assert(b->eta == 0.0);
   fm_response_free(a);
   fm_response_free(b);
