@@ -445,7 +445,8 @@ static void all_modes_check(int cable) {
       fm_response_free(r);
     }
   }
-  ck_assert_msg(worst < 1e-9, "reduced (all modes, cable %d) vs FE: %.3e > 1e-9", cable, worst);
+  ck_assert_msg(worst < (cable ? 1e-8 : 1e-9), "reduced (all modes, cable %d) vs FE: %.3e", cable,
+                worst);
   free(b);
   free(x);
   fe_free(&d);
@@ -459,7 +460,9 @@ END_TEST
 /* (b') The same with the cables (Table 1 on the motor): the hysteretic EI in
  * the modal basis is i eta Phi^T K_b Phi, full, not i eta Omega^2 (which
  * would damp the cables' share too: 0.45 off at the peaks of the README's
- * 10-mode example before); with every mode kept it is exact, 1e-9. */
+ * 10-mode example before); with every mode kept it is exact: 1e-8 (the FE
+ * reference's dense solve: 2.3e-9 on the netlib reference LAPACK, 1e-10 on
+ * OpenBLAS). */
 START_TEST(reduced_all_modes_cables) {
   all_modes_check(1);
 }

@@ -325,8 +325,10 @@ END_TEST
  * where it shows (c omega |theta| ~ 0.1 - 1).  Two figures: the response
  * itself, to 5e-7 (the 200-element mesh's own error here, 1.8e-7 at most
  * with c = 0), and the damper's share d = 1 - y(c) / y(0) (0.002 to 0.4
- * here; the mesh's error on it is that of theta_0, up to 2.3e-7), to 4e-7
- * relative: c moved by 1e-6 moves d by about 1e-6 of itself. */
+ * here; the mesh's error on it is that of theta_0, up to 2.3e-7 on OpenBLAS
+ * and 7.2e-7 on the netlib reference LAPACK, whose dense solve rounds
+ * differently), to 1.5e-6 relative: c moved by 1e-5 moves d by about 1e-5
+ * of itself (the plant's poles test catches c moved by 1e-6). */
 START_TEST(friction_harmonic) {
   for (int link = 0; link < 2; link++) {
     fm_link l = link ? motor(1, 200) : fm_test_all_features(200), l0 = l;
@@ -387,9 +389,9 @@ START_TEST(friction_harmonic) {
                  l.friction, link ? "free motor" : "all features", hz[k], in, o, creal(r->exact[0]),
                  cimag(r->exact[0]), creal(fev[0][o]), cimag(fev[0][o]), rel, creal(fx), cimag(fx),
                  creal(ff), cimag(ff), relf);
-          ck_assert_msg(rel < 5e-7 && relf < 4e-7,
+          ck_assert_msg(rel < 5e-7 && relf < 1.5e-6,
                         "friction: %.6g Hz input %d output %d: exact vs FE (200 el) rel %.2e (tol "
-                        "5e-7), damper share rel %.2e (tol 4e-7)",
+                        "5e-7), damper share rel %.2e (tol 1.5e-6)",
                         hz[k], in, o, rel, relf);
           worst = fmax(worst, rel);
           worst_f = fmax(worst_f, relf);
