@@ -88,32 +88,6 @@ static fm_status exact_point(const fm_link *l, const fm_plant_output *o, const f
   return friction > 0.0 ? hub_friction(l, o, q, eta, &s, &si, omega, y, err) : FM_OK;
 }
 
-/* C (i omega I - A)^-1 B + D of the plant's first output; a is nx x nx
- * complex scratch, x nx, piv nx. */
-static fm_status reduced_output(const fm_plant *p, double omega, double complex *a,
-                                double complex *x, lapack_int *piv, double complex *g,
-                                fm_error *err) {
-  int n = p->nx;
-  for (int i = 0; i < n; i++) {
-    for (int j = 0; j < n; j++)
-      a[(size_t)i + (size_t)j * (size_t)n] = -p->a[(size_t)i * (size_t)n + (size_t)j];
-    a[(size_t)i + (size_t)i * (size_t)n] += I * omega;
-    x[i] = p->b[i];
-  }
-  lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 1, (lapack_complex_double *)a, n, piv,
-                                  (lapack_complex_double *)x, n);
-  if (info != 0)
-    return fm_fail(err, info < 0 ? FM_ESYS : FM_ENUM,
-                   "response: i omega I - A is singular at %.17g rad/s (a pole on the axis; "
-                   "zgesv info %d)",
-                   omega, (int)info);
-  double complex s = p->d[0];
-  for (int i = 0; i < n; i++)
-    s += p->c[i] * x[i];
-  *g = s;
-  return FM_OK;
-}
-
 /* The reduced plant's first output with hysteretic damping eta, in the
  * frequency domain (fm_response.h): as only EI is damped, the kept modes'
  * equations gain i eta Phi^T K_b Phi (fm_plant.kb_modal; the Galerkin
@@ -123,11 +97,12 @@ static fm_status reduced_output(const fm_plant *p, double omega, double complex 
  * rigid mode untouched; an acceleration output's stiffness part of C
  * (C[2i] = -g omega_i, from eta'' = -omega_i^2 eta + ...) likewise; a
  * displacement output's D (the static correction's residual flexibility,
- * the truncated modes', mostly bending) over 1 + i eta.  Scratch as
- * reduced_output's. */
-static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, double eta,
-                                       double omega, double complex *a, double complex *x,
-                                       lapack_int *piv, double complex *g, fm_error *err) {
+ * the truncated modes', mostly bending) over 1 + i eta; eta = 0 is the
+ * undamped C (i omega I - A)^-1 B + D.  a is nx x nx complex scratch, x nx,
+ * piv nx. */
+static fm_status reduced_output(const fm_plant *p, fm_plant_kind kind, double eta, double omega,
+                                double complex *a, double complex *x, lapack_int *piv,
+                                double complex *g, fm_error *err) {
   const int n = p->nx;
   const double complex h = 1.0 + I * eta;
   const int acc = kind == FM_OUT_TIP_ACCELERATION, disp = kind != FM_OUT_HUB_RATE && !acc;
@@ -140,7 +115,7 @@ static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, do
   /* eta'' gains -i eta sum_j B_ij eta_j, B = Phi^T K_b Phi (fm_plant.kb_modal),
    * eta_j = x[2j] / omega_j */
   const int nm = p->nmodes;
-  for (int i = p->nrigid; i < nm; i++)
+  for (int i = p->nrigid; i < nm && eta != 0.0; i++)
     for (int j = p->nrigid; j < nm; j++) {
       const double om = 2.0 * FM_PI * p->hz[j];
       a[(2 * (size_t)i + 1) + 2 * (size_t)j * (size_t)n] +=
@@ -150,13 +125,12 @@ static fm_status reduced_output_damped(const fm_plant *p, fm_plant_kind kind, do
                                   (lapack_complex_double *)x, n);
   if (info != 0)
     return fm_fail(err, info < 0 ? FM_ESYS : FM_ENUM,
-                   "response: the damped reduced model is singular at %.17g rad/s (zgesv info "
-                   "%d)",
-                   omega, (int)info);
-  double complex s = disp ? p->d[0] / h : p->d[0];
+                   "response: the reduced model is singular at %.17g rad/s (%s; zgesv info %d)",
+                   omega, eta == 0.0 ? "a pole on the axis" : "damped", (int)info);
+  double complex s = disp && eta != 0.0 ? p->d[0] / h : p->d[0];
   for (int i = 0; i < n; i++)
     s += p->c[i] * x[i];
-  if (acc) /* the acceleration's stiffness part: C[2i] = -g_i omega_i holds g_i */
+  if (acc && eta != 0.0) /* the acceleration's stiffness part: C[2i] = -g_i omega_i holds g_i */
     for (int i = p->nrigid; i < nm; i++) {
       const double gi = -p->c[2 * i] / (2.0 * FM_PI * p->hz[i]);
       for (int j = p->nrigid; j < nm; j++)
@@ -185,8 +159,8 @@ static fm_status zeros(const fm_link *l, const fm_plant_opts *o, const fm_exact_
     enum { MAXZ = 64 };
     double sig[MAXZ], w1 = 2.0 * FM_PI * p->hz[p->nrigid], wt = 2.0 * FM_PI * p->hz[p->nmodes - 1];
     int ns = 0;
-    st = fm_exact_real_zeros(l, q, tip_position, NULL, w1 / 100.0, fmax(20.0 * w1, 2.0 * wt),
-                             MAXZ, sig, &ns, &r->zeros_upto, err);
+    st = fm_exact_real_zeros(l, q, tip_position, NULL, w1 / 100.0, fmax(20.0 * w1, 2.0 * wt), MAXZ,
+                             sig, &ns, &r->zeros_upto, err);
     if (st)
       return st;
     if (ns && !(r->ezeros = malloc(2 * (size_t)ns * sizeof *r->ezeros)))
@@ -271,9 +245,7 @@ fm_status fm_response_new_damped(const fm_link *l, const fm_plant_opts *o, doubl
     double hz = n == 1 ? from : from * pow(to / from, (double)k / (double)(n - 1));
     double omega = 2.0 * FM_PI * hz;
     r->hz[k] = hz;
-    st = eta == 0.0 ? reduced_output(r->plant, omega, a, x, piv, &r->reduced[k], err)
-                    : reduced_output_damped(r->plant, o->out[0].kind, eta, omega, a, x, piv,
-                                            &r->reduced[k], err);
+    st = reduced_output(r->plant, o->out[0].kind, eta, omega, a, x, piv, &r->reduced[k], err);
     if (st)
       goto fail;
     fm_error e2 = {0};

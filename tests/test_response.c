@@ -20,6 +20,7 @@
 #include "fm_response.h"
 #include "fm_study.h"
 #include "fm_test.h"
+#include "fm_test_response.h"
 
 #include <complex.h>
 #include <lapacke.h>
@@ -382,19 +383,6 @@ START_TEST(fe_reference_hub_acc) {
 }
 END_TEST
 
-static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind out, int modes,
-                            double eta, double from, double to, int n) {
-  fm_plant_opts o;
-  fm_plant_opts_init(&o, in, modes);
-  o.nout = 1;
-  o.out[0] = (fm_plant_output){out, 0};
-  fm_response *r = NULL;
-  fm_error e = {0};
-  ck_assert_msg(fm_link_check(l, &e) == FM_OK, "%s", e.msg);
-  ck_assert_msg(fm_response_new_damped(l, &o, eta, from, to, n, &r, &e) == FM_OK, "%s", e.msg);
-  return r;
-}
-
 /* (b) The reduced damped response with every mode kept (the Table 1 link on
  * a free hub, jm = 1e-4 kg m^2, no cable: K = K_b, asserted to 1e-12, so the
  * modal 1/(omega_i^2 (1 + i eta) - omega^2) is exact) against the same FE
@@ -415,7 +403,7 @@ static void all_modes_check(int cable) {
   const int t = fe->nnodes - 1, n = d.n;
   const fm_plant_kind outs[] = {FM_OUT_HUB_ANGLE, FM_OUT_TIP_POSITION, FM_OUT_TIP_ACCELERATION,
                                 FM_OUT_ROOT_MOMENT};
-  fm_response *r0 = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, n, eta, 1.0, 1.0, 1);
+  fm_response *r0 = fm_test_respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, n, eta, 1.0, 1.0, 1);
   double hz[9];
   for (int i = 0; i < 4; i++)
     hz[2 * i] = r0->plant->hz[i + 1];
@@ -435,7 +423,7 @@ static void all_modes_check(int cable) {
         ei * (-4.0 * h1 * x[fe->dof_t[0]] + 6.0 * x[fe->dof_w[1]] - 2.0 * h1 * x[fe->dof_t[1]]) /
             (h1 * h1)};
     for (int o = 0; o < 4; o++) {
-      fm_response *r = respond(&l, FM_IN_HUB_TORQUE, outs[o], n, eta, hz[k], hz[k], 1);
+      fm_response *r = fm_test_respond(&l, FM_IN_HUB_TORQUE, outs[o], n, eta, hz[k], hz[k], 1);
       const double rel = cabs(r->reduced[0] - fo[o]) / cabs(fo[o]);
       printf("all %d modes, eta %g, %.10g Hz, output %d: reduced %.12e%+.12ei FE %.12e%+.12ei "
              "(%.1e)\n",
@@ -484,7 +472,7 @@ START_TEST(reduced_static_correction) {
   const int t = fe->nnodes - 1, n = d.n;
   double complex *b = calloc((size_t)n, sizeof *b), *x = malloc((size_t)n * sizeof *x);
   b[fe->dof_w[t]] = 1.0;
-  fm_response *r = respond(&l, FM_IN_TIP_FORCE, FM_OUT_TIP_DEFLECTION, 3, eta, 1.0, 1.0, 1);
+  fm_response *r = fm_test_respond(&l, FM_IN_TIP_FORCE, FM_OUT_TIP_DEFLECTION, 3, eta, 1.0, 1.0, 1);
   const double hz = 0.1 * r->plant->hz[0], w = 2.0 * PI * hz;
   fm_response_free(r);
   fe_solve(&d, w, eta, 0.0, b, x);
@@ -493,7 +481,7 @@ START_TEST(reduced_static_correction) {
       x[fe->dof_w[t]], ei * (6.0 * x[fe->dof_w[1]] - 2.0 * h1 * x[fe->dof_t[1]]) / (h1 * h1)};
   const fm_plant_kind outs[2] = {FM_OUT_TIP_DEFLECTION, FM_OUT_ROOT_MOMENT};
   for (int o = 0; o < 2; o++) {
-    r = respond(&l, FM_IN_TIP_FORCE, outs[o], 3, eta, hz, hz, 1);
+    r = fm_test_respond(&l, FM_IN_TIP_FORCE, outs[o], 3, eta, hz, hz, 1);
     const double rel = cabs(r->reduced[0] - fo[o]) / cabs(fo[o]);
     const double share = fabs(r->plant->d[0]) / cabs(fo[o]);
     printf("3 modes + static correction, eta %g, %.6g Hz, output %d: reduced %.12e%+.12ei FE "
@@ -565,8 +553,8 @@ START_TEST(finite_at_resonance) {
   double wn[4];
   ck_assert_int_eq(fm_exact_modes(&l, 4, wn, NULL, &e), FM_OK);
   for (int i = 1; i < 4; i++) {
-    fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, 6, 0.01, wn[i] / (2 * PI),
-                             wn[i] / (2 * PI), 1);
+    fm_response *r = fm_test_respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, 6, 0.01,
+                                     wn[i] / (2 * PI), wn[i] / (2 * PI), 1);
     ck_assert_int_eq(r->nsingular, 0);
     ck_assert(isfinite(creal(r->exact[0])) && isfinite(cimag(r->exact[0])));
     ck_assert(cimag(r->exact[0]) != 0.0);
@@ -609,13 +597,13 @@ START_TEST(eta_with_friction) {
                        0);
       const double complex want = in ? x[wl] : x[th];
       fm_response *r =
-          respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
-                  in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
+          fm_test_respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
+                          in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
       fm_link l0 = l;
       l0.friction = 0.0;
       fm_response *r0 =
-          respond(&l0, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
-                  in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
+          fm_test_respond(&l0, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
+                          in ? FM_OUT_TIP_POSITION : FM_OUT_HUB_ANGLE, 10, eta, hz[k], hz[k], 1);
       double err = cabs(r->exact[0] - want) / cabs(want);
       double share = cabs(r0->exact[0] - r->exact[0]) / cabs(r->exact[0]);
       printf("eta %g, friction %g, %s at %g Hz: exact vs FE %.2e, the damper's share %.2e\n", eta,

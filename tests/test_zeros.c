@@ -23,6 +23,7 @@
 #include "fm_linkfe.h"
 #include "fm_response.h"
 #include "fm_test.h"
+#include "fm_test_response.h"
 
 #include <complex.h>
 #include <lapacke.h>
@@ -42,19 +43,6 @@ static fm_link motor(int cable, long el) { /* torque-driven: free hub, jm = 1e-4
   return l;
 }
 
-static fm_response *respond(const fm_link *l, fm_plant_input in, fm_plant_kind out, int modes,
-                            double hz) {
-  fm_plant_opts o;
-  fm_plant_opts_init(&o, in, modes);
-  o.nout = 1;
-  o.out[0] = (fm_plant_output){out, 0};
-  fm_response *r = NULL;
-  fm_error e = {0};
-  ck_assert_msg(fm_link_check(l, &e) == FM_OK, "%s", e.msg);
-  ck_assert_msg(fm_response_new(l, &o, hz, hz, 1, &r, &e) == FM_OK, "%s", e.msg);
-  return r;
-}
-
 /* The relative difference of exact zero i and its nearest reduced one. */
 static double zdiff(const fm_response *r, int i) {
   ck_assert_int_ge(r->zmatch[i], 0);
@@ -71,7 +59,8 @@ START_TEST(collocated) {
   const int ms[] = {4, 8, 16, 32};
   double prev[3] = {INFINITY, INFINITY, INFINITY};
   for (int k = 0; k < 4; k++) {
-    fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, ms[k], 1.0);
+    fm_response *r =
+        fm_test_respond(&l, FM_IN_HUB_TORQUE, FM_OUT_HUB_ANGLE, ms[k], 0.0, 1.0, 1.0, 1);
     ck_assert_int_ge(r->nezeros, 3);
     /* D != 0 (the static correction): the pencil of size nx + 1 has nx
      * finite zeros, nmodes conjugate pairs on the imaginary axis (the last
@@ -165,7 +154,8 @@ START_TEST(tip_sigma) {
   const int ms[] = {2, 4, 8, 16, 32};
   double sigma = NAN, prev = INFINITY;
   for (int k = 0; k < 5; k++) {
-    fm_response *r = respond(&l, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, ms[k], 1.0);
+    fm_response *r =
+        fm_test_respond(&l, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, ms[k], 0.0, 1.0, 1.0, 1);
     ck_assert_int_ge(r->nezeros, 2);
     /* ascending |s|, -sigma first: the pair is real and symmetric */
     double s1 = creal(r->ezeros[1]);
@@ -193,7 +183,7 @@ START_TEST(tip_sigma) {
                 sigma, sf, fabs(sf / sigma - 1.0));
   /* with the cables (hub to tip) there is no real zero in the searched range */
   fm_link lc = motor(1, 100);
-  fm_response *r = respond(&lc, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, 8, 1.0);
+  fm_response *r = fm_test_respond(&lc, FM_IN_HUB_TORQUE, FM_OUT_TIP_POSITION, 8, 0.0, 1.0, 1.0, 1);
   ck_assert_int_eq(r->nezeros, 0);
   fm_response_free(r);
 }
@@ -243,7 +233,7 @@ START_TEST(hub_acc_modal) {
     double worst = 0.0;
     for (int j = 0; j < 7; j++) {
       double hz = wm[0] / (2.0 * FM_PI) * pow(0.5 * wm[9] / wm[0] * 10.0, j / 6.0) / 10.0;
-      fm_response *r = respond(&l, FM_IN_HUB_ACCELERATION, outs[k], 30, hz);
+      fm_response *r = fm_test_respond(&l, FM_IN_HUB_ACCELERATION, outs[k], 30, 0.0, hz, hz, 1);
       ck_assert_int_eq(r->nsingular, 0);
       worst = fmax(worst, r->err[0]);
       fm_response_free(r);
@@ -375,8 +365,8 @@ START_TEST(friction_harmonic) {
         const fm_plant_kind outs[] = {FM_OUT_HUB_ANGLE, FM_OUT_TIP_POSITION};
         const fm_plant_input inp = in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE;
         for (int o = 0; o < 2; o++) {
-          fm_response *r = respond(&l, inp, outs[o], 6, hz[k]);
-          fm_response *r0 = respond(&l0, inp, outs[o], 6, hz[k]);
+          fm_response *r = fm_test_respond(&l, inp, outs[o], 6, 0.0, hz[k], hz[k], 1);
+          fm_response *r0 = fm_test_respond(&l0, inp, outs[o], 6, 0.0, hz[k], hz[k], 1);
           ck_assert_int_eq(r->nsingular + r0->nsingular, 0);
           const double rel = cabs(r->exact[0] - fev[0][o]) / cabs(fev[0][o]);
           const double complex fx = 1.0 - r->exact[0] / r0->exact[0],
@@ -422,8 +412,8 @@ START_TEST(cable_tension_exact) {
   double worst = 0.0;
   for (int in = 0; in < 2; in++)
     for (int k = 0; k < 3; k++) {
-      fm_response *r =
-          respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE, FM_OUT_CABLE_TENSION, 30, hz[k]);
+      fm_response *r = fm_test_respond(&l, in ? FM_IN_TIP_FORCE : FM_IN_HUB_TORQUE,
+                                       FM_OUT_CABLE_TENSION, 30, 0.0, hz[k], hz[k], 1);
       ck_assert_int_eq(r->nsingular, 0);
       printf("cable_tension, input %d, %.6g Hz: exact %.12e reduced %.12e (rel %.1e)\n", in, hz[k],
              creal(r->exact[0]), creal(r->reduced[0]), r->err[0]);
