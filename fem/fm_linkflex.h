@@ -4,19 +4,19 @@
  * generalised to every feature, so that the eigensolver's refinement keeps
  * the paper path's precision (round-off of sums, not eps cond(K) ~ eps N^4).
  *
- * K is split as K = K_0 + U C U^T - N G:
+ * K is split as K = (K_0 - N G) + U C U^T:
  *   K_0    the cantilever (per-element EI, axial rods EA) on a root spring
  *          k_root = kt + (the cables' hub-rotation term), applied by sums
  *          of the loads from the tip and integration from the root;
+ *   N G    the compression of a pre-tensioned link (G the consistent
+ *          geometric stiffness): the same sweeps with the P-delta term of
+ *          the moment and the cables' transverse tip spring, affine in the
+ *          one unknown w_L (fem/link_flex.c), a direct solve at the cost of
+ *          about one more sweep;
  *   U C U^T the few lumped springs that couple DOFs far apart: points'
  *          ground springs and the rest of the cables' 3x3 on (u_L, w_L,
- *          theta_0), by Woodbury with the m columns Z = K_0^{-1} U and the
- *          m x m capacitance S = I + C U^T Z (LU);
- *   N G    the compression of a pre-tensioned link: (K_1 - N G) x = f is
- *          solved as (I - N A_1 G) x = A_1 f, A_1 = (K_0 + U C U^T)^{-1}, by
- *          conjugate gradients in the K_1 inner product (the operator is
- *          self-adjoint and positive there below buckling), every inner
- *          product an energy of element sums.
+ *          theta_0), by Woodbury with the m columns Z = (K_0 - N G)^{-1} U
+ *          and the m x m capacitance S = I + C U^T Z (LU).
  * A free hub (kt = 0, no ground spring) has a rigid rotation r (K r = 0):
  * K_0 then carries an artificial root spring k_art, and for balanced loads
  * (r^T f = 0, e.g. f = M x with x M-orthogonal to r) the result is the
@@ -31,8 +31,8 @@
 typedef struct fm_linkflex fm_linkflex;
 
 /* Prepare the operator of an assembled link (fe must outlive it).  NULL with
- * err filled when out of memory or when the lumped terms make K singular
- * beyond a rigid hub rotation. */
+ * err filled when out of memory, when the lumped terms make K singular
+ * beyond a rigid hub rotation, or when the compression buckles K_0 - N G. */
 fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err);
 void fm_linkflex_free(fm_linkflex *f);
 
@@ -54,9 +54,9 @@ int fm_linkflex_n(const fm_linkflex *f);
 void fm_linkflex_mass_rows(const fm_linkflex *f, const double *x, int ldx, int p, int r0, int r1,
                            double *y, int ldy);
 
-/* Largest number of conjugate-gradient steps a solve has taken, and the
- * largest relative residual (K_1 norm) it stopped at (0, 0 without
- * compression). */
-void fm_linkflex_stats(const fm_linkflex *f, int *cg_steps, double *cg_resid);
+/* With compression, the P-delta amplification 1 / |1 - w_b(L)| of the
+ * direct solve (1 without; it grows without bound where the sweep's operator
+ * buckles). */
+double fm_linkflex_pdelta(const fm_linkflex *f);
 
 #endif

@@ -1,6 +1,6 @@
 /*
- * link_flex.c -- K^{-1} of the extended link by statics, Woodbury and
- * conjugate gradients in flexibility space (fm_linkflex.h).
+ * link_flex.c -- K^{-1} of the extended link by statics and Woodbury
+ * (fm_linkflex.h).
  *
  * The cantilever part (flex_base) is fem/flex.c's: shear and bending moment
  * summed from the tip, the linear curvature integrated twice from the root,
@@ -11,6 +11,24 @@
  * integrated from the root, h/EA per element (0 for a rigid segment, whose
  * nodes share one u).  Every running sum is compensated (Neumaier), so the
  * round-off stays that of a few sums whatever the number of elements.
+ *
+ * The compression N of a pre-tensioned link (K_0 - N G, G the consistent
+ * geometric stiffness) is solved by the same sweeps (flex_comp): G leaves
+ * an element's shear balance alone (G annihilates a translation) and adds
+ * -N (w_2 - w_1) to its moment balance (G r_e = (-1, 0, 1, 0) for the
+ * element's rigid rotation r_e), so the moment at node j from the tip is
+ * the sum of flex_base plus N (w_L - w_j), the P-delta term.  Each element's
+ * deformation delta = (w_2 - w_1 - h theta_1, theta_2 - theta_1) then solves
+ * the 2x2 (K_e - N G_e)_22 delta + (0, N delta_w) = (V + N theta_1,
+ * M_2 + N (w_L - w_1 - h theta_1)), whose right side holds only loads and
+ * moments (no cancellation of K's large entries), and the sweep is affine in
+ * the one unknown w_L: x = x_a + w_L x_b with x_b, the response to a unit
+ * w_L in the P-delta term and in the cables' transverse tip spring k_tip
+ * (kept in the sweep rather than in the Woodbury set, so that the sweep's
+ * operator buckles where the cable-stayed link does, not at the bare
+ * cantilever's load pi^2 EI / (4 L^2)), made once, and
+ * w_L = w_a(L) / (1 - w_b(L)) (w_b(L) -> 1 where the sweep's operator is
+ * singular).
  */
 #include "fm_linkflex.h"
 
@@ -23,7 +41,6 @@
 #include <string.h>
 
 #define MAX_LOW (FM_MAX_POINTS + 4) /* Woodbury columns: springs, u_L, w_L, theta_0 */
-#define CG_MAXIT 500
 
 struct fm_linkflex {
   const fm_linkfe *fe;
@@ -41,6 +58,9 @@ struct fm_linkflex {
   lapack_int piv[MAX_LOW];
   /* (Z = K_0^{-1} U is not kept: Z s is one more statics solve of the load U s) */
   double comp; /* compression N, N */
+  double k_tip; /* with compression: the cables' w_L w_L stiffness, in the sweep */
+  double *xb;   /* with compression: the sweep's response to a unit w_L [n] */
+  double wb_l;  /* its w_L */
   /* M is applied element by element; the rows of DOFs shared by several
    * nodes (the u of an axially rigid segment) are kept whole instead */
   int nshared;
@@ -49,16 +69,17 @@ struct fm_linkflex {
   int *sh_ci;
   double *sh_v;
   unsigned char *is_shared; /* [n] */
-  int cg_steps;             /* statistics of the CG solves (written by solve) */
-  double cg_resid;
 };
 
 static double at(const double *x, int d) {
   return d >= 0 ? x[d] : 0.0;
 }
 
-/* x <- K_0^{-1} x.  work: 3 nel doubles. */
-static void flex_base(const fm_linkflex *f, double *x, double *work) {
+/* The sums from the tip of loads x: per element e the bending moment at
+ * its right node mright[e], at its left node mleft[e] (or, shear, the shear
+ * force V_e), the axial force nax[e]; the moment at the root (less the root
+ * DOF's own load) is returned. */
+static ksum tip_sums(const fm_linkflex *f, const double *x, double *work, int shear) {
   const fm_linkfe *fe = f->fe;
   const int ne = f->nel;
   double *mleft = work, *mright = work + ne, *nax = work + 2 * ne;
@@ -69,11 +90,33 @@ static void flex_base(const fm_linkflex *f, double *x, double *work) {
     kadd(&ml, at(x, fe->dof_t[j]));
     mright[e] = kval(&ml);
     kadd(&ml, f->h[e] * kval(&v));
-    mleft[e] = kval(&ml);
+    mleft[e] = shear ? kval(&v) : kval(&ml);
     if (du >= 0 && du != fe->dof_u[j - 1]) /* the first node of its u group */
       kadd(&na, x[du]);
     nax[e] = kval(&na);
   }
+  return ml;
+}
+
+/* The axial sweep from the root: u of every node from nax (tip_sums). */
+static void axial_sweep(const fm_linkflex *f, double *x, const double *nax) {
+  const fm_linkfe *fe = f->fe;
+  ksum u = {0, 0};
+  for (int e = 0; e < f->nel; e++) {
+    int j = e + 1;
+    if (fe->dof_u[j] >= 0) {
+      kadd(&u, nax[e] * f->ea_inv[e]);
+      x[fe->dof_u[j]] = kval(&u);
+    }
+  }
+}
+
+/* x <- K_0^{-1} x.  work: 3 nel doubles. */
+static void flex_base(const fm_linkflex *f, double *x, double *work) {
+  const fm_linkfe *fe = f->fe;
+  const int ne = f->nel;
+  double *mleft = work, *mright = work + ne, *nax = work + 2 * ne;
+  ksum ml = tip_sums(f, x, work, 0);
   double theta0 = 0.0;
   if (f->root >= 0) {
     ksum mr = ml;
@@ -81,7 +124,7 @@ static void flex_base(const fm_linkflex *f, double *x, double *work) {
     theta0 = kval(&mr) / f->k_root;
     x[f->root] = theta0;
   }
-  ksum w = {0, 0}, t = {theta0, 0}, u = {0, 0};
+  ksum w = {0, 0}, t = {theta0, 0};
   for (int e = 0; e < ne; e++) {
     int j = e + 1;
     double h = f->h[e], c = 1.0 / fe->el_ei[e], l = mleft[e], r = mright[e];
@@ -90,17 +133,71 @@ static void flex_base(const fm_linkflex *f, double *x, double *work) {
     kadd(&t, h * (l + r) * c / 2.0);
     x[fe->dof_w[j]] = kval(&w);
     x[fe->dof_t[j]] = kval(&t);
-    if (fe->dof_u[j] >= 0) {
-      kadd(&u, nax[e] * f->ea_inv[e]);
-      x[fe->dof_u[j]] = kval(&u);
-    }
+  }
+  axial_sweep(f, x, nax);
+}
+
+/* The P-delta sweep from the root (file comment) with w_L = wl: theta_0 =
+ * (the root moment + N wl) / k_root, then per element the 2x2 for delta.
+ * shear[e], mright[e]: tip_sums' with shear on; m_root its return plus the
+ * root DOF's load.  Writes w and theta of every node (and theta_0). */
+static void comp_sweep(const fm_linkflex *f, double *x, const double *shear, const double *mright,
+                       double m_root, double wl) {
+  const fm_linkfe *fe = f->fe;
+  const double nc = f->comp;
+  double theta0 = 0.0;
+  if (f->root >= 0) {
+    theta0 = (m_root + nc * wl) / f->k_root;
+    x[f->root] = theta0;
+  }
+  ksum w = {0, 0}, t = {theta0, 0};
+  for (int e = 0; e < f->nel; e++) {
+    int j = e + 1;
+    const double h = f->h[e], a = fe->el_ei[e] / (h * h * h);
+    /* (K_e - N G_e) on the right node's (w, theta), plus N in the moment
+     * row's w column (the P-delta term of w_2 moved to the left) */
+    const double a11 = 12.0 * a - 1.2 * nc / h, a12 = -6.0 * a * h + 0.1 * nc,
+                 a21 = a12 + nc, a22 = 4.0 * a * h * h - 2.0 * nc * h / 15.0;
+    const double w1 = kval(&w), t1 = kval(&t);
+    const double b1 = shear[e] + nc * t1, b2 = mright[e] + nc * (wl - w1 - h * t1);
+    const double det = a11 * a22 - a12 * a21;
+    const double dw = (a22 * b1 - a12 * b2) / det, dt = (a11 * b2 - a21 * b1) / det;
+    kadd(&w, h * t1);
+    kadd(&w, dw);
+    kadd(&t, dt);
+    x[fe->dof_w[j]] = kval(&w);
+    x[fe->dof_t[j]] = kval(&t);
   }
 }
 
-/* x <- A_1 x = (K_0 + U C U^T)^{-1} x: y = K_0^{-1} x, then
- * x = y - K_0^{-1} U s with S s = C U^T y.  work: 3 nel + n doubles. */
+/* x <- (K_0 + k_tip e_L e_L^T - N G)^{-1} x (file comment); flex_base
+ * without compression.  work: 3 nel doubles. */
+static void flex_comp(const fm_linkflex *f, double *x, double *work) {
+  if (!(f->comp > 0.0)) {
+    flex_base(f, x, work);
+    return;
+  }
+  const int ne = f->nel;
+  ksum ml = tip_sums(f, x, work, 1);
+  if (f->root >= 0)
+    kadd(&ml, x[f->root]);
+  comp_sweep(f, x, work, work + ne, kval(&ml), 0.0);
+  axial_sweep(f, x, work + 2 * ne);
+  const fm_linkfe *fe = f->fe;
+  const double wl = x[fe->dof_w[fe->nnodes - 1]] / (1.0 - f->wb_l);
+  if (f->root >= 0)
+    x[f->root] += wl * f->xb[f->root];
+  for (int j = 1; j < fe->nnodes; j++) {
+    x[fe->dof_w[j]] += wl * f->xb[fe->dof_w[j]];
+    x[fe->dof_t[j]] += wl * f->xb[fe->dof_t[j]];
+  }
+}
+
+/* x <- K^{-1} x = (K_0 - N G + U C U^T)^{-1} x: y = (K_0 - N G)^{-1} x,
+ * then x = y - (K_0 - N G)^{-1} U s with S s = C U^T y.  work: 3 nel + n
+ * doubles. */
 static void flex_lowrank(const fm_linkflex *f, double *x, double *work) {
-  flex_base(f, x, work);
+  flex_comp(f, x, work);
   if (f->m == 0)
     return;
   const int m = f->m;
@@ -115,92 +212,25 @@ static void flex_lowrank(const fm_linkflex *f, double *x, double *work) {
   memset(load, 0, (size_t)f->n * sizeof *load);
   for (int j = 0; j < m; j++)
     load[f->dof[j]] += t[j];
-  flex_base(f, load, work);
+  flex_comp(f, load, work);
   for (int i = 0; i < f->n; i++)
     x[i] -= load[i];
 }
 
-/* y = G x, the geometric stiffness of a unit compression (K = K_1 - N G). */
-static void geo_mv(const fm_linkflex *f, const double *x, double *y) {
-  const fm_linkfe *fe = f->fe;
-  memset(y, 0, (size_t)f->n * sizeof *y);
-  for (int e = 0; e < f->nel; e++) {
-    double h = f->h[e], c = 1.0 / (30.0 * h), h2 = h * h;
-    const double g[16] = {36,  3 * h,  -36, 3 * h,  3 * h, 4 * h2, -3 * h, -h2,
-                          -36, -3 * h, 36,  -3 * h, 3 * h, -h2,    -3 * h, 4 * h2};
-    int d[4] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1]};
-    double v[4] = {at(x, d[0]), at(x, d[1]), at(x, d[2]), at(x, d[3])};
-    for (int r = 0; r < 4; r++)
-      if (d[r] >= 0)
-        y[d[r]] +=
-            c * (g[4 * r] * v[0] + g[4 * r + 1] * v[1] + g[4 * r + 2] * v[2] + g[4 * r + 3] * v[3]);
-  }
-}
-
-/* x^T K x of the operator's K (the link's, plus the artificial root spring
- * of a free hub) and, k1 not NULL, x^T K_1 x = x^T K x + N x^T G x, from one
- * pass over the elements. */
-static double k_energy(const fm_linkflex *f, const double *x, double *k1) {
-  double g = 0.0, e = fm_linkfe_energy_geo(f->fe, x, k1 ? &g : NULL);
-  if (f->rigid)
-    e += f->k_art * x[f->root] * x[f->root];
-  if (k1)
-    *k1 = e + f->comp * g;
-  return e;
-}
-
 void fm_linkflex_solve(const fm_linkflex *f, double *x, double *work) {
-  double *base = work, *r = work + 3 * (size_t)f->nel + f->n, *p = r + f->n, *g = p + f->n;
-  const size_t bytes = (size_t)f->n * sizeof *x;
-  flex_lowrank(f, x, base); /* b = A_1 f */
-  if (!(f->comp > 0.0))
-    return;
-  /* CG on (I - N A_1 G) y = b in the K_1 inner product; <p, B p>_1 is p's
-   * energy under the full K, <r, r>_1 = r^T K r + N r^T G r. */
-  fm_linkflex *mut = (fm_linkflex *)f; /* statistics only */
-  memcpy(r, x, bytes);
-  memcpy(p, x, bytes);
-  memset(x, 0, bytes);
-  double rr, rr0;
-  k_energy(f, r, &rr);
-  rr0 = rr;
-  int it = 0;
-  for (; it < CG_MAXIT && rr > 1e-32 * rr0 && rr > 0.0; it++) {
-    geo_mv(f, p, g);
-    flex_lowrank(f, g, base);
-    for (int i = 0; i < f->n; i++) /* g <- B p = p - N A_1 G p */
-      g[i] = p[i] - f->comp * g[i];
-    double pq = k_energy(f, p, NULL), alpha = rr / pq;
-    for (int i = 0; i < f->n; i++) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * g[i];
-    }
-    double rn;
-    k_energy(f, r, &rn);
-    double beta = rn / rr;
-    rr = rn;
-    for (int i = 0; i < f->n; i++)
-      p[i] = r[i] + beta * p[i];
-  }
-  if (it > mut->cg_steps)
-    mut->cg_steps = it;
-  double rel = rr0 > 0.0 ? sqrt(fmax(rr, 0.0) / rr0) : 0.0;
-  if (rel > mut->cg_resid)
-    mut->cg_resid = rel;
+  flex_lowrank(f, x, work);
 }
 
 size_t fm_linkflex_work(const fm_linkflex *f) {
-  return 3 * (size_t)f->nel + 4 * (size_t)f->n;
+  return 3 * (size_t)f->nel + (size_t)f->n;
 }
-/* (flex_lowrank: 3 nel + n; the CG adds r, p and g) */
 
 const double *fm_linkflex_rigid(const fm_linkflex *f) {
   return f->rigid;
 }
 
-void fm_linkflex_stats(const fm_linkflex *f, int *cg_steps, double *cg_resid) {
-  *cg_steps = f->cg_steps;
-  *cg_resid = f->cg_resid;
+double fm_linkflex_pdelta(const fm_linkflex *f) {
+  return f->comp > 0.0 ? 1.0 / fabs(1.0 - f->wb_l) : 1.0;
 }
 
 /* First node whose DOFs reach row r (the DOFs are numbered node by node). */
@@ -392,6 +422,7 @@ void fm_linkflex_free(fm_linkflex *f) {
   free(f->sh_ci);
   free(f->sh_v);
   free(f->is_shared);
+  free(f->xb);
   free(f);
 }
 
@@ -444,6 +475,10 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
     for (int c = 0; c < 3; c++) {
       if (dc[r] < 0 || dc[c] < 0 || kc[3 * r + c] == 0.0 || (r == 2 && c == 2))
         continue;
+      if (r == 1 && c == 1 && f->comp > 0.0) { /* the sweep's tip spring */
+        f->k_tip = kc[4];
+        continue;
+      }
       int i = low_index(f, dc[r]), j = low_index(f, dc[c]);
       cmat[i][j] += kc[3 * r + c];
     }
@@ -473,17 +508,35 @@ fm_linkflex *fm_linkflex_new(const fm_linkfe *fe, fm_error *err) {
   for (int i = 0; i < m; i++)
     for (int j = 0; j < m; j++)
       f->c[i * m + j] = 0.5 * (cmat[i][j] + cmat[j][i]);
-  if (m > 0) {
+  if (m > 0 || f->comp > 0.0) {
     col = malloc((size_t)f->n * sizeof *col);
-    work = malloc(3 * (size_t)f->nel * sizeof *work);
+    work = calloc(3 * (size_t)f->nel, sizeof *work);
     if (!col || !work)
       goto nomem;
+  }
+  if (f->comp > 0.0) { /* the response to a unit w_L in the P-delta term */
+    if (!(f->xb = calloc((size_t)f->n, sizeof *f->xb)))
+      goto nomem;
+    memset(col, 0, (size_t)f->n * sizeof *col); /* the tip spring's pull, -k_tip w_L */
+    col[fe->dof_w[fe->nnodes - 1]] = -f->k_tip;
+    ksum mr = tip_sums(f, col, work, 1);
+    comp_sweep(f, f->xb, work, work + fe->nel, kval(&mr), 1.0);
+    f->wb_l = f->xb[fe->dof_w[fe->nnodes - 1]];
+    if (!(fabs(1.0 - f->wb_l) > 1e-12)) {
+      fm_fail(err, FM_ENUM,
+              "the compression N = %.6g N makes the link's statics operator singular (P-delta "
+              "amplification 1/(1 - %.17g))",
+              f->comp, f->wb_l);
+      goto fail;
+    }
+  }
+  if (m > 0) {
     /* S = I + C U^T Z, column-major, Z's columns one at a time */
     double uz[MAX_LOW * MAX_LOW];
     for (int k = 0; k < m; k++) {
       memset(col, 0, (size_t)f->n * sizeof *col);
       col[f->dof[k]] = 1.0;
-      flex_base(f, col, work);
+      flex_comp(f, col, work);
       for (int j = 0; j < m; j++)
         uz[j + k * m] = col[f->dof[j]];
     }

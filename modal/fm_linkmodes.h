@@ -81,8 +81,8 @@ typedef struct {
   double next;        /* an upper bound of the next eigenvalue (INFINITY: unknown) */
   int windows;        /* spectrum-slicing windows above the lowest FM_SLICE modes (0: none;
                          more than FM_SLICE_MIN modes are sliced) */
-  int cg_steps;       /* most CG steps of one compression solve (0: no compression) */
-  double cg_resid;    /* their largest final relative residual */
+  double pdelta;      /* the compression's P-delta amplification of the statics
+                         solve, 1 / (1 - w_b(L)) (fm_linkflex_pdelta; 1: none) */
 } fm_linkfe_info;
 
 /* The lowest p eigenpairs of (K, M) of an assembled link: lambda [p]

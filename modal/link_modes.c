@@ -402,7 +402,7 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
   if (est) { /* the top level */
     info->iterations = iters;
     info->converged = conv;
-    fm_linkflex_stats(f, &info->cg_steps, &info->cg_resid);
+    info->pdelta = fm_linkflex_pdelta(f);
   }
 done:
   if (fout && !st)

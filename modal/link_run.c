@@ -239,9 +239,10 @@ fm_status fm_run_link_keep(const fm_link *l, int nmodes, int vectors, fm_link_re
   if (!info.converged)
     warn(r, "the refinement stopped after %d sweeps short of its tolerance: the frequencies "
             "carry more than the round-off error", info.iterations);
-  if (info.cg_steps > 0 && info.cg_resid > 1e-12)
-    warn(r, "the compression solve stopped at a relative residual %.2g after %d steps",
-         info.cg_resid, info.cg_steps);
+  if (info.pdelta > 1e4)
+    warn(r, "the compression amplifies the statics solve by %.3g (near buckling): its "
+            "round-off grows as much",
+         info.pdelta);
 
   /* rigid modes */
   r->nrigid_fe = 0;
