@@ -7,7 +7,6 @@
 
 #include "transient_internal.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -52,6 +51,15 @@ typedef struct {
   double work, diss;       /* their integrals since t = 0, J */
   long substeps, iters, taken;
   int newton_max;
+  /* reuse (none changes a number): the Newton matrix's coefficients at its
+   * last factorisation (c0, c1, s1, sth, sg of step), jvalid 0 until then;
+   * zvalid 1 while ss->z holds J^-1 of the cables' columns for that factor
+   * (constant columns: without the compression); has_c 0 when C = 0; kq_ok
+   * (mq_ok) 1 while kq (mthq) holds K q (Mth q) of the current q (record
+   * makes them, the next step's start reads them, commit drops them) */
+  double jkey[5];
+  int jvalid, zvalid, has_c, kq_ok, mq_ok;
+  double *kq, *mthq;
 } integ;
 
 static double dot(const double *x, const double *y, int n) {
@@ -73,13 +81,14 @@ static double amax(const double *x, int n) {
 static void tip_state(integ *it, const double *q, double *u, double *w, double *th0) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
-  fm_band_mv(ss->G1, q, it->gq);
-  for (int i = 0; i < n; i++)
-    it->gq[i] = -it->gq[i];
-  *u = 0.5 * dot(q, it->gq, n);
   if (!ss->compression) { /* the paper's model: the cables on (L, w) */
     *u = 0.0;
     memset(it->gq, 0, (size_t)n * sizeof(double));
+  } else {
+    fm_band_mv(ss->G1, q, it->gq);
+    for (int i = 0; i < n; i++)
+      it->gq[i] = -it->gq[i];
+    *u = 0.5 * dot(q, it->gq, n);
   }
   *w = dot(ss->e, q, n);
   *th0 = ss->e0 ? dot(ss->e0, q, n) : 0.0;
@@ -93,14 +102,22 @@ static void internal_force(integ *it, const double *q, const double *v, double t
                            double grad[3], double hess[9], int *taut) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
-  fm_band_mv(ss->C, v, out);
-  fm_band_mv(ss->K, q, it->tmp);
-  for (int i = 0; i < n; i++)
-    out[i] += it->tmp[i];
-  if (thd != 0.0) {
-    fm_band_mv(ss->Mth, q, it->tmp);
+  const int cur = q == it->q; /* the current state: record's products */
+  const double *kq = cur && it->kq_ok ? it->kq : NULL;
+  if (!kq)
+    fm_band_mv(ss->K, q, it->tmp);
+  if (it->has_c) {
+    fm_band_mv(ss->C, v, out);
     for (int i = 0; i < n; i++)
-      out[i] -= thd * thd * it->tmp[i];
+      out[i] += kq ? kq[i] : it->tmp[i];
+  } else
+    memcpy(out, kq ? kq : it->tmp, (size_t)n * sizeof(double));
+  if (thd != 0.0) {
+    const double *mq = cur && it->mq_ok ? it->mthq : NULL;
+    if (!mq)
+      fm_band_mv(ss->Mth, q, it->tmp);
+    for (int i = 0; i < n; i++)
+      out[i] -= thd * thd * (mq ? mq[i] : it->tmp[i]);
   }
   double u, w, th0, ten[2];
   tip_state(it, q, &u, &w, &th0);
@@ -128,16 +145,52 @@ static double torque(integ *it, const double *q, const double *v, const double *
 }
 
 static double vcv(integ *it, const double *v) {
+  if (!it->has_c)
+    return 0.0;
   fm_band_mv(it->ss->C, v, it->tmp);
   return dot(v, it->tmp, it->ss->n);
 }
 
-/* Factor J (band) and solve J x = b in place; 0 or the LAPACK info. */
-static int band_solve(fm_band *J, double *b) {
-  int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', J->n, J->kd, J->ab, J->kd + 1);
+/* Factor J (band) and solve J x = b (nrhs columns of n) in place; 0 or the
+ * pivot that is not positive. */
+static int band_solve(fm_band *J, double *b, int nrhs) {
+  int info = fm_sim_band_factor(J);
+  if (!info)
+    fm_sim_band_solve(J, b, nrhs);
+  return info;
+}
+
+/* Assemble and factor the Newton matrix
+ *   J = c0 M + s1 (c1 C + K) - sth Mth - sg G1
+ * into ss->J unless it holds the factor of these coefficients already (after
+ * the move, without the compression, one factor serves every step of a
+ * run); 0 or the pivot that is not positive. */
+static int newton_matrix(integ *it, double c0, double c1, double s1, double sth, double sg) {
+  const fm_simsys *ss = it->ss;
+  const double key[5] = {c0, c1, s1, sth, sg};
+  if (it->jvalid && !memcmp(key, it->jkey, sizeof key))
+    return 0;
+  const size_t nb = (size_t)(ss->kd + 1) * (size_t)ss->n;
+  double *J = ss->J->ab;
+  for (size_t k = 0; k < nb; k++)
+    J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k] -
+           sg * ss->G1->ab[k];
+  it->jvalid = it->zvalid = 0;
+  int info = fm_sim_band_factor(ss->J);
   if (info)
     return info;
-  return LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', J->n, J->kd, 1, J->ab, J->kd + 1, b, J->n);
+  memcpy(it->jkey, key, sizeof key);
+  it->jvalid = 1;
+  return 0;
+}
+
+/* Newton converged after iters iterations: count them (0). */
+static int newton_done(integ *it, int iters) {
+  it->iters += iters;
+  it->taken++;
+  if (iters > it->newton_max)
+    it->newton_max = iters;
+  return 0;
 }
 
 /* Solve the m x m system a x = b (row-major, partial pivoting) in place; -1
@@ -174,29 +227,23 @@ static int small_solve(int m, double *a, double *b) {
 }
 
 /* Solve (B + U S U^T) x = b in place for nrhs right-hand sides (columns of
- * n in b): B = ss->J (band, factored here), U the columns (gq, e, e0) of the
- * cables' arguments, S = s1 hess (Woodbury: the columns couple the tip, and
- * theta_0 with it, beyond the band). */
+ * n in b): B = ss->J (band, factored by newton_matrix), U the columns (gq,
+ * e, e0) of the cables' arguments, S = s1 hess (Woodbury: the columns couple
+ * the tip, and theta_0 with it, beyond the band). */
 static int newton_solve(integ *it, const double *hess, double s1, double *b, int nrhs) {
   const fm_simsys *ss = it->ss;
   const int n = ss->n, m = ss->e0 ? 3 : 2;
-  int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, ss->kd, ss->J->ab, ss->kd + 1);
-  if (info)
-    return info;
   int any = 0;
   for (int k = 0; k < 9; k++)
     any |= hess[k] != 0.0;
   const double *u[3] = {it->gq, ss->e, ss->e0};
-  if (any) {
+  if (any && !it->zvalid) { /* Z = B^-1 U, kept while B and U stay (no compression) */
     for (int c = 0; c < m; c++)
       memcpy(ss->z + (size_t)c * (size_t)n, u[c], (size_t)n * sizeof(double));
-    if ((info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, m, ss->J->ab, ss->kd + 1, ss->z,
-                               n)))
-      return info;
+    fm_sim_band_solve(ss->J, ss->z, m);
+    it->zvalid = !ss->compression;
   }
-  if ((info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, nrhs, ss->J->ab, ss->kd + 1, b,
-                             n)))
-    return info;
+  fm_sim_band_solve(ss->J, b, nrhs);
   if (!any)
     return 0;
   /* cap = I + S U^T Z, rhs = S U^T y */
@@ -301,7 +348,6 @@ static int step(integ *it, double t, double h) {
     it->q1[i] = it->q[i] + h * it->v[i] + 0.5 * h * h * it->a[i];
   }
   const double c0 = 1.0 / (be * h * h), c1 = ga / (be * h), ca = 1.0 / (2.0 * be) - 1.0;
-  const size_t nb = (size_t)(ss->kd + 1) * (size_t)n;
   double rprev = INFINITY;
   int taut_prev = -1;
   for (int iter = 1; iter <= NEWTON_MAXIT; iter++) {
@@ -318,24 +364,15 @@ static int step(integ *it, double t, double h) {
      * their state, so the last (already applied) correction was the last one
      * that meant anything.  Fine meshes reach it before NEWTON_TOL. */
     double rn = amax(it->r, n);
-    if (rn == 0.0 || (iter > 2 && taut == taut_prev && rn > 0.25 * rprev)) {
-      it->iters += iter - 1;
-      it->taken++;
-      if (iter - 1 > it->newton_max)
-        it->newton_max = iter - 1;
-      return 0;
-    }
+    if (rn == 0.0 || (iter > 2 && taut == taut_prev && rn > 0.25 * rprev))
+      return newton_done(it, iter - 1);
     rprev = rn;
     taut_prev = taut;
     /* the band part: inertia, damping, structure, spin and the compression
      * grad[0] G1 the cables' pull puts into the link; the cables' Hessian on
      * (u, w, theta_0) by Woodbury */
-    double *J = ss->J->ab;
     const double s1 = 1.0 + al, sth = s1 * thd1 * thd1, sg = s1 * grad[0];
-    for (size_t k = 0; k < nb; k++)
-      J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k] -
-             sg * ss->G1->ab[k];
-    if (newton_solve(it, hess, s1, it->r, 1))
+    if (newton_matrix(it, c0, c1, s1, sth, sg) || newton_solve(it, hess, s1, it->r, 1))
       return -1;
     for (int i = 0; i < n; i++)
       it->q1[i] += it->r[i];
@@ -345,11 +382,7 @@ static int step(integ *it, double t, double h) {
         it->a1[i] = c0 * (it->q1[i] - it->q[i] - h * it->v[i]) - ca * it->a[i];
         it->v1[i] = it->v[i] + h * ((1.0 - ga) * it->a[i] + ga * it->a1[i]);
       }
-      it->iters += iter;
-      it->taken++;
-      if (iter > it->newton_max)
-        it->newton_max = iter;
-      return 0;
+      return newton_done(it, iter);
     }
   }
   return -1;
@@ -386,7 +419,6 @@ static int step_driven(integ *it, double t, double h) {
     it->q1[i] = it->q[i] + h * it->v[i] + 0.5 * h * h * it->a[i];
   it->th1 = it->th + h * it->thd + 0.5 * h * h * it->thdd;
   const double c0 = 1.0 / (be * h * h), c1 = ga / (be * h), ca = 1.0 / (2.0 * be) - 1.0;
-  const size_t nb = (size_t)(ss->kd + 1) * (size_t)n;
   double rprev = INFINITY;
   int taut_prev = -1, sat_prev = -1;
   for (int iter = 1; iter <= NEWTON_MAXIT; iter++) {
@@ -411,21 +443,14 @@ static int step_driven(integ *it, double t, double h) {
     const double g1 = 2.0 * it->thd1 * qmv + cf * it->thd1 - it->tau1;
     const double rth = -(dot(ss->fth, it->a1, n) + inert * it->thdd1 + s1 * g1 - al * g0);
     double rn = fmax(amax(it->r, n), fabs(rth) / len);
-    if (rn == 0.0 || (iter > 2 && taut == taut_prev && sat == sat_prev && rn > 0.25 * rprev)) {
-      it->iters += iter - 1;
-      it->taken++;
-      if (iter - 1 > it->newton_max)
-        it->newton_max = iter - 1;
-      return 0;
-    }
+    if (rn == 0.0 || (iter > 2 && taut == taut_prev && sat == sat_prev && rn > 0.25 * rprev))
+      return newton_done(it, iter - 1);
     rprev = rn;
     taut_prev = taut;
     sat_prev = sat;
-    double *J = ss->J->ab;
     const double sth = s1 * it->thd1 * it->thd1, sg = s1 * grad[0];
-    for (size_t k = 0; k < nb; k++)
-      J[k] = c0 * ss->M->ab[k] + s1 * (c1 * ss->C->ab[k] + ss->K->ab[k]) - sth * ss->Mth->ab[k] -
-             sg * ss->G1->ab[k];
+    if (newton_matrix(it, c0, c1, s1, sth, sg))
+      return -1;
     /* the border: b = dR_q/dth, c = dR_th/dq, d = dR_th/dth */
     fm_band_mv(ss->Mth, it->v1, it->tmp);
     for (int i = 0; i < n; i++) {
@@ -459,11 +484,7 @@ static int step_driven(integ *it, double t, double h) {
       it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
       it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, dot(ss->e, it->q1, n),
                               it->terms1, &it->ref1, dtau, &sat);
-      it->iters += iter;
-      it->taken++;
-      if (iter > it->newton_max)
-        it->newton_max = iter;
-      return 0;
+      return newton_done(it, iter);
     }
   }
   return -1;
@@ -475,6 +496,7 @@ static void commit(integ *it, double t, double h) {
   sw = it->q, it->q = it->q1, it->q1 = sw;
   sw = it->v, it->v = it->v1, it->v1 = sw;
   sw = it->a, it->a = it->a1, it->a1 = sw;
+  it->kq_ok = it->mq_ok = 0;
   double th, thd, thdd, p, c = vcv(it, it->v);
   if (it->ss->driven) { /* the motor's work and the friction's loss */
     it->th = it->th1, it->thd = it->thd1, it->thdd = it->thdd1, it->z = it->z1;
@@ -518,15 +540,20 @@ static void record(integ *it, double *const *hist, long k, double t) {
   fm_cables_eval3(&ss->cables, u, w, th0, NULL, NULL, &vc, ten);
   hist[FM_RUN_UC][k] = u;
   hist[FM_RUN_TH0][k] = th0;
-  fm_band_mv(ss->G1, it->q, it->tmp);
-  u = -0.5 * dot(it->q, it->tmp, n); /* the foreshortening, whether the cables see it or not */
+  if (!ss->compression) { /* the foreshortening, whether the cables see it or not */
+    fm_band_mv(ss->G1, it->q, it->tmp);
+    u = -0.5 * dot(it->q, it->tmp, n);
+  } /* else tip_state's, 0.5 q^T (-G1 q): the same number */
   fm_band_mv(ss->M, it->v, it->tmp);
   double kin = 0.5 * dot(it->v, it->tmp, n) + thd * dot(ss->fth, it->v, n) +
                0.5 * thd * thd * ss->irig;
-  fm_band_mv(ss->Mth, it->q, it->tmp);
-  kin += 0.5 * thd * thd * (dot(it->q, it->tmp, n) + ss->jm);
-  fm_band_mv(ss->K, it->q, it->tmp);
-  double strain = 0.5 * dot(it->q, it->tmp, n);
+  fm_band_mv(ss->Mth, it->q, it->mthq);
+  it->mq_ok = 1;
+  const double qmq = dot(it->q, it->mthq, n);
+  kin += 0.5 * thd * thd * (qmq + ss->jm);
+  fm_band_mv(ss->K, it->q, it->kq);
+  it->kq_ok = 1;
+  double strain = 0.5 * dot(it->q, it->kq, n);
   double *const *h = hist;
   h[FM_H_T][k] = t;
   h[FM_H_THETA][k] = th;
@@ -543,7 +570,9 @@ static void record(integ *it, double *const *hist, long k, double t) {
   h[FM_H_TOTAL][k] = kin + strain + vc;
   h[FM_H_WORK][k] = it->work;
   h[FM_H_DISS][k] = it->diss;
-  h[FM_H_TORQUE][k] = ss->driven ? it->tau : torque(it, it->q, it->v, it->a, thd, thdd);
+  h[FM_H_TORQUE][k] = ss->driven ? it->tau
+                                  : dot(ss->fth, it->a, n) + thdd * ss->irig + thdd * qmq +
+                                        2.0 * thd * dot(it->v, it->mthq, n); /* torque() */
   h[FM_H_THREF][k] = ss->driven ? it->ref : 0.0;
   h[FM_H_TAU_P][k] = ss->driven ? it->terms[0] : 0.0;
   h[FM_H_TAU_D][k] = ss->driven ? it->terms[1] : 0.0;
@@ -641,7 +670,7 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
                                double *const *h, run_stats *rs, fm_error *err) {
   int n = ss->n;
   fm_status st = FM_OK;
-  double *buf = fm_calloc((size_t)n * 15, sizeof(double));
+  double *buf = fm_calloc((size_t)n * 17, sizeof(double));
   if (!buf)
     return fm_fail(err, FM_ESYS, "out of memory for the integrator");
   integ it = {.ss = ss, .mo = &o->motion, .alpha = o->hht_alpha};
@@ -661,7 +690,11 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
   it.f = p, p += n;
   it.fold = p, p += n;
   it.gq = p, p += n;
+  it.kq = p, p += n;
+  it.mthq = p, p += n;
   it.tmp = p;
+  for (size_t k = 0; k < (size_t)(ss->kd + 1) * (size_t)n; k++)
+    it.has_c |= ss->C->ab[k] != 0.0;
   /* initial state: at rest, the tip deflected by w0; a0 from the equations */
   for (int i = 0; i < n; i++)
     it.q[i] = o->w0 * ss->shape0[i];
@@ -681,11 +714,8 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
     it.tau = fm_sim_drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n), it.terms, &it.ref,
                           dtau, &sat);
     memcpy(it.bcol, ss->fth, (size_t)n * sizeof(double));
-    int info = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, ss->kd, ss->J->ab, ss->kd + 1);
-    if (!info) {
-      memcpy(it.r, it.a, (size_t)n * sizeof(double));
-      info = LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, ss->kd, 2, ss->J->ab, ss->kd + 1, it.r, n);
-    }
+    memcpy(it.r, it.a, (size_t)n * sizeof(double));
+    int info = band_solve(ss->J, it.r, 2);
     fm_band_mv(ss->Mth, it.q, it.mq);
     double inert = ss->irig + ss->jm + dot(it.q, it.mq, n);
     double den = inert - dot(ss->fth, it.bcol, n);
@@ -698,7 +728,7 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
       it.a[i] = it.r[i] - it.bcol[i] * it.thdd;
     it.power = 0.0;
   } else {
-    if (band_solve(ss->J, it.a)) {
+    if (band_solve(ss->J, it.a, 1)) {
       st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
       goto done;
     }

@@ -50,6 +50,13 @@ fm_status fm_simsys_build(const fm_link *l, const fm_sim_opts *o, fm_simsys **ou
                           fm_sim_result *res, fm_error *err);
 void fm_simsys_free(fm_simsys *ss);
 
+/* The Cholesky factor U^T U of the band b in place (LAPACK dpbtf2's loops,
+ * band_chol.c): 0, or the 1-based column whose pivot is not positive. */
+int fm_sim_band_factor(fm_band *b);
+/* Solve U^T U x = b for nrhs columns of f->n in x, f factored by
+ * fm_sim_band_factor (dpbtrs's two triangular solves). */
+void fm_sim_band_solve(const fm_band *f, double *x, int nrhs);
+
 /* Record a warning in res (printf-style; silently dropped past FM_SIM_MAX_WARN). */
 void fm_sim_warn(fm_sim_result *res, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
