@@ -69,19 +69,21 @@ void fm_band_free(fm_band *b) {
   free(b);
 }
 
+/* Row by row (a gather: each y[i] one sum in registers, the time loop's
+ * hot product), its terms in the order of the column sweep it replaced:
+ * the diagonal, the band above it in column i, then row i right of it. */
 void fm_band_mv(const fm_band *b, const double *x, double *y) {
   const int n = b->n, kd = b->kd, ld = kd + 1;
-  for (int i = 0; i < n; i++)
-    y[i] = 0.0;
-  for (int j = 0; j < n; j++) {
-    const double *col = &b->ab[(size_t)j * (size_t)ld];
-    int i0 = j - kd < 0 ? 0 : j - kd;
-    y[j] += col[kd] * x[j];
-    for (int i = i0; i < j; i++) {
-      double a = col[kd + i - j];
-      y[i] += a * x[j];
-      y[j] += a * x[i];
-    }
+  const double *ab = b->ab;
+  for (int i = 0; i < n; i++) {
+    const double *col = ab + (size_t)i * (size_t)ld;
+    const int r0 = i - kd < 0 ? 0 : i - kd, j1 = i + kd < n - 1 ? i + kd : n - 1;
+    double s = col[kd] * x[i];
+    for (int r = r0; r < i; r++)
+      s += col[kd + r - i] * x[r];
+    for (int j = i + 1; j <= j1; j++)
+      s += ab[(size_t)j * (size_t)ld + (size_t)(kd + i - j)] * x[j];
+    y[i] = s;
   }
 }
 

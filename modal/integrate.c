@@ -134,14 +134,15 @@ static void internal_force(integ *it, const double *q, const double *v, double t
 }
 
 /* Hub torque on link and payload, tau = dH/dt with H = fth^T v + thd irig +
- * thd q^T Mth q; uses it->tmp. */
-static double torque(integ *it, const double *q, const double *v, const double *a, double thd,
-                     double thdd) {
+ * thd q^T Mth q at the current state; Mth q into it->mthq (mq_ok). */
+static double torque(integ *it, double thd, double thdd) {
   const fm_simsys *ss = it->ss;
   int n = ss->n;
-  fm_band_mv(ss->Mth, q, it->tmp);
-  return dot(ss->fth, a, n) + thdd * ss->irig + thdd * dot(q, it->tmp, n) +
-         2.0 * thd * dot(v, it->tmp, n);
+  if (!it->mq_ok)
+    fm_band_mv(ss->Mth, it->q, it->mthq);
+  it->mq_ok = 1;
+  return dot(ss->fth, it->a, n) + thdd * ss->irig + thdd * dot(it->q, it->mthq, n) +
+         2.0 * thd * dot(it->v, it->mthq, n);
 }
 
 static double vcv(integ *it, const double *v) {
@@ -506,7 +507,7 @@ static void commit(integ *it, double t, double h) {
     c += it->ss->friction * it->thd * it->thd;
   } else {
     fm_motion_eval(it->mo, t, &th, &thd, &thdd);
-    p = torque(it, it->q, it->v, it->a, thd, thdd) * thd;
+    p = torque(it, thd, thdd) * thd;
   }
   it->work += 0.5 * h * (it->power + p);
   it->diss += 0.5 * h * (it->cvv + c);
@@ -547,7 +548,8 @@ static void record(integ *it, double *const *hist, long k, double t) {
   fm_band_mv(ss->M, it->v, it->tmp);
   double kin = 0.5 * dot(it->v, it->tmp, n) + thd * dot(ss->fth, it->v, n) +
                0.5 * thd * thd * ss->irig;
-  fm_band_mv(ss->Mth, it->q, it->mthq);
+  if (!it->mq_ok) /* commit's torque made it */
+    fm_band_mv(ss->Mth, it->q, it->mthq);
   it->mq_ok = 1;
   const double qmq = dot(it->q, it->mthq, n);
   kin += 0.5 * thd * thd * (qmq + ss->jm);
@@ -732,7 +734,7 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
       st = fm_fail(err, FM_ENUM, "the mass matrix is not positive definite");
       goto done;
     }
-    it.power = torque(&it, it.q, it.v, it.a, thd, thdd) * thd;
+    it.power = torque(&it, thd, thdd) * thd;
   }
   it.cvv = vcv(&it, it.v);
   record(&it, h, 0, 0.0);
