@@ -10,7 +10,11 @@
  * each column needs (perf on the default run: 45 % of the time in dtbsv,
  * daxpy, ddot, blas_memory_alloc and the NaN checks).  These are the loops
  * of LAPACK's dpbtf2 and of dtbsv (U^T then U), in their order of
- * operations, on the same storage.
+ * operations, on the same storage: the history is the one LAPACK gave, bit
+ * for bit.  (Multiplying by the pivots' reciprocals instead of dividing was
+ * 10 % faster, the division's latency pacing the sweeps, but moved the
+ * default run's overshoot and peak tensions by 1e-10 relative: the cables'
+ * slack/taut switches amplify round-off.)
  */
 #include "transient_internal.h"
 
