@@ -8,6 +8,9 @@
 
 #define FM_SIM_MAX_STEPS 1e8
 #define FM_SIM_MAX_BASIS 400
+/* Most samples of d_rtp the identification after the move reads (a longer
+ * record is decimated, transient_post.c; the default run's 24117 are not). */
+#define FM_SIM_ID_SAMPLES 32768
 
 /* The equations of motion in the unknowns being integrated (FE DOFs, or
  * modal coordinates), every matrix as a symmetric band of the same kd. */

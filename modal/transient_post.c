@@ -199,8 +199,28 @@ fm_status fm_sim_summarize(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   fm_identify_opts io = fm_identify_opts_default();
   io.max_peaks = 5;
   io.trend = 0;
+  /* The fit's passes cost O(samples) each, and a step fine enough for a modal
+   * basis's highest mode gives 3 times the samples of the default run (73578
+   * steps with --basis 10: the identification took 17 of the process's 18 s
+   * user time).  Beyond FM_SIM_ID_SAMPLES the record is every dec-th sample,
+   * keeping at least 4 per period of mode resolve_modes (20 dt_default), the
+   * highest the step resolves: no mode it holds aliases. */
+  long dec = (nfree + FM_SIM_ID_SAMPLES - 1) / FM_SIM_ID_SAMPLES;
+  const long dmax = (long)floor(5.0 * r->dt_default / tdt * (1.0 + 1e-9));
+  dec = dec > dmax ? dmax : dec;
+  double *dd = NULL;
+  const double *rec = d + kf;
+  if (dec > 1) {
+    long nd = (nfree - 1) / dec + 1;
+    if (!(dd = malloc((size_t)nd * sizeof *dd)))
+      return fm_fail(err, FM_ESYS, "out of memory for the identification record");
+    for (long i = 0; i < nd; i++)
+      dd[i] = rec[i * dec];
+    rec = dd, nfree = nd, tdt *= (double)dec;
+  }
   fm_error e2 = {0};
-  fm_status st = fm_identify(d + kf, nfree, tdt, &io, &r->id, &e2);
+  fm_status st = fm_identify(rec, nfree, tdt, &io, &r->id, &e2);
+  free(dd);
   if (st == FM_ESYS)
     return fm_fail(err, FM_ESYS, "%s", e2.msg);
   if (st) {
