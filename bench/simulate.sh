@@ -32,8 +32,8 @@ median() {
 rss() { # peak RSS in MB
   local bin=$1
   shift
-  { /usr/bin/time -f '%M' "$bin" simulate "$@" >/dev/null 2>/dev/null; } 2>&1 | tail -1 |
-    python3 -c "import sys; print('%.1f' % (int(sys.stdin.read())/1024))"
+  /usr/bin/time -f '%M' -o "$tmp/rss" "$bin" simulate "$@" >/dev/null 2>&1
+  python3 -c "print('%.1f' % (int(open('$tmp/rss').read().split()[-1])/1024))"
 }
 {
   echo "# simulate timings"

@@ -10,6 +10,8 @@
 #include "fm_transient.h"
 #include "transient_internal.h"
 
+#include <lapacke.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -79,6 +81,62 @@ START_TEST(geometric_integrals) {
   free(q);
   free(y);
   fm_system_free(s);
+}
+END_TEST
+
+/* band_chol.c against the exact solution of a made-up SPD band system and
+ * against LAPACK's dpbtrf/dpbtrs, which it replaces in the time loop: the
+ * same loops in the same order, so the same bits (the histories of every
+ * run stayed bit-identical).  kd = 3 (the FE link's Newton matrix) and
+ * kd = n - 1 (a modal basis: a full matrix); a pivot that is not positive is
+ * reported by its 1-based column, as dpbtrf's info. */
+START_TEST(band_cholesky) {
+  const int ns[2] = {40, 12}, kds[2] = {3, 11};
+  for (int c = 0; c < 2; c++) {
+    const int n = ns[c], kd = kds[c], ld = kd + 1;
+    fm_band *a = fm_band_new(n, kd), *f = fm_band_new(n, kd);
+    double *x = calloc((size_t)n, sizeof(double)), *b = calloc(2 * (size_t)n, sizeof(double));
+    double *bl = calloc(2 * (size_t)n, sizeof(double));
+    ck_assert_ptr_nonnull(a);
+    for (int j = 0; j < n; j++)
+      for (int i = j - kd < 0 ? 0 : j - kd; i <= j; i++)
+        *fm_band_at(a, i, j) = i == j ? 4.0 * kd + 1.0 + 0.1 * j : 1.0 / (1.0 + i + 2.0 * j);
+    for (int i = 0; i < n; i++)
+      x[i] = sin(1.0 + i);
+    fm_band_mv(a, x, b);
+    for (int i = 0; i < n; i++)
+      b[n + i] = (double)i; /* a second column: bitwise against LAPACK only */
+    memcpy(bl, b, 2 * (size_t)n * sizeof(double));
+    memcpy(f->ab, a->ab, (size_t)ld * (size_t)n * sizeof(double));
+    ck_assert_int_eq(fm_sim_band_factor(f), 0);
+    fm_sim_band_solve(f, b, 2);
+    double err = 0.0;
+    for (int i = 0; i < n; i++)
+      err = fmax(err, fabs(b[i] - x[i]));
+    ck_assert_msg(err < 1e-14, "kd %d: solution off the exact one by %.3g > 1e-14", kd, err);
+    fm_band *g = fm_band_new(n, kd);
+    memcpy(g->ab, a->ab, (size_t)ld * (size_t)n * sizeof(double));
+    ck_assert_int_eq(LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, g->ab, ld), 0);
+    ck_assert_int_eq(LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, kd, 2, g->ab, ld, bl, n), 0);
+    double dfac = 0.0, dsol = 0.0;
+    for (size_t k = 0; k < (size_t)ld * (size_t)n; k++)
+      dfac = fmax(dfac, fabs(f->ab[k] - g->ab[k]));
+    for (int i = 0; i < 2 * n; i++)
+      dsol = fmax(dsol, fabs(b[i] - bl[i]));
+    ck_assert_msg(dfac <= 1e-15 && dsol <= 1e-14,
+                  "kd %d: factor %.3g, solution %.3g from LAPACK's (tol 1e-15, 1e-14)", kd, dfac,
+                  dsol);
+    /* not positive definite at column 5 */
+    memcpy(f->ab, a->ab, (size_t)ld * (size_t)n * sizeof(double));
+    *fm_band_at(f, 4, 4) = -1.0;
+    ck_assert_int_eq(fm_sim_band_factor(f), 5);
+    fm_band_free(a);
+    fm_band_free(f);
+    fm_band_free(g);
+    free(x);
+    free(b);
+    free(bl);
+  }
 }
 END_TEST
 
@@ -573,6 +631,7 @@ static Suite *suite(void) {
   tcase_set_timeout(tc, 300);
   tcase_add_test(tc, cable_linearisation);
   tcase_add_test(tc, geometric_integrals);
+  tcase_add_test(tc, band_cholesky);
   tcase_add_test(tc, rigid_inertial_load);
   tcase_add_test(tc, motion_profiles);
   tcase_add_loop_test(tc, free_vibration_frequency, 0, 6);
