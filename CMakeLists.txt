@@ -85,7 +85,7 @@ set(FM_SOURCES
   modal/transient.c modal/integrate.c modal/transient_post.c modal/transient_err.c modal/link_modes.c modal/link_sturm.c modal/link_run.c
   io/deck.c io/deck_keys.c io/deck_link.c io/deck_hub.c io/deck_sim.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
   io/table.c io/response_plot.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
-  io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c io/plant_write.c)
+  io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c io/plant_write.c io/out_table.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>

@@ -79,8 +79,54 @@ static void num_or_null(cJSON *o, const char *k, double v) {
     cJSON_AddNullToObject(o, k);
 }
 
+/* Every case's rows (the effects one at a time), for the JSON "rows" of
+ * each case and the CSV; the case and its measurements are the CSV's. */
+static const fm_col ROW_COLS[] = {
+    {"case", FM_COL_STR, "%s", FM_COL_CSV},
+    {"effect", FM_COL_STR, "%s", FM_COL_BOTH},
+    {"value", FM_COL_NUM, "%.10g", FM_COL_BOTH},
+    {"label", FM_COL_STR, "\"%s\"", FM_COL_BOTH},
+    {"fe_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH},
+    {"exact_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH},
+    {"change_f1_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH},
+    {"fe_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH},
+    {"exact_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH},
+    {"change_f2_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH},
+    {"exact_ok", FM_COL_BOOL, "%d", FM_COL_BOTH},
+    {"measured_f1", FM_COL_NUM, "%.6g", FM_COL_CSV},
+    {"measured_f2", FM_COL_NUM, "%.6g", FM_COL_CSV},
+};
+
+static fm_out_table *rows_table(const fm_gap_result *r) {
+  int n = 0;
+  for (int k = 0; k < FM_GAP_CASES; k++)
+    n += r->c[k].nrows;
+  fm_out_table *t = fm_out_table_new(ROW_COLS, (int)(sizeof ROW_COLS / sizeof ROW_COLS[0]), n);
+  for (int k = 0, i0 = 0; t && k < FM_GAP_CASES; i0 += r->c[k++].nrows)
+    for (int i = 0; i < r->c[k].nrows; i++) {
+      const fm_gap_row *w = &r->c[k].rows[i];
+      fm_cell *c = fm_out_row(t, i0 + i);
+      c[0].s = r->c[k].name;
+      c[1].s = EFFECT[w->effect];
+      c[2].x = w->value;
+      c[3].s = w->label;
+      for (int j = 0; j < 2; j++) {
+        c[4 + 3 * j].x = w->fe[j];
+        c[5 + 3 * j].x = w->ex[j];
+        c[6 + 3 * j].x = w->change[j];
+        c[11 + j].x = r->c[k].measured[j];
+      }
+      c[10].x = w->exact_ok;
+    }
+  return t;
+}
+
 static char *gap_json(const fm_gap_result *r) {
+  fm_out_table *rt = rows_table(r);
+  if (!rt)
+    return NULL;
   cJSON *root = cJSON_CreateObject();
+  int r0 = 0; /* the case's first row in rt */
   cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
   cJSON_AddStringToObject(root, "command", "gap");
   cJSON_AddNumberToObject(root, "elements", FM_GAP_ELEMENTS);
@@ -95,24 +141,14 @@ static char *gap_json(const fm_gap_result *r) {
     num_or_null(o, "t0_crit", c->t0_crit);
     num_or_null(o, "measured_f1", c->measured[0]);
     num_or_null(o, "measured_f2", c->measured[1]);
-    rows = cJSON_AddArrayToObject(o, "rows");
-    for (int i = 0; i < c->nrows; i++) {
-      const fm_gap_row *w = &c->rows[i];
-      cJSON *x = cJSON_CreateObject();
-      cJSON_AddStringToObject(x, "effect", EFFECT[w->effect]);
-      num_or_null(x, "value", w->value);
-      cJSON_AddStringToObject(x, "label", w->label);
-      for (int j = 0; j < 2; j++) {
-        char key[16];
-        snprintf(key, sizeof key, "fe_f%d", j + 1);
-        cJSON_AddNumberToObject(x, key, w->fe[j]);
-        snprintf(key, sizeof key, "exact_f%d", j + 1);
-        cJSON_AddNumberToObject(x, key, w->ex[j]);
-        snprintf(key, sizeof key, "change_f%d_pct", j + 1);
-        cJSON_AddNumberToObject(x, key, w->change[j]);
-      }
-      cJSON_AddBoolToObject(x, "exact_ok", w->exact_ok);
-      cJSON_AddItemToArray(rows, x);
+    rows = fm_out_table_json(rt, r0, r0 + c->nrows);
+    r0 += c->nrows;
+    if (!rows || !cJSON_AddItemToObject(o, "rows", rows)) {
+      cJSON_Delete(rows);
+      cJSON_Delete(o);
+      fm_out_table_free(rt);
+      cJSON_Delete(root);
+      return NULL;
     }
     if (c->fit.npar) {
       cJSON *fo = cJSON_AddObjectToObject(o, "fit");
@@ -128,6 +164,7 @@ static char *gap_json(const fm_gap_result *r) {
     }
     cJSON_AddItemToArray(cs, o);
   }
+  fm_out_table_free(rt);
   return fm_json_finish(root);
 }
 
@@ -187,16 +224,14 @@ char *fm_render_gap(const fm_gap_result *r, fm_format fmt) {
   if (!f)
     return NULL;
   if (fmt == FM_FMT_CSV) {
-    fprintf(f, "case,effect,value,label,fe_f1,exact_f1,change_f1_pct,fe_f2,exact_f2,"
-               "change_f2_pct,exact_ok,measured_f1,measured_f2\n");
-    for (int k = 0; k < FM_GAP_CASES; k++)
-      for (int i = 0; i < r->c[k].nrows; i++) {
-        const fm_gap_row *w = &r->c[k].rows[i];
-        fprintf(f, "%s,%s,%.10g,\"%s\",%.10g,%.10g,%.6g,%.10g,%.10g,%.6g,%d,%.6g,%.6g\n",
-                r->c[k].name, EFFECT[w->effect], w->value, w->label, w->fe[0], w->ex[0],
-                w->change[0], w->fe[1], w->ex[1], w->change[1], w->exact_ok, r->c[k].measured[0],
-                r->c[k].measured[1]);
-      }
+    fm_out_table *rt = rows_table(r);
+    if (!rt) {
+      fclose(f);
+      free(buf);
+      return NULL;
+    }
+    fm_out_table_csv(f, rt);
+    fm_out_table_free(rt);
   } else {
     gap_text(f, r);
   }

@@ -98,6 +98,35 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
   return fm_memstream_finish(f, &buf);
 }
 
+/* The modes, one row each, for the JSON "modes" and the CSV; the last
+ * column only with the axially rigid comparison. */
+static const fm_col MODE_COLS[] = {
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH},
+    {"rigid", FM_COL_BOOL, "%d", FM_COL_BOTH},
+    {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
+    {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
+    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH},
+    {"scaled_residual", FM_COL_NUM, "%.3g", FM_COL_BOTH},
+    {"axially_rigid_exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
+};
+
+static fm_out_table *modes_table(const fm_link_result *r, const double *rigid_hz) {
+  int ncol = (int)(sizeof MODE_COLS / sizeof MODE_COLS[0]) - !rigid_hz;
+  fm_out_table *t = fm_out_table_new(MODE_COLS, ncol, r->nmodes);
+  for (int j = 0; t && j < r->nmodes; j++) {
+    fm_cell *c = fm_out_row(t, j);
+    c[0].x = j + 1;
+    c[1].x = r->ex_hz[j] == 0.0;
+    c[2].x = r->fe_hz[j];
+    c[3].x = r->ex_hz[j];
+    c[4].x = r->rel_diff[j];
+    c[5].x = r->resid[j];
+    if (rigid_hz)
+      c[6].x = rigid_hz[j];
+  }
+  return t;
+}
+
 static cJSON *num(double x) { return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull(); }
 
 static char *render_json(const fm_link_result *r, const fm_link *l, const char *path,
@@ -172,20 +201,13 @@ static char *render_json(const fm_link_result *r, const fm_link *l, const char *
     cJSON_AddNumberToObject(st, "wittrick_williams_count", (double)r->ww_count);
     cJSON_AddNumberToObject(st, "expected", r->nmodes);
   }
-  cJSON *modes = cJSON_AddArrayToObject(root, "modes");
-  for (int j = 0; modes && j < r->nmodes; j++) {
-    cJSON *o = cJSON_CreateObject();
-    if (!o)
-      continue;
-    cJSON_AddNumberToObject(o, "mode", j + 1);
-    cJSON_AddBoolToObject(o, "rigid", r->ex_hz[j] == 0.0);
-    cJSON_AddItemToObject(o, "fe_hz", num(r->fe_hz[j]));
-    cJSON_AddItemToObject(o, "exact_hz", num(r->ex_hz[j]));
-    cJSON_AddItemToObject(o, "rel_diff", num(r->rel_diff[j]));
-    cJSON_AddItemToObject(o, "scaled_residual", num(r->resid[j]));
-    if (rigid_hz)
-      cJSON_AddItemToObject(o, "axially_rigid_exact_hz", num(rigid_hz[j]));
-    cJSON_AddItemToArray(modes, o);
+  fm_out_table *mt = modes_table(r, rigid_hz);
+  cJSON *modes = mt ? fm_out_table_json(mt, 0, mt->nrow) : NULL;
+  fm_out_table_free(mt);
+  if (!modes || !cJSON_AddItemToObject(root, "modes", modes)) {
+    cJSON_Delete(modes);
+    cJSON_Delete(root);
+    return NULL;
   }
   cJSON *ck = cJSON_AddObjectToObject(root, "checks");
   if (ck) {
@@ -205,20 +227,16 @@ static char *render_json(const fm_link_result *r, const fm_link *l, const char *
 }
 
 static char *render_csv(const fm_link_result *r, const double *rigid_hz) {
+  fm_out_table *mt = modes_table(r, rigid_hz);
   char *buf = NULL;
   size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  if (!f)
+  FILE *f = mt ? open_memstream(&buf, &len) : NULL;
+  if (!f) {
+    fm_out_table_free(mt);
     return NULL;
-  fprintf(f, "mode,rigid,fe_hz,exact_hz,rel_diff,scaled_residual%s\n",
-          rigid_hz ? ",axially_rigid_exact_hz" : "");
-  for (int j = 0; j < r->nmodes; j++) {
-    fprintf(f, "%d,%d,%.12g,%.12g,%.6e,%.3g", j + 1, r->ex_hz[j] == 0.0, r->fe_hz[j], r->ex_hz[j],
-            r->rel_diff[j], r->resid[j]);
-    if (rigid_hz)
-      fprintf(f, ",%.12g", rigid_hz[j]);
-    fprintf(f, "\n");
   }
+  fm_out_table_csv(f, mt);
+  fm_out_table_free(mt);
   return fm_memstream_finish(f, &buf);
 }
 

@@ -252,6 +252,68 @@ START_TEST(link_pinned_free_csv) {
 }
 END_TEST
 
+/* The link's modes reach the CSV and the JSON through one table
+ * (out_table.c): on the pinned-free beam of link_pinned_free_csv every CSV
+ * cell is the JSON row's value to the CSV's digits (frequencies %.12g: 1e-11;
+ * rel_diff %.6e: 1e-6; the rigid mode's undefined rel_diff "nan" in the CSV,
+ * null in the JSON), and the JSON's elastic frequencies are the pinned-free
+ * roots (Blevins, Table 8-1: FE 1e-6, exact 1e-8). */
+START_TEST(link_csv_json_agree) {
+  fm_model m = fm_test_table1(0, 200);
+  m.mp = 0.0;
+  m.jp = 0.0;
+  fm_link l = fm_link_from_model(&m);
+  l.kt = 0.0;
+  l.jm = 0.0;
+  fm_link_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_run_link(&l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  const double bl[2] = {3.9266023120, 7.0685827500};
+  char *csv = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_CSV);
+  char *js = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_JSON);
+  ck_assert_ptr_nonnull(csv);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert_ptr_nonnull(root);
+  const cJSON *modes = jget(root, "modes");
+  ck_assert_int_eq(cJSON_GetArraySize(modes), 3);
+  const char *ln = strchr(csv, '\n') + 1;
+  for (int j = 0; j < 3; j++, ln = strchr(ln, '\n') + 1) {
+    int mode, rigid;
+    char rd[32];
+    double fe, ex, res;
+    ck_assert_int_eq(sscanf(ln, "%d,%d,%lf,%lf,%31[^,],%lf", &mode, &rigid, &fe, &ex, rd, &res), 6);
+    const cJSON *o = cJSON_GetArrayItem(modes, j);
+    double jfe = jget(o, "fe_hz")->valuedouble, jex = jget(o, "exact_hz")->valuedouble;
+    ck_assert_int_eq(mode, jget(o, "mode")->valueint);
+    ck_assert_int_eq(rigid, cJSON_IsTrue(jget(o, "rigid")));
+    ck_assert_msg(fabs(fe - jfe) <= 1e-11 * fabs(jfe) && fabs(ex - jex) <= 1e-11 * fabs(jex),
+                  "mode %d: CSV FE %.12g, exact %.12g vs JSON %.17g, %.17g (rel 1e-11)", mode, fe,
+                  ex, jfe, jex);
+    const cJSON *jrd = jget(o, "rel_diff");
+    if (j == 0)
+      ck_assert_msg(!strcmp(rd, "nan") && cJSON_IsNull(jrd),
+                    "rigid mode: CSV rel_diff '%s', JSON %s", rd,
+                    cJSON_IsNull(jrd) ? "null" : "a number");
+    else {
+      double f = bl[j - 1] * bl[j - 1] * sqrt(0.1775 / 0.164) / (2 * FM_PI * 0.36);
+      ck_assert_msg(fabs(atof(rd) - jrd->valuedouble) <= 1e-6 * fabs(jrd->valuedouble),
+                    "mode %d: CSV rel_diff %s vs JSON %.17g (rel 1e-6)", mode, rd,
+                    jrd->valuedouble);
+      ck_assert_msg(fabs(jfe / f - 1) < 1e-6 && fabs(jex / f - 1) < 1e-8,
+                    "mode %d: JSON FE %.10g, exact %.10g vs pinned-free %.10g Hz (tol 1e-6, 1e-8)",
+                    mode, jfe, jex, f);
+    }
+    double jres = jget(o, "scaled_residual")->valuedouble;
+    ck_assert_msg(fabs(res - jres) <= 5e-3 * fabs(jres), "mode %d: CSV residual %g vs JSON %g",
+                  mode, res, jres);
+  }
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  fm_link_result_free(r);
+}
+END_TEST
+
 /* The gap study as CSV: one row per study row, each case's paper row the
  * determinant's f1 (REFERENCE.md, 1e-6) with no change, its measured f1 Sect.
  * 6's, FE and exact agreeing on every row (1e-6), and a softer hub
@@ -831,6 +893,7 @@ static Suite *make(void) {
   tcase_add_test(tc, fit_csv_and_text);
   tcase_add_test(tc, fit_not_identifiable_rendered);
   tcase_add_test(tc, link_pinned_free_csv);
+  tcase_add_test(tc, link_csv_json_agree);
   tcase_add_test(tc, gap_csv);
   tcase_add_test(tc, link_flexible_rigid_column);
   tcase_add_test(tc, gap_study_inputs);
