@@ -2,7 +2,7 @@ pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 
 set(FM_SUITES element analytic fe deck solver failures study render identify transient exact link
     silent fit outputs blas determinant trajectory linkflex writers inputs study_link plant zeros
-    response sim_error inertia drive)
+    response sim_error inertia drive sim_decks)
 foreach(t ${FM_SUITES})
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE flexmodal PkgConfig::CHECK)
