@@ -59,6 +59,7 @@ REFUSED = {
     "steel_nocable_motor": "a free hub under a prescribed [motion] (refused)",
 }
 COLS = ("w_tip", "d_rtp")
+MAX_REF_STEPS = 2e6  # finer references than this are not run (reported)
 
 
 def run(bin_, args, tmp, tag):
@@ -124,6 +125,8 @@ def measure(bin_, deck):
                "est_col": {c: (dj["error_estimate"][c]["rel_rms"],
                                dj["error_estimate"][c]["rel_rms_after_move"]) for c in COLS}}
         for s in (16, 32, 64):
+            if s > 16 and dj["run"]["t_end_s"] / (dt / s) > MAX_REF_STEPS:
+                break  # reported as "reference not converged in time"
             r, rj, rwall, _ = run(bin_, [path, "--dt", repr(dt / s), "--every", str(s),
                                          "--relax"], tmp, "ref")
             true = errors(d, r, tm)
@@ -198,8 +201,13 @@ def main():
     a = ap.parse_args()
     load0 = os.getloadavg()
     t0 = time.time()
+    res = []
     with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        res = list(ex.map(lambda k: measure(a.bin, k), a.decks))
+        futs = {ex.submit(measure, a.bin, k): k for k in a.decks}
+        for fu in cf.as_completed(futs):
+            res.append(fu.result())
+            with open(a.out + ".partial", "w") as f:  # what is done so far
+                f.write(table(res) + "\n")
     load1 = os.getloadavg()
     tab = table(res)
     print(tab)
