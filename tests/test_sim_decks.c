@@ -17,7 +17,7 @@
  * same check on the CLI's full runs (100 elements a segment, move + 10 s).  Here the mesh is 16
  * elements a segment and the record move + 2 s (CI runs this under ASan and on the netlib BLAS):
  * the step is chosen the same way (20 per period of mode `modes`, halved until the estimate meets
- * rtol) on the same lowest modes (16 elements hold the 5 lowest within 1e-5), and the estimate is
+ * rtol) on the lowest modes of the same model, and the estimate is
  * made over the same window as the true error, so the ratio estimate / true is the same check; the
  * phase error grows with time, so the 0.1 % is met with more margin on 2 s than on 10 s (the bench
  * shows the full-length figures). */
