@@ -65,30 +65,43 @@ include(GNUInstallDirs)
 
 set(FM_HEADERS
   fem/fm_base.h fem/fm_model.h fem/fm_fem.h
-  modal/fm_analytic.h modal/fm_modal.h modal/fm_shift.h modal/fm_run.h modal/fm_study.h
+  modal/exact/fm_analytic.h modal/solvers/fm_modal.h modal/solvers/fm_shift.h modal/solvers/fm_run.h modal/studies/fm_study.h
   io/fm_io.h io/fm_plot.h io/fm_validate.h io/fm_studyio.h
-  io/fm_table.h modal/fm_identify.h io/fm_identio.h
-  fem/fm_motion.h fem/fm_cable.h modal/fm_transient.h io/fm_simio.h
-  fem/fm_link.h modal/fm_exact.h fem/fm_linkfe.h fem/fm_linkflex.h modal/fm_linkmodes.h io/fm_linkio.h
-  modal/fm_fit.h modal/fm_gap.h io/fm_gapio.h io/fm_blas.h modal/fm_plant.h io/fm_plantio.h modal/fm_response.h
+  io/fm_table.h modal/signal/fm_identify.h io/fm_identio.h
+  fem/fm_motion.h fem/fm_cable.h modal/time/fm_transient.h io/fm_simio.h
+  fem/fm_link.h modal/exact/fm_exact.h fem/fm_linkfe.h fem/fm_linkflex.h modal/solvers/fm_linkmodes.h io/fm_linkio.h
+  modal/studies/fm_fit.h modal/studies/fm_gap.h io/fm_gapio.h io/fm_blas.h modal/control/fm_plant.h io/fm_plantio.h modal/control/fm_response.h
   io/fm_responseio.h)
 
 set(FM_SOURCES
   fem/base.c fem/model.c fem/element.c fem/assemble.c fem/flex.c fem/energy.c fem/coarsen.c
-  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link_flex.c fem/link.c fem/text.c
-  modal/exact.c modal/exact_member.c
-  modal/analytic.c modal/brent.c modal/modes.c modal/dense.c modal/sparse.c modal/refine.c modal/checks.c
-  modal/sturm.c modal/shift.c modal/slice.c modal/run.c modal/study.c modal/study_link.c
-  modal/sweep_link.c modal/shapes.c modal/plant.c modal/plant_zeros.c modal/exact_zeros.c modal/inertia.c modal/response.c
-  modal/identify.c modal/identify_pencil.c modal/pencil.c modal/stabilize.c modal/fit.c
-  modal/fit_link.c modal/gap.c
-  modal/transient.c modal/integrate.c modal/band_chol.c modal/transient_post.c modal/transient_err.c modal/link_modes.c modal/link_sturm.c modal/link_run.c
-  io/deck.c io/deck_keys.c io/deck_link.c io/deck_hub.c io/deck_sim.c io/write.c io/atomic.c io/plot.c io/validate.c io/study_write.c
-  io/table.c io/response_plot.c io/identify_write.c io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c
-  io/gap_write.c io/fit_write.c io/blas.c io/outset.c io/textline.c io/plant_write.c io/out_table.c)
+  fem/products.c fem/geometric.c fem/motion.c fem/cable.c fem/link_fe.c fem/link_flex.c fem/link.c
+  fem/text.c
+  modal/solvers/modes.c modal/solvers/dense.c modal/solvers/sparse.c modal/solvers/refine.c
+  modal/solvers/checks.c modal/solvers/sturm.c modal/solvers/shift.c modal/solvers/slice.c
+  modal/solvers/run.c modal/solvers/inertia.c modal/solvers/link_modes.c modal/solvers/link_sturm.c
+  modal/solvers/link_run.c
+  modal/exact/exact.c modal/exact/exact_member.c modal/exact/analytic.c modal/exact/brent.c
+  modal/exact/exact_zeros.c
+  modal/time/transient.c modal/time/integrate.c modal/time/band_chol.c modal/time/transient_post.c
+  modal/time/transient_err.c
+  modal/signal/identify.c modal/signal/identify_pencil.c modal/signal/pencil.c
+  modal/signal/stabilize.c modal/signal/fit.c
+  modal/studies/study.c modal/studies/study_link.c modal/studies/sweep_link.c
+  modal/studies/shapes.c modal/studies/fit_link.c modal/studies/gap.c
+  modal/control/plant.c modal/control/plant_zeros.c modal/control/response.c
+  io/deck.c io/deck_keys.c io/deck_link.c io/deck_hub.c io/deck_sim.c io/write.c io/atomic.c
+  io/plot.c io/validate.c io/study_write.c io/table.c io/response_plot.c io/identify_write.c
+  io/deck_motion.c io/sim_write.c io/link_write.c io/deck_guard.c io/gap_write.c io/fit_write.c
+  io/blas.c io/outset.c io/textline.c io/plant_write.c io/out_table.c)
 set(FM_INCLUDES
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fem>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/solvers>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/exact>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/time>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/signal>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/studies>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/modal/control>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io>)
 
 # The numerics, compiled once: the installed static library and the command

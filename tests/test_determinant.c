@@ -1,6 +1,6 @@
 /* test_determinant.c -- the paper's frequency determinant (Eq. 35,
- * modal/analytic.c) against the dynamic-stiffness exact solution
- * (modal/exact.c), two methods that share no code: the determinant is a
+ * modal/exact/analytic.c) against the dynamic-stiffness exact solution
+ * (modal/exact/exact.c), two methods that share no code: the determinant is a
  * closed form in bL, the exact solution assembles beam-column members and
  * counts roots by Wittrick-Williams.  Swept over payloads and cables far
  * beyond Table 1, where the first root's bL goes down to 0.04 and the

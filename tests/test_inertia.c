@@ -1,5 +1,5 @@
 /* test_inertia.c -- the negative-eigenvalue count of a symmetric matrix
- * (modal/fm_inertia.h), banded-with-border LDL^T and dense Bunch-Kaufman,
+ * (modal/solvers/fm_inertia.h), banded-with-border LDL^T and dense Bunch-Kaufman,
  * against the eigenvalues themselves (LAPACK dsyev, a different algorithm),
  * and the banded path's refusals (zero pivot, growth, too wide a border),
  * where the caller must fall back to the dense count. */

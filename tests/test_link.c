@@ -704,7 +704,7 @@ END_TEST
 /* Issue 12: heavy payloads (Gamma_p, Mp up to 1e6, with and without
  * cables) on the extended pipeline: the paper's link written as two
  * segments, 2 x 2000 elements; mode 1 against the paper's determinant
- * (Eq. 35, modal/analytic.c) to 1e-10. */
+ * (Eq. 35, modal/exact/analytic.c) to 1e-10. */
 START_TEST(heavy_payload_mode1) {
   const double g[3] = {1e-6, 1e3, 1e6};
   for (int c = 0; c < 2; c++)

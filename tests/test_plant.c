@@ -1,5 +1,5 @@
 /*
- * test_plant.c -- the reduced plant (modal/plant.c, fm_plant.h) against
+ * test_plant.c -- the reduced plant (modal/control/plant.c, fm_plant.h) against
  * independent references: the poles of A (LAPACK dgeev) against the modal
  * run's frequencies; static gains against closed forms of the cantilever and
  * the hub spring, a dense LAPACK solve with K from the coordinate lists, and

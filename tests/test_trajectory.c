@@ -1,6 +1,6 @@
 /* test_trajectory.c -- fm_simulate's hub-move results (README "Verified",
  * transient table) against a trajectory computed here by another method,
- * sharing no code with fem/ or modal/transient*.c / integrate.c:
+ * sharing no code with fem/ or modal/time/transient*.c / integrate.c:
  *
  *   - the Hermite beam's element matrices by Gauss quadrature of the shape
  *     functions (not the tabulated matrices of fem/element.c), the spin

@@ -477,7 +477,7 @@ static fm_sim_result *run_link(const fm_link *l, const fm_sim_opts *o) {
 }
 
 /* The linearised model simulate builds is `modal`'s: its frequencies against
- * the exact dynamic-stiffness solution (fm_run_link's ex_hz, modal/exact.c)
+ * the exact dynamic-stiffness solution (fm_run_link's ex_hz, modal/exact/exact.c)
  * and `modal`'s FE (fm_link_frequencies) on the same mesh, for the stepped
  * link (three segments, a point with mass and spring), a pre-tension of
  * 0.5 N (the compression included) and a compliant hub (kt, jm) with a

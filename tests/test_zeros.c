@@ -1,6 +1,6 @@
 /*
  * test_zeros.c -- the transmission zeros and the remaining exact input of
- * `response` (modal/plant_zeros.c, modal/exact_zeros.c, the hub acceleration
+ * `response` (modal/control/plant_zeros.c, modal/exact/exact_zeros.c, the hub acceleration
  * of fm_exact_harmonic_load) against independent references:
  *   - collocated hub_torque -> hub_angle: the reduced zeros (dggev on the
  *     Rosenbrock pencil) against the clamped-hub frequencies of the

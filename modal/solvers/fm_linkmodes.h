@@ -2,7 +2,7 @@
  * fm_linkmodes.h -- modes of the extended link's FE model (fm_linkfe.h),
  * checked against the exact dynamic-stiffness solution (fm_exact.h).
  *
- * Solver (modal/link_modes.c): a cascade of meshes (N/2 down to <= 600
+ * Solver (modal/solvers/link_modes.c): a cascade of meshes (N/2 down to <= 600
  * elements); the coarsest starts from LAPACK's dsygvx (up to
  * FM_LINK_DENSE_MAX DOFs) or ARPACK on a CHOLMOD factorization, each level's
  * modes are interpolated onto the next and refined by subspace iteration on
@@ -38,7 +38,7 @@ typedef struct {
   double *ex_hz;       /* exact (dynamic stiffness) frequencies, Hz [nmodes] */
   double *rel_diff;    /* (fe - exact)/exact (NAN for rigid modes) [nmodes] */
   double *resid;       /* scaled residual of the statics operator, as the paper model's
-                          (modal/checks.c, fm_linkfe_info.resid) */
+                          (modal/solvers/checks.c, fm_linkfe_info.resid) */
   int nrigid_fe;       /* FE modes with |lambda| below the rigid threshold */
   int nrigid_ex;       /* rigid modes of the exact model */
   double sturm_shift;  /* rad^2/s^2 */
@@ -72,7 +72,7 @@ void fm_link_result_free(fm_link_result *r);
 typedef struct {
   double *est;        /* relative eigenvalue error bound per mode (solve and round-off) */
   double *resid;      /* scaled residual of the statics operator per mode, as fm_modes's
-                         (modal/checks.c): ||A M x - x/l||_M / (||x||_M/l max(n eps, vtol));
+                         (modal/solvers/checks.c): ||A M x - x/l||_M / (||x||_M/l max(n eps, vtol));
                          a rigid mode: x^T K x / (l_top x^T M x n eps) */
   const char *start;  /* the start's solver: "dense-dsygvx" or "sparse-arpack-cholmod" */
   int start_elements; /* elements of the mesh it ran on */
@@ -96,7 +96,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                           fm_linkfe_info *info, fm_error *err);
 
 /* Eigenvalues of (K, M) below s: the inertia of K - s M by a frontal LDL^T
- * in double-double (modal/link_sturm.c).  FM_ENUM when s is an eigenvalue
+ * in double-double (modal/solvers/link_sturm.c).  FM_ENUM when s is an eigenvalue
  * of a leading block (move it). */
 fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *err);
 

@@ -208,7 +208,7 @@ typedef struct {
   /* With o->extrapolate the history is the Richardson extrapolation R(dt) =
    * (4 y_dt/2 - y_dt) / 3 of HHT runs at dt/2 and dt (second order each); its
    * error is estimated as FM_SIM_ERR_FACTOR |R(2 dt) - R(dt)|, R(2 dt) from
-   * the runs at dt and 2 dt, at every other history time (modal/transient_err.c
+   * the runs at dt and 2 dt, at every other history time (modal/time/transient_err.c
    * says why the factor bounds the error).  The energies are extrapolated too
    * (the runs' balances combine); d_rtp and the tensions are evaluated at the
    * extrapolated tip state.  Without, the history is the HHT run at dt and the

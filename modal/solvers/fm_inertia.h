@@ -2,7 +2,7 @@
  * fm_inertia.h -- the number of negative eigenvalues of a real symmetric
  * matrix (its inertia, Sylvester's law: the count of negative pivots of any
  * LDL^T congruence), as the Wittrick-Williams count of the exact solver
- * needs it (modal/exact.c).
+ * needs it (modal/exact/exact.c).
  */
 #ifndef FM_INERTIA_H
 #define FM_INERTIA_H

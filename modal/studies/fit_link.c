@@ -3,7 +3,7 @@
  * frequencies (fm_fit.h): bounded Levenberg-Marquardt in scaled
  * coordinates, restarts on a coarse mesh, a polish on the link's own mesh,
  * and the covariance, correlations and identifiability at the optimum.
- * (modal/fit.c is the unrelated signal fit of `identify`.)
+ * (modal/signal/fit.c is the unrelated signal fit of `identify`.)
  */
 #include "fm_fit.h"
 

@@ -1,5 +1,5 @@
 /* identify_internal.h -- the stages behind fm_identify, shared by modal/identify*.c,
- * modal/fit.c, modal/pencil.c and modal/stabilize.c only; not installed. */
+ * modal/signal/fit.c, modal/signal/pencil.c and modal/signal/stabilize.c only; not installed. */
 #ifndef FM_IDENTIFY_INTERNAL_H
 #define FM_IDENTIFY_INTERNAL_H
 

@@ -1,7 +1,7 @@
 /*
  * fm_dd.h -- double-double arithmetic (about 32 digits: Dekker's products and
- * Knuth's two-sum, no FMA needed) for the Sturm counts (modal/sturm.c,
- * modal/link_sturm.c), whose pivots lose eps N^4 in double on fine meshes.
+ * Knuth's two-sum, no FMA needed) for the Sturm counts (modal/solvers/sturm.c,
+ * modal/solvers/link_sturm.c), whose pivots lose eps N^4 in double on fine meshes.
  */
 #ifndef FM_DD_H
 #define FM_DD_H

@@ -1,7 +1,7 @@
 /*
  * link_sturm.c -- the Sturm count of the extended link (fm_linkfe_count,
  * fm_linkmodes.h): the inertia of K - s M by a frontal LDL^T without
- * pivoting in double-double arithmetic, as modal/sturm.c does for the
+ * pivoting in double-double arithmetic, as modal/solvers/sturm.c does for the
  * paper's link.
  *
  * The model's terms are assembled in steps: element e (bending, its

@@ -286,7 +286,7 @@ static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const doub
       rmr += z[i] * mz[i];
     /* the accuracy promised: the refinement's vector tolerance, or the bound it
      * reported where it stopped at its round-off floor above that (as
-     * modal/checks.c: a payload with Gamma_p = 1e6 leaves mode 1 at 1e-9) */
+     * modal/solvers/checks.c: a payload with Gamma_p = 1e6 leaves mode 1 at 1e-9) */
     double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
     if (vec_est && isfinite(vec_est[j]) && vec_est[j] < 1e-6)
       unit = fmax(unit, vec_est[j]);
@@ -305,7 +305,7 @@ done:
  * (lambda_k / lambda_{q+1}) per sweep.  On large meshes started from the
  * interpolated modes of a coarser one, two guards only (the modes are
  * already close; the guards' job left is the gap in the error bound): that
- * is most of the memory there (as modal/modes.c's FM_LEAN_N). */
+ * is most of the memory there (as modal/solvers/modes.c's FM_LEAN_N). */
 static int guards(int k) { return k / 2 > 4 ? k / 2 : 4; }
 #define LEAN_N 200000
 static int vectors(int n, int nr, int k, int from_coarse) {
@@ -317,7 +317,7 @@ static int vectors(int n, int nr, int k, int from_coarse) {
  * assembled matrices; finer ones from their coarsening (N/2), recursively,
  * each level's modes interpolated onto the next and refined there: one or
  * two sweeps a level, so the whole cascade costs about twice the finest
- * level (as the paper path's, modal/modes.c). */
+ * level (as the paper path's, modal/solvers/modes.c). */
 #define START_ELEMENTS 300
 
 /* The q lowest elastic pairs of fe into x (n x q) and lam, the first k
@@ -485,8 +485,8 @@ static fm_shift *slicer_shift(const void *ctx, double sigma, fm_error *err) {
   return list_shift(ctx, sigma, err);
 }
 
-/* Many modes (as modal/modes.c): the lowest FM_SLICE by the cascade, where
- * precision is hardest, the rest by spectrum slicing (modal/slice.c) on the
+/* Many modes (as modal/solvers/modes.c): the lowest FM_SLICE by the cascade, where
+ * precision is hardest, the rest by spectrum slicing (modal/solvers/slice.c) on the
  * assembled matrices, each window's count exact, so none is missed. */
 static fm_status sliced_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
                               fm_linkfe_info *info, fm_error *err) {
@@ -535,7 +535,7 @@ static fm_status sliced_modes(const fm_linkfe *fe, int p, double *lambda, double
   /* the sliced modes come from a shifted factorization and the stiffness-
    * form quotient, not from the statics operator (whose round-off on a high
    * mode is eps lambda_j / lambda_1): their residual is LAPACK's form in K
-   * and M, as modal/checks.c's for the paper's sliced modes */
+   * and M, as modal/solvers/checks.c's for the paper's sliced modes */
   if ((st = sliced_residuals(sm, lambda, xs, k0, p, resid, err)))
     goto done;
   double *want_est = info->est, *want_resid = info->resid;

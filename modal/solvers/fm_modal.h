@@ -47,7 +47,7 @@ typedef struct {
   double *vec_est;  /* bound on sin(angle to the exact FE eigenvector), M-norm */
   double *resid;    /* scaled residual of the statics operator A = K^{-1} M:
                        ||A x - x/l||_M l / (||x||_M max(n eps, fm_vector_tol))
-                       (modal/checks.c says why) */
+                       (modal/solvers/checks.c says why) */
   double *orth;     /* max_j |(X^T M X - I)_ij| per mode i */
   int iterations;   /* refinement sweeps on the finest mesh */
   int converged;    /* 1 if every mode met opts.tol (or its round-off floor) */
@@ -65,7 +65,7 @@ typedef struct {
 } fm_modes;
 
 /* Modes per spectrum-slicing window; more modes than FM_SLICE_MIN are
- * computed by slicing (modal/slice.c). */
+ * computed by slicing (modal/solvers/slice.c). */
 #define FM_SLICE 100
 #define FM_SLICE_MIN 150
 
@@ -171,7 +171,7 @@ double fm_roundoff_floor(int n);
  * INFINITY if unknown); fills sturm_shift, sturm_count, sturm_ok. */
 fm_status fm_modes_sturm(const fm_system *s, fm_modes *md, double next_ritz);
 /* Number of eigenvalues of (K, M) below shift (rad^2/s^2), by the inertia of
- * K - shift M in double-double arithmetic (modal/sturm.c); -1 if shift is
+ * K - shift M in double-double arithmetic (modal/solvers/sturm.c); -1 if shift is
  * exactly an eigenvalue of a leading block (move it and ask again). */
 long fm_sturm_count(const fm_system *s, double shift);
 /* Fill md->resid and md->orth from the assembled K and M. */
