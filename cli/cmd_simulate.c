@@ -32,7 +32,7 @@ static void help(void) {
        "                 the estimate meets it (default 2e-3; overrides [simulate] rtol/dt)\n"
        "  --out FILE     per-step history as CSV: t, theta, theta_dot, w_tip, slope_tip,\n"
        "                 d_rtp, T1, T2, kinetic, strain, cable, total, work, dissipated, torque\n"
-       "                 (+ theta_ref, tau_p, tau_d, tau_i, tau_w with a torque drive)\n"
+       "                 (+ theta_ref, tau_p, tau_d, tau_i, tau_w, tau_m with a torque drive)\n"
        "  --plot FILE    d_rtp, cable tensions and the spectrum of d_rtp (.png or .svg); the\n"
        "                 motor torque with a torque drive\n"
        "  --format       of the summary on stdout (or -o FILE): text, json, or csv (the\n"

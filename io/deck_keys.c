@@ -68,6 +68,7 @@ const deck_key fm_deck_keys[NKEYS] = {
     [K_CTL_KD] = {SEC_CONTROL, "kd", NONNEG, "N m s/rad"},
     [K_CTL_KI] = {SEC_CONTROL, "ki", NONNEG, "N m/(rad s)"},
     [K_CTL_KW] = {SEC_CONTROL, "tip_gain", ANY, "N m/m"},
+    [K_CTL_KM] = {SEC_CONTROL, "moment_gain", ANY, "N m/(N m)"},
     [K_MOT_LIMIT] = {SEC_MOTOR, "torque_limit", POS, "N m"},
     [K_MOT_TORQUE] = {SEC_MOTOR, "torque", PATH, ""},
 };

@@ -156,6 +156,7 @@ fm_status fm_deck_drive(parser *p, fm_deck *d) {
     dr->kd = p->val[K_CTL_KD];
     dr->ki = p->val[K_CTL_KI];
     dr->kw = p->val[K_CTL_KW];
+    dr->km = p->val[K_CTL_KM];
     return FM_OK;
   }
   dr->kind = FM_DRIVE_TABLE;

@@ -46,10 +46,12 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
             dr->ntab, dr->tab_t[0], dr->tab_t[dr->ntab - 1],
             dr->torque_limit > 0.0 ? dr->torque_limit : INFINITY, fr, jmv);
   if (dr->kind == FM_DRIVE_PID)
-    fprintf(f, "control  PID: kp %g N m/rad, kd %g N m s/rad, ki %g N m/(rad s), tip gain %g N m/m; "
-               "limit %g N m, friction %g N m s/rad, jm %g kg m^2; the reference:\n",
-            dr->kp, dr->kd, dr->ki, dr->kw, dr->torque_limit > 0.0 ? dr->torque_limit : INFINITY,
-            fr, jmv);
+    fprintf(f,
+            "control  PID: kp %g N m/rad, kd %g N m s/rad, ki %g N m/(rad s), tip gain %g N m/m, "
+            "moment gain %g N m/(N m); limit %g N m, friction %g N m s/rad, jm %g kg m^2; the "
+            "reference:\n",
+            dr->kp, dr->kd, dr->ki, dr->kw, dr->km,
+            dr->torque_limit > 0.0 ? dr->torque_limit : INFINITY, fr, jmv);
   if (dr->kind == FM_DRIVE_TABLE)
     ; /* no [motion] */
   else if (mo->profile == FM_PROFILE_HOLD)

@@ -40,12 +40,14 @@ static double j_total(const fm_link *l) {
 }
 
 /* The linear closed loop of the reduced plant: x' = A x + B tau, z' = r -
- * y_angle, tau = kp (r - y_angle) + kd (r' - y_rate) + ki z + kw y_tip,
+ * y_angle, tau = kp (r - y_angle) + kd (r' - y_rate) + ki z + kw y_tip +
+ * km y_moment (gain[5]: kp, kd, ki, kw, km; y_moment the plant's
+ * FM_OUT_ROOT_MOMENT, its fourth output),
  * integrated by RK4 (the state x and z, z last) with nsub substeps per
  * history step dt; hub angle and tip deflection at every step into th, w. */
-static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, const double gain[4],
+static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, const double gain[5],
                               double dt, long nsteps, double *th, double *w) {
-  const double kp = gain[0], kd = gain[1], ki = gain[2], kw = gain[3];
+  const double kp = gain[0], kd = gain[1], ki = gain[2], kw = gain[3], km = gain[4];
   const int nx = p->nx + 1, np = p->nx;
   double omax = 0.0;
   for (int i = 0; i < p->nmodes; i++)
@@ -56,8 +58,8 @@ static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, const doub
   double h = dt / nsub;
   double *x = calloc((size_t)nx * 6, sizeof(double));
   double *k[4] = {x + nx, x + 2 * nx, x + 3 * nx, x + 4 * nx}, *xs = x + 5 * nx;
-  const double *ca = p->c, *cr = p->c + np, *cw = p->c + 2 * np;
-  ck_assert(p->d[0] == 0.0 && p->d[1] == 0.0 && p->d[2] == 0.0);
+  const double *ca = p->c, *cr = p->c + np, *cw = p->c + 2 * np, *cm = p->c + 3 * np;
+  ck_assert(p->d[0] == 0.0 && p->d[1] == 0.0 && p->d[2] == 0.0 && p->d[3] == 0.0);
   for (long s = 0; s <= nsteps; s++) {
     double ya = 0.0, yw = 0.0;
     for (int i = 0; i < np; i++) {
@@ -78,14 +80,15 @@ static void plant_closed_loop(const fm_plant *p, const fm_motion *mo, const doub
             xs[i] = x[i] + cs[st] * h * k[st - 1][i];
           xi = xs;
         }
-        double r, rd, rdd, a = 0.0, v = 0.0, y = 0.0;
+        double r, rd, rdd, a = 0.0, v = 0.0, y = 0.0, ym = 0.0;
         fm_motion_eval(mo, t + cs[st] * h, &r, &rd, &rdd);
         for (int i = 0; i < np; i++) {
           a += ca[i] * xi[i];
           v += cr[i] * xi[i];
           y += cw[i] * xi[i];
+          ym += cm[i] * xi[i];
         }
-        double tau = kp * (r - a) + kd * (rd - v) + ki * xi[np] + kw * y;
+        double tau = kp * (r - a) + kd * (rd - v) + ki * xi[np] + kw * y + km * ym;
         for (int i = 0; i < np; i++) {
           double acc = p->b[i] * tau;
           for (int m = 0; m < np; m++)
@@ -115,7 +118,11 @@ static double rel_rms(const double *a, const double *b, long n) {
  * D-free outputs); the relative rms differences of hub angle and tip
  * deflection into eth, ew; the energy balance with the motor's work and
  * the error control are asserted. */
-static void against_plant(double t0, double move_t, const double gain[4], double *eth,
+/* modes of the reduced plant (12: the tip and the angle converge; the root
+ * moment, a curvature, needs more) */
+static int plant_modes = 12;
+
+static void against_plant(double t0, double move_t, const double gain[5], double *eth,
                           double *ew) {
   fm_link l = motor_deck();
   l.seg[0].elements = 40;
@@ -131,16 +138,18 @@ static void against_plant(double t0, double move_t, const double gain[4], double
   o.drive.kd = gain[1];
   o.drive.ki = gain[2];
   o.drive.kw = gain[3];
+  o.drive.km = gain[4];
   fm_sim_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
 
   fm_plant_opts po;
-  fm_plant_opts_init(&po, FM_IN_HUB_TORQUE, 12);
-  po.nout = 3;
+  fm_plant_opts_init(&po, FM_IN_HUB_TORQUE, plant_modes);
+  po.nout = 4;
   po.out[0].kind = FM_OUT_HUB_ANGLE;
   po.out[1].kind = FM_OUT_HUB_RATE;
   po.out[2].kind = FM_OUT_TIP_DEFLECTION;
+  po.out[3].kind = FM_OUT_ROOT_MOMENT;
   po.static_correction = 0;
   fm_plant *p = NULL;
   ck_assert_msg(fm_plant_new(&l, &po, &p, &e) == FM_OK, "plant: %s", e.msg);
@@ -167,10 +176,10 @@ static void against_plant(double t0, double move_t, const double gain[4], double
          r->track_peak * 180.0 / FM_PI, trk * 180.0 / FM_PI, etrk, 1e3 * r->resid_peak,
          1e3 * res, eres);
   ck_assert_msg(etrk < 1e-3 && eres < 2e-2, "tracking %.2e, residual %.2e", etrk, eres);
-  printf("PID on the free hub (kp %g, kd %g, ki %g, tip gain %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
+  printf("PID on the free hub (kp %g, kd %g, ki %g, tip gain %g, moment gain %g; %g deg in %g s, T0 %g N), %ld steps of %.4g s: "
          "hub angle rel. rms %.3e, tip deflection rel. rms %.3e (plant's peak %.4g mm); final "
          "theta %.6f deg, peak torque %.5g N m, energy balance %.2e, est. error %.2e\n",
-         gain[0], gain[1], gain[2], gain[3], MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
+         gain[0], gain[1], gain[2], gain[3], gain[4], MOVE_DEG, move_t, t0, n - 1, r->dt, *eth, *ew, 1e3 * wpk,
          r->h[FM_H_THETA][n - 1] * 180.0 / FM_PI, r->torque_peak, r->balance_err, r->err_rel);
   fflush(stdout);
   ck_assert_msg(r->balance_err < 1e-6, "energy balance %.3e", r->balance_err);
@@ -188,7 +197,7 @@ static void against_plant(double t0, double move_t, const double gain[4], double
  * 1.5 mm), and the angle's bound is held at 5e-5 so that a 1 % error in a
  * gain (kd x 1.01: 2.8e-4) fails. */
 START_TEST(pd_against_plant) {
-  double eth, ew, gain[4] = {KP, KD, 0.0, 0.0};
+  double eth, ew, gain[5] = {KP, KD, 0.0, 0.0, 0.0};
   against_plant(0.0, 1.0, gain, &eth, &ew);
   ck_assert_msg(eth < 0.01 && ew < 0.01, "hub angle %.3e, tip %.3e rel. rms: beyond 1 %%", eth,
                 ew);
@@ -200,7 +209,7 @@ END_TEST
  * plant is the tangent model: 2.2e-7 (angle) and 2.6e-4 (tip); bounds 5e-5
  * and 1e-3 (kd x 1.01: 2.7e-4 and 2.8e-3). */
 START_TEST(pd_against_plant_taut) {
-  double eth, ew, gain[4] = {KP, KD, 0.0, 0.0};
+  double eth, ew, gain[5] = {KP, KD, 0.0, 0.0, 0.0};
   against_plant(0.5, 1.0, gain, &eth, &ew);
   ck_assert_msg(eth < 5e-5 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
 }
@@ -211,9 +220,27 @@ END_TEST
  * torque), both cables taut: 4.4e-7 (angle) and 2.6e-4 (tip); the angle's
  * bound 5e-6 fails ki x 1.01 (3.3e-5) and the tip gain x 1.01 (1.8e-5). */
 START_TEST(pid_tip_against_plant) {
-  double eth, ew, gain[4] = {KP, KD, 0.5, -5.0};
+  double eth, ew, gain[5] = {KP, KD, 0.5, -5.0, 0.0};
   against_plant(0.5, 1.0, gain, &eth, &ew);
   ck_assert_msg(eth < 5e-6 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
+}
+END_TEST
+
+/* The root-moment feedback (moment_gain -2: tau += -2 EI w''(0+), about 8 %
+ * of the torque; -5 makes the loop unstable) against the same closed loop
+ * with the plant's FM_OUT_ROOT_MOMENT, both cables taut.  The moment is a
+ * curvature, which a modal truncation converges slowly: at 12 modes the
+ * plant's tracking peak is off by 2.8e-3 (moment_gain -0.5), at 40 (all of
+ * the 40-element mesh's bending modes below its highest) the difference is
+ * 2.8e-6 (angle) and 1.5e-4 (tip).  The angle's bound 8e-6 fails the gain x
+ * 1.01 (1.9e-5) and the moment's theta_1 coefficient x 1.01 (2.7e-5). */
+#define KM -2.0
+START_TEST(pd_moment_against_plant) {
+  double eth, ew, gain[5] = {KP, KD, 0.0, 0.0, KM};
+  plant_modes = 40;
+  against_plant(0.5, 1.0, gain, &eth, &ew);
+  plant_modes = 12;
+  ck_assert_msg(eth < 8e-6 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
 }
 END_TEST
 
@@ -342,6 +369,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, pd_against_plant);
   tcase_add_test(tc, pd_against_plant_taut);
   tcase_add_test(tc, pid_tip_against_plant);
+  tcase_add_test(tc, pd_moment_against_plant);
   tcase_add_test(tc, torque_table_constant);
   tcase_add_test(tc, saturated_step);
   suite_add_tcase(s, tc);

@@ -54,7 +54,9 @@
  * clamped to the hub (its root slope is theta), and the angular momentum
  *   d/dt [fth^T q' + thd (irig + jm + q^T M_th q)] = tau - c thd
  * (c: fm_link friction, N m s/rad) joins the turning-frame equations; tau is
- *   FM_DRIVE_PID:   kp e + kd e' + ki int_0^t e + kw w(L), e = theta_ref - theta,
+ *   FM_DRIVE_PID:   kp e + kd e' + ki int_0^t e + kw w(L) + km M_root,
+ *                   e = theta_ref - theta, M_root = EI w''(0+) the root moment of the
+ *                   first element (fm_plant's FM_OUT_ROOT_MOMENT),
  *                   theta_ref(t) and its rate the [motion] profile;
  *   FM_DRIVE_TABLE: the table tau(t_i) linearly interpolated, 0 after its end,
  * each clipped to +-torque_limit.  The hub starts at rest at theta = 0 (a
@@ -66,6 +68,7 @@ typedef struct {
   double kd;            /* N m s/rad */
   double ki;            /* N m/(rad s) */
   double kw;            /* tip-deflection feedback, N m/m: + kw w(L) in tau */
+  double km;            /* root-moment feedback, N m/(N m): + km M_root in tau */
   double torque_limit;  /* |tau| <= torque_limit, N m (INFINITY or 0: none) */
   int ntab;             /* FM_DRIVE_TABLE: points (>= 2) */
   const double *tab_t;  /* s, strictly increasing, from >= 0 (borrowed) */
@@ -147,6 +150,7 @@ enum {
   FM_H_TAU_D,    /* kd e', N m */
   FM_H_TAU_I,    /* ki int e, N m */
   FM_H_TAU_W,    /* kw w(L), N m */
+  FM_H_TAU_M,    /* km M_root, N m (M_root = EI w''(0+), the root moment) */
   FM_H_NCOL
 };
 extern const char *const fm_history_names[FM_H_NCOL];

@@ -47,7 +47,7 @@ typedef struct {
   double power, cvv;       /* torque x theta-dot and v^T C v at the current time */
   /* driven (fm_drive): the hub's state, the controller's integral, the torque */
   double th, thd, thdd, z, th1, thd1, thdd1, z1;
-  double tau, tau1, terms[4], terms1[4], ref, ref1;
+  double tau, tau1, terms[5], terms1[5], ref, ref1;
   double work, diss;       /* their integrals since t = 0, J */
   long substeps, iters, taken;
   int newton_max;
@@ -280,17 +280,13 @@ static int newton_solve(integ *it, const double *hess, double s1, double *b, int
   return 0;
 }
 
-/* The motor torque of a driven hub at time t and hub state (th, thd), tip
- * deflection w and error integral z (fm_drive): the law's terms into
- * terms[4] (kp e, kd e', ki z, kw w; 0 with a table), the reference into
- * *ref (0 with a table); dtau[4] = d tau / d(th, thd, z, w), 0 at the limit;
- * *sat = 1 at the limit. */
+/* The motor torque of a driven hub (transient_internal.h). */
 double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
-                           double thd, double z, double w, double terms[4], double *ref,
-                           double dtau[4], int *sat) {
+                           double thd, double z, double w, double mr, double terms[5],
+                           double *ref, double dtau[5], int *sat) {
   const fm_drive *d = &ss->drive;
   double raw;
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     terms[k] = dtau[k] = 0.0;
   *ref = 0.0;
   if (d->kind == FM_DRIVE_PID) {
@@ -301,11 +297,13 @@ double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, d
     terms[1] = d->kd * (rd - thd);
     terms[2] = d->ki * z;
     terms[3] = d->kw * w;
-    raw = terms[0] + terms[1] + terms[2] + terms[3];
+    terms[4] = d->km * mr;
+    raw = terms[0] + terms[1] + terms[2] + terms[3] + terms[4];
     dtau[0] = -d->kp;
     dtau[1] = -d->kd;
     dtau[2] = d->ki;
     dtau[3] = d->kw;
+    dtau[4] = d->km;
   } else { /* the table, linear between its points, 0 after it ends (and before it starts) */
     const double *tt = d->tab_t, *tq = d->tab_tau;
     int nt = d->ntab;
@@ -326,7 +324,7 @@ double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, d
   double lim = d->torque_limit > 0.0 ? d->torque_limit : INFINITY;
   *sat = fabs(raw) >= lim;
   if (*sat) {
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 5; k++)
       dtau[k] = 0.0;
     return copysign(lim, raw);
   }
@@ -410,7 +408,7 @@ static int step_driven(integ *it, double t, double h) {
   const int n = ss->n;
   const double al = it->alpha, be = it->beta, ga = it->gamma, s1 = 1.0 + al;
   const double len = ss->length, jtot = ss->irig + ss->jm, cf = ss->friction;
-  double grad[3], hess[9], dtau[4];
+  double grad[3], hess[9], dtau[5];
   int sat;
   internal_force(it, it->q, it->v, it->thd, it->fold, grad, hess, NULL);
   fm_band_mv(ss->Mth, it->q, it->mq);
@@ -432,9 +430,9 @@ static int step_driven(integ *it, double t, double h) {
     it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
     int taut;
     internal_force(it, it->q1, it->v1, it->thd1, it->f, grad, hess, &taut);
-    double w1 = dot(ss->e, it->q1, n);
-    it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, w1, it->terms1,
-                            &it->ref1, dtau, &sat);
+    double w1 = dot(ss->e, it->q1, n), m1 = dot(ss->er, it->q1, n);
+    it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, w1, m1,
+                                   it->terms1, &it->ref1, dtau, &sat);
     fm_band_mv(ss->Mth, it->q1, it->mq);
     const double qmq = dot(it->q1, it->mq, n), qmv = dot(it->v1, it->mq, n);
     const double inert = jtot + qmq;
@@ -457,7 +455,8 @@ static int step_driven(integ *it, double t, double h) {
     for (int i = 0; i < n; i++) {
       it->bcol[i] = c0 * ss->fth[i] - s1 * 2.0 * it->thd1 * c1 * it->mq[i];
       it->ccol[i] = c0 * ss->fth[i] + 2.0 * it->thdd1 * it->mq[i] +
-                    s1 * (2.0 * it->thd1 * (it->tmp[i] + c1 * it->mq[i]) - dtau[3] * ss->e[i]);
+                    s1 * (2.0 * it->thd1 * (it->tmp[i] + c1 * it->mq[i]) - dtau[3] * ss->e[i] -
+                               dtau[4] * ss->er[i]);
     }
     const double dtot = dtau[0] + dtau[1] * c1 - dtau[2] * 0.5 * h *
                                                       (ss->drive.kind == FM_DRIVE_PID);
@@ -483,8 +482,9 @@ static int step_driven(integ *it, double t, double h) {
       it->thdd1 = c0 * (it->th1 - it->th - h * it->thd) - ca * it->thdd;
       it->thd1 = it->thd + h * ((1.0 - ga) * it->thdd + ga * it->thdd1);
       it->z1 = it->z + 0.5 * h * (e0 + track_error(it, t + h, it->th1));
-      it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1, dot(ss->e, it->q1, n),
-                              it->terms1, &it->ref1, dtau, &sat);
+      it->tau1 = fm_sim_drive_torque(ss, it->mo, t + h, it->th1, it->thd1, it->z1,
+                                     dot(ss->e, it->q1, n), dot(ss->er, it->q1, n), it->terms1,
+                                     &it->ref1, dtau, &sat);
       return newton_done(it, iter);
     }
   }
@@ -580,7 +580,9 @@ static void record(integ *it, double *const *hist, long k, double t) {
   h[FM_H_TAU_D][k] = ss->driven ? it->terms[1] : 0.0;
   h[FM_H_TAU_I][k] = ss->driven ? it->terms[2] : 0.0;
   h[FM_H_TAU_W][k] = ss->driven ? it->terms[3] : 0.0;
+  h[FM_H_TAU_M][k] = ss->driven ? it->terms[4] : 0.0;
   hist[FM_RUN_Z][k] = ss->driven ? it->z : 0.0;
+  hist[FM_RUN_MR][k] = ss->driven ? dot(ss->er, it->q, n) : 0.0;
 }
 
 /* 1 when the state (q, v, a) is finite. */
@@ -709,12 +711,12 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
     it.a[i] = -(it.a[i] + thdd * ss->fth[i]);
   memcpy(ss->J->ab, ss->M->ab, (size_t)(ss->kd + 1) * (size_t)n * sizeof(double));
   if (ss->driven) { /* [M fth; fth^T I] [a; thdd] = [-f; tau - c thd] at rest */
-    double dtau[4];
+    double dtau[5];
     int sat;
     it.th = 0.0; /* at rest at 0: a reference that starts elsewhere (a table) is a step */
     it.thd = 0.0;
-    it.tau = fm_sim_drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n), it.terms, &it.ref,
-                          dtau, &sat);
+    it.tau = fm_sim_drive_torque(ss, it.mo, 0.0, it.th, 0.0, 0.0, dot(ss->e, it.q, n),
+                                 dot(ss->er, it.q, n), it.terms, &it.ref, dtau, &sat);
     memcpy(it.bcol, ss->fth, (size_t)n * sizeof(double));
     memcpy(it.r, it.a, (size_t)n * sizeof(double));
     int info = band_solve(ss->J, it.r, 2);

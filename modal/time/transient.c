@@ -22,10 +22,10 @@
 const char *const fm_history_names[FM_H_NCOL] = {
     "t",       "theta", "theta_dot", "w_tip", "slope_tip", "d_rtp", "T1", "T2",
     "kinetic", "strain", "cable",    "total", "work",      "dissipated", "torque",
-    "theta_ref", "tau_p", "tau_d", "tau_i", "tau_w"};
+    "theta_ref", "tau_p", "tau_d", "tau_i", "tau_w", "tau_m"};
 const char *const fm_history_units[FM_H_NCOL] = {
     "s", "rad", "rad/s", "m", "rad", "m", "N", "N", "J", "J", "J", "J", "J", "J", "N m",
-    "rad", "N m", "N m", "N m", "N m"};
+    "rad", "N m", "N m", "N m", "N m", "N m"};
 
 fm_sim_opts fm_sim_opts_default(void) {
   fm_sim_opts o;
@@ -115,10 +115,11 @@ fm_status fm_sim_opts_check_link(const fm_link *l, const fm_sim_opts *o, fm_erro
                      "[hub] type = free (the hub here is %s)",
                      isinf(l->kt) ? "clamped" : "compliant");
     if (dr->kind == FM_DRIVE_PID &&
-        (!isfinite(dr->kp) || !isfinite(dr->kd) || !isfinite(dr->ki) || !isfinite(dr->kw) ||
+        (!isfinite(dr->kp) || !isfinite(dr->kd) || !isfinite(dr->ki) || !isfinite(dr->kw) || !isfinite(dr->km) ||
          dr->kp < 0.0 || dr->kd < 0.0 || dr->ki < 0.0))
       return fm_fail(err, FM_EINPUT,
-                     "control: 'kp', 'kd', 'ki' must be finite and >= 0, 'kw' finite");
+                     "control: 'kp', 'kd', 'ki' must be finite and >= 0, 'tip_gain' and 'moment_gain' "
+                     "finite");
     if (dr->kind == FM_DRIVE_PID && !(dr->kp > 0.0))
       return fm_fail(err, FM_EINPUT, "control: 'kp' must be > 0 N m/rad (nothing else holds "
                                      "the free hub to its reference)");
@@ -171,6 +172,7 @@ void fm_simsys_free(fm_simsys *ss) {
   free(ss->fth);
   free(ss->e);
   free(ss->es);
+  free(ss->er);
   free(ss->e0);
   free(ss->z);
   free(ss->shape0);
@@ -424,12 +426,19 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
   ss->G1 = band_new(n, kd, &bad);
   ss->C = band_new(n, kd, &bad);
   ss->J = band_new(n, kd, &bad);
+  /* the root moment M_root = EI w''(0+) of the first element, EI (6 w_1 - 2 h
+   * theta_1 - 4 h theta_0) / h^2 (theta_0: a compliant hub's turn; fm_plant's
+   * FM_OUT_ROOT_MOMENT) */
+  const double rm_h = fe->x[1] - fe->x[0], rm_ei = fe->el_ei[0];
+  const int rm_dof[3] = {fe->dof_w[1], fe->dof_t[1], fe->dof_t[0]};
+  const double rm_c[3] = {6.0 * rm_ei / (rm_h * rm_h), -2.0 * rm_ei / rm_h, -4.0 * rm_ei / rm_h};
   ss->e = fm_calloc((size_t)n, sizeof(double));
   ss->es = fm_calloc((size_t)n, sizeof(double));
+  ss->er = fm_calloc((size_t)n, sizeof(double));
   ss->z = fm_calloc((size_t)n * 3, sizeof(double));
   if (fe->dof_t[0] >= 0 && !(ss->e0 = fm_calloc((size_t)n, sizeof(double))))
     bad = 1;
-  if (bad || !ss->e || !ss->es || !ss->z) {
+  if (bad || !ss->e || !ss->es || !ss->er || !ss->z) {
     free(fth);
     free(shape);
     goto nomem;
@@ -446,6 +455,9 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
     ss->es[fe->dof_t[tip]] = 1.0;
     if (ss->e0)
       ss->e0[fe->dof_t[0]] = 1.0;
+    for (int k = 0; k < 3; k++)
+      if (rm_dof[k] >= 0)
+        ss->er[rm_dof[k]] += rm_c[k];
   } else {
     project(fM, phi, nfe, n, y, ss->M);
     project(fK, phi, nfe, n, y, ss->K);
@@ -473,6 +485,9 @@ fm_status fm_simsys_build(const fm_link *link, const fm_sim_opts *o, fm_simsys *
       ss->es[j] = pj[fe->dof_t[tip]];
       if (ss->e0)
         ss->e0[j] = pj[fe->dof_t[0]];
+      for (int k = 0; k < 3; k++)
+        if (rm_dof[k] >= 0)
+          ss->er[j] += rm_c[k] * pj[rm_dof[k]];
     }
     free(fth);
     free(shape);

@@ -66,13 +66,13 @@ static void rich_row(const fm_simsys *ss, double *const *a, long ia, double *con
   fm_cables_eval3(&ss->cables, x[FM_RUN_UC], x[FM_H_W], x[FM_RUN_TH0], NULL, NULL, NULL, ten);
   out[FM_H_DRTP] = fm_sim_drtp(ss->length, x[FM_H_W], x[FM_RUN_UF]);
   if (ss->driven) { /* the law at the extrapolated state: the limit holds exactly */
-    double terms[4], ref, dtau[4];
+    double terms[5], ref, dtau[5];
     int sat;
     out[FM_H_TORQUE] = fm_sim_drive_torque(ss, ss->motion, out[FM_H_T], x[FM_H_THETA],
-                                           x[FM_H_THD], x[FM_RUN_Z], x[FM_H_W], terms, &ref,
-                                           dtau, &sat);
+                                           x[FM_H_THD], x[FM_RUN_Z], x[FM_H_W], x[FM_RUN_MR],
+                                           terms, &ref, dtau, &sat);
     out[FM_H_THREF] = ref;
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 5; k++)
       out[FM_H_TAU_P + k] = terms[k];
   }
   out[FM_H_T1] = ten[0];

@@ -31,6 +31,7 @@ typedef struct {
                          link; every mass, the hub's jm included), kg m^2 */
   double *e;          /* w(L) = e^T q */
   double *es;         /* w'(L) = es^T q */
+  double *er;         /* the root moment EI w''(0+) = er^T q, N m */
   double *e0;         /* theta_0 = e0^T q, the root's turn against the hub spring; NULL
                          when the hub is clamped */
   int compression;    /* 1: the cables act on the tip at (L + u, w), u = -q^T G1 q / 2, so
@@ -71,6 +72,7 @@ enum {
   FM_RUN_UC,             /* u the cables see (the foreshortening, or 0: compression off), m */
   FM_RUN_TH0,            /* theta_0, rad (0: clamped hub) */
   FM_RUN_Z,              /* the controller's int_0^t (theta_ref - theta) dt, rad s */
+  FM_RUN_MR,             /* the root moment er^T q, N m (driven runs; else 0) */
   FM_RUN_NCOL
 };
 
@@ -92,13 +94,13 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
 void fm_sim_step_doubling(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh, double t_move, fm_sim_result *r);
 
 /* The motor torque of a driven hub at time t and hub state (th, thd), tip
- * deflection w and error integral z (fm_drive; integrate.c): the law's
- * terms into terms[4] (kp e, kd e', ki z, kw w; 0 with a table), the
- * reference into *ref (0 with a table); dtau[4] = d tau / d(th, thd, z, w),
- * 0 at the limit; *sat = 1 at the limit. */
+ * deflection w, root moment mr and error integral z (fm_drive; integrate.c):
+ * the law's terms into terms[5] (kp e, kd e', ki z, kw w, km mr; 0 with a
+ * table), the reference into *ref (0 with a table); dtau[5] = d tau / d(th,
+ * thd, z, w, mr), 0 at the limit; *sat = 1 at the limit. */
 double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, double th,
-                           double thd, double z, double w, double terms[4], double *ref,
-                           double dtau[4], int *sat);
+                           double thd, double z, double w, double mr, double terms[5],
+                           double *ref, double dtau[5], int *sat);
 
 /* The move's end, s: the [motion] profile's, a torque table's last time. */
 double fm_sim_move_end(const fm_sim_opts *o);

@@ -911,6 +911,8 @@ sbad "negative kd" ctlkd $L6 "'kd' must be >= 0" \
   '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\nkd = -0.1\n'
 sbad "tip_gain not a number" ctlkw $L6 "'tip_gain'" \
   '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\ntip_gain = lots\n'
+sbad "moment_gain not a number" ctlkm $L6 "'moment_gain'" \
+  '[hub]\ntype = free\njm = 1e-4\n[control]\nkp = 1\nmoment_gain = inf\n'
 sbad "unknown key in [control]" ctltypo $L5 "unknown key 'kq' in [control]" \
   '[hub]\ntype = free\njm = 1e-4\n[control]\nkq = 1\n'
 sbad "torque_limit alone" motlim $L5 "[motor] needs 'torque = FILE.csv' (open loop) or a [control] section: 'torque_limit' alone drives nothing" \
@@ -945,7 +947,7 @@ why_rc 0
 grep -q '^motor    torque table of 4 points over \[0, 0.4\] s' "$WORK/out" || add_why "no torque table in the summary"
 grep -q '^  peak torque                    0\.0099[89][0-9]* N m at t = 0\.1 s\|^  peak torque                    0\.01 N m at t = 0\.1 s' "$WORK/out" ||
   add_why "peak torque not the table's 0.01 N m at t = 0.1 s (to the step)"
-head -3 "$WORK/tq_hist.csv" | grep -q ',torque,theta_ref,tau_p,tau_d,tau_i,tau_w$' || add_why "no controller columns in the history"
+head -3 "$WORK/tq_hist.csv" | grep -q ',torque,theta_ref,tau_p,tau_d,tau_i,tau_w,tau_m$' || add_why "no controller columns in the history"
 if [ -n "$WHY" ]; then fail "control: simulate with a torque table" "$WHY; stderr: $(said)"
 else pass "control: simulate with a torque table"; fi
 run simulate "$MESHES/pd_motor.ini" --elements 20 --t-end 2
