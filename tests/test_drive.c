@@ -121,6 +121,8 @@ static double rel_rms(const double *a, const double *b, long n) {
 /* modes of the reduced plant (12: the tip and the angle converge; the root
  * moment, a curvature, needs more) */
 static int plant_modes = 12;
+/* simulate's HHT alpha (0: average acceleration) */
+static double hht_alpha = 0.0;
 
 static void against_plant(double t0, double move_t, const double gain[5], double *eth,
                           double *ew) {
@@ -139,6 +141,7 @@ static void against_plant(double t0, double move_t, const double gain[5], double
   o.drive.ki = gain[2];
   o.drive.kw = gain[3];
   o.drive.km = gain[4];
+  o.hht_alpha = hht_alpha;
   fm_sim_result *r = NULL;
   fm_error e = {0};
   ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
@@ -241,6 +244,21 @@ START_TEST(pd_moment_against_plant) {
   against_plant(0.5, 1.0, gain, &eth, &ew);
   plant_modes = 12;
   ck_assert_msg(eth < 8e-6 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
+}
+END_TEST
+
+/* HHT's numerical damping (alpha = -0.1) on the driven hub: the hub's row
+ * is weighted (1 + alpha) g(t + h) - alpha g(t) like the link's, and the
+ * error control keeps the history at rtol; the PD case with both cables
+ * taut against the same closed loop, the bounds of pd_against_plant_taut
+ * (measured 2.3e-7 angle, 2.6e-4 tip; energy balance 1.7e-7).  The hub's
+ * row left unweighted (g(t + h) alone) breaks the balance: 8.3e-4. */
+START_TEST(pd_hht_against_plant) {
+  double eth, ew, gain[5] = {KP, KD, 0.0, 0.0, 0.0};
+  hht_alpha = -0.1;
+  against_plant(0.5, 1.0, gain, &eth, &ew);
+  hht_alpha = 0.0;
+  ck_assert_msg(eth < 5e-5 && ew < 1e-3, "hub angle %.3e, tip %.3e rel. rms", eth, ew);
 }
 END_TEST
 
@@ -370,6 +388,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, pd_against_plant_taut);
   tcase_add_test(tc, pid_tip_against_plant);
   tcase_add_test(tc, pd_moment_against_plant);
+  tcase_add_test(tc, pd_hht_against_plant);
   tcase_add_test(tc, torque_table_constant);
   tcase_add_test(tc, saturated_step);
   suite_add_tcase(s, tc);
