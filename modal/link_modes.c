@@ -250,6 +250,18 @@ done:
   return st;
 }
 
+/* The unit of a mode's scaled residual (fm_linkfe_info.resid): the
+ * accuracy promised, the refinement's vector tolerance, or the bound it
+ * reported (vec_est, NAN if none) where it stopped at its round-off floor
+ * above that (as modal/checks.c: a payload with Gamma_p = 1e6 leaves mode 1
+ * at 1e-9). */
+static double resid_unit(int n, double l1, double l, double vec_est) {
+  double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
+  if (isfinite(vec_est) && vec_est < 1e-6)
+    unit = fmax(unit, vec_est);
+  return unit;
+}
+
 /* The scaled residual of each mode (fm_linkfe_info.resid). */
 static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const double *lambda,
                            const double *x, int p, int nr, const double *vec_est, double *resid,
@@ -284,13 +296,7 @@ static fm_status residuals(const fm_linkfe *fe, const fm_linkflex *f, const doub
     double rmr = 0.0;
     for (size_t i = 0; i < n; i++)
       rmr += z[i] * mz[i];
-    /* the accuracy promised: the refinement's vector tolerance, or the bound it
-     * reported where it stopped at its round-off floor above that (as
-     * modal/checks.c: a payload with Gamma_p = 1e6 leaves mode 1 at 1e-9) */
-    double unit = fmax((double)n * DBL_EPSILON, fm_vector_tol(l1, l));
-    if (vec_est && isfinite(vec_est[j]) && vec_est[j] < 1e-6)
-      unit = fmax(unit, vec_est[j]);
-    resid[j] = sqrt(fabs(rmr) / xmx) * fabs(l) / unit;
+    resid[j] = sqrt(fabs(rmr) / xmx) * fabs(l) / resid_unit(fe->n, l1, l, vec_est ? vec_est[j] : NAN);
   }
 done:
   free(y);
@@ -321,11 +327,12 @@ static int vectors(int n, int nr, int k, int from_coarse) {
 #define START_ELEMENTS 300
 
 /* The q lowest elastic pairs of fe into x (n x q) and lam, the first k
- * refined to tol; est (q, may be NULL) their bounds.  *fout (may be NULL)
+ * refined to tol; est (q, may be NULL) their bounds, res (k, may be NULL)
+ * the refinement's last residuals (fm_refine_res).  *fout (may be NULL)
  * receives fe's operator. */
 static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x, double *lam,
-                       double *vec_est,
-                       double *est, fm_linkfe_info *info, fm_linkflex **fout, fm_error *err) {
+                       double *vec_est, double *res, double *est, fm_linkfe_info *info,
+                       fm_linkflex **fout, fm_error *err) {
   const size_t n = (size_t)fe->n;
   fm_status st = FM_OK;
   fm_linkflex *f = fm_linkflex_new(fe, err);
@@ -381,7 +388,7 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
       st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", qc, c->n);
       goto done;
     }
-    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, NULL, info, NULL, err)))
+    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, NULL, NULL, info, NULL, err)))
       goto done;
     for (int j = 0; j < q; j++)
       fm_linkfe_interp(c, xs + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
@@ -397,7 +404,8 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
   fm_solve_opts so = fm_solve_opts_default(k);
   so.tol = tol;
   int iters = 0, conv = 0;
-  if ((st = fm_refine(&op, x, lam, q, k, &so, est ? est : e2, vec_est, NULL, &iters, &conv, err)))
+  if ((st = fm_refine_res(&op, x, lam, q, k, &so, est ? est : e2, vec_est, res, NULL, &iters,
+                          &conv, err)))
     goto done;
   if (est) { /* the top level */
     info->iterations = iters;
@@ -582,7 +590,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   fm_status st = FM_OK;
   fm_linkflex *f = NULL;
   fm_linkfe *listed = NULL;
-  double *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL;
+  double *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL, *res = NULL;
   if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
     const fm_linkfe *sm = fe;
     if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err)))
@@ -612,11 +620,12 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   lr = malloc((size_t)q * sizeof *lr);
   est = malloc((size_t)q * sizeof *est);
   vest = malloc((size_t)q * sizeof *vest);
-  if (!xr || !lr || !est || !vest) {
+  res = malloc((size_t)q * sizeof *res);
+  if (!xr || !lr || !est || !vest || !res) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
     goto done;
   }
-  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, vest, est, info, &f, err)))
+  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, vest, res, est, info, &f, err)))
     goto done;
   const double *r = fm_linkflex_rigid(f);
   if (r) {
@@ -645,8 +654,10 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
     if (x)
       memcpy(x + (size_t)(nr + j) * n, xr + (size_t)j * n, n * sizeof *x);
   }
-  if (info->resid && (st = residuals(fe, f, lr, xr, k, 0, vest, info->resid + nr, err)))
-    goto done;
+  /* the elastic modes' residuals: those of the refinement's last test,
+   * ||K^{-1} M x - x / l||_M / ||x||_M (no more solves) */
+  for (int j = 0; info->resid && j < k; j++)
+    info->resid[nr + j] = res[j] * fabs(lr[j]) / resid_unit(fe->n, lr[0], lr[j], vest[j]);
   info->next = q > k ? lr[k] : INFINITY;
 done:
   fm_linkflex_free(f);
@@ -656,5 +667,6 @@ done:
   free(vest);
   free(est);
   free(mr);
+  free(res);
   return st;
 }

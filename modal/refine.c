@@ -71,7 +71,8 @@ static void grams(const fm_op *op, const double *x, const double *z, int p, doub
 
 /* z = A x for column j; for j < k also the quotient and its bound. */
 static void test_column(const fm_op *op, const double *xj, double *zj, const double *lam,
-                        int p, int j, double *tmp, double *nu, double *est, double *ang) {
+                        int p, int j, double *tmp, double *nu, double *est, double *ang,
+                        double *res) {
   const size_t n = (size_t)op->n;
   double *y = tmp, *r = tmp + n, *mr = tmp + 2 * n, *work = tmp + 3 * n;
   fm_op_mass(op, xj, y);
@@ -87,6 +88,7 @@ static void test_column(const fm_op *op, const double *xj, double *zj, const dou
   nu[j] = rho;
   est[j] = b / rho;
   ang[j] = fmin(1.0, rn / gap); /* sin of the angle to the eigenvector (Davis-Kahan) */
+  res[j] = rn;
 }
 
 /* sum x_i y_i as if in twice the working precision (Ogita, Rump & Oishi,
@@ -150,6 +152,12 @@ double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) /
 fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
                     const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
                     int *iters, int *converged, fm_error *err) {
+  return fm_refine_res(op, x, lam, p, k, opts, est, vec_est, NULL, zwork, iters, converged, err);
+}
+
+fm_status fm_refine_res(const fm_op *op, double *x, double *lam, int p, int k,
+                        const fm_solve_opts *opts, double *est, double *vec_est, double *res,
+                        double *zwork, int *iters, int *converged, fm_error *err) {
   const size_t n = (size_t)op->n, np = n * (size_t)p;
   fm_status st = FM_OK;
   double *zown = zwork ? NULL : fm_alloc(np * sizeof *zown), *z = zwork ? zwork : zown;
@@ -158,8 +166,8 @@ fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
   double *mr = malloc((size_t)p * (size_t)p * sizeof *mr);
   double *w = malloc((size_t)ROWBLOCK * (size_t)p * sizeof *w);
   double *nu = malloc((size_t)p * sizeof *nu), *ang = malloc((size_t)p * sizeof *ang);
-  double *nu_scale = malloc((size_t)p * sizeof *nu_scale);
-  if (!z || !tmp || !kr || !mr || !w || !nu || !ang || !nu_scale) {
+  double *nu_scale = malloc((size_t)p * sizeof *nu_scale), *rn = malloc((size_t)p * sizeof *rn);
+  if (!z || !tmp || !kr || !mr || !w || !nu || !ang || !nu_scale || !rn) {
     st = fm_fail(err, FM_ESYS, "out of memory refining %d modes of %zu DOFs", p, n);
     goto done;
   }
@@ -175,7 +183,7 @@ fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
   for (int it = 0;; it++) {
     double worst = 0.0, worst_ang = 0.0;
     for (int j = 0; j < k; j++) {
-      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, nu, est, ang);
+      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, nu, est, ang, rn);
       worst = fmax(worst, est[j]);
       /* the angle bound's floor grows like eps lambda_j / lambda_1 (~ (bL)^4:
        * the statics solve's cancellation for oscillating loads) */
@@ -198,7 +206,8 @@ fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
       break;
     }
     for (int j = k; j < p; j++) /* the guard columns, for Rayleigh-Ritz */
-      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL);
+      test_column(op, x + (size_t)j * n, z + (size_t)j * n, lam, p, j, tmp, NULL, NULL, NULL,
+                  NULL);
     grams(op, x, z, p, kr, mr, w);
     /* Scale the columns of Z to unit M-norm: ||z_j||_M ~ 1/lambda_j spans the
      * subspace's spectrum, and an unscaled Mr (spread squared) would spoil
@@ -229,6 +238,8 @@ fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
     est[j] = fmax(est[j], floor_);
     if (vec_est)
       vec_est[j] = ang[j];
+    if (res)
+      res[j] = rn[j];
   }
 done:
   free(zown);
@@ -239,5 +250,6 @@ done:
   free(nu);
   free(ang);
   free(nu_scale);
+  free(rn);
   return st;
 }
