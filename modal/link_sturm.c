@@ -61,6 +61,8 @@ static void assemble(front *f, const int *d, int n, const dd *v) {
         f->a[s[r]][s[c]] = dd_add(f->a[s[r]][s[c]], v[n * r + c]);
 }
 
+static int is_zero(dd a) { return a.hi == 0.0 && a.lo == 0.0; }
+
 /* Eliminate every DOF complete after step. */
 static void eliminate(front *f, int step) {
   for (int p = 0; p < f->nact;) {
@@ -75,12 +77,14 @@ static void eliminate(front *f, int step) {
     }
     f->neg += d.hi < 0.0;
     dd inv = dd_div(D(1.0), d);
+    /* exact zeros (the axial u and the bending DOFs touch only through the
+     * last step's cables) change nothing: skipped, the count is the same */
     for (int i = 0; i < f->nact; i++) {
-      if (i == p)
+      if (i == p || is_zero(f->a[i][p]))
         continue;
       dd l = dd_mul(f->a[i][p], inv);
       for (int j = 0; j <= i; j++)
-        if (j != p) {
+        if (j != p && !is_zero(f->a[p][j])) {
           f->a[i][j] = dd_sub(f->a[i][j], dd_mul(l, f->a[p][j]));
           f->a[j][i] = f->a[i][j];
         }
