@@ -126,10 +126,12 @@ fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
 /* fm_refine with res[0..k) (may be NULL): the last test's residual
  * ||A x_j - rho_j x_j||_M / ||x_j||_M (A = K^{-1} M, rho_j = 1/lam[j]), the
  * one the bounds came from, so that a caller's residual check needs no more
- * solves. */
+ * solves; and twork (may be NULL: allocated): fm_refine_twork(op) doubles of
+ * scratch, so that a cascade can keep its buffers from level to level. */
 fm_status fm_refine_res(const fm_op *op, double *x, double *lam, int p, int k,
                         const fm_solve_opts *opts, double *est, double *vec_est, double *res,
-                        double *zwork, int *iters, int *converged, fm_error *err);
+                        double *zwork, double *twork, int *iters, int *converged, fm_error *err);
+size_t fm_refine_twork(const fm_op *op);
 /* Largest accepted bound on sin(angle) between a returned vector and its
  * eigenvector (||r||_M / gap), for mode 1; mode j is allowed
  * min(1e-8, max(FM_VECTOR_TOL, 64 eps lambda_j / lambda_1)), the statics

@@ -326,13 +326,31 @@ static int vectors(int n, int nr, int k, int from_coarse) {
  * level (as the paper path's, modal/modes.c). */
 #define START_ELEMENTS 300
 
+/* The workspace (doubles) that level() uses on a mesh of n DOFs and nel
+ * elements, q vectors: this level's Z and refinement scratch, or the coarse
+ * level's modes and its own workspace, whichever is more (one after the
+ * other), as modal/modes.c's work_size.  The coarse mesh's DOFs are estimated from above (half the
+ * intervals, each segment's rounded up); where the estimate falls short,
+ * level() allocates instead (correct, only slower). */
+static size_t level_work(int n, int nel, int nseg, int nr, int k, int q) {
+  /* Z, and the refinement's scratch (fm_refine_twork: 3 n + fm_linkflex_work) */
+  size_t here = (size_t)n * (size_t)q + 4 * (size_t)n + 3 * (size_t)nel;
+  if (nel <= 2 * START_ELEMENTS || n <= FM_LINK_DENSE_MAX)
+    return here;
+  const int nelc = nel / 2, nc = n / 2 + 3 * nseg + 8;
+  const int qc = vectors(nc, nr, k, nelc > 2 * START_ELEMENTS);
+  size_t below = (size_t)nc * (size_t)qc + level_work(nc, nelc, nseg, nr, k, qc);
+  return here > below ? here : below;
+}
+
 /* The q lowest elastic pairs of fe into x (n x q) and lam, the first k
  * refined to tol; est (q, may be NULL) their bounds, res (k, may be NULL)
  * the refinement's last residuals (fm_refine_res).  *fout (may be NULL)
- * receives fe's operator. */
+ * receives fe's operator.  work (cap doubles, may be NULL): the cascade's
+ * workspace (level_work); what it cannot hold is allocated. */
 static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x, double *lam,
                        double *vec_est, double *res, double *est, fm_linkfe_info *info,
-                       fm_linkflex **fout, fm_error *err) {
+                       fm_linkflex **fout, double *work, size_t cap, fm_error *err) {
   const size_t n = (size_t)fe->n;
   fm_status st = FM_OK;
   fm_linkflex *f = fm_linkflex_new(fe, err);
@@ -382,16 +400,21 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
       goto done;
     }
     const int qc = vectors(c->n, nr, k, c->nel > 2 * START_ELEMENTS);
-    xs = fm_alloc((size_t)c->n * (size_t)qc * sizeof *xs);
+    const size_t nxc = (size_t)c->n * (size_t)qc;
+    /* the coarse modes and the coarse level's workspace in this one's,
+     * where they fit (it is this level's Z only after them) */
+    const int inside = work && nxc <= cap;
+    double *xc = inside ? work : (xs = fm_alloc(nxc * sizeof *xs));
     ls = malloc((size_t)qc * sizeof *ls);
-    if (!xs || !ls || qc < q) {
+    if (!xc || !ls || qc < q) {
       st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", qc, c->n);
       goto done;
     }
-    if ((st = level(c, k, qc, 1e-10, xs, ls, NULL, NULL, NULL, info, NULL, err)))
+    if ((st = level(c, k, qc, 1e-10, xc, ls, NULL, NULL, NULL, info, NULL,
+                    inside ? work + nxc : NULL, inside ? cap - nxc : 0, err)))
       goto done;
     for (int j = 0; j < q; j++)
-      fm_linkfe_interp(c, xs + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
+      fm_linkfe_interp(c, xc + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
     memcpy(lam, ls, (size_t)q * sizeof *lam);
     free(xs);
     xs = NULL;
@@ -404,8 +427,11 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
   fm_solve_opts so = fm_solve_opts_default(k);
   so.tol = tol;
   int iters = 0, conv = 0;
-  if ((st = fm_refine_res(&op, x, lam, q, k, &so, est ? est : e2, vec_est, res, NULL, &iters,
-                          &conv, err)))
+  /* Z and the scratch in the workspace, else fm_refine allocates them */
+  const int fits = work && n * (size_t)q + fm_refine_twork(&op) <= cap;
+  if ((st = fm_refine_res(&op, x, lam, q, k, &so, est ? est : e2, vec_est, res,
+                          fits ? work : NULL, fits ? work + n * (size_t)q : NULL, &iters, &conv,
+                          err)))
     goto done;
   if (est) { /* the top level */
     info->iterations = iters;
@@ -591,6 +617,7 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   fm_linkflex *f = NULL;
   fm_linkfe *listed = NULL;
   double *xr = NULL, *lr = NULL, *est = NULL, *vest = NULL, *mr = NULL, *res = NULL;
+  double *work = NULL;
   if (k < 1 || q < k) { /* too few DOFs to refine: the start is the answer */
     const fm_linkfe *sm = fe;
     if (!fe->has_lists && !(sm = listed = fm_linkfe_coarse(fe, fe->nel, 1, err)))
@@ -621,11 +648,17 @@ fm_status fm_linkfe_modes(const fm_linkfe *fe, int p, double *lambda, double *x,
   est = malloc((size_t)q * sizeof *est);
   vest = malloc((size_t)q * sizeof *vest);
   res = malloc((size_t)q * sizeof *res);
-  if (!xr || !lr || !est || !vest || !res) {
+  const size_t cap = level_work(fe->n, fe->nel, fe->link.nseg, nr, k, q);
+  work = fm_alloc(cap * sizeof *work);
+  if (!xr || !lr || !est || !vest || !res || !work) {
     st = fm_fail(err, FM_ESYS, "out of memory for %d modes of %d DOFs", q, fe->n);
     goto done;
   }
-  if ((st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, vest, res, est, info, &f, err)))
+  st = level(fe, k, q, fm_solve_opts_default(k).tol, xr, lr, vest, res, est, info, &f, work, cap,
+             err);
+  free(work);
+  work = NULL;
+  if (st)
     goto done;
   const double *r = fm_linkflex_rigid(f);
   if (r) {
@@ -668,5 +701,6 @@ done:
   free(est);
   free(mr);
   free(res);
+  free(work);
   return st;
 }

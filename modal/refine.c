@@ -152,16 +152,20 @@ double fm_roundoff_floor(int n) { return DBL_EPSILON * (32.0 + sqrt((double)n) /
 fm_status fm_refine(const fm_op *op, double *x, double *lam, int p, int k,
                     const fm_solve_opts *opts, double *est, double *vec_est, double *zwork,
                     int *iters, int *converged, fm_error *err) {
-  return fm_refine_res(op, x, lam, p, k, opts, est, vec_est, NULL, zwork, iters, converged, err);
+  return fm_refine_res(op, x, lam, p, k, opts, est, vec_est, NULL, zwork, NULL, iters, converged,
+                       err);
 }
+
+size_t fm_refine_twork(const fm_op *op) { return 3 * (size_t)op->n + op->work_n; }
 
 fm_status fm_refine_res(const fm_op *op, double *x, double *lam, int p, int k,
                         const fm_solve_opts *opts, double *est, double *vec_est, double *res,
-                        double *zwork, int *iters, int *converged, fm_error *err) {
+                        double *zwork, double *twork, int *iters, int *converged, fm_error *err) {
   const size_t n = (size_t)op->n, np = n * (size_t)p;
   fm_status st = FM_OK;
   double *zown = zwork ? NULL : fm_alloc(np * sizeof *zown), *z = zwork ? zwork : zown;
-  double *tmp = fm_alloc((3 * n + op->work_n) * sizeof *tmp);
+  double *town = twork ? NULL : fm_alloc(fm_refine_twork(op) * sizeof *town);
+  double *tmp = twork ? twork : town;
   double *kr = malloc((size_t)p * (size_t)p * sizeof *kr);
   double *mr = malloc((size_t)p * (size_t)p * sizeof *mr);
   double *w = malloc((size_t)ROWBLOCK * (size_t)p * sizeof *w);
@@ -243,7 +247,7 @@ fm_status fm_refine_res(const fm_op *op, double *x, double *lam, int p, int k,
   }
 done:
   free(zown);
-  free(tmp);
+  free(town);
   free(kr);
   free(mr);
   free(w);
