@@ -153,6 +153,8 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
   int pt = 0;
   dd b[16];
   double ph = -1.0, pei = -1.0, prho = -1.0; /* the element matrix kept while they repeat */
+  dd v[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};    /* and the rod's */
+  double uh = -1.0, uea = -1.0, urho = -1.0;
   for (int e = 0; e < fe->nel && !f->zero && !f->overflow; e++) {
     double h = fe->x[e + 1] - fe->x[e];
     if (h != ph || fe->el_ei[e] != pei || fe->el_rho[e] != prho) {
@@ -165,10 +167,16 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
     assemble(f, d, 4, b);
     const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
     if (du[0] >= 0 || du[1] >= 0) {
-      dd a = isinf(fe->el_ea[e]) ? D(0.0) : dd_div(D(fe->el_ea[e]), D(h));
-      dd mr = dd_mul(dd_mul(D(s), D(fe->el_rho[e])), D(h));
-      dd m3 = dd_div(mr, D(3.0)), m6 = dd_div(mr, D(6.0));
-      dd v[4] = {dd_sub(a, m3), dd_sub(dd_neg(a), m6), dd_sub(dd_neg(a), m6), dd_sub(a, m3)};
+      if (h != uh || fe->el_ea[e] != uea || fe->el_rho[e] != urho) {
+        dd a = isinf(fe->el_ea[e]) ? D(0.0) : dd_div(D(fe->el_ea[e]), D(h));
+        dd mr = dd_mul(dd_mul(D(s), D(fe->el_rho[e])), D(h));
+        dd m3 = dd_div(mr, D(3.0)), m6 = dd_div(mr, D(6.0));
+        v[0] = v[3] = dd_sub(a, m3);
+        v[1] = v[2] = dd_sub(dd_neg(a), m6);
+        uh = h;
+        uea = fe->el_ea[e];
+        urho = fe->el_rho[e];
+      }
       assemble(f, du, 2, v);
     }
     for (; pt < l->npts && fe->pt_node[pt] == e + 1; pt++) {
