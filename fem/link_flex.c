@@ -259,15 +259,22 @@ void fm_linkflex_mass_rows(const fm_linkflex *f, const double *x, int ldx, int p
   const unsigned char *sh = f->is_shared;
 #define IN(d) ((d) >= r0 && (d) < r1 && !(sh && sh[d]))
   int e0 = j0 > 0 ? j0 - 1 : 0, e1 = j1 < f->nel ? j1 : f->nel - 1;
+  double me[16] = {0}, mr = 0.0, ph = -1.0, prho = -1.0; /* kept while h and rho repeat */
   for (int e = e0; e <= e1; e++) {
-    double h = f->h[e], cm = fe->el_rho[e] * h / 420.0, h2 = h * h;
-    const double me[16] = {156 * cm,     22 * h * cm,  54 * cm,      -13 * h * cm,
-                           22 * h * cm,  4 * h2 * cm,  13 * h * cm,  -3 * h2 * cm,
-                           54 * cm,      13 * h * cm,  156 * cm,     -22 * h * cm,
-                           -13 * h * cm, -3 * h2 * cm, -22 * h * cm, 4 * h2 * cm};
+    const double h = f->h[e];
+    if (h != ph || fe->el_rho[e] != prho) {
+      const double cm = fe->el_rho[e] * h / 420.0, h2 = h * h;
+      const double v[16] = {156 * cm,     22 * h * cm,  54 * cm,      -13 * h * cm,
+                            22 * h * cm,  4 * h2 * cm,  13 * h * cm,  -3 * h2 * cm,
+                            54 * cm,      13 * h * cm,  156 * cm,     -22 * h * cm,
+                            -13 * h * cm, -3 * h2 * cm, -22 * h * cm, 4 * h2 * cm};
+      memcpy(me, v, sizeof me);
+      mr = fe->el_rho[e] * h;
+      ph = h;
+      prho = fe->el_rho[e];
+    }
     const int d[4] = {fe->dof_w[e], fe->dof_t[e], fe->dof_w[e + 1], fe->dof_t[e + 1]};
     const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
-    const double mr = fe->el_rho[e] * h;
     for (int c = 0; c < p; c++) {
       const double *xc = x + (size_t)c * (size_t)ldx;
       double *yc = y + (size_t)c * (size_t)ldy - r0;
