@@ -82,6 +82,11 @@ fm_linkfe *fm_linkfe_coarse(const fm_linkfe *fe, long target, int lists, fm_erro
  * link (w cubic, theta its derivative, u linear, theta_0 copied): exact for
  * every field the coarse elements represent. */
 void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, double *xf);
+/* The same for p columns at once (leading dimensions ldc, ldf), the
+ * interpolation weights computed once for all of them: bit-identical to p
+ * calls of fm_linkfe_interp. */
+void fm_linkfe_interp_cols(const fm_linkfe *c, const double *xc, size_t ldc, int p,
+                           const fm_linkfe *f, double *xf, size_t ldf);
 
 /* Bytes fm_linkfe_new would allocate for this link (to refuse meshes the
  * machine cannot hold). */

@@ -338,23 +338,55 @@ double fm_linkfe_lambda_scale(const fm_linkfe *fe) {
   return isfinite(sc) && sc > 0.0 ? sc : 1.0;
 }
 void fm_linkfe_interp(const fm_linkfe *c, const double *xc, const fm_linkfe *f, double *xf) {
-  int e = 0;
+  fm_linkfe_interp_cols(c, xc, (size_t)c->n, 1, f, xf, (size_t)f->n);
+}
+
+/* Nodes per block of fm_linkfe_interp_cols: their weights stay in cache
+ * while every column uses them. */
+#define INTERP_BLOCK 256
+
+void fm_linkfe_interp_cols(const fm_linkfe *c, const double *xc, size_t ldc, int p,
+                           const fm_linkfe *f, double *xf, size_t ldf) {
+  double wt[INTERP_BLOCK][10]; /* w from (wa, ta, wb, tb), theta from them, u from (ua, ub) */
+  int el[INTERP_BLOCK];
   if (f->dof_t[0] >= 0)
-    xf[f->dof_t[0]] = at(xc, c->dof_t[0]);
-  for (int j = 1; j < f->nnodes; j++) {
-    double x = f->x[j];
-    while (e < c->nel - 1 && x > c->x[e + 1])
-      e++;
-    double a = c->x[e], h = c->x[e + 1] - a, s = fmin(1.0, fmax(0.0, (x - a) / h));
-    double wa = at(xc, c->dof_w[e]), ta = at(xc, c->dof_t[e]);
-    double wb = at(xc, c->dof_w[e + 1]), tb = at(xc, c->dof_t[e + 1]);
-    double s2 = s * s, s3 = s2 * s;
-    xf[f->dof_w[j]] = (1 - 3 * s2 + 2 * s3) * wa + h * (s - 2 * s2 + s3) * ta +
-                      (3 * s2 - 2 * s3) * wb + h * (s3 - s2) * tb;
-    xf[f->dof_t[j]] = (6 * s2 - 6 * s) / h * wa + (1 - 4 * s + 3 * s2) * ta +
-                      (6 * s - 6 * s2) / h * wb + (3 * s2 - 2 * s) * tb;
-    if (f->dof_u[j] >= 0)
-      xf[f->dof_u[j]] = (1 - s) * at(xc, c->dof_u[e]) + s * at(xc, c->dof_u[e + 1]);
+    for (int q = 0; q < p; q++)
+      xf[(size_t)q * ldf + (size_t)f->dof_t[0]] = at(xc + (size_t)q * ldc, c->dof_t[0]);
+  int e = 0;
+  for (int j0 = 1; j0 < f->nnodes; j0 += INTERP_BLOCK) {
+    const int j1 = j0 + INTERP_BLOCK < f->nnodes ? j0 + INTERP_BLOCK : f->nnodes;
+    for (int j = j0; j < j1; j++) {
+      double x = f->x[j];
+      while (e < c->nel - 1 && x > c->x[e + 1])
+        e++;
+      double a = c->x[e], h = c->x[e + 1] - a, s = fmin(1.0, fmax(0.0, (x - a) / h));
+      double s2 = s * s, s3 = s2 * s, *w = wt[j - j0];
+      w[0] = 1 - 3 * s2 + 2 * s3;
+      w[1] = h * (s - 2 * s2 + s3);
+      w[2] = 3 * s2 - 2 * s3;
+      w[3] = h * (s3 - s2);
+      w[4] = (6 * s2 - 6 * s) / h;
+      w[5] = 1 - 4 * s + 3 * s2;
+      w[6] = (6 * s - 6 * s2) / h;
+      w[7] = 3 * s2 - 2 * s;
+      w[8] = 1 - s;
+      w[9] = s;
+      el[j - j0] = e;
+    }
+    for (int q = 0; q < p; q++) {
+      const double *xq = xc + (size_t)q * ldc;
+      double *yq = xf + (size_t)q * ldf;
+      for (int j = j0; j < j1; j++) {
+        const double *w = wt[j - j0];
+        const int ej = el[j - j0];
+        double wa = at(xq, c->dof_w[ej]), ta = at(xq, c->dof_t[ej]);
+        double wb = at(xq, c->dof_w[ej + 1]), tb = at(xq, c->dof_t[ej + 1]);
+        yq[f->dof_w[j]] = w[0] * wa + w[1] * ta + w[2] * wb + w[3] * tb;
+        yq[f->dof_t[j]] = w[4] * wa + w[5] * ta + w[6] * wb + w[7] * tb;
+        if (f->dof_u[j] >= 0)
+          yq[f->dof_u[j]] = w[8] * at(xq, c->dof_u[ej]) + w[9] * at(xq, c->dof_u[ej + 1]);
+      }
+    }
   }
 }
 

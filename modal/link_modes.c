@@ -413,8 +413,7 @@ static fm_status level(const fm_linkfe *fe, int k, int q, double tol, double *x,
     if ((st = level(c, k, qc, 1e-10, xc, ls, NULL, NULL, NULL, info, NULL,
                     inside ? work + nxc : NULL, inside ? cap - nxc : 0, err)))
       goto done;
-    for (int j = 0; j < q; j++)
-      fm_linkfe_interp(c, xc + (size_t)j * (size_t)c->n, fe, x + (size_t)j * n);
+    fm_linkfe_interp_cols(c, xc, (size_t)c->n, q, fe, x, n);
     memcpy(lam, ls, (size_t)q * sizeof *lam);
     free(xs);
     xs = NULL;
