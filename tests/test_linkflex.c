@@ -196,6 +196,108 @@ START_TEST(free_hub) {
 }
 END_TEST
 
+/* max |M X - reference| / max |reference| over p = 3 columns, whole and by
+ * row blocks of 7 (the larger), M X from the upper-triangle lists. */
+static double mass_check(const fm_link *l) {
+  fm_error e = {0};
+  fm_linkfe *fe = fm_linkfe_new(l, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  fm_linkflex *f = fm_linkflex_new(fe, &e);
+  ck_assert_msg(f != NULL, "%s", e.msg);
+  const int n = fe->n, p = 3;
+  const size_t un = (size_t)n, np = un * (size_t)p;
+  double *x = malloc(np * sizeof *x), *y = malloc(np * sizeof *y);
+  double *yb = malloc(np * sizeof *yb), *ref = calloc(np, sizeof *ref);
+  for (size_t i = 0; i < np; i++)
+    x[i] = sin(0.4 + 0.9 * (double)i);
+  for (int c = 0; c < p; c++)
+    for (long q = 0; q < fe->nz; q++) {
+      int i = fe->ri[q], j = fe->ci[q];
+      ref[(size_t)c * un + (size_t)i] += fe->mv[q] * x[(size_t)c * un + (size_t)j];
+      if (i != j)
+        ref[(size_t)c * un + (size_t)j] += fe->mv[q] * x[(size_t)c * un + (size_t)i];
+    }
+  fm_linkflex_mass_rows(f, x, n, p, 0, n, y, n);
+  for (int r0 = 0; r0 < n; r0 += 7)
+    fm_linkflex_mass_rows(f, x, n, p, r0, r0 + 7 < n ? r0 + 7 : n, yb + (size_t)r0, n);
+  double d = 0.0, rm = 0.0;
+  for (size_t i = 0; i < np; i++) {
+    d = fmax(d, fmax(fabs(y[i] - ref[i]), fabs(yb[i] - ref[i])));
+    rm = fmax(rm, fabs(ref[i]));
+  }
+  free(x);
+  free(y);
+  free(yb);
+  free(ref);
+  fm_linkflex_free(f);
+  fm_linkfe_free(fe);
+  return d / rm;
+}
+
+/* The cascade's products against independent ones: fm_linkflex_mass_rows
+ * (whole, and by row blocks as the refinement's Gram step takes it) against
+ * M X from the assembled lists, on the all-features link (two segments of
+ * different h and rho, a point, EA, a compliant hub) and on it with h = 1/32
+ * in both segments (the same h bit for bit, different rho: the element
+ * matrix kept from one element to the next must still follow rho); fm_linkfe_interp_cols
+ * against the exact fields it must reproduce (w cubic and its slope, u
+ * linear) from the 10-element mesh onto a 3x finer one. */
+START_TEST(mass_and_interp) {
+  fm_link l = fm_test_all_features(10), le = fm_test_all_features(8);
+  le.seg[0].length = le.seg[1].length = 0.25; /* h = 1/32 exactly in both */
+  le.pts[0].x = 0.125;
+  double d0 = mass_check(&l), d1 = mass_check(&le);
+  ck_assert_msg(d0 < 1e-14 && d1 < 1e-14, "M X off by %.3g, %.3g (equal h)", d0, d1);
+  fm_error e = {0};
+  fm_linkfe *fe = fm_linkfe_new(&l, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  const int n = fe->n, p = 3;
+  const size_t un = (size_t)n;
+  double *x = malloc(un * (size_t)p * sizeof *x);
+  /* interpolation from the 10-element mesh onto a 3x finer one */
+  fm_link lf = l;
+  for (int s = 0; s < lf.nseg; s++)
+    lf.seg[s].elements *= 3;
+  fm_linkfe *ff = fm_linkfe_new(&lf, &e);
+  ck_assert_msg(ff != NULL, "%s", e.msg);
+  const int nf = ff->n;
+  double *xf = malloc((size_t)nf * (size_t)p * sizeof *xf);
+  for (int c = 0; c < p; c++) { /* w = a x + b x^2 + d x^3, u = g x */
+    const double a = 1.0 + c, b = -2.0 + 0.5 * c, d = 3.0 - c, g = 0.01 * (c + 1);
+    double *xc = x + (size_t)c * un;
+    if (fe->dof_t[0] >= 0)
+      xc[fe->dof_t[0]] = a;
+    for (int j = 1; j < fe->nnodes; j++) {
+      double s = fe->x[j];
+      xc[fe->dof_w[j]] = a * s + b * s * s + d * s * s * s;
+      xc[fe->dof_t[j]] = a + 2 * b * s + 3 * d * s * s;
+      if (fe->dof_u[j] >= 0)
+        xc[fe->dof_u[j]] = g * s;
+    }
+  }
+  fm_linkfe_interp_cols(fe, x, (size_t)n, p, ff, xf, (size_t)nf);
+  double di = 0.0;
+  for (int c = 0; c < p; c++) {
+    const double a = 1.0 + c, b = -2.0 + 0.5 * c, d = 3.0 - c, g = 0.01 * (c + 1);
+    const double *xq = xf + (size_t)c * (size_t)nf;
+    for (int j = 1; j < ff->nnodes; j++) {
+      double s = ff->x[j];
+      di = fmax(di, fabs(xq[ff->dof_w[j]] - (a * s + b * s * s + d * s * s * s)));
+      di = fmax(di, fabs(xq[ff->dof_t[j]] - (a + 2 * b * s + 3 * d * s * s)));
+      if (ff->dof_u[j] >= 0)
+        di = fmax(di, fabs(xq[ff->dof_u[j]] - g * s));
+    }
+    if (ff->dof_t[0] >= 0)
+      di = fmax(di, fabs(xq[ff->dof_t[0]] - a));
+  }
+  ck_assert_msg(di < 1e-13, "Hermite interpolation of a cubic: off by %.3g", di);
+  free(x);
+  free(xf);
+  fm_linkfe_free(ff);
+  fm_linkfe_free(fe);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("linkflex");
   TCase *tc = tcase_create("core");
@@ -203,6 +305,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, each_feature);
   tcase_add_test(tc, all_at_once);
   tcase_add_test(tc, free_hub);
+  tcase_add_test(tc, mass_and_interp);
   suite_add_tcase(s, tc);
   return s;
 }
