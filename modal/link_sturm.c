@@ -45,8 +45,10 @@ static int slot(front *f, int d) {
   }
   int i = f->nact++;
   f->dof[i] = d;
-  for (int j = 0; j < f->nact; j++)
-    f->a[i][j] = f->a[j][i] = D(0.0);
+  for (int j = 0; j < f->nact; j++) { /* two stores (a chained one reloads its own store) */
+    f->a[i][j] = D(0.0);
+    f->a[j][i] = D(0.0);
+  }
   return i;
 }
 
@@ -85,8 +87,9 @@ static void eliminate(front *f, int step) {
       dd l = dd_mul(f->a[i][p], inv);
       for (int j = 0; j <= i; j++)
         if (j != p && !is_zero(f->a[p][j])) {
-          f->a[i][j] = dd_sub(f->a[i][j], dd_mul(l, f->a[p][j]));
-          f->a[j][i] = f->a[i][j];
+          dd v = dd_sub(f->a[i][j], dd_mul(l, f->a[p][j]));
+          f->a[i][j] = v;
+          f->a[j][i] = v;
         }
     }
     int q = --f->nact; /* move the last slot into p */
