@@ -4,6 +4,7 @@
  * feature and all at once; a free hub by the defining property (K u = f for
  * a balanced f, theta_0 = 0). */
 #include "fm_linkflex.h"
+#include "fm_linkmodes.h"
 #include "fm_test.h"
 
 #include <lapacke.h>
@@ -298,6 +299,44 @@ START_TEST(mass_and_interp) {
 }
 END_TEST
 
+/* The Sturm count (fm_linkfe_count) against LAPACK's eigenvalues of the
+ * assembled pencil (dsygv): between every two consecutive eigenvalues the
+ * count is the number below.  The link has both segments with the same h
+ * (1/32 exactly) and rho but different EA, so that an element matrix kept
+ * from one element to the next must still follow EA; a point, a compliant
+ * hub, the cables and the compression as in the all-features deck. */
+START_TEST(sturm_between_eigenvalues) {
+  fm_link l = fm_test_all_features(8);
+  l.seg[0].length = l.seg[1].length = 0.25;
+  l.seg[1].rho = l.seg[0].rho;
+  l.pts[0].x = 0.125;
+  fm_error e = {0};
+  fm_linkfe *fe = fm_linkfe_new(&l, &e);
+  ck_assert_msg(fe != NULL, "%s", e.msg);
+  const int n = fe->n;
+  double *k = dense_k(fe), *m = calloc((size_t)n * (size_t)n, sizeof *m);
+  double *w = malloc((size_t)n * sizeof *w);
+  for (long q = 0; q < fe->nz; q++)
+    m[(size_t)fe->ri[q] + (size_t)fe->ci[q] * (size_t)n] += fe->mv[q];
+  ck_assert_int_eq(LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', n, k, n, m, n, w), 0);
+  int checked = 0;
+  for (int i = 0; i + 1 < n; i++) {
+    if (!(w[i + 1] - w[i] > 1e-6 * fabs(w[i + 1])))
+      continue;
+    long c = -1;
+    ck_assert_int_eq(fm_linkfe_count(fe, 0.5 * (w[i] + w[i + 1]), &c, &e), FM_OK);
+    ck_assert_msg(c == i + 1, "count %ld between eigenvalues %d and %d (%.6g, %.6g)", c, i + 1,
+                  i + 2, w[i], w[i + 1]);
+    checked++;
+  }
+  ck_assert_int_ge(checked, n - 2);
+  free(k);
+  free(m);
+  free(w);
+  fm_linkfe_free(fe);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("linkflex");
   TCase *tc = tcase_create("core");
@@ -306,6 +345,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, all_at_once);
   tcase_add_test(tc, free_hub);
   tcase_add_test(tc, mass_and_interp);
+  tcase_add_test(tc, sturm_between_eigenvalues);
   suite_add_tcase(s, tc);
   return s;
 }
