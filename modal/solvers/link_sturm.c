@@ -45,8 +45,10 @@ static int slot(front *f, int d) {
   }
   int i = f->nact++;
   f->dof[i] = d;
-  for (int j = 0; j < f->nact; j++)
-    f->a[i][j] = f->a[j][i] = D(0.0);
+  for (int j = 0; j < f->nact; j++) { /* two stores (a chained one reloads its own store) */
+    f->a[i][j] = D(0.0);
+    f->a[j][i] = D(0.0);
+  }
   return i;
 }
 
@@ -60,6 +62,8 @@ static void assemble(front *f, const int *d, int n, const dd *v) {
       if (s[r] >= 0 && s[c] >= 0)
         f->a[s[r]][s[c]] = dd_add(f->a[s[r]][s[c]], v[n * r + c]);
 }
+
+static int is_zero(dd a) { return a.hi == 0.0 && a.lo == 0.0; }
 
 /* Eliminate every DOF complete after step. */
 static void eliminate(front *f, int step) {
@@ -75,14 +79,17 @@ static void eliminate(front *f, int step) {
     }
     f->neg += d.hi < 0.0;
     dd inv = dd_div(D(1.0), d);
+    /* exact zeros (the axial u and the bending DOFs touch only through the
+     * last step's cables) change nothing: skipped, the count is the same */
     for (int i = 0; i < f->nact; i++) {
-      if (i == p)
+      if (i == p || is_zero(f->a[i][p]))
         continue;
       dd l = dd_mul(f->a[i][p], inv);
       for (int j = 0; j <= i; j++)
-        if (j != p) {
-          f->a[i][j] = dd_sub(f->a[i][j], dd_mul(l, f->a[p][j]));
-          f->a[j][i] = f->a[i][j];
+        if (j != p && !is_zero(f->a[p][j])) {
+          dd v = dd_sub(f->a[i][j], dd_mul(l, f->a[p][j]));
+          f->a[i][j] = v;
+          f->a[j][i] = v;
         }
     }
     int q = --f->nact; /* move the last slot into p */
@@ -149,6 +156,8 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
   int pt = 0;
   dd b[16];
   double ph = -1.0, pei = -1.0, prho = -1.0; /* the element matrix kept while they repeat */
+  dd v[4] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};    /* and the rod's */
+  double uh = -1.0, uea = -1.0, urho = -1.0;
   for (int e = 0; e < fe->nel && !f->zero && !f->overflow; e++) {
     double h = fe->x[e + 1] - fe->x[e];
     if (h != ph || fe->el_ei[e] != pei || fe->el_rho[e] != prho) {
@@ -161,10 +170,16 @@ fm_status fm_linkfe_count(const fm_linkfe *fe, double s, long *count, fm_error *
     assemble(f, d, 4, b);
     const int du[2] = {fe->dof_u[e], fe->dof_u[e + 1]};
     if (du[0] >= 0 || du[1] >= 0) {
-      dd a = isinf(fe->el_ea[e]) ? D(0.0) : dd_div(D(fe->el_ea[e]), D(h));
-      dd mr = dd_mul(dd_mul(D(s), D(fe->el_rho[e])), D(h));
-      dd m3 = dd_div(mr, D(3.0)), m6 = dd_div(mr, D(6.0));
-      dd v[4] = {dd_sub(a, m3), dd_sub(dd_neg(a), m6), dd_sub(dd_neg(a), m6), dd_sub(a, m3)};
+      if (h != uh || fe->el_ea[e] != uea || fe->el_rho[e] != urho) {
+        dd a = isinf(fe->el_ea[e]) ? D(0.0) : dd_div(D(fe->el_ea[e]), D(h));
+        dd mr = dd_mul(dd_mul(D(s), D(fe->el_rho[e])), D(h));
+        dd m3 = dd_div(mr, D(3.0)), m6 = dd_div(mr, D(6.0));
+        v[0] = v[3] = dd_sub(a, m3);
+        v[1] = v[2] = dd_sub(dd_neg(a), m6);
+        uh = h;
+        uea = fe->el_ea[e];
+        urho = fe->el_rho[e];
+      }
       assemble(f, du, 2, v);
     }
     for (; pt < l->npts && fe->pt_node[pt] == e + 1; pt++) {
