@@ -55,17 +55,6 @@ void fm_cables_eval3(const fm_cables *c, double u, double w, double th0, double 
   }
 }
 
-void fm_cables_stretch(const fm_cables *c, double u, double w, double th0, double stretch[2]) {
-  stretch[0] = stretch[1] = 0.0;
-  if (!c->on)
-    return;
-  double sn = sin(th0), cs = cos(th0);
-  for (int j = 0; j < 2; j++) {
-    double y = j == 0 ? c->d : -c->d;
-    stretch[j] = hypot(c->length + u + y * sn, w - y * cs) - c->ln; /* as fm_cables_eval3 */
-  }
-}
-
 void fm_cables_eval(const fm_cables *c, double w, double *f, double *dfdw, double *energy,
                     double tension[2]) {
   double g[3], hs[9];

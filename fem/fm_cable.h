@@ -49,11 +49,6 @@ void fm_cables_eval(const fm_cables *c, double w, double *f, double *dfdw, doubl
 void fm_cables_eval3(const fm_cables *c, double u, double w, double th0, double grad[3],
                      double hess[9], double *energy, double tension[2]);
 
-/* The stretch l_j - l_n of each cable (m, +D first) at the tip state (u, w,
- * th0) of fm_cables_eval3: positive where the cable is taut; its zero is the
- * cable's slack/taut switch (0 and 0 without cables). */
-void fm_cables_stretch(const fm_cables *c, double u, double w, double th0, double stretch[2]);
-
 /* Stiffness of the linearisation about w = 0, N/m (see the file comment). */
 double fm_cables_linear(const fm_cables *c);
 

@@ -209,7 +209,6 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(run, "t_end_s", r->dt * (double)r->nsteps);
     cJSON_AddNumberToObject(run, "hht_alpha", o->hht_alpha);
     cJSON_AddNumberToObject(run, "halvings", (double)r->substeps);
-    cJSON_AddNumberToObject(run, "events", (double)r->events);
     cJSON_AddNumberToObject(run, "newton_mean", r->newton_mean);
     cJSON_AddNumberToObject(run, "newton_max", r->newton_max);
     cJSON_AddNumberToObject(run, "pretension_N", o->t0);

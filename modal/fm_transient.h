@@ -161,7 +161,6 @@ typedef struct {
                            (where an error-controlled run starts) */
   long nsteps;          /* steps of dt */
   long substeps;        /* extra steps taken by halving where Newton struggled */
-  long events;          /* steps split at a cable's slack/taut switch (all runs) */
   int newton_max;       /* most Newton iterations in one step */
   double newton_mean;   /* mean Newton iterations per step */
   int basis;            /* 0: full FE, else modes in the basis */

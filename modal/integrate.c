@@ -17,14 +17,6 @@
 #define NEWTON_MAXIT 25
 #define NEWTON_TOL 1e-11 /* |dq|_inf relative to |q|_inf */
 #define MAX_HALVINGS 10
-/* Event location (advance): a cable's slack/taut switch closer than this
- * fraction of the step to either of its ends is left inside the step (its
- * kink's share of the step's error is below EVENT_MIN^2 of it); at most
- * EVENT_MAX switches split one step; the interpolant is sampled at
- * EVENT_SAMPLES points to find a switch and its return within the step. */
-#define EVENT_MIN 1e-2
-#define EVENT_MAX 8
-#define EVENT_SAMPLES 8
 
 void fm_sim_warn(fm_sim_result *res, const char *fmt, ...) {
   if (res->nwarn >= FM_SIM_MAX_WARN)
@@ -58,7 +50,6 @@ typedef struct {
   double tau, tau1, terms[4], terms1[4], ref, ref1;
   double work, diss;       /* their integrals since t = 0, J */
   long substeps, iters, taken;
-  long events;             /* steps split at a cable's slack/taut switch */
   int newton_max;
   /* reuse (none changes a number): the Newton matrix's coefficients at its
    * last factorisation (c0, c1, s1, sth, sg of step), jvalid 0 until then;
@@ -524,99 +515,18 @@ static void commit(integ *it, double t, double h) {
   it->cvv = c;
 }
 
-/* The tip state x = (u, w, theta_0) at q and its rate at v (tip_state's u:
- * 0 without the compression). */
-static void tip_motion(integ *it, const double *q, const double *v, double x[3], double xd[3]) {
-  const fm_simsys *ss = it->ss;
-  const int n = ss->n;
-  tip_state(it, q, &x[0], &x[1], &x[2]);
-  xd[0] = ss->compression ? dot(it->gq, v, n) : 0.0; /* du/dt = (-G1 q) . v */
-  xd[1] = dot(ss->e, v, n);
-  xd[2] = ss->e0 ? dot(ss->e0, v, n) : 0.0;
-}
-
-/* The cables' stretches at the fraction s of the step: the cubic Hermite
- * interpolant of the tip state between x0 (rate d0) and x1 (rate d1), step h. */
-static void stretch_at(const fm_cables *c, const double x0[3], const double d0[3],
-                       const double x1[3], const double d1[3], double h, double s,
-                       double g[2]) {
-  const double s2 = s * s, s3 = s2 * s;
-  const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
-  const double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
-  double x[3];
-  for (int a = 0; a < 3; a++)
-    x[a] = h00 * x0[a] + h10 * h * d0[a] + h01 * x1[a] + h11 * h * d1[a];
-  fm_cables_stretch(c, x[0], x[1], x[2], g);
-}
-
-/* The first slack/taut switch of a cable inside the step just tried, from
- * the current state (q, v) to the trial (q1, v1) over h: the fraction s of
- * the step where a cable's stretch changes sign along the cubic Hermite
- * interpolant of the tip state (u, w, theta_0) (sampled at EVENT_SAMPLES
- * points, the sign change bisected to round-off); 0 when there is none in
- * [EVENT_MIN, 1 - EVENT_MIN]. */
-static double event_fraction(integ *it, double h) {
-  const fm_cables *c = &it->ss->cables;
-  if (!c->on)
-    return 0.0;
-  double x0[3], d0[3], x1[3], d1[3], g[2], gp[2], best = 0.0;
-  tip_motion(it, it->q, it->v, x0, d0);
-  tip_motion(it, it->q1, it->v1, x1, d1);
-  stretch_at(c, x0, d0, x1, d1, h, 0.0, gp);
-  for (int k = 1; k <= EVENT_SAMPLES; k++) {
-    const double sa = (double)(k - 1) / EVENT_SAMPLES, sb = (double)k / EVENT_SAMPLES;
-    stretch_at(c, x0, d0, x1, d1, h, sb, g);
-    for (int j = 0; j < 2; j++) {
-      if ((gp[j] > 0.0) == (g[j] > 0.0))
-        continue;
-      double lo = sa, hi = sb; /* the sign at lo is gp[j]'s */
-      while (hi - lo > 1e-15) {
-        double mid = 0.5 * (lo + hi), gm[2];
-        stretch_at(c, x0, d0, x1, d1, h, mid, gm);
-        if ((gm[j] > 0.0) == (gp[j] > 0.0))
-          lo = mid;
-        else
-          hi = mid;
-      }
-      if (hi >= EVENT_MIN && hi <= 1.0 - EVENT_MIN && (best == 0.0 || hi < best))
-        best = hi;
-    }
-    if (best > 0.0)
-      return best;
-    gp[0] = g[0];
-    gp[1] = g[1];
-  }
-  return 0.0;
-}
-
-static int try_step(integ *it, double t, double h) {
-  return it->ss->driven ? step_driven(it, t, h) : step(it, t, h);
-}
-
-/* Advance from t by h: a step that a cable's slack/taut switch falls inside
- * is split there (a substep to the switch, then the rest, which may split
- * again, at most EVENT_MAX times: the force is smooth within each substep,
- * so the history's error is a smooth function of the step again), and a step
- * where Newton fails is halved. */
-static int advance(integ *it, double t, double h, int depth, int nev) {
-  if (try_step(it, t, h) == 0) {
-    const double s = nev < EVENT_MAX ? event_fraction(it, h) : 0.0;
-    if (!(s > 0.0)) {
-      commit(it, t + h, h);
-      return 0;
-    }
-    if (try_step(it, t, s * h) == 0) {
-      commit(it, t + s * h, s * h);
-      it->events++;
-      return advance(it, t + s * h, (1.0 - s) * h, depth, nev + 1);
-    }
+/* Advance from t by h, halving where Newton fails. */
+static int advance(integ *it, double t, double h, int depth) {
+  if ((it->ss->driven ? step_driven(it, t, h) : step(it, t, h)) == 0) {
+    commit(it, t + h, h);
+    return 0;
   }
   if (depth >= MAX_HALVINGS)
     return -1;
   it->substeps++;
-  if (advance(it, t, 0.5 * h, depth + 1, nev))
+  if (advance(it, t, 0.5 * h, depth + 1))
     return -1;
-  return advance(it, t + 0.5 * h, 0.5 * h, depth + 1, nev);
+  return advance(it, t + 0.5 * h, 0.5 * h, depth + 1);
 }
 
 static void record(integ *it, double *const *hist, long k, double t) {
@@ -752,7 +662,7 @@ fm_status fm_simulate(const fm_model *m, const fm_sim_opts *o, fm_sim_result **o
 
 /* Counters of one integration. */
 typedef struct {
-  long substeps, iters, taken, events;
+  long substeps, iters, taken;
   int newton_max;
 } run_stats;
 
@@ -834,7 +744,7 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
       st = diverged(err, t, &it);
       goto done;
     }
-    if (advance(&it, t, dt, 0, 0)) {
+    if (advance(&it, t, dt, 0)) {
       double th1, thd1, thdd1;
       fm_motion_eval(it.mo, t + dt, &th1, &thd1, &thdd1);
       if (!isfinite(th1) || !isfinite(thd1) || !isfinite(thdd1) || !finite_trial(&it)) {
@@ -855,7 +765,6 @@ static fm_status integrate_run(fm_simsys *ss, const fm_sim_opts *o, long nsteps,
     }
   }
   rs->substeps += it.substeps;
-  rs->events += it.events;
   rs->iters += it.iters;
   rs->taken += it.taken;
   rs->newton_max = it.newton_max > rs->newton_max ? it.newton_max : rs->newton_max;
@@ -1019,7 +928,6 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
                 r->err_rel, r->rtol, r->tries - 1, r->dt);
   r->wall = now() - t0;
   r->substeps = rs.substeps;
-  r->events = rs.events;
   r->newton_max = rs.newton_max;
   r->newton_mean = (double)rs.iters / (double)(rs.taken ? rs.taken : 1);
   fm_simsys_free(ss);
