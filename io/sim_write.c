@@ -298,6 +298,7 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
     cJSON_AddNumberToObject(ee, "histories", r->tries);
     cJSON_AddItemToObject(ee, "rel_error", num(r->err_rel));
     cJSON_AddBoolToObject(ee, "met", r->err_ok);
+    cJSON_AddBoolToObject(ee, "switches_agree", r->err_events_ok);
     for (int c = r->driven ? FM_H_THETA : FM_H_W; c < history_ncol(r); c++) {
       if (c == FM_H_THREF)
         continue;

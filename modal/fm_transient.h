@@ -223,7 +223,16 @@ typedef struct {
   double err_rel_free[FM_H_NCOL]; /* the same over the samples after the move */
   double err_rel;            /* the history's relative error: the largest err_rel_rms and
                                 err_rel_free of w_tip and d_rtp (what rtol bounds) */
-  int err_ok;                /* err_rel <= rtol (1 with a fixed step) */
+  long err_switches[3];      /* the cables' slack/taut switches of the runs at dt/2, dt
+                                and 2 dt (extrapolated history; dt and 2 dt plain),
+                                counted on the 2 dt grid (-1: no such run) */
+  int err_events_ok;         /* 1 when the history's own runs (dt/2 and dt; plain: dt
+                                and 2 dt) agree on that count: where they do not
+                                (a cable grazing slack in episodes the step decides), the
+                                history's error is no smooth function of dt and the
+                                estimate no bound on it (a warning; rtol is then not met) */
+  int err_ok;                /* err_rel <= rtol and err_events_ok (err_events_ok with a
+                                fixed step) */
   /* torque drive (driven 0: a prescribed motion, the figures below 0) */
   int driven;                /* fm_drive_kind of the run */
   double torque_peak;        /* max |tau|, N m */

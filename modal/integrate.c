@@ -898,7 +898,8 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
       fm_sim_extrapolate(ss, y, nsteps, fm_sim_move_end(o), r);
     else
       fm_sim_step_doubling(ss, y, nsteps, fm_sim_move_end(o), r);
-    if (!(r->rtol > 0.0) || r->err_rel <= r->rtol || r->tries >= FM_SIM_MAX_TRIES)
+    if (!(r->rtol > 0.0) || (r->err_rel <= r->rtol && r->err_events_ok) ||
+        r->tries >= FM_SIM_MAX_TRIES)
       break;
     if (!even_steps(o->t_end, 0.5 * r->dt)) {
       fm_sim_warn(r, "rtol = %g needs more than %.0e steps; the run keeps dt = %.3g s", r->rtol,
@@ -917,12 +918,20 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   }
   for (int lv = 0; lv < 3; lv++)
     history_free(y[lv], FM_RUN_NCOL);
-  r->err_ok = r->rtol > 0.0 ? r->err_rel <= r->rtol : 1;
+  r->err_ok = (r->rtol > 0.0 ? r->err_rel <= r->rtol : 1) && r->err_events_ok;
+  if (!r->err_events_ok)
+    fm_sim_warn(r, "the runs at %s (dt = %.3g s) disagree on the cables' slack/taut "
+                   "switches (%ld, %ld on the 2 dt grid): a cable grazes slack in episodes "
+                   "the step decides, the history's error is not a smooth function of dt, and "
+                   "its estimate %.3g is no bound on it; give a smaller dt, or rtol",
+                o->extrapolate ? "dt/2 and dt" : "dt and 2 dt", r->dt,
+                r->err_switches[o->extrapolate ? 0 : 1], r->err_switches[o->extrapolate ? 1 : 2],
+                r->err_rel);
   if (!(r->rtol > 0.0) && r->err_rel > FM_SIM_ERR_WARN && isfinite(r->err_rel))
     fm_sim_warn(r, "the history's estimated relative rms error is %.3g at the fixed dt = %.3g s: "
                    "give a smaller dt, or rtol",
                 r->err_rel, r->dt);
-  if (!r->err_ok)
+  if (r->rtol > 0.0 && !(r->err_rel <= r->rtol))
     fm_sim_warn(r, "the estimated history error %.3g exceeds rtol = %g after %d halvings of "
                    "dt (dt = %.3g s)",
                 r->err_rel, r->rtol, r->tries - 1, r->dt);

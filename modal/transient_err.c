@@ -40,6 +40,36 @@ static int prescribed(const fm_simsys *ss, int c) {
   return !ss->driven && (c == FM_H_THETA || c == FM_H_THD);
 }
 
+/* The cables' slack/taut switches (T1 or T2 changing between 0 and > 0) of
+ * run y sampled at every stride-th of its rows 0 .. last. */
+static long switches(double *const *y, long last, long stride) {
+  long n = 0;
+  for (int c = FM_H_T1; c <= FM_H_T2; c++)
+    for (long k = stride; k <= last; k += stride)
+      n += (y[c][k] > 0.0) != (y[c][k - stride] > 0.0);
+  return n;
+}
+
+/* Compare the runs' switches on the 2 dt grid (nh: steps of dt): y[0..nrun-1]
+ * at dt/2, dt, 2 dt (extrapolated) or dt, 2 dt (plain, y[0] at dt). */
+static void count_switches(double *y[3][FM_RUN_NCOL], long nh, int extrapolate,
+                           fm_sim_result *r) {
+  const long m = nh / 2; /* rows of the 2 dt grid - 1 */
+  r->err_switches[0] = r->err_switches[1] = r->err_switches[2] = -1;
+  r->err_events_ok = 1;
+  int lv0 = extrapolate ? 0 : 1; /* err_switches[1] is the run at dt */
+  for (int lv = 0; lv + lv0 < 3; lv++) {
+    if (!y[lv][0])
+      continue;
+    long stride = (extrapolate ? 4 : 2) >> lv;
+    r->err_switches[lv + lv0] = switches(y[lv], m * stride, stride);
+  }
+  /* the history's own runs (dt/2 and dt; plain: dt and 2 dt) must agree: a
+   * 2 dt run that alone disagrees only enlarges |R(2 dt) - R(dt)| */
+  const long a = r->err_switches[lv0], b = r->err_switches[lv0 + 1];
+  r->err_events_ok = a < 0 || b < 0 || a == b;
+}
+
 /* No estimate: every figure NAN, err_rel infinite (rtol is not met). */
 static void no_estimate(fm_sim_result *r) {
   for (int c = 0; c < FM_H_NCOL; c++)
@@ -108,6 +138,7 @@ void fm_sim_extrapolate(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long nh,
       }
     }
   }
+  count_switches(y, nh, 1, r);
   if (!y[2][0]) { /* the run at 2 dt failed (run_levels): no estimate */
     no_estimate(r);
     return;
@@ -137,6 +168,7 @@ void fm_sim_step_doubling(const fm_simsys *ss, double *y[3][FM_RUN_NCOL], long n
   for (int c = 0; c < FM_H_NCOL; c++)
     for (long k = 0; k <= nh; k++)
       r->h[c][k] = f[c][k];
+  count_switches(y, nh, 0, r);
   if (!hc[0]) { /* the run at 2 dt failed (run_levels): no estimate */
     no_estimate(r);
     return;
