@@ -132,6 +132,52 @@ START_TEST(pretensioned_hub) {
 }
 END_TEST
 
+/* Never silently wrong at a fixed step: pretensioned_hub (T0 = 0.3 N) at its
+ * default step (dt 8.30e-4 s at 16 elements, move + 2 s), whose cables go
+ * slack in short episodes the step decides (the runs at dt/2 and dt: 61 and 67
+ * switches on the 2 dt grid), has a true error of 1.27e-3 whole / 2.74e-3
+ * after the move against the run at dt/32 (its own estimate < 1/50 of that),
+ * and an estimate of 2.47e-3, 0.90 of the true error: the run must either
+ * bound its error or say it cannot (err_ok 0, the warning). */
+START_TEST(pretensioned_hub_default_step) {
+  fm_deck d = fm_test_deck("pretensioned_hub", 0);
+  fm_link l = d.link;
+  for (int s = 0; s < l.nseg; s++)
+    l.seg[s].elements = ELEMENTS;
+  fm_sim_opts o = d.sim;
+  o.extrapolate = 1;
+  o.t_end = fm_motion_end(&o.motion) + T_AFTER;
+  if (!o.resolve_modes && !o.basis)
+    o.resolve_modes = d.model.modes;
+  l.t0 = o.t0;
+  o.rtol = 0.0; /* the default step, its error estimated only */
+  o.dt = 0.0;
+  fm_sim_result *r = NULL, *f = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_simulate_link(&l, &o, &r, &e) == FM_OK, "simulate: %s", e.msg);
+  ck_assert_double_eq_tol(r->dt, 3.0 / 3614.0, 1e-12); /* the default step */
+  const long div = 32;
+  f = run(&l, &o, r->dt / (double)div);
+  double worst = 0.0;
+  static const int cols[] = {FM_H_W, FM_H_DRTP};
+  for (int i = 0; i < 2; i++)
+    worst = fmax(worst, fmax(rel_error(r, f, div, cols[i], 0.0),
+                             rel_error(r, f, div, cols[i], r->t_move_end)));
+  printf("pretensioned_hub at the default step %.4g s: true error %.3e, estimate %.3e (%.2f x), "
+         "err_ok %d (switches %ld, %ld, %ld); reference dt / %ld, its estimate %.1e\n",
+         r->dt, worst, r->err_rel, r->err_rel / worst, r->err_ok, r->err_switches[0],
+         r->err_switches[1], r->err_switches[2], div, f->err_rel);
+  ck_assert_msg(f->err_rel < worst / 50.0, "the reference's estimate %.3g, true error %.3g",
+                f->err_rel, worst);
+  ck_assert_msg(!r->err_ok || r->err_rel >= worst,
+                "estimate %.3g below the true error %.3g, and the run vouches for it", r->err_rel,
+                worst);
+  fm_sim_result_free(r);
+  fm_sim_result_free(f);
+  fm_motion_clear(&d.sim.motion);
+}
+END_TEST
+
 START_TEST(stepped_link) {
   check_deck("stepped_link");
 }
@@ -145,6 +191,7 @@ static Suite *suite(void) {
   tcase_add_test(tc, steel_nocable);
   tcase_add_test(tc, pd_motor);
   tcase_add_test(tc, pretensioned_hub);
+  tcase_add_test(tc, pretensioned_hub_default_step);
   tcase_add_test(tc, stepped_link);
   suite_add_tcase(s, tc);
   return s;
