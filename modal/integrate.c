@@ -921,9 +921,8 @@ fm_status fm_simulate_link(const fm_link *l, const fm_sim_opts *o, fm_sim_result
   r->err_ok = (r->rtol > 0.0 ? r->err_rel <= r->rtol : 1) && r->err_events_ok;
   if (!r->err_events_ok)
     fm_sim_warn(r, "the runs at %s (dt = %.3g s) disagree on the cables' slack/taut "
-                   "switches (%ld, %ld on the 2 dt grid): a cable grazes slack in episodes "
-                   "the step decides, the history's error is not a smooth function of dt, and "
-                   "its estimate %.3g is no bound on it; give a smaller dt, or rtol",
+                   "switches (%ld, %ld): a cable grazes slack, the error is not smooth in dt "
+                   "and the estimate %.3g is no bound on it; give a smaller dt, or rtol",
                 o->extrapolate ? "dt/2 and dt" : "dt and 2 dt", r->dt,
                 r->err_switches[o->extrapolate ? 0 : 1], r->err_switches[o->extrapolate ? 1 : 2],
                 r->err_rel);
