@@ -17,7 +17,7 @@ import sys
 
 MASKS = [
     (re.compile(rb'"timing_s":\s*\{[^}]*\}'), b'"timing_s": {}'),
-    (re.compile(rb'"(wall[a-z_]*|peak_rss_mb)":\s*[-+0-9.eE]+'), rb'"\\1": 0'),
+    (re.compile(rb'"(wall[a-z_]*|peak_rss_mb)":\s*[-+0-9.eE]+'), rb'"\1": 0'),
     (re.compile(rb'halvings; [0-9.]+ s'), b'halvings; WALL s'),  # simulate's text wall time
 ]
 
