@@ -82,19 +82,19 @@ static void num_or_null(cJSON *o, const char *k, double v) {
 /* Every case's rows (the effects one at a time), for the JSON "rows" of
  * each case and the CSV; the case and its measurements are the CSV's. */
 static const fm_col ROW_COLS[] = {
-    {"case", FM_COL_STR, "%s", FM_COL_CSV},
-    {"effect", FM_COL_STR, "%s", FM_COL_BOTH},
-    {"value", FM_COL_NUM, "%.10g", FM_COL_BOTH},
-    {"label", FM_COL_STR, "\"%s\"", FM_COL_BOTH},
-    {"fe_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH},
-    {"exact_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH},
-    {"change_f1_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH},
-    {"fe_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH},
-    {"exact_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH},
-    {"change_f2_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH},
-    {"exact_ok", FM_COL_BOOL, "%d", FM_COL_BOTH},
-    {"measured_f1", FM_COL_NUM, "%.6g", FM_COL_CSV},
-    {"measured_f2", FM_COL_NUM, "%.6g", FM_COL_CSV},
+    {"case", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"effect", FM_COL_STR, "%s", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"value", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"label", FM_COL_STR, "\"%s\"", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_f1", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"change_f1_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_f2", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"change_f2_pct", FM_COL_NUM, "%.6g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_ok", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"measured_f1", FM_COL_NUM, "%.6g", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"measured_f2", FM_COL_NUM, "%.6g", FM_COL_CSV, 0, NULL, NULL, 0},
 };
 
 static fm_out_table *rows_table(const fm_gap_result *r) {

@@ -26,18 +26,26 @@ void fm_tmp_untrack(const char *path);
  * more (size - 2 is the longest accepted), where reading stops. */
 int fm_text_line(FILE *f, char *buf, size_t size, const char *name, int *lineno, fm_error *err);
 
-/* One table of a result (out_table.c): named columns, each with its kind
- * and its CSV cell format, rendered as a JSON array of row objects and as
- * CSV from the same cells.  A column shown in one format only says so
- * (where); its cells are filled all the same. */
+/* One table of a result (out_table.c): named columns, each with its kind,
+ * its CSV cell format and (optionally) its text cell format, rendered as a
+ * JSON array of row objects, as CSV and as an aligned text table from the
+ * same cells.  A column shown in some formats only says so (where, txt);
+ * its cells are filled all the same. */
 typedef enum { FM_COL_NUM, FM_COL_INT, FM_COL_BOOL, FM_COL_STR } fm_col_kind;
-enum { FM_COL_BOTH, FM_COL_CSV, FM_COL_JSON }; /* fm_col.where */
+enum { FM_COL_BOTH, FM_COL_CSV, FM_COL_JSON, FM_COL_TEXT }; /* fm_col.where */
 typedef struct {
   const char *name; /* the JSON key and the CSV header */
   fm_col_kind kind;
   const char *csv; /* printf format of one CSV cell: of a double (NUM), an int
                       (INT, BOOL as 0/1) or a string (STR) */
-  int where;       /* FM_COL_BOTH, FM_COL_CSV or FM_COL_JSON */
+  int where;       /* FM_COL_BOTH (CSV and JSON), FM_COL_CSV, FM_COL_JSON or
+                      FM_COL_TEXT (text only) */
+  int blank;       /* NUM: a non-finite cell is an empty CSV field (as JSON's
+                      null); 0: csv prints it ("nan") */
+  const char *txt; /* printf format of the text cell, its width included;
+                      NULL: not in the text table */
+  const char *head; /* the text table's header (NULL: name) */
+  int width;        /* the header's width, right-aligned (negative: left) */
 } fm_col;
 typedef struct {
   double x;      /* NUM, INT, BOOL (non-zero: true) */
@@ -54,10 +62,28 @@ fm_out_table *fm_out_table_new(const fm_col *col, int ncol, int nrow);
 void fm_out_table_free(fm_out_table *t);
 /* Row i's ncol cells, to fill. */
 fm_cell *fm_out_row(fm_out_table *t, int i);
-/* Rows r0 .. r1-1 as a JSON array of objects (the columns not CSV-only, in
- * order; a non-finite number prints as null); NULL when out of memory. */
+/* Rows r0 .. r1-1 as a JSON array of objects (the CSV-and-JSON and
+ * JSON-only columns, in order; a non-finite number prints as null); NULL
+ * when out of memory. */
 cJSON *fm_out_table_json(const fm_out_table *t, int r0, int r1);
-/* The header line, then one line per row (the columns not JSON-only). */
+/* One row's JSON object (as an element of fm_out_table_json), the cells row
+ * of the ncol columns col; NULL when out of memory. */
+cJSON *fm_out_row_json(const fm_col *col, int ncol, const fm_cell *row);
+/* The header line, then one line per row (the CSV-and-JSON and CSV-only
+ * columns). */
 void fm_out_table_csv(FILE *f, const fm_out_table *t);
+/* The CSV header line of the ncol columns col, and one CSV line of the cells
+ * row: for a table written a row at a time (a long history). */
+void fm_out_csv_head(FILE *f, const fm_col *col, int ncol);
+void fm_out_csv_row(FILE *f, const fm_col *col, int ncol, const fm_cell *row);
+/* The text table: the columns with a txt format, each preceded by sep but the
+ * first, which follows lead; a header line (head or name at width), then one
+ * line per row. */
+void fm_out_table_text(FILE *f, const fm_out_table *t, const char *lead, const char *sep);
+/* The text table's header line, and one row's line, for a table written a
+ * row at a time. */
+void fm_out_text_head(FILE *f, const fm_col *col, int ncol, const char *lead, const char *sep);
+void fm_out_text_row(FILE *f, const fm_col *col, int ncol, const fm_cell *row, const char *lead,
+                     const char *sep);
 
 #endif

@@ -101,13 +101,13 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
 /* The modes, one row each, for the JSON "modes" and the CSV; the last
  * column only with the axially rigid comparison. */
 static const fm_col MODE_COLS[] = {
-    {"mode", FM_COL_INT, "%d", FM_COL_BOTH},
-    {"rigid", FM_COL_BOOL, "%d", FM_COL_BOTH},
-    {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
-    {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
-    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH},
-    {"scaled_residual", FM_COL_NUM, "%.3g", FM_COL_BOTH},
-    {"axially_rigid_exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH},
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"rigid", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"scaled_residual", FM_COL_NUM, "%.3g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"axially_rigid_exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
 };
 
 static fm_out_table *modes_table(const fm_link_result *r, const double *rigid_hz) {

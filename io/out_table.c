@@ -1,9 +1,11 @@
-/* out_table.c -- one table of a result as JSON rows and as CSV, from one
- * list of columns (io_internal.h, fm_out_table).  A writer fills the cells
- * once; the JSON back end and the CSV back end read the same cells under the
- * same column names, so the two formats cannot disagree on a value. */
+/* out_table.c -- one table of a result as JSON rows, as CSV and as aligned
+ * text, from one list of columns (io_internal.h, fm_out_table).  A writer
+ * fills the cells once; the back ends read the same cells under the same
+ * column list, so the formats cannot disagree on a value, and each column's
+ * formats are decided here, in one place. */
 #include "io_internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 fm_out_table *fm_out_table_new(const fm_col *col, int ncol, int nrow) {
@@ -31,6 +33,9 @@ fm_cell *fm_out_row(fm_out_table *t, int i) {
   return t->cell + (size_t)i * (size_t)t->ncol;
 }
 
+static int in_json(const fm_col *c) { return c->where == FM_COL_BOTH || c->where == FM_COL_JSON; }
+static int in_csv(const fm_col *c) { return c->where == FM_COL_BOTH || c->where == FM_COL_CSV; }
+
 static cJSON *cell_json(const fm_col *c, const fm_cell *v) {
   switch (c->kind) {
   case FM_COL_BOOL:
@@ -44,54 +49,98 @@ static cJSON *cell_json(const fm_col *c, const fm_cell *v) {
   return cJSON_CreateNumber(v->x); /* cJSON prints a non-finite number as null */
 }
 
+cJSON *fm_out_row_json(const fm_col *col, int ncol, const fm_cell *row) {
+  cJSON *o = cJSON_CreateObject();
+  for (int j = 0; o && j < ncol; j++) {
+    if (!in_json(&col[j]))
+      continue;
+    cJSON *v = cell_json(&col[j], &row[j]);
+    if (!v || !cJSON_AddItemToObject(o, col[j].name, v)) {
+      cJSON_Delete(v);
+      cJSON_Delete(o);
+      return NULL;
+    }
+  }
+  return o;
+}
+
 cJSON *fm_out_table_json(const fm_out_table *t, int r0, int r1) {
   cJSON *a = cJSON_CreateArray();
   for (int i = r0; a && i < r1; i++) {
-    cJSON *o = cJSON_CreateObject();
+    cJSON *o = fm_out_row_json(t->col, t->ncol, t->cell + (size_t)i * (size_t)t->ncol);
     if (!o || !cJSON_AddItemToArray(a, o)) {
       cJSON_Delete(o);
       cJSON_Delete(a);
       return NULL;
     }
-    const fm_cell *row = t->cell + (size_t)i * (size_t)t->ncol;
-    for (int j = 0; j < t->ncol; j++) {
-      if (t->col[j].where == FM_COL_CSV)
-        continue;
-      cJSON *v = cell_json(&t->col[j], &row[j]);
-      if (!v || !cJSON_AddItemToObject(o, t->col[j].name, v)) {
-        cJSON_Delete(v);
-        cJSON_Delete(a);
-        return NULL;
-      }
-    }
   }
   return a;
 }
 
-void fm_out_table_csv(FILE *f, const fm_out_table *t) {
+/* One cell by format fmt: a string, an int (INT, BOOL) or a double. */
+static void cell_print(FILE *f, const fm_col *c, const char *fmt, const fm_cell *v) {
+  if (c->kind == FM_COL_STR)
+    fprintf(f, fmt, v->s ? v->s : "");
+  else if (c->kind == FM_COL_NUM)
+    fprintf(f, fmt, v->x);
+  else
+    fprintf(f, fmt, (int)v->x);
+}
+
+void fm_out_csv_head(FILE *f, const fm_col *col, int ncol) {
   const char *sep = "";
-  for (int j = 0; j < t->ncol; j++)
-    if (t->col[j].where != FM_COL_JSON) {
-      fprintf(f, "%s%s", sep, t->col[j].name);
+  for (int j = 0; j < ncol; j++)
+    if (in_csv(&col[j])) {
+      fprintf(f, "%s%s", sep, col[j].name);
       sep = ",";
     }
   fputc('\n', f);
-  for (int i = 0; i < t->nrow; i++) {
-    const fm_cell *row = t->cell + (size_t)i * (size_t)t->ncol;
-    sep = "";
-    for (int j = 0; j < t->ncol; j++) {
-      const fm_col *c = &t->col[j];
-      if (c->where == FM_COL_JSON)
-        continue;
-      fputs(sep, f);
-      sep = ",";
-      if (c->kind == FM_COL_STR)
-        fprintf(f, c->csv, row[j].s ? row[j].s : "");
-      else if (c->kind == FM_COL_NUM)
-        fprintf(f, c->csv, row[j].x);
-      else
-        fprintf(f, c->csv, (int)row[j].x);
-    }
-    fputc('\n', f);
+}
+
+void fm_out_csv_row(FILE *f, const fm_col *col, int ncol, const fm_cell *row) {
+  const char *sep = "";
+  for (int j = 0; j < ncol; j++) {
+    const fm_col *c = &col[j];
+    if (!in_csv(c))
+      continue;
+    fputs(sep, f);
+    sep = ",";
+    if (!(c->blank && c->kind == FM_COL_NUM && !isfinite(row[j].x)))
+      cell_print(f, c, c->csv, &row[j]);
   }
+  fputc('\n', f);
+}
+
+void fm_out_table_csv(FILE *f, const fm_out_table *t) {
+  fm_out_csv_head(f, t->col, t->ncol);
+  for (int i = 0; i < t->nrow; i++)
+    fm_out_csv_row(f, t->col, t->ncol, t->cell + (size_t)i * (size_t)t->ncol);
+}
+
+void fm_out_text_head(FILE *f, const fm_col *col, int ncol, const char *lead, const char *sep) {
+  const char *s = lead;
+  for (int j = 0; j < ncol; j++)
+    if (col[j].txt) {
+      fprintf(f, "%s%*s", s, col[j].width, col[j].head ? col[j].head : col[j].name);
+      s = sep;
+    }
+  fputc('\n', f);
+}
+
+void fm_out_text_row(FILE *f, const fm_col *col, int ncol, const fm_cell *row, const char *lead,
+                     const char *sep) {
+  const char *s = lead;
+  for (int j = 0; j < ncol; j++)
+    if (col[j].txt) {
+      fputs(s, f);
+      cell_print(f, &col[j], col[j].txt, &row[j]);
+      s = sep;
+    }
+  fputc('\n', f);
+}
+
+void fm_out_table_text(FILE *f, const fm_out_table *t, const char *lead, const char *sep) {
+  fm_out_text_head(f, t->col, t->ncol, lead, sep);
+  for (int i = 0; i < t->nrow; i++)
+    fm_out_text_row(f, t->col, t->ncol, t->cell + (size_t)i * (size_t)t->ncol, lead, sep);
 }

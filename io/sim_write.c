@@ -98,6 +98,28 @@ static void describe(FILE *f, const fm_sim_result *r, const fm_deck *d, const fm
 /* The columns whose estimated error the summary prints. */
 static const int err_cols[] = {FM_H_W, FM_H_SLOPE, FM_H_DRTP, FM_H_T1, FM_H_T2, FM_H_TORQUE};
 
+/* The components identified from d_rtp, in the text and the JSON.  f pole /
+ * f_start_hz: the stable pole's frequency the fit started from (identify's
+ * "f pole"). */
+static const fm_col COMP_COLS[] = {
+    {"comp", FM_COL_INT, "%d", FM_COL_TEXT, 0, "%4d", NULL, 4},
+    {"f_start_hz", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, "%12.6g", "f pole [Hz]", 12},
+    {"f_hz", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, "%14.9g", "f_fit [Hz]", 14},
+    {"f_se_hz", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, "%10.2g", "+-", 10},
+    {"zeta", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, "%10.3g", NULL, 10},
+    {"zeta_se", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"amplitude", FM_COL_NUM, "%.10g", FM_COL_JSON, 0, "%12.4g", NULL, 12},
+};
+enum { NCOMP_COLS = sizeof COMP_COLS / sizeof COMP_COLS[0] };
+
+static fm_cell *comp_row(fm_cell *row, const fm_component *c, int i) {
+  const double v[NCOMP_COLS] = {i + 1, c->freq_fft, c->freq, c->freq_se, c->zeta, c->zeta_se,
+                                c->amplitude};
+  for (int j = 0; j < NCOMP_COLS; j++)
+    row[j] = (fm_cell){v[j], NULL};
+  return row;
+}
+
 static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_model *m,
                          const fm_sim_opts *o) {
   char *buf = NULL;
@@ -164,12 +186,13 @@ static char *render_text(const fm_sim_result *r, const fm_deck *d, const fm_mode
     fprintf(f, "\nidentified from d_rtp after the move (%ld samples at %.5g Hz; matrix pencil, "
                "1/T = %.3g Hz, fit %s):\n",
             id->nsamples, id->fs, id->resolution, id->fit_converged ? "converged" : "NOT converged");
-    /* f pole: the stable pole's frequency the fit started from (identify's "f pole") */
-    fprintf(f, "  %4s  %12s  %14s  %10s  %10s  %12s\n", "comp", "f pole [Hz]", "f_fit [Hz]",
-            "+-", "zeta", "amplitude");
-    for (int i = 0; i < id->ncomp; i++)
-      fprintf(f, "  %4d  %12.6g  %14.9g  %10.2g  %10.3g  %12.4g\n", i + 1, id->comp[i].freq_fft,
-              id->comp[i].freq, id->comp[i].freq_se, id->comp[i].zeta, id->comp[i].amplitude);
+    for (int i = -1; i < id->ncomp; i++) {
+      fm_cell row[NCOMP_COLS];
+      if (i < 0)
+        fm_out_text_head(f, COMP_COLS, NCOMP_COLS, "  ", "  ");
+      else
+        fm_out_text_row(f, COMP_COLS, NCOMP_COLS, comp_row(row, &id->comp[i], i), "  ", "  ");
+    }
   }
   if (!isnan(r->f_ident) && r->driven)
     fprintf(f, "  the strongest lightly damped component (zeta < 0.3) %.9g Hz, zeta %.3g (the closed "
@@ -273,17 +296,10 @@ static char *render_json(const fm_sim_result *r, const fm_deck *d, const fm_mode
       cJSON_AddBoolToObject(s, "fit_converged", r->id->fit_converged);
       cJSON *cs = cJSON_AddArrayToObject(s, "components");
       for (int i = 0; cs && i < r->id->ncomp; i++) {
-        const fm_component *c = &r->id->comp[i];
-        cJSON *o2 = cJSON_CreateObject();
-        if (!o2)
-          continue;
-        cJSON_AddItemToObject(o2, "f_start_hz", num(c->freq_fft)); /* the pole the fit started from */
-        cJSON_AddItemToObject(o2, "f_hz", num(c->freq));
-        cJSON_AddItemToObject(o2, "f_se_hz", num(c->freq_se));
-        cJSON_AddItemToObject(o2, "zeta", num(c->zeta));
-        cJSON_AddItemToObject(o2, "zeta_se", num(c->zeta_se));
-        cJSON_AddItemToObject(o2, "amplitude", num(c->amplitude));
-        cJSON_AddItemToArray(cs, o2);
+        fm_cell row[NCOMP_COLS];
+        cJSON *o2 = fm_out_row_json(COMP_COLS, NCOMP_COLS, comp_row(row, &r->id->comp[i], i));
+        if (o2)
+          cJSON_AddItemToArray(cs, o2);
       }
     }
   }
@@ -327,11 +343,17 @@ char *fm_render_history(const fm_sim_result *r) {
   fprintf(f, "# units:");
   for (int c = 0; c < nc; c++)
     fprintf(f, " %s [%s]%s", fm_history_names[c], fm_history_units[c], c + 1 < nc ? "," : "\n");
+  /* one row's cells at a time: the history can be 10^5+ rows */
+  fm_col col[FM_H_NCOL];
+  fm_cell row[FM_H_NCOL] = {{0}};
   for (int c = 0; c < nc; c++)
-    fprintf(f, "%s%c", fm_history_names[c], c + 1 < nc ? ',' : '\n');
-  for (long k = 0; k < r->nout; k++)
+    col[c] = (fm_col){.name = fm_history_names[c], .kind = FM_COL_NUM, .csv = "%.10g"};
+  fm_out_csv_head(f, col, nc);
+  for (long k = 0; k < r->nout; k++) {
     for (int c = 0; c < nc; c++)
-      fprintf(f, "%.10g%c", r->h[c][k], c + 1 < nc ? ',' : '\n');
+      row[c].x = r->h[c][k];
+    fm_out_csv_row(f, col, nc, row);
+  }
   return fm_memstream_finish(f, &buf);
 }
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""writers_same.py OLD NEW [WORKDIR] -- every writer's output of two flexmodal
+"""writers_same.py OLD NEW [WORKDIR [FILTER]] -- every writer's output of two flexmodal
 binaries, byte for byte.
 
 Runs each command (modal, converge, sweep, shapes --out, validate, gap, fit,
@@ -8,7 +8,8 @@ formats (text, json, csv) with both binaries, and compares stdout, stderr, the
 exit status and every file written (shapes' DIR, simulate's history CSV).  Only
 what differs between two runs of one binary is masked: JSON "timing_s" objects,
 "wall..." and "peak_rss_mb" values.  Prints one line per differing file and the
-counts; exit 1 when any differs.  Stdlib only.
+counts; exit 1 when any differs.  FILTER (a regular expression) keeps the
+cases whose name matches.  Stdlib only.
 """
 import os
 import re
@@ -49,6 +50,8 @@ def cases():
         out.append((d + "_simulate_every", ["simulate", p, "--t-end", "0.8", "--every", "3",
                                             "--basis", "6", "--out", "@hist.csv"],
                     ["csv"], ["hist.csv"]))
+    out.append(("steel_cable_simulate_ident", ["simulate", os.path.join(MESH, "steel_cable.ini"),
+                                               "--t-end", "4", "--basis", "8"], FMT3[:2], []))
     out.append(("validate", ["validate"], FMT3, []))
     out.append(("gap", ["gap"], FMT3, []))
     return out
@@ -88,6 +91,8 @@ def main():
                             "--peaks", "2"], FMT3, []))
     cs.append(("identify_fft", ["identify", os.path.join(sig, "h.csv"), "--column", "d_rtp",
                                 "--method", "fft"], FMT3, []))
+    if len(sys.argv) > 4:
+        cs = [c for c in cs if re.search(sys.argv[4], c[0])]
     nfile = nsame = 0
     bad = []
     for name, argv, fmts, extra in cs:
