@@ -69,6 +69,9 @@ cJSON *fm_out_table_json(const fm_out_table *t, int r0, int r1);
 /* One row's JSON object (as an element of fm_out_table_json), the cells row
  * of the ncol columns col; NULL when out of memory. */
 cJSON *fm_out_row_json(const fm_col *col, int ncol, const fm_cell *row);
+/* The same cells added to the object o, after its members: 0; -1 when out of
+ * memory. */
+int fm_out_row_json_into(cJSON *o, const fm_col *col, int ncol, const fm_cell *row);
 /* The header line, then one line per row (the CSV-and-JSON and CSV-only
  * columns). */
 void fm_out_table_csv(FILE *f, const fm_out_table *t);

@@ -49,17 +49,24 @@ static cJSON *cell_json(const fm_col *c, const fm_cell *v) {
   return cJSON_CreateNumber(v->x); /* cJSON prints a non-finite number as null */
 }
 
-cJSON *fm_out_row_json(const fm_col *col, int ncol, const fm_cell *row) {
-  cJSON *o = cJSON_CreateObject();
-  for (int j = 0; o && j < ncol; j++) {
+int fm_out_row_json_into(cJSON *o, const fm_col *col, int ncol, const fm_cell *row) {
+  for (int j = 0; j < ncol; j++) {
     if (!in_json(&col[j]))
       continue;
     cJSON *v = cell_json(&col[j], &row[j]);
     if (!v || !cJSON_AddItemToObject(o, col[j].name, v)) {
       cJSON_Delete(v);
-      cJSON_Delete(o);
-      return NULL;
+      return -1;
     }
+  }
+  return 0;
+}
+
+cJSON *fm_out_row_json(const fm_col *col, int ncol, const fm_cell *row) {
+  cJSON *o = cJSON_CreateObject();
+  if (o && fm_out_row_json_into(o, col, ncol, row)) {
+    cJSON_Delete(o);
+    return NULL;
   }
   return o;
 }

@@ -9,13 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ",%fmt" for a finite v, "," (an empty field, as JSON's null) otherwise */
-static void csv_num(FILE *f, const char *fmt, double v) {
-  fputc(',', f);
-  if (isfinite(v))
-    fprintf(f, fmt, v);
-}
-
 static void num_or_null(cJSON *o, const char *k, double v) {
   if (isfinite(v))
     cJSON_AddNumberToObject(o, k, v);
@@ -25,9 +18,38 @@ static void num_or_null(cJSON *o, const char *k, double v) {
 
 /* ------------------------------------------------------------ converge */
 
+/* A converge row: one mesh's one mode (JSON: meshes[].modes[]). */
+static const fm_col CONV_COLS[] = {
+    {"elements", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_hz", FM_COL_NUM, "%.17g", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"rel_err", FM_COL_NUM, "%.4e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"err_est", FM_COL_NUM, "%.4e", FM_COL_BOTH, 1, NULL, NULL, 0},
+    {"order", FM_COL_NUM, "%.4f", FM_COL_BOTH, 1, NULL, NULL, 0},
+    {"roundoff", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+};
+
+static fm_out_table *converge_table(const fm_converge_result *r) {
+  const int k = r->nmodes;
+  fm_out_table *t = fm_out_table_new(CONV_COLS, sizeof CONV_COLS / sizeof CONV_COLS[0],
+                                     r->nmeshes * k);
+  for (int q = 0; t && q < t->nrow; q++) {
+    const double v[] = {(double)r->elements[q / k], q % k + 1, r->hz[q], r->exact_hz[q % k],
+                        r->err[q], r->est[q], r->order[q], r->roundoff[q]};
+    fm_cell *c = fm_out_row(t, q);
+    for (int j = 0; j < t->ncol; j++)
+      c[j].x = v[j];
+  }
+  return t;
+}
+
 char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_format fmt) {
   const int nm = r->nmeshes, k = r->nmodes;
   if (fmt == FM_FMT_JSON) {
+    fm_out_table *t = converge_table(r);
+    if (!t)
+      return NULL;
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
     cJSON_AddStringToObject(root, "command", "converge");
@@ -44,21 +66,12 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
       cJSON_AddItemToArray(ex, cJSON_CreateNumber(r->exact_hz[j]));
     cJSON *meshes = cJSON_AddArrayToObject(root, "meshes");
     for (int i = 0; i < nm; i++) {
-      cJSON *o = cJSON_CreateObject(), *md = cJSON_AddArrayToObject(o, "modes");
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddItemToObject(o, "modes", fm_out_table_json(t, i * k, (i + 1) * k));
       cJSON_AddNumberToObject(o, "elements", (double)r->elements[i]);
-      for (int j = 0; j < k; j++) {
-        size_t q = (size_t)i * (size_t)k + (size_t)j;
-        cJSON *m = cJSON_CreateObject();
-        cJSON_AddNumberToObject(m, "mode", j + 1);
-        cJSON_AddNumberToObject(m, "fe_hz", r->hz[q]);
-        cJSON_AddNumberToObject(m, "rel_err", r->err[q]);
-        num_or_null(m, "err_est", r->est[q]);
-        num_or_null(m, "order", r->order[q]);
-        cJSON_AddBoolToObject(m, "roundoff", r->roundoff[q]);
-        cJSON_AddItemToArray(md, m);
-      }
       cJSON_AddItemToArray(meshes, o);
     }
+    fm_out_table_free(t);
     cJSON_AddNumberToObject(root, "tolerance", r->tol);
     cJSON_AddNumberToObject(root, "recommended_elements", (double)r->recommended);
     cJSON_AddNumberToObject(root, "predicted_elements", (double)r->predicted);
@@ -70,17 +83,11 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
   if (!f)
     return NULL;
   if (fmt == FM_FMT_CSV) {
-    fprintf(f, "elements,mode,fe_hz,exact_hz,rel_err,err_est,order,roundoff\n");
-    for (int i = 0; i < nm; i++)
-      for (int j = 0; j < k; j++) {
-        size_t q = (size_t)i * (size_t)k + (size_t)j;
-        fprintf(f, "%ld,%d,%.17g,%.17g,%.4e", r->elements[i], j + 1, r->hz[q], r->exact_hz[j],
-                r->err[q]);
-        csv_num(f, "%.4e", r->est[q]);
-        csv_num(f, "%.4f", r->order[q]);
-        fprintf(f, ",%d\n", r->roundoff[q]);
-      }
-    return fm_memstream_finish(f, &buf);
+    fm_out_table *t = converge_table(r);
+    if (t)
+      fm_out_table_csv(f, t);
+    fm_out_table_free(t);
+    return t ? fm_memstream_finish(f, &buf) : (fclose(f), free(buf), NULL);
   }
   fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
           deck ? deck : "");
@@ -179,6 +186,46 @@ static const char *sweep_status(const fm_sweep_data *s, int i) {
   return s->status ? NAME[s->status[i]] : "ok";
 }
 
+/* A sweep's CSV row: one value's one mode; a buckled value's frequencies
+ * are empty.  The physical sweeps (lp) name the reference exact_hz and add
+ * the status. */
+static const fm_col SWEEP_COLS[2][6] = {
+    {{"param", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"value", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"mode", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"analytic_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 0, NULL, NULL, 0}},
+    {{"param", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"value", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"mode", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 1, NULL, NULL, 0},
+     {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 1, NULL, NULL, 0},
+     {"status", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0}},
+};
+
+static char *sweep_csv(FILE *f, char **buf, const fm_sweep_data *sw, int ns) {
+  const int ext = ns > 0 && sw[0].lp, nc = ext ? 6 : 5;
+  const fm_col *col = SWEEP_COLS[ext];
+  fm_out_csv_head(f, col, nc);
+  for (int q = 0; q < ns; q++) {
+    const fm_sweep_data *s = &sw[q];
+    for (int i = 0; i < s->nv; i++) {
+      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
+      for (int j = 0; j < s->nmodes; j++) {
+        size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
+        fm_cell row[6] = {{0, sweep_name(s)},
+                          {s->values[i], NULL},
+                          {j + 1, NULL},
+                          {buckled ? NAN : s->fe_hz[o], NULL},
+                          {buckled ? NAN : s->an_hz[o], NULL},
+                          {0, sweep_status(s, i)}};
+        fm_out_csv_row(f, col, nc, row);
+      }
+    }
+  }
+  return fm_memstream_finish(f, buf);
+}
+
 char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_format fmt) {
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject(), *arr = cJSON_AddArrayToObject(root, "sweeps");
@@ -215,10 +262,9 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  int ext = ns > 0 && sw[0].lp;
   if (fmt == FM_FMT_CSV)
-    fprintf(f, ext ? "param,value,mode,fe_hz,exact_hz,status\n" : "param,value,mode,fe_hz,analytic_hz\n");
-  else if (ext)
+    return sweep_csv(f, &buf, sw, ns);
+  if (ns > 0 && sw[0].lp)
     fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz, beside the exact dynamic stiffness "
                "in JSON and CSV; the others at the deck's values)\n",
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
@@ -227,41 +273,21 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
   for (int q = 0; q < ns; q++) {
     const fm_sweep_data *s = &sw[q];
-    if (fmt != FM_FMT_CSV) {
-      int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
-      fprintf(f, "\n%*s", wn, sweep_name(s));
-      for (int j = 0; j < s->nmodes; j++)
-        fprintf(f, "  %12s%d", "mode ", j + 1);
-      fprintf(f, "\n");
-    }
+    int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
+    fprintf(f, "\n%*s", wn, sweep_name(s));
+    for (int j = 0; j < s->nmodes; j++)
+      fprintf(f, "  %12s%d", "mode ", j + 1);
+    fprintf(f, "\n");
     for (int i = 0; i < s->nv; i++) {
-      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
-      if (fmt != FM_FMT_CSV)
-        fprintf(f, "%*.6g", (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14,
-                s->values[i]);
-      if (buckled && fmt == FM_FMT_CSV) {
-        for (int j = 0; j < s->nmodes; j++)
-          fprintf(f, "%s,%.10g,%d,,,buckled\n", sweep_name(s), s->values[i], j + 1);
-        continue;
-      }
-      if (buckled) {
+      fprintf(f, "%*.6g", wn, s->values[i]);
+      if (s->status && s->status[i] == FM_SWEEP_BUCKLED) {
         fprintf(f, "  buckled: the pre-tension is above the critical %.6g N\n", s->t0_crit[i]);
         continue;
       }
-      for (int j = 0; j < s->nmodes; j++) {
-        size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
-        if (fmt == FM_FMT_CSV && s->lp)
-          fprintf(f, "%s,%.10g,%d,%.12g,%.12g,%s\n", sweep_name(s), s->values[i], j + 1,
-                  s->fe_hz[o], s->an_hz[o], sweep_status(s, i));
-        else if (fmt == FM_FMT_CSV)
-          fprintf(f, "%s,%.10g,%d,%.12g,%.12g\n", fm_param_name(s->param), s->values[i], j + 1,
-                  s->fe_hz[o], s->an_hz[o]);
-        else
-          fprintf(f, "  %13.6g", s->fe_hz[o]);
-      }
-      if (fmt != FM_FMT_CSV)
-        fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
-                                ? "  (check failed)" : "");
+      for (int j = 0; j < s->nmodes; j++)
+        fprintf(f, "  %13.6g", s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]);
+      fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
+                              ? "  (check failed)" : "");
     }
   }
   return fm_memstream_finish(f, &buf);

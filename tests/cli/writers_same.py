@@ -36,7 +36,12 @@ def cases():
         p = os.path.join(MESH, d + ".ini")
         out.append((d + "_modal", ["modal", p], FMT3, []))
         out.append((d + "_converge", ["converge", p, "--to", "64", "--modes", "4"], FMT3, []))
-        out.append((d + "_sweep", ["sweep", p, "--steps", "5"], FMT3, []))
+        out.append((d + "_sweep", ["sweep", p, "--param", "Mp,Gamma_p,K", "--steps", "5"], FMT3,
+                    []))
+        out.append((d + "_sweep_ext", ["sweep", p, "--param", "cable.pretension", "--from", "0",
+                                       "--to", "500", "--steps", "6"], FMT3, []))
+        out.append((d + "_sweep_kt", ["sweep", p, "--param", "hub.kt", "--from", "10", "--to",
+                                      "1e4", "--log", "--steps", "4"], FMT3, []))
         out.append((d + "_shapes", ["shapes", p, "--out", "@shapes"], ["text", "json"],
                     ["shapes/shapes.csv", "shapes/shapes.json", "shapes/shapes.vtk"]))
         out.append((d + "_response", ["response", p, "--points", "40"], FMT3, []))
