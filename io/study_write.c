@@ -336,8 +336,99 @@ done:
 #define T(s, j, i) ((s)->slope[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
 #define U(s, j, i) ((s)->u[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
 
+/* A mode's row of shapes: the JSON's modes[] (after its w, slope, u arrays)
+ * and the text table.  exact_hz for an extended deck, hub_rotation for a
+ * turning hub only (shapes_cols). */
+enum { SH_MODE, SH_FE, SH_EXACT, SH_TIPW, SH_HUB, SH_MASS, SH_K, SH_GAMMA, SH_MEFF, SH_FRAC,
+       SH_CUM, SH_FRAC_PCT, SH_CUM_PCT, SH_NCOL };
+static const fm_col SHAPE_COLS[SH_NCOL] = {
+    {"mode", FM_COL_INT, "%d", FM_COL_JSON, 0, "%4d", NULL, 4},
+    {"fe_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.8g", "FE [Hz]", 14},
+    {"exact_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.8g", "exact [Hz]", 14},
+    {"tip_w", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%14.6g", "tip w", 14},
+    {"hub_rotation", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.6g", "hub theta_0", 14},
+    {"modal_mass", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"modal_stiffness", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"participation", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%16.6g", "gamma [kg^1/2 m]", 16},
+    {"effective_inertia", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"effective_fraction", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"cumulative_fraction", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"effective_pct", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%10.4f", "eff. [%]", 10},
+    {"cumulative_pct", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%10.4f", "cum. [%]", 10},
+};
+
+static int shapes_has(const fm_shapes *sh, int c) {
+  return (c != SH_EXACT || sh->extended) && (c != SH_HUB || (sh->extended && sh->hub));
+}
+
+/* The columns of sh into col (SH_NCOL at most): their count. */
+static int shapes_cols(const fm_shapes *sh, fm_col *col) {
+  int n = 0;
+  for (int j = 0; j < SH_NCOL; j++)
+    if (shapes_has(sh, j))
+      col[n++] = SHAPE_COLS[j];
+  return n;
+}
+
+/* Mode j's cells under shapes_cols' columns; *cum: the cumulative fraction
+ * of the modes before, advanced. */
+static fm_cell *shapes_row(const fm_shapes *sh, int j, double *cum, fm_cell *row) {
+  *cum += sh->meff[j] / sh->total;
+  const double v[SH_NCOL] = {j + 1,         sh->fe_hz[j],
+                             sh->extended ? sh->exact_hz[j] : 0.0,
+                             W(sh, j, sh->nnodes - 1), T(sh, j, 0),
+                             1.0,           sh->lambda[j],
+                             sh->gamma[j],  sh->meff[j],
+                             sh->meff[j] / sh->total, *cum,
+                             100.0 * sh->meff[j] / sh->total, 100.0 * *cum};
+  int n = 0;
+  for (int c = 0; c < SH_NCOL; c++)
+    if (shapes_has(sh, c))
+      row[n++] = (fm_cell){v[c], NULL};
+  return row;
+}
+
+/* The shapes CSV: s, then w, slope (and u) of each mode, one row a node;
+ * -1 when out of memory. */
+static int shapes_csv(FILE *f, const fm_shapes *sh) {
+  const int k = sh->nmodes, per = sh->u ? 3 : 2, nc = 1 + per * k;
+  fm_col *col = calloc((size_t)nc, sizeof *col);
+  fm_cell *row = calloc((size_t)nc, sizeof *row);
+  char(*name)[16] = calloc((size_t)nc, sizeof *name);
+  int st = -1;
+  if (!col || !row || !name)
+    goto done;
+  static const char *const Q[3] = {"w", "slope", "u"};
+  for (int c = 0; c < nc; c++) {
+    if (c)
+      snprintf(name[c], sizeof name[c], "%s%d", Q[(c - 1) % per], (c - 1) / per + 1);
+    col[c] = (fm_col){c ? name[c] : "s", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0};
+  }
+  fm_out_csv_head(f, col, nc);
+  for (int i = 0; i < sh->nnodes; i++) {
+    row[0].x = sh->pos[i];
+    for (int j = 0; j < k; j++) {
+      row[1 + per * j].x = W(sh, j, i);
+      row[2 + per * j].x = T(sh, j, i);
+      if (sh->u)
+        row[3 + per * j].x = U(sh, j, i);
+    }
+    fm_out_csv_row(f, col, nc, row);
+  }
+  st = 0;
+done:
+  free(col);
+  free(row);
+  free(name);
+  return st;
+}
+
 char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
   const int k = sh->nmodes, nn = sh->nnodes;
+  fm_col col[SH_NCOL];
+  fm_cell row[SH_NCOL];
+  const int nc = shapes_cols(sh, col);
+  double cum = 0.0;
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
@@ -354,30 +445,20 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
     for (int i = 0; i < nn; i++)
       cJSON_AddItemToArray(pos, cJSON_CreateNumber(sh->pos[i]));
     cJSON *modes = cJSON_AddArrayToObject(root, "modes");
-    double cum = 0.0;
     for (int j = 0; j < k; j++) {
       cJSON *o = cJSON_CreateObject(), *w = cJSON_AddArrayToObject(o, "w");
       cJSON *t = cJSON_AddArrayToObject(o, "slope");
       cJSON *u = sh->u ? cJSON_AddArrayToObject(o, "u") : NULL;
-      cJSON_AddNumberToObject(o, "mode", j + 1);
-      cJSON_AddNumberToObject(o, "fe_hz", sh->fe_hz[j]);
-      if (sh->extended) {
-        cJSON_AddNumberToObject(o, "exact_hz", sh->exact_hz[j]);
-        if (sh->hub)
-          cJSON_AddNumberToObject(o, "hub_rotation", T(sh, j, 0));
-      }
-      cJSON_AddNumberToObject(o, "modal_mass", 1.0);
-      cJSON_AddNumberToObject(o, "modal_stiffness", sh->lambda[j]);
-      cJSON_AddNumberToObject(o, "participation", sh->gamma[j]);
-      cJSON_AddNumberToObject(o, "effective_inertia", sh->meff[j]);
-      cum += sh->meff[j] / sh->total;
-      cJSON_AddNumberToObject(o, "effective_fraction", sh->meff[j] / sh->total);
-      cJSON_AddNumberToObject(o, "cumulative_fraction", cum);
       for (int i = 0; i < nn; i++) {
         cJSON_AddItemToArray(w, cJSON_CreateNumber(W(sh, j, i)));
         cJSON_AddItemToArray(t, cJSON_CreateNumber(T(sh, j, i)));
         if (u)
           cJSON_AddItemToArray(u, cJSON_CreateNumber(U(sh, j, i)));
+      }
+      if (fm_out_row_json_into(o, col, nc, shapes_row(sh, j, &cum, row))) {
+        cJSON_Delete(o);
+        cJSON_Delete(root);
+        return NULL;
       }
       cJSON_AddItemToArray(modes, o);
     }
@@ -388,50 +469,21 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  if (fmt == FM_FMT_CSV) {
-    fprintf(f, "s");
-    for (int j = 0; j < k; j++) {
-      fprintf(f, ",w%d,slope%d", j + 1, j + 1);
-      if (sh->u)
-        fprintf(f, ",u%d", j + 1);
-    }
-    fprintf(f, "\n");
-    for (int i = 0; i < nn; i++) {
-      fprintf(f, "%.10g", sh->pos[i]);
-      for (int j = 0; j < k; j++) {
-        fprintf(f, ",%.10g,%.10g", W(sh, j, i), T(sh, j, i));
-        if (sh->u)
-          fprintf(f, ",%.10g", U(sh, j, i));
-      }
-      fprintf(f, "\n");
-    }
-    return fm_memstream_finish(f, &buf);
+  if (fmt == FM_FMT_CSV && shapes_csv(f, sh)) {
+    fclose(f);
+    free(buf);
+    return NULL;
   }
+  if (fmt == FM_FMT_CSV)
+    return fm_memstream_finish(f, &buf);
   fprintf(f, "flexmodal %s mode shapes%s%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "",
           sh->extended ? " (extended model)" : "");
   fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
              "r: w = s, w' = 1%s\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
           sh->hub ? ", theta_0 = 1" : "", sh->total);
-  if (sh->extended) {
-    fprintf(f, "%4s  %14s  %14s  %14s", "mode", "FE [Hz]", "exact [Hz]", "tip w");
-    if (sh->hub)
-      fprintf(f, "  %14s", "hub theta_0");
-    fprintf(f, "  %16s  %10s  %10s\n", "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
-  } else
-    fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w",
-            "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
-  double cum = 0.0;
-  for (int j = 0; j < k; j++) {
-    cum += sh->meff[j] / sh->total;
-    fprintf(f, "%4d  %14.8g", j + 1, sh->fe_hz[j]);
-    if (sh->extended)
-      fprintf(f, "  %14.8g", sh->exact_hz[j]);
-    fprintf(f, "  %14.6g", W(sh, j, nn - 1));
-    if (sh->extended && sh->hub)
-      fprintf(f, "  %14.6g", T(sh, j, 0));
-    fprintf(f, "  %16.6g  %10.4f  %10.4f\n", sh->gamma[j], 100.0 * sh->meff[j] / sh->total,
-            100.0 * cum);
-  }
+  fm_out_text_head(f, col, nc, "", "  ");
+  for (int j = 0; j < k; j++)
+    fm_out_text_row(f, col, nc, shapes_row(sh, j, &cum, row), "", "  ");
   return fm_memstream_finish(f, &buf);
 }
 
