@@ -44,9 +44,80 @@ static const char *col_name(const fm_ident_report *r, int c) {
   return r->columns && c < r->ncol ? r->columns[c] : r->column;
 }
 
+/* A component's row: CSV (its residues flattened, 4 columns a channel) and
+ * JSON (components[], before its residues[]).  The pencil's starting
+ * frequency is freq_start_hz in the JSON, which has no amp_fft then; the fft
+ * method's JSON has no snr, stable_orders. */
+enum { IC_COMP, IC_FFT, IC_START, IC_AMPFFT, IC_F, IC_FSE, IC_Z, IC_ZSE, IC_SIGMA, IC_AMP,
+       IC_CONV, IC_SNR, IC_STAB, IC_N };
+static const fm_col COMP_COLS[IC_N + 4] = {
+    {"component", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"freq_fft_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"freq_start_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"amp_fft", FM_COL_NUM, "%.6g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"freq_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"freq_se_hz", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"zeta", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"zeta_se", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"sigma", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"amplitude", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"converged", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"snr", FM_COL_NUM, "%.4g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"stable_orders", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    /* a channel's residue (CSV only, named amp_CH ...) */
+    {"amp_", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"amp_se_", FM_COL_NUM, "%.3e", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"phase_rad_", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"phase_se_rad_", FM_COL_NUM, "%.3e", FM_COL_CSV, 0, NULL, NULL, 0},
+};
+enum { NAME_LEN = 24 };
+
+/* id's component columns (*nc of them) in one malloc'd block with their
+ * names; NULL when out of memory. */
+static fm_col *comp_cols(const fm_identification *id, int *nc) {
+  const int pencil = id->method == FM_ID_PENCIL, n = IC_N + 4 * id->nch;
+  fm_col *col = malloc((size_t)n * (sizeof *col + NAME_LEN));
+  if (!col)
+    return NULL;
+  char(*name)[NAME_LEN] = (char(*)[NAME_LEN])(col + n);
+  memcpy(col, COMP_COLS, IC_N * sizeof *col);
+  if (pencil) {
+    col[IC_FFT].where = col[IC_AMPFFT].where = FM_COL_CSV;
+  } else {
+    col[IC_START].where = FM_COL_TEXT; /* with no txt format: in no output */
+    col[IC_SNR].where = col[IC_STAB].where = FM_COL_CSV;
+  }
+  for (int j = IC_N; j < n; j++) {
+    col[j] = COMP_COLS[IC_N + (j - IC_N) % 4];
+    snprintf(name[j - IC_N], NAME_LEN, "%s%d", col[j].name, (j - IC_N) / 4 + 1);
+    col[j].name = name[j - IC_N];
+  }
+  *nc = n;
+  return col;
+}
+
+/* Component k's cells under comp_cols' columns, into row. */
+static fm_cell *comp_row(const fm_identification *id, int k, fm_cell *row) {
+  const fm_component *c = &id->comp[k];
+  const double v[IC_N] = {k + 1,   c->freq_fft, c->freq_fft, c->amp_fft,
+                          c->freq, c->freq_se,  c->zeta,     c->zeta_se,
+                          id->fit_converged ? c->sigma : NAN, c->amplitude,
+                          id->fit_converged, c->snr, c->stable_orders};
+  for (int j = 0; j < IC_N; j++)
+    row[j].x = v[j];
+  for (int ch = 0; ch < id->nch; ch++) {
+    row[IC_N + 4 * ch].x = c->res_amp[ch];
+    row[IC_N + 4 * ch + 1].x = c->res_amp_se[ch];
+    row[IC_N + 4 * ch + 2].x = c->res_phase[ch];
+    row[IC_N + 4 * ch + 3].x = c->res_phase_se[ch];
+  }
+  return row;
+}
+
 static char *render_json(const fm_ident_report *r) {
   const fm_identification *id = r->id;
   const int pencil = id->method == FM_ID_PENCIL;
+  int nc = 0;
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
   cJSON_AddStringToObject(root, "command", "identify");
@@ -124,23 +195,11 @@ static char *render_json(const fm_ident_report *r) {
   num_or_null(f, "rms_resid", id->rms_resid);
   num_or_null(f, "offset", id->offset);
   cJSON *arr = cJSON_AddArrayToObject(root, "components");
-  for (int k = 0; k < id->ncomp; k++) {
+  fm_col *col = comp_cols(id, &nc);
+  fm_cell *row = calloc((size_t)nc, sizeof *row);
+  for (int k = 0; col && row && k < id->ncomp; k++) {
     const fm_component *c = &id->comp[k];
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "component", k + 1);
-    cJSON_AddNumberToObject(o, pencil ? "freq_start_hz" : "freq_fft_hz", c->freq_fft);
-    if (!pencil)
-      cJSON_AddNumberToObject(o, "amp_fft", c->amp_fft);
-    num_or_null(o, "freq_hz", c->freq);
-    num_or_null(o, "freq_se_hz", c->freq_se);
-    num_or_null(o, "zeta", c->zeta);
-    num_or_null(o, "zeta_se", c->zeta_se);
-    num_or_null(o, "sigma", id->fit_converged ? c->sigma : NAN);
-    num_or_null(o, "amplitude", c->amplitude);
-    if (pencil) {
-      num_or_null(o, "snr", c->snr);
-      cJSON_AddNumberToObject(o, "stable_orders", c->stable_orders);
-    }
+    cJSON *o = fm_out_row_json(col, nc, comp_row(id, k, row));
     cJSON *res = cJSON_AddArrayToObject(o, "residues");
     for (int ch = 0; ch < id->nch; ch++) {
       cJSON *q = cJSON_CreateObject();
@@ -152,6 +211,12 @@ static char *render_json(const fm_ident_report *r) {
       cJSON_AddItemToArray(res, q);
     }
     cJSON_AddItemToArray(arr, o);
+  }
+  free(col);
+  free(row);
+  if (!col || !row) {
+    cJSON_Delete(root);
+    return NULL;
   }
   cJSON *stab = cJSON_AddArrayToObject(root, "stabilization");
   for (int i = 0; i < id->npoles; i++) {
@@ -306,22 +371,20 @@ char *fm_render_identify(const fm_ident_report *r, fm_format fmt) {
   if (!f)
     return NULL;
   if (fmt == FM_FMT_CSV) {
-    const fm_identification *id = r->id;
-    fprintf(f, "component,freq_fft_hz,amp_fft,freq_hz,freq_se_hz,zeta,zeta_se,sigma,amplitude,"
-               "converged,snr,stable_orders");
-    for (int c = 0; c < id->nch; c++)
-      fprintf(f, ",amp_%d,amp_se_%d,phase_rad_%d,phase_se_rad_%d", c + 1, c + 1, c + 1, c + 1);
-    fputc('\n', f);
-    for (int k = 0; k < id->ncomp; k++) {
-      const fm_component *c = &id->comp[k];
-      fprintf(f, "%d,%.17g,%.6g,%.17g,%.3e,%.10g,%.3e,%.10g,%.10g,%d,%.4g,%d", k + 1, c->freq_fft,
-              c->amp_fft, c->freq, c->freq_se, c->zeta, c->zeta_se,
-              id->fit_converged ? c->sigma : NAN, c->amplitude, id->fit_converged, c->snr,
-              c->stable_orders);
-      for (int ch = 0; ch < id->nch; ch++)
-        fprintf(f, ",%.10g,%.3e,%.10g,%.3e", c->res_amp[ch], c->res_amp_se[ch], c->res_phase[ch],
-                c->res_phase_se[ch]);
-      fputc('\n', f);
+    int nc = 0;
+    fm_col *col = comp_cols(r->id, &nc);
+    fm_cell *row = calloc((size_t)nc, sizeof *row);
+    if (col && row) {
+      fm_out_csv_head(f, col, nc);
+      for (int k = 0; k < r->id->ncomp; k++)
+        fm_out_csv_row(f, col, nc, comp_row(r->id, k, row));
+    }
+    free(row);
+    free(col);
+    if (!col || !row) {
+      fclose(f);
+      free(buf);
+      return NULL;
     }
   } else
     render_text(f, r);
