@@ -12,6 +12,40 @@ static const char *status_word(const fm_modal_result *r) {
   return r->checks_ok && r->tol_ok ? "ok" : "check_failed";
 }
 
+/* A mode's row: the text table, the CSV and the JSON's modes[].  The
+ * estimated error is err_total in the CSV, err_est in the JSON. */
+static const fm_col MODE_COLS[] = {
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, "%4d", NULL, 4},
+    {"fe_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, "%16.10g", "FE [Hz]", 16},
+    {"analytic_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, "%16.10g", "analytic [Hz]", 16},
+    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH, 0, "%10.2e", "rel. diff", 10},
+    {"analytic_bL", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"lambda", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"err_est", FM_COL_NUM, "%.3e", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"err_total", FM_COL_NUM, "%.3e", FM_COL_CSV, 0, "%10.1e", "est. error", 10},
+    {"err_disc", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"err_solver", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_hz_half", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"vec_err_est", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"scaled_residual", FM_COL_NUM, "%.4g", FM_COL_BOTH, 0, "%8.2g", "residual", 8},
+    {"m_orth_err", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+};
+
+static fm_out_table *modes_table(const fm_modal_result *r) {
+  fm_out_table *t = fm_out_table_new(MODE_COLS, sizeof MODE_COLS / sizeof MODE_COLS[0], r->nmodes);
+  for (int j = 0; t && j < r->nmodes; j++) {
+    const double v[] = {j + 1,          r->fe_hz[j],          r->an_hz[j],
+                        r->rel_diff[j], r->an_bl[j],          r->modes->lambda[j],
+                        r->err_total[j], r->err_total[j],     r->err_disc[j],
+                        r->err_solver[j], r->fe_hz_half[j],   r->modes->vec_est[j],
+                        r->modes->resid[j], r->modes->orth[j]};
+    fm_cell *c = fm_out_row(t, j);
+    for (int k = 0; k < t->ncol; k++)
+      c[k].x = v[k];
+  }
+  return t;
+}
+
 static char *render_text(const fm_modal_result *r, const fm_deck *d) {
   char *buf = NULL;
   size_t len = 0;
@@ -35,11 +69,14 @@ static char *render_text(const fm_modal_result *r, const fm_deck *d) {
   if (md->windows)
     fprintf(f, ", %d slicing window%s", md->windows, md->windows == 1 ? "" : "s");
   fprintf(f, ")\n\n");
-  fprintf(f, "%4s  %16s  %16s  %10s  %10s  %8s\n", "mode", "FE [Hz]", "analytic [Hz]",
-          "rel. diff", "est. error", "residual");
-  for (int j = 0; j < r->nmodes; j++)
-    fprintf(f, "%4d  %16.10g  %16.10g  %10.2e  %10.1e  %8.2g\n", j + 1, r->fe_hz[j],
-            r->an_hz[j], r->rel_diff[j], r->err_total[j], md->resid[j]);
+  fm_out_table *t = modes_table(r);
+  if (!t) {
+    fclose(f);
+    free(buf);
+    return NULL;
+  }
+  fm_out_table_text(f, t, "", "  ");
+  fm_out_table_free(t);
   fprintf(f, "\nFE and analytic agree to %.2e (tolerance %.2e): %s\n", r->max_rel_diff, m->tol,
           r->tol_ok ? "OK" : "FAILED");
   fprintf(f, "Sturm check: %ld eigenvalues below %.6g rad^2/s^2 (just above mode %d): %s\n",
@@ -51,23 +88,12 @@ static char *render_text(const fm_modal_result *r, const fm_deck *d) {
 static char *render_csv(const fm_modal_result *r) {
   char *buf = NULL;
   size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  if (!f)
-    return NULL;
-  fprintf(f, "mode,fe_hz,analytic_hz,rel_diff,analytic_bL,err_total,err_disc,err_solver,"
-             "vec_err_est,scaled_residual,m_orth_err\n");
-  for (int j = 0; j < r->nmodes; j++)
-    fprintf(f, "%d,%.17g,%.17g,%.6e,%.17g,%.3e,%.3e,%.3e,%.3e,%.4g,%.3e\n", j + 1, r->fe_hz[j],
-            r->an_hz[j], r->rel_diff[j], r->an_bl[j], r->err_total[j], r->err_disc[j],
-            r->err_solver[j], r->modes->vec_est[j], r->modes->resid[j], r->modes->orth[j]);
-  return fm_memstream_finish(f, &buf);
-}
-
-static void add_num_or_null(cJSON *o, const char *key, double v) {
-  if (isfinite(v))
-    cJSON_AddNumberToObject(o, key, v);
-  else
-    cJSON_AddNullToObject(o, key);
+  fm_out_table *t = modes_table(r);
+  FILE *f = t ? open_memstream(&buf, &len) : NULL;
+  if (f)
+    fm_out_table_csv(f, t);
+  fm_out_table_free(t);
+  return f ? fm_memstream_finish(f, &buf) : NULL;
 }
 
 static cJSON *model_json(const fm_modal_result *r, const fm_deck *d) {
@@ -128,24 +154,13 @@ static char *render_json(const fm_modal_result *r, const fm_deck *d) {
   cJSON_AddStringToObject(sturm, "result", r->modes->sturm_ok == 1   ? "ok"
                                            : r->modes->sturm_ok == 0 ? "modes_missed"
                                                                      : "inconclusive");
-  cJSON *modes = cJSON_AddArrayToObject(root, "modes");
-  for (int j = 0; j < r->nmodes; j++) {
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "mode", j + 1);
-    cJSON_AddNumberToObject(o, "fe_hz", r->fe_hz[j]);
-    cJSON_AddNumberToObject(o, "analytic_hz", r->an_hz[j]);
-    cJSON_AddNumberToObject(o, "rel_diff", r->rel_diff[j]);
-    cJSON_AddNumberToObject(o, "analytic_bL", r->an_bl[j]);
-    cJSON_AddNumberToObject(o, "lambda", r->modes->lambda[j]);
-    add_num_or_null(o, "err_est", r->err_total[j]);
-    add_num_or_null(o, "err_disc", r->err_disc[j]);
-    cJSON_AddNumberToObject(o, "err_solver", r->err_solver[j]);
-    add_num_or_null(o, "fe_hz_half", r->fe_hz_half[j]);
-    cJSON_AddNumberToObject(o, "vec_err_est", r->modes->vec_est[j]);
-    cJSON_AddNumberToObject(o, "scaled_residual", r->modes->resid[j]);
-    cJSON_AddNumberToObject(o, "m_orth_err", r->modes->orth[j]);
-    cJSON_AddItemToArray(modes, o);
+  fm_out_table *t = modes_table(r);
+  if (!t || !cJSON_AddItemToObject(root, "modes", fm_out_table_json(t, 0, t->nrow))) {
+    fm_out_table_free(t);
+    cJSON_Delete(root);
+    return NULL;
   }
+  fm_out_table_free(t);
   cJSON *ck = cJSON_AddObjectToObject(root, "checks");
   cJSON_AddNumberToObject(ck, "max_rel_diff", r->max_rel_diff);
   cJSON_AddNumberToObject(ck, "tolerance", r->model.tol);
