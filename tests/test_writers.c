@@ -198,16 +198,25 @@ END_TEST
  * f = (bL)^2 sqrt(EI/rho) / (2 pi L^2).  The CSV marks mode 1 rigid and
  * gives the roots' frequencies (1e-6); the text describes the hub as free and
  * the link without cables. */
-START_TEST(link_pinned_free_csv) {
+/* Table 1's no-cable link without payload and with a free hub (kt = 0,
+ * jm = 0): the pinned-free beam, its 3 lowest modes on 200 elements into *l
+ * and the result (fm_link_result_free). */
+static fm_link_result *pinned_free(fm_link *l) {
   fm_model m = fm_test_table1(0, 200);
   m.mp = 0.0;
   m.jp = 0.0;
-  fm_link l = fm_link_from_model(&m);
-  l.kt = 0.0;
-  l.jm = 0.0;
+  *l = fm_link_from_model(&m);
+  l->kt = 0.0;
+  l->jm = 0.0;
   fm_link_result *r = NULL;
   fm_error e = {0};
-  ck_assert_msg(fm_run_link(&l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  ck_assert_msg(fm_run_link(l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  return r;
+}
+
+START_TEST(link_pinned_free_csv) {
+  fm_link l;
+  fm_link_result *r = pinned_free(&l);
   const double bl[2] = {3.9266023120, 7.0685827500};
   char *csv = fm_render_link(r, &l, "pinned.ini", NULL, 1e-6, FM_FMT_CSV);
   ck_assert_ptr_nonnull(csv);
@@ -259,15 +268,8 @@ END_TEST
  * null in the JSON), and the JSON's elastic frequencies are the pinned-free
  * roots (Blevins, Table 8-1: FE 1e-6, exact 1e-8). */
 START_TEST(link_csv_json_agree) {
-  fm_model m = fm_test_table1(0, 200);
-  m.mp = 0.0;
-  m.jp = 0.0;
-  fm_link l = fm_link_from_model(&m);
-  l.kt = 0.0;
-  l.jm = 0.0;
-  fm_link_result *r = NULL;
-  fm_error e = {0};
-  ck_assert_msg(fm_run_link(&l, 3, &r, &e) == FM_OK, "%s", e.msg);
+  fm_link l;
+  fm_link_result *r = pinned_free(&l);
   const double bl[2] = {3.9266023120, 7.0685827500};
   char *csv = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_CSV);
   char *js = fm_render_link(r, &l, NULL, NULL, 1e-6, FM_FMT_JSON);
