@@ -7,11 +7,15 @@
 #include "fm_exact.h"
 #include "fm_fit.h"
 #include "fm_gapio.h"
+#include "fm_identio.h"
 #include "fm_io.h"
 #include "fm_linkio.h"
 #include "fm_linkmodes.h"
 #include "fm_plot.h"
+#include "fm_run.h"
 #include "fm_simio.h"
+#include "fm_study.h"
+#include "fm_studyio.h"
 #include "fm_test.h"
 
 #include <cjson/cJSON.h>
@@ -313,6 +317,381 @@ START_TEST(link_csv_json_agree) {
   free(js);
   free(csv);
   fm_link_result_free(r);
+}
+END_TEST
+
+/* ------------------------------------------- one table, three formats */
+
+/* A column's agreement between a rendered number and its JSON value:
+ * |text - json| <= rel |json| + abs (the rendering's digits). */
+typedef struct {
+  const char *name;
+  double rel, abs;
+} col_tol;
+
+static const col_tol *tol_of(const col_tol *tol, const char *name) {
+  for (; tol && tol->name; tol++)
+    if (!strcmp(tol->name, name))
+      return tol;
+  return NULL;
+}
+
+/* Line i of text (0: the first). */
+static const char *nth_line(const char *t, int i) {
+  for (; i > 0; i--) {
+    t = strchr(t, '\n');
+    ck_assert_ptr_nonnull(t);
+    t++;
+  }
+  return t;
+}
+
+/* Field k of the CSV line ln into buf; NULL past the line's last field. */
+static const char *csv_field(const char *ln, int k, char *buf, size_t len) {
+  for (; k > 0; k--) {
+    ln += strcspn(ln, ",\n");
+    if (*ln != ',')
+      return NULL;
+    ln++;
+  }
+  snprintf(buf, len, "%.*s", (int)strcspn(ln, ",\n"), ln);
+  return buf;
+}
+
+/* The rendered cell v equals the JSON value j: null as an empty cell or
+ * "nan", a bool as 0/1, a string as itself, a number within tol (NULL:
+ * exactly). */
+static void cell_agrees(const char *what, const char *v, const cJSON *j, const col_tol *tol) {
+  if (cJSON_IsNull(j))
+    ck_assert_msg(!*v || !strcmp(v, "nan") || !strcmp(v, "-nan"), "%s: '%s', JSON null", what, v);
+  else if (cJSON_IsBool(j))
+    ck_assert_msg(atoi(v) == cJSON_IsTrue(j) && strlen(v) == 1, "%s: '%s', JSON %s", what, v,
+                  cJSON_IsTrue(j) ? "true" : "false");
+  else if (cJSON_IsString(j))
+    ck_assert_msg(!strcmp(v, j->valuestring), "%s: '%s', JSON '%s'", what, v, j->valuestring);
+  else {
+    char *end;
+    double x = strtod(v, &end), y = j->valuedouble;
+    double lim = tol ? tol->rel * fabs(y) + tol->abs : 0.0;
+    ck_assert_msg(*v && !*end && fabs(x - y) <= lim, "%s: '%s', JSON %.17g (tol %g rel + %g)",
+                  what, v, y, tol ? tol->rel : 0.0, tol ? tol->abs : 0.0);
+  }
+}
+
+/* Every field of the CSV line ln (under the header line hd) whose column is a
+ * key of the JSON object o holds that key's value (cell_agrees, tol by
+ * column); the count compared. */
+static int csv_row_agrees(const char *hd, const char *ln, const cJSON *o, const col_tol *tol) {
+  char name[64], v[64], what[96];
+  int n = 0;
+  for (int k = 0; csv_field(hd, k, name, sizeof name); k++) {
+    const cJSON *j = cJSON_GetObjectItemCaseSensitive(o, name);
+    if (!j)
+      continue;
+    ck_assert_msg(csv_field(ln, k, v, sizeof v), "CSV line '%.60s' has no field %d", ln, k);
+    snprintf(what, sizeof what, "CSV %s", name);
+    cell_agrees(what, v, j, tol_of(tol, name));
+    n++;
+  }
+  return n;
+}
+
+/* Converge's rows reach the CSV and the JSON's meshes[].modes[] through one
+ * table (study_write.c): every CSV cell with a JSON key holds its value to
+ * the CSV's digits (fe_hz %.17g: 1e-15; rel_err, err_est %.4e: 6e-5; order
+ * %.4f: 6e-5 absolute; the first mesh's missing order an empty cell, null
+ * in the JSON), the CSV-only elements and exact_hz the JSON's
+ * meshes[].elements and exact_hz[]; and the finest mesh's fe_hz is
+ * REFERENCE.md's frequency of Table 1's steel link with cables (the
+ * determinant's, 7 digits: 4e-7). */
+START_TEST(converge_csv_json_agree) {
+  fm_model m = fm_test_table1(1, 100);
+  fm_converge_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_int_eq(fm_converge(&m, 4, 64, 3, 1e-6, NULL, NULL, &r, &e), FM_OK);
+  char *csv = fm_render_converge(r, NULL, FM_FMT_CSV), *js = fm_render_converge(r, NULL, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(csv && root);
+  static const col_tol tol[] = {{"fe_hz", 1e-15, 0},   {"exact_hz", 1e-15, 0},
+                                {"rel_err", 6e-5, 0},  {"err_est", 6e-5, 0},
+                                {"order", 0, 6e-5},    {NULL, 0, 0}};
+  const double ref[3] = {2.724224, 6.935316, 14.37799};
+  const int nm = r->nmeshes, k = r->nmodes;
+  int n = 0;
+  char v[64], key[64];
+  for (int i = 0; i < nm; i++)
+    for (int j = 0; j < k; j++) {
+      const char *ln = nth_line(csv, 1 + i * k + j);
+      snprintf(key, sizeof key, "meshes.%d.modes.%d", i, j);
+      n += csv_row_agrees(csv, ln, jget(root, key), tol);
+      snprintf(key, sizeof key, "meshes.%d.elements", i);
+      cell_agrees("CSV elements", csv_field(ln, 0, v, sizeof v), jget(root, key), NULL);
+      snprintf(key, sizeof key, "exact_hz.%d", j);
+      cell_agrees("CSV exact_hz", csv_field(ln, 3, v, sizeof v), jget(root, key), tol + 1);
+      if (i == 0)
+        ck_assert_msg(!strcmp(csv_field(ln, 6, v, sizeof v), ""), "first mesh's order '%s'", v);
+      if (i == nm - 1) {
+        double f = atof(csv_field(ln, 2, v, sizeof v));
+        ck_assert_msg(fabs(f / ref[j] - 1) < 4e-7, "%d elements, mode %d: CSV fe_hz %.10g vs "
+                      "REFERENCE.md %.7g Hz (tol 4e-7)", (int)r->elements[i], j + 1, f, ref[j]);
+      }
+    }
+  ck_assert_int_eq(n, nm * k * 6); /* mode, fe_hz, rel_err, err_est, order, roundoff */
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  fm_converge_result_free(r);
+}
+END_TEST
+
+/* modal's modes reach the text table, the CSV and the JSON's modes[] through
+ * one table (write.c): every CSV cell with a JSON key holds its value
+ * (frequencies %.17g: 1e-15; rel_diff %.6e: 6e-7; the %.3e errors, %.4g
+ * residual: 6e-4), the CSV's err_total is the JSON's err_est, each text row
+ * (mode, FE, analytic %16.10g: 1e-9; rel. diff %10.2e: 6e-3; est. error
+ * %10.1e, residual %8.2g: 6e-2) the JSON's; and the CSV's analytic_hz is
+ * REFERENCE.md's Table 1 steel link with cables (4e-7). */
+START_TEST(modal_csv_json_text_agree) {
+  fm_model m = fm_test_table1(1, 40);
+  fm_solve_opts so = fm_solve_opts_default(4);
+  fm_modal_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_run_modal(&m, &so, &r, &e) == FM_OK, "%s", e.msg);
+  char *csv = fm_render_modal(r, NULL, FM_FMT_CSV), *js = fm_render_modal(r, NULL, FM_FMT_JSON);
+  char *txt = fm_render_modal(r, NULL, FM_FMT_TEXT), v[64], key[64];
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(csv && txt && root);
+  static const col_tol tol[] = {{"fe_hz", 1e-15, 0},       {"analytic_hz", 1e-15, 0},
+                                {"analytic_bL", 1e-15, 0}, {"rel_diff", 6e-7, 0},
+                                {"err_est", 6e-4, 0},      {"err_disc", 6e-4, 0},
+                                {"err_solver", 6e-4, 0},   {"vec_err_est", 6e-4, 0},
+                                {"scaled_residual", 6e-4, 0}, {"m_orth_err", 6e-4, 0},
+                                {NULL, 0, 0}};
+  static const col_tol ttol[] = {{"fe_hz", 1e-9, 0},    {"analytic_hz", 1e-9, 0},
+                                 {"rel_diff", 6e-3, 0}, {"err_est", 6e-2, 0},
+                                 {"scaled_residual", 6e-2, 0}, {NULL, 0, 0}};
+  static const char *const tkey[6] = {"mode", "fe_hz", "analytic_hz", "rel_diff", "err_est",
+                                      "scaled_residual"};
+  const double ref[2] = {2.724224, 6.935316};
+  const char *hd = strstr(txt, "\nmode ");
+  ck_assert_ptr_nonnull(hd);
+  int n = 0;
+  for (int j = 0; j < 4; j++) {
+    const char *ln = nth_line(csv, 1 + j);
+    snprintf(key, sizeof key, "modes.%d", j);
+    const cJSON *o = jget(root, key);
+    n += csv_row_agrees(csv, ln, o, tol);
+    cell_agrees("CSV err_total", csv_field(ln, 5, v, sizeof v), jget(o, "err_est"),
+                tol_of(tol, "err_est"));
+    if (j < 2) {
+      double f = atof(csv_field(ln, 2, v, sizeof v));
+      ck_assert_msg(fabs(f / ref[j] - 1) < 4e-7, "mode %d: CSV analytic_hz %.10g vs REFERENCE.md "
+                    "%.7g Hz (tol 4e-7)", j + 1, f, ref[j]);
+    }
+    const char *tl = nth_line(hd + 1, 1 + j);
+    for (int c = 0; c < 6; c++, tl += strspn(tl, " "), tl += strcspn(tl, " \n")) {
+      tl += strspn(tl, " ");
+      snprintf(v, sizeof v, "%.*s", (int)strcspn(tl, " \n"), tl);
+      cell_agrees(tkey[c], v, jget(o, tkey[c]), tol_of(ttol, tkey[c]));
+      n++;
+    }
+  }
+  ck_assert_int_eq(n, 4 * (10 + 6));
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  free(txt);
+  fm_modal_result_free(r);
+}
+END_TEST
+
+/* shapes' text table is rendered from the JSON's modes[] cells (study_write.c,
+ * fm_out_text_row): each row's mode, FE (%14.8g: 1e-7), tip w (the JSON's
+ * last w, %14.6g: 1e-5), gamma (%16.6g: 1e-5), eff. and cum. (100 times the
+ * JSON's fractions, %10.4f: 6e-5 absolute); every CSV cell is the JSON's
+ * position, w or slope at that node (%.10g: 1e-9); and the text's FE modes
+ * 1, 2 are REFERENCE.md's Table 1 steel link with cables (20 elements: 1e-6). */
+START_TEST(shapes_text_json_agree) {
+  fm_model m = fm_test_table1(1, 20);
+  fm_solve_opts so = fm_solve_opts_default(4);
+  fm_modal_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_run_modal(&m, &so, &r, &e) == FM_OK, "%s", e.msg);
+  fm_shapes *sh = fm_shapes_of_modal(r);
+  ck_assert_ptr_nonnull(sh);
+  char *txt = fm_render_shapes(sh, NULL, FM_FMT_TEXT), *js = fm_render_shapes(sh, NULL, FM_FMT_JSON);
+  char *csv = fm_render_shapes(sh, NULL, FM_FMT_CSV), v[64], key[64];
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(txt && csv && root);
+  const double ref[2] = {2.724224, 6.935316};
+  const char *hd = strstr(txt, "\nmode ");
+  ck_assert_ptr_nonnull(hd);
+  const int nn = sh->nnodes;
+  for (int j = 0; j < 4; j++) {
+    int mode;
+    double fe, tipw, gam, eff, cum;
+    ck_assert_int_eq(sscanf(nth_line(hd + 1, 1 + j), "%d %lf %lf %lf %lf %lf", &mode, &fe, &tipw,
+                            &gam, &eff, &cum), 6);
+    snprintf(key, sizeof key, "modes.%d", j);
+    const cJSON *o = jget(root, key);
+    double jw = cJSON_GetArrayItem(jget(o, "w"), nn - 1)->valuedouble;
+    double jeff = 100.0 * jget(o, "effective_fraction")->valuedouble;
+    double jcum = 100.0 * jget(o, "cumulative_fraction")->valuedouble;
+    ck_assert_int_eq(mode, jget(o, "mode")->valueint);
+    ck_assert_msg(fabs(fe - jget(o, "fe_hz")->valuedouble) <= 1e-7 * fe &&
+                      fabs(tipw - jw) <= 1e-5 * fabs(jw) &&
+                      fabs(gam - jget(o, "participation")->valuedouble) <= 1e-5 * fabs(gam) &&
+                      fabs(eff - jeff) <= 6e-5 && fabs(cum - jcum) <= 6e-5,
+                  "mode %d text: FE %.10g, tip w %g, gamma %g, eff %g %%, cum %g %% vs JSON %.10g, "
+                  "%g, %g, %g, %g", mode, fe, tipw, gam, eff, cum,
+                  jget(o, "fe_hz")->valuedouble, jw, jget(o, "participation")->valuedouble, jeff,
+                  jcum);
+    if (j < 2)
+      ck_assert_msg(fabs(fe / ref[j] - 1) < 1e-6, "mode %d: text FE %.10g vs REFERENCE.md %.7g Hz "
+                    "(tol 1e-6)", j + 1, fe, ref[j]);
+  }
+  static const col_tol t10 = {"", 1e-9, 1e-300};
+  for (int i = 0; i < nn; i++) {
+    const char *ln = nth_line(csv, 1 + i);
+    snprintf(key, sizeof key, "positions.%d", i);
+    cell_agrees("CSV s", csv_field(ln, 0, v, sizeof v), jget(root, key), &t10);
+    for (int j = 0; j < 4; j++)
+      for (int q = 0; q < 2; q++) {
+        snprintf(key, sizeof key, "modes.%d.%s.%d", j, q ? "slope" : "w", i);
+        cell_agrees(key, csv_field(ln, 1 + 2 * j + q, v, sizeof v), jget(root, key), &t10);
+      }
+  }
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  free(txt);
+  fm_shapes_free(sh);
+  fm_modal_result_free(r);
+}
+END_TEST
+
+/* identify's components reach the CSV and the JSON's components[] through
+ * one table (identify_write.c): every CSV cell with a JSON key holds its
+ * value (%.17g, %.10g: 1e-9; %.3e standard errors, %.4g SNR: 6e-4), the
+ * CSV's freq_fft_hz is the JSON's freq_start_hz and amp_1, phase_rad_1 the
+ * residue's; and on a noise-free sum of two damped cosines (2.5 Hz, zeta
+ * 0.01; 7.1 Hz, zeta 0.02) the CSV's frequencies and damping are the
+ * signal's (1e-6 relative, 1e-5 absolute). */
+START_TEST(identify_csv_json_agree) {
+  enum { N = 3000 };
+  static double y[N], t[N];
+  const double dt = 0.01, f[2] = {2.5, 7.1}, z[2] = {0.01, 0.02}, a[2] = {1e-3, 4e-4};
+  for (int i = 0; i < N; i++) {
+    t[i] = i * dt;
+    y[i] = 0.0;
+    for (int c = 0; c < 2; c++) {
+      double w = 2 * FM_PI * f[c];
+      y[i] += a[c] * exp(-z[c] * w * t[i]) * cos(w * sqrt(1 - z[c] * z[c]) * t[i] + 0.3 * c);
+    }
+  }
+  fm_identify_opts op = fm_identify_opts_default();
+  op.max_peaks = 2;
+  fm_identification *id = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_identify(y, N, dt, &op, &id, &e) == FM_OK, "%s", e.msg);
+  ck_assert_int_eq(id->ncomp, 2);
+  const char *cols[1] = {"y"};
+  const double *ys[1] = {y};
+  fm_ident_report rep = {"sig.csv", "y", "t", 0.0, t[N - 1], t, y, id, 1, cols, ys};
+  char *csv = fm_render_identify(&rep, FM_FMT_CSV), *js = fm_render_identify(&rep, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(csv && root);
+  static const col_tol tol[] = {{"freq_hz", 1e-15, 0}, {"freq_se_hz", 6e-4, 0},
+                                {"zeta", 1e-9, 0},     {"zeta_se", 6e-4, 0},
+                                {"sigma", 1e-9, 0},    {"amplitude", 1e-9, 0},
+                                {"snr", 6e-4, 0},      {NULL, 0, 0}};
+  static const col_tol t17 = {"", 1e-15, 0}, t10 = {"", 1e-9, 0};
+  char v[64], key[64];
+  int n = 0;
+  for (int k = 0; k < 2; k++) {
+    const char *ln = nth_line(csv, 1 + k);
+    snprintf(key, sizeof key, "components.%d", k);
+    const cJSON *o = jget(root, key);
+    n += csv_row_agrees(csv, ln, o, tol);
+    cell_agrees("CSV freq_fft_hz", csv_field(ln, 1, v, sizeof v), jget(o, "freq_start_hz"), &t17);
+    cell_agrees("CSV amp_1", csv_field(ln, 12, v, sizeof v), jget(o, "residues.0.amplitude"), &t10);
+    cell_agrees("CSV phase_rad_1", csv_field(ln, 14, v, sizeof v), jget(o, "residues.0.phase_rad"),
+                &t10);
+    double fk = atof(csv_field(ln, 3, v, sizeof v)), zk = atof(csv_field(ln, 5, v, sizeof v));
+    int c = fabs(fk - f[0]) < fabs(fk - f[1]) ? 0 : 1;
+    double fd = f[c] * sqrt(1 - z[c] * z[c]);
+    ck_assert_msg(fabs(fk / fd - 1) < 1e-6 && fabs(zk - z[c]) < 1e-5,
+                  "component %d: CSV %.10g Hz, zeta %.6g vs the signal's %.10g Hz, %.6g (tol 1e-6, "
+                  "1e-5)", k + 1, fk, zk, fd, z[c]);
+  }
+  ck_assert_int_eq(n, 2 * 9); /* component, freq_hz .. amplitude, snr, stable_orders */
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  fm_identification_free(id);
+}
+END_TEST
+
+/* simulate's history CSV, streamed a row at a time (sim_write.c): its header
+ * is fm_history_names, every cell the history's value to %.10g (1e-9), the
+ * first row's w_tip the initial deflection (2 mm); the text's identified
+ * components are the JSON's components[] (f_fit %14.9g: 1e-8; zeta %10.3g:
+ * 6e-3) and the lowest one the paper's no-cable link, REFERENCE.md's
+ * 1.044648 Hz (0.3 %). */
+START_TEST(simulate_history_csv) {
+  fm_model m = fm_test_table1(0, 12);
+  fm_sim_opts o = fm_sim_opts_default();
+  o.motion = fm_motion_smooth(FM_PROFILE_HOLD, 0, 0, 0);
+  o.w0 = 2e-3;
+  o.ray_a = 0.05;
+  o.t_end = 8.0;
+  fm_sim_result *r = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_simulate(&m, &o, &r, &e) == FM_OK, "%s", e.msg);
+  char *csv = fm_render_sim(r, NULL, &m, &o, FM_FMT_CSV), *js = fm_render_sim(r, NULL, &m, &o, FM_FMT_JSON);
+  char *txt = fm_render_sim(r, NULL, &m, &o, FM_FMT_TEXT), v[64], hd[512] = "";
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(csv && txt && root);
+  const char *h = nth_line(csv, 1);
+  int nc = 0;
+  while (csv_field(h, nc, v, sizeof v) && *v) {
+    snprintf(hd + strlen(hd), sizeof hd - strlen(hd), "%s%s", nc ? "," : "", fm_history_names[nc]);
+    nc++;
+  }
+  ck_assert_msg(!strncmp(h, hd, strlen(hd)) && h[strlen(hd)] == '\n', "header '%.80s'", h);
+  const char *ln = h;
+  for (long k = 0; k < r->nout; k++) {
+    ln = nth_line(ln, 1);
+    for (int c = 0; c < nc; c++) {
+      char *end;
+      double x = strtod(csv_field(ln, c, v, sizeof v), &end);
+      ck_assert_msg(*v && !*end && fabs(x - r->h[c][k]) <= 1e-9 * fabs(r->h[c][k]),
+                    "row %ld, %s: '%s' vs %.17g (tol 1e-9)", k, fm_history_names[c], v, r->h[c][k]);
+    }
+  }
+  ck_assert(!csv_field(ln, nc, v, sizeof v) && !*nth_line(ln, 1)); /* nc fields, nout rows */
+  ck_assert_msg(atof(csv_field(nth_line(h, 1), 3, v, sizeof v)) == 2e-3, "w_tip(0) '%s'", v);
+  const char *th = strstr(txt, "\n  comp ");
+  ck_assert_ptr_nonnull(th);
+  const cJSON *cs = jget(root, "summary.components");
+  ck_assert_int_ge(cJSON_GetArraySize(cs), 1);
+  for (int i = 0; i < cJSON_GetArraySize(cs); i++) {
+    int comp;
+    double fp, ff, se, zt;
+    const cJSON *c = cJSON_GetArrayItem(cs, i);
+    ck_assert_int_eq(sscanf(nth_line(th + 1, 1 + i), "%d %lf %lf %lf %lf", &comp, &fp, &ff, &se, &zt),
+                     5);
+    double jf = jget(c, "f_hz")->valuedouble, jz = jget(c, "zeta")->valuedouble;
+    ck_assert_msg(comp == i + 1 && fabs(ff - jf) <= 1e-8 * jf && fabs(zt - jz) <= 6e-3 * fabs(jz),
+                  "component %d text: f_fit %.10g, zeta %g vs JSON %.10g, %g", i + 1, ff, zt, jf, jz);
+  }
+  double f1 = jget(cJSON_GetArrayItem(cs, 0), "f_hz")->valuedouble;
+  ck_assert_msg(fabs(f1 / 1.044648 - 1) < 3e-3, "component 1 %.7g Hz vs 1.044648 (0.3 %%)", f1);
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  free(txt);
+  fm_sim_result_free(r);
 }
 END_TEST
 
@@ -896,6 +1275,11 @@ static Suite *make(void) {
   tcase_add_test(tc, fit_not_identifiable_rendered);
   tcase_add_test(tc, link_pinned_free_csv);
   tcase_add_test(tc, link_csv_json_agree);
+  tcase_add_test(tc, converge_csv_json_agree);
+  tcase_add_test(tc, modal_csv_json_text_agree);
+  tcase_add_test(tc, shapes_text_json_agree);
+  tcase_add_test(tc, identify_csv_json_agree);
+  tcase_add_test(tc, simulate_history_csv);
   tcase_add_test(tc, gap_csv);
   tcase_add_test(tc, link_flexible_rigid_column);
   tcase_add_test(tc, gap_study_inputs);
