@@ -49,7 +49,9 @@ typedef struct {
 } fm_col;
 typedef struct {
   double x;      /* NUM, INT, BOOL (non-zero: true) */
-  const char *s; /* STR: borrowed, must outlive the rendering */
+  const char *s; /* STR: borrowed, must outlive the rendering; NUM, INT, BOOL:
+                    NULL, or the text table's word for x ("rigid (0)", "-") at
+                    the column's width (CSV and JSON show x) */
 } fm_cell;
 typedef struct {
   int ncol, nrow;

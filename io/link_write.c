@@ -57,6 +57,39 @@ static void describe(FILE *f, const fm_link *l, const fm_link_result *r) {
     fprintf(f, "cables   none\n");
 }
 
+/* The modes, one row each, for the text table, the JSON "modes" and the
+ * CSV; the last column only with the axially rigid comparison. */
+static const fm_col MODE_COLS[] = {
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, "%4d", NULL, 4},
+    {"rigid", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, "%16.10g", "FE [Hz]", 16},
+    {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, "%16.10g", "exact [Hz]", 16},
+    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH, 0, "%10.2e", "rel. diff", 10},
+    {"scaled_residual", FM_COL_NUM, "%.3g", FM_COL_BOTH, 0, "%8.2g", "residual", 8},
+    {"axially_rigid_exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
+};
+
+static fm_out_table *modes_table(const fm_link_result *r, const double *rigid_hz) {
+  int ncol = (int)(sizeof MODE_COLS / sizeof MODE_COLS[0]) - !rigid_hz;
+  fm_out_table *t = fm_out_table_new(MODE_COLS, ncol, r->nmodes);
+  for (int j = 0; t && j < r->nmodes; j++) {
+    fm_cell *c = fm_out_row(t, j);
+    c[0].x = j + 1;
+    c[1].x = r->ex_hz[j] == 0.0;
+    c[2].x = r->fe_hz[j];
+    c[3].x = r->ex_hz[j];
+    c[4].x = r->rel_diff[j];
+    if (r->ex_hz[j] == 0.0 && r->fe_hz[j] == 0.0) { /* the text's words */
+      c[2].s = c[3].s = "rigid (0)";
+      c[4].s = "-";
+    }
+    c[5].x = r->resid[j];
+    if (rigid_hz)
+      c[6].x = rigid_hz[j];
+  }
+  return t;
+}
+
 static char *render_text(const fm_link_result *r, const fm_link *l, const char *path,
                          const double *rigid_hz, double tol) {
   char *buf = NULL;
@@ -71,16 +104,14 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
           "mesh     %d elements, %d DOFs; solver %s, eigenvalues refined on the statics "
           "operator\n\n",
           r->nel, r->n, r->method);
-  fprintf(f, "%4s  %16s  %16s  %10s  %8s\n", "mode", "FE [Hz]", "exact [Hz]", "rel. diff",
-          "residual");
-  for (int j = 0; j < r->nmodes; j++) {
-    if (r->ex_hz[j] == 0.0 && r->fe_hz[j] == 0.0)
-      fprintf(f, "%4d  %16s  %16s  %10s  %8.2g\n", j + 1, "rigid (0)", "rigid (0)", "-",
-              r->resid[j]);
-    else
-      fprintf(f, "%4d  %16.10g  %16.10g  %10.2e  %8.2g\n", j + 1, r->fe_hz[j], r->ex_hz[j],
-              r->rel_diff[j], r->resid[j]);
+  fm_out_table *t = modes_table(r, rigid_hz);
+  if (!t) {
+    fclose(f);
+    free(buf);
+    return NULL;
   }
+  fm_out_table_text(f, t, "", "  ");
+  fm_out_table_free(t);
   fprintf(f, "\nFE and exact (dynamic stiffness) agree to %.2e (tolerance %.2e): %s\n",
           r->max_rel_diff, tol, r->max_rel_diff <= tol ? "OK" : "FAILED");
   if (isnan(r->sturm_shift))
@@ -96,35 +127,6 @@ static char *render_text(const fm_link_result *r, const fm_link *l, const char *
     fprintf(f, "axial flexibility: the same link axially rigid differs by at most %.3e (exact)\n",
             rigid_diff(r, rigid_hz));
   return fm_memstream_finish(f, &buf);
-}
-
-/* The modes, one row each, for the JSON "modes" and the CSV; the last
- * column only with the axially rigid comparison. */
-static const fm_col MODE_COLS[] = {
-    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"rigid", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"rel_diff", FM_COL_NUM, "%.6e", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"scaled_residual", FM_COL_NUM, "%.3g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"axially_rigid_exact_hz", FM_COL_NUM, "%.12g", FM_COL_BOTH, 0, NULL, NULL, 0},
-};
-
-static fm_out_table *modes_table(const fm_link_result *r, const double *rigid_hz) {
-  int ncol = (int)(sizeof MODE_COLS / sizeof MODE_COLS[0]) - !rigid_hz;
-  fm_out_table *t = fm_out_table_new(MODE_COLS, ncol, r->nmodes);
-  for (int j = 0; t && j < r->nmodes; j++) {
-    fm_cell *c = fm_out_row(t, j);
-    c[0].x = j + 1;
-    c[1].x = r->ex_hz[j] == 0.0;
-    c[2].x = r->fe_hz[j];
-    c[3].x = r->ex_hz[j];
-    c[4].x = r->rel_diff[j];
-    c[5].x = r->resid[j];
-    if (rigid_hz)
-      c[6].x = rigid_hz[j];
-  }
-  return t;
 }
 
 static cJSON *num(double x) { return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull(); }

@@ -140,7 +140,10 @@ void fm_out_text_row(FILE *f, const fm_col *col, int ncol, const fm_cell *row, c
   for (int j = 0; j < ncol; j++)
     if (col[j].txt) {
       fputs(s, f);
-      cell_print(f, &col[j], col[j].txt, &row[j]);
+      if (col[j].kind != FM_COL_STR && row[j].s) /* the text's word for the number */
+        fprintf(f, "%*s", col[j].width, row[j].s);
+      else
+        cell_print(f, &col[j], col[j].txt, &row[j]);
       s = sep;
     }
   fputc('\n', f);

@@ -99,6 +99,7 @@ def main():
     if len(sys.argv) > 4:
         cs = [c for c in cs if re.search(sys.argv[4], c[0])]
     nfile = nsame = 0
+    kinds = {}
     bad = []
     for name, argv, fmts, extra in cs:
         argv = [f12 if x == "@f12" else x for x in argv]
@@ -118,13 +119,17 @@ def main():
                 res[tag] = files
             for k in res["old"]:
                 nfile += 1
+                kk = k if k in ("stdout", "stderr", "rc") else "written"
+                kinds.setdefault(kk, [0, 0])[0] += 1
                 if mask(res["old"][k]) == mask(res["new"][k]):
                     nsame += 1
+                    kinds[kk][1] += 1
                 else:
                     bad.append("%s.%s %s" % (name, fmt, k))
                     print("DIFFERS %s.%s %s" % (name, fmt, k))
     print("compared %d files (stdout, stderr, exit status, written files): %d identical, "
           "%d differ" % (nfile, nsame, nfile - nsame))
+    print("  " + "; ".join("%s %d/%d" % (k, v[1], v[0]) for k, v in sorted(kinds.items())))
     return 1 if bad else 0
 
 
