@@ -44,26 +44,29 @@ static const char *col_name(const fm_ident_report *r, int c) {
   return r->columns && c < r->ncol ? r->columns[c] : r->column;
 }
 
-/* A component's row: CSV (its residues flattened, 4 columns a channel) and
- * JSON (components[], before its residues[]).  The pencil's starting
- * frequency is freq_start_hz in the JSON, which has no amp_fft then; the fft
- * method's JSON has no snr, stable_orders. */
+/* A component's row: the text table, CSV (its residues flattened, 4 columns
+ * a channel) and JSON (components[], before its residues[]).  The pencil's
+ * starting frequency is freq_start_hz in the JSON, which has no amp_fft
+ * then; the fft method's JSON and text have no snr, stable_orders.  A fit
+ * that did not converge shows "-" for its numbers in the text and the fft
+ * method's peak amplitude. */
 enum { IC_COMP, IC_FFT, IC_START, IC_AMPFFT, IC_F, IC_FSE, IC_Z, IC_ZSE, IC_SIGMA, IC_AMP,
-       IC_CONV, IC_SNR, IC_STAB, IC_N };
+       IC_TAMP, IC_CONV, IC_SNR, IC_STAB, IC_N };
 static const fm_col COMP_COLS[IC_N + 4] = {
-    {"component", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"freq_fft_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"component", FM_COL_INT, "%d", FM_COL_BOTH, 0, "%4d", "comp", 4},
+    {"freq_fft_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, "%12.6g", "f_fft [Hz]", 12},
     {"freq_start_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
     {"amp_fft", FM_COL_NUM, "%.6g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"freq_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"freq_se_hz", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"zeta", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"zeta_se", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"freq_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, "%16.10g", "f fit [Hz]", 16},
+    {"freq_se_hz", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, "%10.2e", "+- se", 10},
+    {"zeta", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, "%12.6g", NULL, 12},
+    {"zeta_se", FM_COL_NUM, "%.3e", FM_COL_BOTH, 0, "%10.2e", "+- se", 10},
     {"sigma", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
     {"amplitude", FM_COL_NUM, "%.10g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"amplitude", FM_COL_NUM, "%.10g", FM_COL_TEXT, 0, "%12.6g", NULL, 12}, /* or amp_fft */
     {"converged", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
-    {"snr", FM_COL_NUM, "%.4g", FM_COL_BOTH, 0, NULL, NULL, 0},
-    {"stable_orders", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"snr", FM_COL_NUM, "%.4g", FM_COL_BOTH, 0, "%8.3g", "SNR", 8},
+    {"stable_orders", FM_COL_INT, "%d", FM_COL_BOTH, 0, "%6d", "stable", 6},
     /* a channel's residue (CSV only, named amp_CH ...) */
     {"amp_", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
     {"amp_se_", FM_COL_NUM, "%.3e", FM_COL_CSV, 0, NULL, NULL, 0},
@@ -83,9 +86,11 @@ static fm_col *comp_cols(const fm_identification *id, int *nc) {
   memcpy(col, COMP_COLS, IC_N * sizeof *col);
   if (pencil) {
     col[IC_FFT].where = col[IC_AMPFFT].where = FM_COL_CSV;
+    col[IC_FFT].head = "f pole [Hz]";
   } else {
     col[IC_START].where = FM_COL_TEXT; /* with no txt format: in no output */
     col[IC_SNR].where = col[IC_STAB].where = FM_COL_CSV;
+    col[IC_SNR].txt = col[IC_STAB].txt = NULL;
   }
   for (int j = IC_N; j < n; j++) {
     col[j] = COMP_COLS[IC_N + (j - IC_N) % 4];
@@ -99,12 +104,14 @@ static fm_col *comp_cols(const fm_identification *id, int *nc) {
 /* Component k's cells under comp_cols' columns, into row. */
 static fm_cell *comp_row(const fm_identification *id, int k, fm_cell *row) {
   const fm_component *c = &id->comp[k];
+  const int fit = id->fit_converged, pencil = id->method == FM_ID_PENCIL;
   const double v[IC_N] = {k + 1,   c->freq_fft, c->freq_fft, c->amp_fft,
                           c->freq, c->freq_se,  c->zeta,     c->zeta_se,
-                          id->fit_converged ? c->sigma : NAN, c->amplitude,
-                          id->fit_converged, c->snr, c->stable_orders};
+                          fit ? c->sigma : NAN, c->amplitude,
+                          fit || pencil ? c->amplitude : c->amp_fft,
+                          fit, c->snr, c->stable_orders};
   for (int j = 0; j < IC_N; j++)
-    row[j].x = v[j];
+    row[j] = (fm_cell){v[j], !fit && j >= IC_F && j <= IC_ZSE ? "-" : NULL};
   for (int ch = 0; ch < id->nch; ch++) {
     row[IC_N + 4 * ch].x = c->res_amp[ch];
     row[IC_N + 4 * ch + 1].x = c->res_amp_se[ch];
@@ -247,7 +254,8 @@ static char *render_json(const fm_ident_report *r) {
   return fm_json_finish(root);
 }
 
-static void render_text(FILE *f, const fm_ident_report *r) {
+/* 0; -1 when out of memory. */
+static int render_text(FILE *f, const fm_ident_report *r) {
   const fm_identification *id = r->id;
   const int pencil = id->method == FM_ID_PENCIL;
   double T = (double)id->nsamples / id->fs;
@@ -325,24 +333,19 @@ static void render_text(FILE *f, const fm_ident_report *r) {
             id->iterations, id->rms_resid, id->rms_signal, 100.0 * id->rms_resid / id->rms_signal);
   else
     fprintf(f, "fit       DID NOT CONVERGE: frequencies are the starting values, no damping\n");
-  fprintf(f, "\n%4s  %12s  %16s  %10s  %12s  %10s  %12s", "comp",
-          pencil ? "f pole [Hz]" : "f_fft [Hz]", "f fit [Hz]", "+- se", "zeta", "+- se",
-          "amplitude");
-  if (pencil)
-    fprintf(f, "  %8s  %6s", "SNR", "stable");
-  fputc('\n', f);
-  for (int k = 0; k < id->ncomp; k++) {
-    const fm_component *c = &id->comp[k];
-    if (id->fit_converged)
-      fprintf(f, "%4d  %12.6g  %16.10g  %10.2e  %12.6g  %10.2e  %12.6g", k + 1, c->freq_fft,
-              c->freq, c->freq_se, c->zeta, c->zeta_se, c->amplitude);
-    else
-      fprintf(f, "%4d  %12.6g  %16s  %10s  %12s  %10s  %12.6g", k + 1, c->freq_fft, "-", "-", "-",
-              "-", pencil ? c->amplitude : c->amp_fft);
-    if (pencil)
-      fprintf(f, "  %8.3g  %6d", c->snr, c->stable_orders);
-    fputc('\n', f);
+  int nc = 0;
+  fm_col *col = comp_cols(id, &nc);
+  fm_cell *row = col ? calloc((size_t)nc, sizeof *row) : NULL;
+  if (!row) {
+    free(col);
+    return -1;
   }
+  fputc('\n', f);
+  fm_out_text_head(f, col, nc, "", "  ");
+  for (int k = 0; k < id->ncomp; k++)
+    fm_out_text_row(f, col, nc, comp_row(id, k, row), "", "  ");
+  free(row);
+  free(col);
   if (id->nch > 1 && id->ncomp > 0) {
     fprintf(f,
             "\nresidues: amplitude (column units) and phase (deg) of A exp(-sigma t) cos(w t + "
@@ -360,6 +363,7 @@ static void render_text(FILE *f, const fm_ident_report *r) {
     }
   }
   fprintf(f, "\nstatus: %s\n", id->fit_converged ? "ok" : "fit did not converge");
+  return 0;
 }
 
 char *fm_render_identify(const fm_ident_report *r, fm_format fmt) {
@@ -386,8 +390,11 @@ char *fm_render_identify(const fm_ident_report *r, fm_format fmt) {
       free(buf);
       return NULL;
     }
-  } else
-    render_text(f, r);
+  } else if (render_text(f, r)) {
+    fclose(f);
+    free(buf);
+    return NULL;
+  }
   return fm_memstream_finish(f, &buf);
 }
 

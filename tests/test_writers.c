@@ -574,7 +574,8 @@ END_TEST
  * one table (identify_write.c): every CSV cell with a JSON key holds its
  * value (%.17g, %.10g: 1e-9; %.3e standard errors, %.4g SNR: 6e-4), the
  * CSV's freq_fft_hz is the JSON's freq_start_hz and amp_1, phase_rad_1 the
- * residue's; and on a noise-free sum of two damped cosines (2.5 Hz, zeta
+ * residue's, the text table's f fit (%16.10g: 1e-9), zeta (%12.6g: 1e-5)
+ * and stable orders the JSON's; and on a noise-free sum of two damped cosines (2.5 Hz, zeta
  * 0.01; 7.1 Hz, zeta 0.02) the CSV's frequencies and damping are the
  * signal's (1e-6 relative, 1e-5 absolute). */
 START_TEST(identify_csv_json_agree) {
@@ -625,6 +626,23 @@ START_TEST(identify_csv_json_agree) {
                   "1e-5)", k + 1, fk, zk, fd, z[c]);
   }
   ck_assert_int_eq(n, 2 * 9); /* component, freq_hz .. amplitude, snr, stable_orders */
+  char *txt = fm_render_identify(&rep, FM_FMT_TEXT);
+  const char *th = txt ? strstr(txt, "\ncomp ") : NULL;
+  ck_assert_ptr_nonnull(th);
+  for (int k = 0; k < 2; k++) {
+    int comp, stab;
+    double fp, ff, fse, zt, zse, amp, snr;
+    ck_assert_int_eq(sscanf(nth_line(th + 1, 1 + k), "%d %lf %lf %lf %lf %lf %lf %lf %d", &comp,
+                            &fp, &ff, &fse, &zt, &zse, &amp, &snr, &stab), 9);
+    snprintf(key, sizeof key, "components.%d", k);
+    const cJSON *o = jget(root, key);
+    double jf = jget(o, "freq_hz")->valuedouble, jz = jget(o, "zeta")->valuedouble;
+    ck_assert_msg(comp == k + 1 && fabs(ff - jf) <= 1e-9 * jf && fabs(zt - jz) <= 1e-5 * jz &&
+                      stab == jget(o, "stable_orders")->valueint,
+                  "text row %d: f fit %.10g, zeta %g, stable %d vs JSON %.12g, %g", k + 1, ff, zt,
+                  stab, jf, jz);
+  }
+  free(txt);
   cJSON_Delete(root);
   free(js);
   free(csv);
