@@ -121,6 +121,23 @@ static char *render_json(const fm_plant *p, const char *deck) {
   return fm_json_finish(root);
 }
 
+/* The CSV's long form: one row a matrix entry or a number, named. */
+static const fm_col PLANT_COLS[] = {
+    {"matrix", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"row", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"column", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"row_name", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"column_name", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"value", FM_COL_NUM, "%.17g", FM_COL_CSV, 0, NULL, NULL, 0},
+};
+enum { NPLANT_COLS = sizeof PLANT_COLS / sizeof PLANT_COLS[0] };
+
+static void csv_row(FILE *f, const char *m, int r, int c, const char *rs, const char *cs,
+                    double v) {
+  const fm_cell row[NPLANT_COLS] = {{0, m}, {r, NULL}, {c, NULL}, {0, rs}, {0, cs}, {v, NULL}};
+  fm_out_csv_row(f, PLANT_COLS, NPLANT_COLS, row);
+}
+
 static void csv_matrix(FILE *f, const fm_plant *p, const char *m, const double *a, int rows,
                        int cols) {
   char rn[64], cn[64];
@@ -131,8 +148,7 @@ static void csv_matrix(FILE *f, const fm_plant *p, const char *m, const double *
                            : fm_plant_output_name(&p->opts.out[r], rn, sizeof rn);
       const char *cs = m[0] == 'A' || m[0] == 'C' ? state_name(p, c, cn, sizeof cn)
                                                   : fm_plant_input_name(p->opts.input);
-      fprintf(f, "%s,%d,%d,%s,%s,%.17g\n", m, r + 1, c + 1, rs, cs,
-              a[(size_t)r * (size_t)cols + (size_t)c]);
+      csv_row(f, m, r + 1, c + 1, rs, cs, a[(size_t)r * (size_t)cols + (size_t)c]);
     }
 }
 
@@ -142,20 +158,22 @@ static char *render_csv(const fm_plant *p) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  fprintf(f, "matrix,row,column,row_name,column_name,value\n");
+  fm_out_csv_head(f, PLANT_COLS, NPLANT_COLS);
   csv_matrix(f, p, "A", p->a, p->nx, p->nx);
   csv_matrix(f, p, "B", p->b, p->nx, 1);
   csv_matrix(f, p, "C", p->c, p->ny, p->nx);
   csv_matrix(f, p, "D", p->d, p->ny, 1);
-  for (int i = 0; i < p->nmodes; i++)
-    fprintf(f, "hz,%d,1,mode%d,,%.17g\nzeta,%d,1,mode%d,,%.17g\n", i + 1, i + 1, p->hz[i], i + 1,
-            i + 1, p->zeta[i]);
+  for (int i = 0; i < p->nmodes; i++) {
+    snprintf(nm, sizeof nm, "mode%d", i + 1);
+    csv_row(f, "hz", i + 1, 1, nm, "", p->hz[i]);
+    csv_row(f, "zeta", i + 1, 1, nm, "", p->zeta[i]);
+  }
   for (int k = 0; k < p->ny; k++) {
     fm_plant_output_name(&p->opts.out[k], nm, sizeof nm);
     const char *in = fm_plant_input_name(p->opts.input);
-    fprintf(f, "dc_gain_full,%d,1,%s,%s,%.17g\n", k + 1, nm, in, p->dc_full[k]);
-    fprintf(f, "dc_gain_reduced,%d,1,%s,%s,%.17g\n", k + 1, nm, in, p->dc_reduced[k]);
-    fprintf(f, "dc_gain_uncorrected,%d,1,%s,%s,%.17g\n", k + 1, nm, in, p->dc_uncorr[k]);
+    csv_row(f, "dc_gain_full", k + 1, 1, nm, in, p->dc_full[k]);
+    csv_row(f, "dc_gain_reduced", k + 1, 1, nm, in, p->dc_reduced[k]);
+    csv_row(f, "dc_gain_uncorrected", k + 1, 1, nm, in, p->dc_uncorr[k]);
   }
   return fm_memstream_finish(f, &buf);
 }

@@ -44,8 +44,10 @@ def cases():
                                       "1e4", "--log", "--steps", "4"], FMT3, []))
         out.append((d + "_shapes", ["shapes", p, "--out", "@shapes"], ["text", "json"],
                     ["shapes/shapes.csv", "shapes/shapes.json", "shapes/shapes.vtk"]))
-        out.append((d + "_response", ["response", p, "--points", "40"], FMT3, []))
-        out.append((d + "_statespace", ["statespace", p], ["json", "csv"], []))
+        for tag, io in (("torque", ["--input", "hub_torque", "--output", "tip_position"]),
+                        ("accel", ["--input", "hub_acceleration", "--output", "tip_deflection"])):
+            out.append((d + "_response_" + tag, ["response", p, "--points", "40"] + io, FMT3, []))
+            out.append((d + "_statespace_" + tag, ["statespace", p] + io, ["json", "csv"], []))
         out.append((d + "_fit", ["fit", p, "--measured", "@f12", "--param", "kt",
                                  "--restarts", "2"], FMT3, []))
     for d in ["pd_motor", "steel_cable", "all_features"]:
