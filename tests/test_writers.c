@@ -11,6 +11,8 @@
 #include "fm_io.h"
 #include "fm_linkio.h"
 #include "fm_linkmodes.h"
+#include "fm_plant.h"
+#include "fm_plantio.h"
 #include "fm_plot.h"
 #include "fm_run.h"
 #include "fm_simio.h"
@@ -713,6 +715,61 @@ START_TEST(simulate_history_csv) {
 }
 END_TEST
 
+/* statespace's long-form CSV, a row at a time from one column list
+ * (plant_write.c): its header; every A, B, C, D entry the JSON's matrix
+ * entry and every hz, zeta row the JSON's modes[] (%.17g: 1e-15), 3 x 3 +
+ * 3 + 3 + 1 + 2 x 3 + 3 rows; and the pinned-free beam's first elastic
+ * frequency is Blevins' (Table 8-1, beta L = 3.9266023120: 1e-6). */
+START_TEST(plant_csv_json_agree) {
+  fm_link l;
+  fm_link_result *lr = pinned_free(&l);
+  fm_link_result_free(lr);
+  fm_plant_opts o;
+  fm_plant_opts_init(&o, FM_IN_HUB_TORQUE, 3);
+  o.nout = 1;
+  o.out[0].kind = FM_OUT_TIP_POSITION;
+  fm_plant *p = NULL;
+  fm_error e = {0};
+  ck_assert_msg(fm_plant_new(&l, &o, &p, &e) == FM_OK, "%s", e.msg);
+  char *csv = fm_render_plant(p, NULL, FM_FMT_CSV), *js = fm_render_plant(p, NULL, FM_FMT_JSON);
+  cJSON *root = cJSON_Parse(js);
+  ck_assert(csv && root);
+  ck_assert(!strncmp(csv, "matrix,row,column,row_name,column_name,value\n", 45));
+  static const col_tol t17 = {"", 1e-15, 0};
+  const char *ln = csv;
+  int nmat = 0, nmode = 0, nrow = 0;
+  char m[32], v[64], key[64];
+  while (*(ln = nth_line(ln, 1))) {
+    nrow++;
+    csv_field(ln, 0, m, sizeof m);
+    int r = atoi(csv_field(ln, 1, v, sizeof v)), c = atoi(csv_field(ln, 2, v, sizeof v));
+    csv_field(ln, 5, v, sizeof v);
+    if (strlen(m) == 1) {
+      snprintf(key, sizeof key, "%s.%d.%d", m, r - 1, c - 1);
+      cell_agrees(key, v, jget(root, key), &t17);
+      nmat++;
+    } else if (!strcmp(m, "hz") || !strcmp(m, "zeta")) {
+      snprintf(key, sizeof key, "modes.%d.%s", r - 1, m);
+      cell_agrees(key, v, jget(root, key), &t17);
+      nmode++;
+      if (!strcmp(m, "hz") && r == 2) {
+        double f = 3.9266023120 * 3.9266023120 * sqrt(0.1775 / 0.164) / (2 * FM_PI * 0.36);
+        ck_assert_msg(fabs(atof(v) / f - 1) < 1e-6, "CSV hz of mode 2 %s vs pinned-free %.10g "
+                      "Hz (tol 1e-6)", v, f);
+      }
+    }
+  }
+  const int nx = 2 * p->nmodes;
+  ck_assert_int_eq(nmat, nx * nx + nx + nx + 1);
+  ck_assert_int_eq(nmode, 2 * p->nmodes);
+  ck_assert_int_eq(nrow, nmat + nmode + 3);
+  cJSON_Delete(root);
+  free(js);
+  free(csv);
+  fm_plant_free(p);
+}
+END_TEST
+
 /* The gap study as CSV: one row per study row, each case's paper row the
  * determinant's f1 (REFERENCE.md, 1e-6) with no change, its measured f1 Sect.
  * 6's, FE and exact agreeing on every row (1e-6), and a softer hub
@@ -1298,6 +1355,7 @@ static Suite *make(void) {
   tcase_add_test(tc, shapes_text_json_agree);
   tcase_add_test(tc, identify_csv_json_agree);
   tcase_add_test(tc, simulate_history_csv);
+  tcase_add_test(tc, plant_csv_json_agree);
   tcase_add_test(tc, gap_csv);
   tcase_add_test(tc, link_flexible_rigid_column);
   tcase_add_test(tc, gap_study_inputs);
