@@ -96,6 +96,8 @@ def main():
     cs = cases()
     cs.append(("identify", ["identify", os.path.join(sig, "h.csv"), "--column", "w_tip,d_rtp",
                             "--peaks", "2"], FMT3, []))
+    cs.append(("identify_3ch", ["identify", os.path.join(sig, "h.csv"), "--column",
+                                "w_tip,d_rtp,slope_tip"], FMT3, []))
     cs.append(("identify_fft_nofit", ["identify", os.path.join(sig, "h.csv"), "--column", "T1",
                                       "--method", "fft", "--peaks", "16"], FMT3, []))
     cs.append(("identify_fft", ["identify", os.path.join(sig, "h.csv"), "--column", "d_rtp",
