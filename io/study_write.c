@@ -9,13 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ",%fmt" for a finite v, "," (an empty field, as JSON's null) otherwise */
-static void csv_num(FILE *f, const char *fmt, double v) {
-  fputc(',', f);
-  if (isfinite(v))
-    fprintf(f, fmt, v);
-}
-
 static void num_or_null(cJSON *o, const char *k, double v) {
   if (isfinite(v))
     cJSON_AddNumberToObject(o, k, v);
@@ -25,9 +18,38 @@ static void num_or_null(cJSON *o, const char *k, double v) {
 
 /* ------------------------------------------------------------ converge */
 
+/* A converge row: one mesh's one mode (JSON: meshes[].modes[]). */
+static const fm_col CONV_COLS[] = {
+    {"elements", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"mode", FM_COL_INT, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"fe_hz", FM_COL_NUM, "%.17g", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"exact_hz", FM_COL_NUM, "%.17g", FM_COL_CSV, 0, NULL, NULL, 0},
+    {"rel_err", FM_COL_NUM, "%.4e", FM_COL_BOTH, 0, NULL, NULL, 0},
+    {"err_est", FM_COL_NUM, "%.4e", FM_COL_BOTH, 1, NULL, NULL, 0},
+    {"order", FM_COL_NUM, "%.4f", FM_COL_BOTH, 1, NULL, NULL, 0},
+    {"roundoff", FM_COL_BOOL, "%d", FM_COL_BOTH, 0, NULL, NULL, 0},
+};
+
+static fm_out_table *converge_table(const fm_converge_result *r) {
+  const int k = r->nmodes;
+  fm_out_table *t = fm_out_table_new(CONV_COLS, sizeof CONV_COLS / sizeof CONV_COLS[0],
+                                     r->nmeshes * k);
+  for (int q = 0; t && q < t->nrow; q++) {
+    const double v[] = {(double)r->elements[q / k], q % k + 1, r->hz[q], r->exact_hz[q % k],
+                        r->err[q], r->est[q], r->order[q], r->roundoff[q]};
+    fm_cell *c = fm_out_row(t, q);
+    for (int j = 0; j < t->ncol; j++)
+      c[j].x = v[j];
+  }
+  return t;
+}
+
 char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_format fmt) {
   const int nm = r->nmeshes, k = r->nmodes;
   if (fmt == FM_FMT_JSON) {
+    fm_out_table *t = converge_table(r);
+    if (!t)
+      return NULL;
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
     cJSON_AddStringToObject(root, "command", "converge");
@@ -44,21 +66,12 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
       cJSON_AddItemToArray(ex, cJSON_CreateNumber(r->exact_hz[j]));
     cJSON *meshes = cJSON_AddArrayToObject(root, "meshes");
     for (int i = 0; i < nm; i++) {
-      cJSON *o = cJSON_CreateObject(), *md = cJSON_AddArrayToObject(o, "modes");
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddItemToObject(o, "modes", fm_out_table_json(t, i * k, (i + 1) * k));
       cJSON_AddNumberToObject(o, "elements", (double)r->elements[i]);
-      for (int j = 0; j < k; j++) {
-        size_t q = (size_t)i * (size_t)k + (size_t)j;
-        cJSON *m = cJSON_CreateObject();
-        cJSON_AddNumberToObject(m, "mode", j + 1);
-        cJSON_AddNumberToObject(m, "fe_hz", r->hz[q]);
-        cJSON_AddNumberToObject(m, "rel_err", r->err[q]);
-        num_or_null(m, "err_est", r->est[q]);
-        num_or_null(m, "order", r->order[q]);
-        cJSON_AddBoolToObject(m, "roundoff", r->roundoff[q]);
-        cJSON_AddItemToArray(md, m);
-      }
       cJSON_AddItemToArray(meshes, o);
     }
+    fm_out_table_free(t);
     cJSON_AddNumberToObject(root, "tolerance", r->tol);
     cJSON_AddNumberToObject(root, "recommended_elements", (double)r->recommended);
     cJSON_AddNumberToObject(root, "predicted_elements", (double)r->predicted);
@@ -70,17 +83,11 @@ char *fm_render_converge(const fm_converge_result *r, const char *deck, fm_forma
   if (!f)
     return NULL;
   if (fmt == FM_FMT_CSV) {
-    fprintf(f, "elements,mode,fe_hz,exact_hz,rel_err,err_est,order,roundoff\n");
-    for (int i = 0; i < nm; i++)
-      for (int j = 0; j < k; j++) {
-        size_t q = (size_t)i * (size_t)k + (size_t)j;
-        fprintf(f, "%ld,%d,%.17g,%.17g,%.4e", r->elements[i], j + 1, r->hz[q], r->exact_hz[j],
-                r->err[q]);
-        csv_num(f, "%.4e", r->est[q]);
-        csv_num(f, "%.4f", r->order[q]);
-        fprintf(f, ",%d\n", r->roundoff[q]);
-      }
-    return fm_memstream_finish(f, &buf);
+    fm_out_table *t = converge_table(r);
+    if (t)
+      fm_out_table_csv(f, t);
+    fm_out_table_free(t);
+    return t ? fm_memstream_finish(f, &buf) : (fclose(f), free(buf), NULL);
   }
   fprintf(f, "flexmodal %s mesh convergence%s%s\n", FM_VERSION, deck ? " of " : "",
           deck ? deck : "");
@@ -179,6 +186,46 @@ static const char *sweep_status(const fm_sweep_data *s, int i) {
   return s->status ? NAME[s->status[i]] : "ok";
 }
 
+/* A sweep's CSV row: one value's one mode; a buckled value's frequencies
+ * are empty.  The physical sweeps (lp) name the reference exact_hz and add
+ * the status. */
+static const fm_col SWEEP_COLS[2][6] = {
+    {{"param", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"value", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"mode", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"analytic_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 0, NULL, NULL, 0}},
+    {{"param", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"value", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"mode", FM_COL_INT, "%d", FM_COL_CSV, 0, NULL, NULL, 0},
+     {"fe_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 1, NULL, NULL, 0},
+     {"exact_hz", FM_COL_NUM, "%.12g", FM_COL_CSV, 1, NULL, NULL, 0},
+     {"status", FM_COL_STR, "%s", FM_COL_CSV, 0, NULL, NULL, 0}},
+};
+
+static char *sweep_csv(FILE *f, char **buf, const fm_sweep_data *sw, int ns) {
+  const int ext = ns > 0 && sw[0].lp, nc = ext ? 6 : 5;
+  const fm_col *col = SWEEP_COLS[ext];
+  fm_out_csv_head(f, col, nc);
+  for (int q = 0; q < ns; q++) {
+    const fm_sweep_data *s = &sw[q];
+    for (int i = 0; i < s->nv; i++) {
+      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
+      for (int j = 0; j < s->nmodes; j++) {
+        size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
+        fm_cell row[6] = {{0, sweep_name(s)},
+                          {s->values[i], NULL},
+                          {j + 1, NULL},
+                          {buckled ? NAN : s->fe_hz[o], NULL},
+                          {buckled ? NAN : s->an_hz[o], NULL},
+                          {0, sweep_status(s, i)}};
+        fm_out_csv_row(f, col, nc, row);
+      }
+    }
+  }
+  return fm_memstream_finish(f, buf);
+}
+
 char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_format fmt) {
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject(), *arr = cJSON_AddArrayToObject(root, "sweeps");
@@ -215,10 +262,9 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  int ext = ns > 0 && sw[0].lp;
   if (fmt == FM_FMT_CSV)
-    fprintf(f, ext ? "param,value,mode,fe_hz,exact_hz,status\n" : "param,value,mode,fe_hz,analytic_hz\n");
-  else if (ext)
+    return sweep_csv(f, &buf, sw, ns);
+  if (ns > 0 && sw[0].lp)
     fprintf(f, "flexmodal %s sweep%s%s (FE frequencies, Hz, beside the exact dynamic stiffness "
                "in JSON and CSV; the others at the deck's values)\n",
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
@@ -227,41 +273,21 @@ char *fm_render_sweep(const fm_sweep_data *sw, int ns, const char *deck, fm_form
             FM_VERSION, deck ? " of " : "", deck ? deck : "");
   for (int q = 0; q < ns; q++) {
     const fm_sweep_data *s = &sw[q];
-    if (fmt != FM_FMT_CSV) {
-      int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
-      fprintf(f, "\n%*s", wn, sweep_name(s));
-      for (int j = 0; j < s->nmodes; j++)
-        fprintf(f, "  %12s%d", "mode ", j + 1);
-      fprintf(f, "\n");
-    }
+    int wn = (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14;
+    fprintf(f, "\n%*s", wn, sweep_name(s));
+    for (int j = 0; j < s->nmodes; j++)
+      fprintf(f, "  %12s%d", "mode ", j + 1);
+    fprintf(f, "\n");
     for (int i = 0; i < s->nv; i++) {
-      int buckled = s->status && s->status[i] == FM_SWEEP_BUCKLED;
-      if (fmt != FM_FMT_CSV)
-        fprintf(f, "%*.6g", (int)strlen(sweep_name(s)) > 14 ? (int)strlen(sweep_name(s)) : 14,
-                s->values[i]);
-      if (buckled && fmt == FM_FMT_CSV) {
-        for (int j = 0; j < s->nmodes; j++)
-          fprintf(f, "%s,%.10g,%d,,,buckled\n", sweep_name(s), s->values[i], j + 1);
-        continue;
-      }
-      if (buckled) {
+      fprintf(f, "%*.6g", wn, s->values[i]);
+      if (s->status && s->status[i] == FM_SWEEP_BUCKLED) {
         fprintf(f, "  buckled: the pre-tension is above the critical %.6g N\n", s->t0_crit[i]);
         continue;
       }
-      for (int j = 0; j < s->nmodes; j++) {
-        size_t o = (size_t)i * (size_t)s->nmodes + (size_t)j;
-        if (fmt == FM_FMT_CSV && s->lp)
-          fprintf(f, "%s,%.10g,%d,%.12g,%.12g,%s\n", sweep_name(s), s->values[i], j + 1,
-                  s->fe_hz[o], s->an_hz[o], sweep_status(s, i));
-        else if (fmt == FM_FMT_CSV)
-          fprintf(f, "%s,%.10g,%d,%.12g,%.12g\n", fm_param_name(s->param), s->values[i], j + 1,
-                  s->fe_hz[o], s->an_hz[o]);
-        else
-          fprintf(f, "  %13.6g", s->fe_hz[o]);
-      }
-      if (fmt != FM_FMT_CSV)
-        fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
-                                ? "  (check failed)" : "");
+      for (int j = 0; j < s->nmodes; j++)
+        fprintf(f, "  %13.6g", s->fe_hz[(size_t)i * (size_t)s->nmodes + (size_t)j]);
+      fprintf(f, "%s\n", s->status && s->status[i] == FM_SWEEP_CHECK_FAILED
+                              ? "  (check failed)" : "");
     }
   }
   return fm_memstream_finish(f, &buf);
@@ -310,8 +336,99 @@ done:
 #define T(s, j, i) ((s)->slope[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
 #define U(s, j, i) ((s)->u[(size_t)(j) * (size_t)(s)->nnodes + (size_t)(i)])
 
+/* A mode's row of shapes: the JSON's modes[] (after its w, slope, u arrays)
+ * and the text table.  exact_hz for an extended deck, hub_rotation for a
+ * turning hub only (shapes_cols). */
+enum { SH_MODE, SH_FE, SH_EXACT, SH_TIPW, SH_HUB, SH_MASS, SH_K, SH_GAMMA, SH_MEFF, SH_FRAC,
+       SH_CUM, SH_FRAC_PCT, SH_CUM_PCT, SH_NCOL };
+static const fm_col SHAPE_COLS[SH_NCOL] = {
+    {"mode", FM_COL_INT, "%d", FM_COL_JSON, 0, "%4d", NULL, 4},
+    {"fe_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.8g", "FE [Hz]", 14},
+    {"exact_hz", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.8g", "exact [Hz]", 14},
+    {"tip_w", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%14.6g", "tip w", 14},
+    {"hub_rotation", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%14.6g", "hub theta_0", 14},
+    {"modal_mass", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"modal_stiffness", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"participation", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, "%16.6g", "gamma [kg^1/2 m]", 16},
+    {"effective_inertia", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"effective_fraction", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"cumulative_fraction", FM_COL_NUM, "%.17g", FM_COL_JSON, 0, NULL, NULL, 0},
+    {"effective_pct", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%10.4f", "eff. [%]", 10},
+    {"cumulative_pct", FM_COL_NUM, "%.17g", FM_COL_TEXT, 0, "%10.4f", "cum. [%]", 10},
+};
+
+static int shapes_has(const fm_shapes *sh, int c) {
+  return (c != SH_EXACT || sh->extended) && (c != SH_HUB || (sh->extended && sh->hub));
+}
+
+/* The columns of sh into col (SH_NCOL at most): their count. */
+static int shapes_cols(const fm_shapes *sh, fm_col *col) {
+  int n = 0;
+  for (int j = 0; j < SH_NCOL; j++)
+    if (shapes_has(sh, j))
+      col[n++] = SHAPE_COLS[j];
+  return n;
+}
+
+/* Mode j's cells under shapes_cols' columns; *cum: the cumulative fraction
+ * of the modes before, advanced. */
+static fm_cell *shapes_row(const fm_shapes *sh, int j, double *cum, fm_cell *row) {
+  *cum += sh->meff[j] / sh->total;
+  const double v[SH_NCOL] = {j + 1,         sh->fe_hz[j],
+                             sh->extended ? sh->exact_hz[j] : 0.0,
+                             W(sh, j, sh->nnodes - 1), T(sh, j, 0),
+                             1.0,           sh->lambda[j],
+                             sh->gamma[j],  sh->meff[j],
+                             sh->meff[j] / sh->total, *cum,
+                             100.0 * sh->meff[j] / sh->total, 100.0 * *cum};
+  int n = 0;
+  for (int c = 0; c < SH_NCOL; c++)
+    if (shapes_has(sh, c))
+      row[n++] = (fm_cell){v[c], NULL};
+  return row;
+}
+
+/* The shapes CSV: s, then w, slope (and u) of each mode, one row a node;
+ * -1 when out of memory. */
+static int shapes_csv(FILE *f, const fm_shapes *sh) {
+  const int k = sh->nmodes, per = sh->u ? 3 : 2, nc = 1 + per * k;
+  fm_col *col = calloc((size_t)nc, sizeof *col);
+  fm_cell *row = calloc((size_t)nc, sizeof *row);
+  char(*name)[16] = calloc((size_t)nc, sizeof *name);
+  int st = -1;
+  if (!col || !row || !name)
+    goto done;
+  static const char *const Q[3] = {"w", "slope", "u"};
+  for (int c = 0; c < nc; c++) {
+    if (c)
+      snprintf(name[c], sizeof name[c], "%s%d", Q[(c - 1) % per], (c - 1) / per + 1);
+    col[c] = (fm_col){c ? name[c] : "s", FM_COL_NUM, "%.10g", FM_COL_CSV, 0, NULL, NULL, 0};
+  }
+  fm_out_csv_head(f, col, nc);
+  for (int i = 0; i < sh->nnodes; i++) {
+    row[0].x = sh->pos[i];
+    for (int j = 0; j < k; j++) {
+      row[1 + per * j].x = W(sh, j, i);
+      row[2 + per * j].x = T(sh, j, i);
+      if (sh->u)
+        row[3 + per * j].x = U(sh, j, i);
+    }
+    fm_out_csv_row(f, col, nc, row);
+  }
+  st = 0;
+done:
+  free(col);
+  free(row);
+  free(name);
+  return st;
+}
+
 char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
   const int k = sh->nmodes, nn = sh->nnodes;
+  fm_col col[SH_NCOL];
+  fm_cell row[SH_NCOL];
+  const int nc = shapes_cols(sh, col);
+  double cum = 0.0;
   if (fmt == FM_FMT_JSON) {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "flexmodal", FM_VERSION);
@@ -328,30 +445,20 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
     for (int i = 0; i < nn; i++)
       cJSON_AddItemToArray(pos, cJSON_CreateNumber(sh->pos[i]));
     cJSON *modes = cJSON_AddArrayToObject(root, "modes");
-    double cum = 0.0;
     for (int j = 0; j < k; j++) {
       cJSON *o = cJSON_CreateObject(), *w = cJSON_AddArrayToObject(o, "w");
       cJSON *t = cJSON_AddArrayToObject(o, "slope");
       cJSON *u = sh->u ? cJSON_AddArrayToObject(o, "u") : NULL;
-      cJSON_AddNumberToObject(o, "mode", j + 1);
-      cJSON_AddNumberToObject(o, "fe_hz", sh->fe_hz[j]);
-      if (sh->extended) {
-        cJSON_AddNumberToObject(o, "exact_hz", sh->exact_hz[j]);
-        if (sh->hub)
-          cJSON_AddNumberToObject(o, "hub_rotation", T(sh, j, 0));
-      }
-      cJSON_AddNumberToObject(o, "modal_mass", 1.0);
-      cJSON_AddNumberToObject(o, "modal_stiffness", sh->lambda[j]);
-      cJSON_AddNumberToObject(o, "participation", sh->gamma[j]);
-      cJSON_AddNumberToObject(o, "effective_inertia", sh->meff[j]);
-      cum += sh->meff[j] / sh->total;
-      cJSON_AddNumberToObject(o, "effective_fraction", sh->meff[j] / sh->total);
-      cJSON_AddNumberToObject(o, "cumulative_fraction", cum);
       for (int i = 0; i < nn; i++) {
         cJSON_AddItemToArray(w, cJSON_CreateNumber(W(sh, j, i)));
         cJSON_AddItemToArray(t, cJSON_CreateNumber(T(sh, j, i)));
         if (u)
           cJSON_AddItemToArray(u, cJSON_CreateNumber(U(sh, j, i)));
+      }
+      if (fm_out_row_json_into(o, col, nc, shapes_row(sh, j, &cum, row))) {
+        cJSON_Delete(o);
+        cJSON_Delete(root);
+        return NULL;
       }
       cJSON_AddItemToArray(modes, o);
     }
@@ -362,50 +469,21 @@ char *fm_render_shapes(const fm_shapes *sh, const char *deck, fm_format fmt) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     return NULL;
-  if (fmt == FM_FMT_CSV) {
-    fprintf(f, "s");
-    for (int j = 0; j < k; j++) {
-      fprintf(f, ",w%d,slope%d", j + 1, j + 1);
-      if (sh->u)
-        fprintf(f, ",u%d", j + 1);
-    }
-    fprintf(f, "\n");
-    for (int i = 0; i < nn; i++) {
-      fprintf(f, "%.10g", sh->pos[i]);
-      for (int j = 0; j < k; j++) {
-        fprintf(f, ",%.10g,%.10g", W(sh, j, i), T(sh, j, i));
-        if (sh->u)
-          fprintf(f, ",%.10g", U(sh, j, i));
-      }
-      fprintf(f, "\n");
-    }
-    return fm_memstream_finish(f, &buf);
+  if (fmt == FM_FMT_CSV && shapes_csv(f, sh)) {
+    fclose(f);
+    free(buf);
+    return NULL;
   }
+  if (fmt == FM_FMT_CSV)
+    return fm_memstream_finish(f, &buf);
   fprintf(f, "flexmodal %s mode shapes%s%s%s\n", FM_VERSION, deck ? " of " : "", deck ? deck : "",
           sh->extended ? " (extended model)" : "");
   fprintf(f, "M-normalised (modal mass 1); participation in a hub rotation gamma = x^T M r, "
              "r: w = s, w' = 1%s\nrigid rotary inertia about the hub r^T M r = %.6g kg m^2\n\n",
           sh->hub ? ", theta_0 = 1" : "", sh->total);
-  if (sh->extended) {
-    fprintf(f, "%4s  %14s  %14s  %14s", "mode", "FE [Hz]", "exact [Hz]", "tip w");
-    if (sh->hub)
-      fprintf(f, "  %14s", "hub theta_0");
-    fprintf(f, "  %16s  %10s  %10s\n", "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
-  } else
-    fprintf(f, "%4s  %14s  %14s  %16s  %10s  %10s\n", "mode", "FE [Hz]", "tip w",
-            "gamma [kg^1/2 m]", "eff. [%]", "cum. [%]");
-  double cum = 0.0;
-  for (int j = 0; j < k; j++) {
-    cum += sh->meff[j] / sh->total;
-    fprintf(f, "%4d  %14.8g", j + 1, sh->fe_hz[j]);
-    if (sh->extended)
-      fprintf(f, "  %14.8g", sh->exact_hz[j]);
-    fprintf(f, "  %14.6g", W(sh, j, nn - 1));
-    if (sh->extended && sh->hub)
-      fprintf(f, "  %14.6g", T(sh, j, 0));
-    fprintf(f, "  %16.6g  %10.4f  %10.4f\n", sh->gamma[j], 100.0 * sh->meff[j] / sh->total,
-            100.0 * cum);
-  }
+  fm_out_text_head(f, col, nc, "", "  ");
+  for (int j = 0; j < k; j++)
+    fm_out_text_row(f, col, nc, shapes_row(sh, j, &cum, row), "", "  ");
   return fm_memstream_finish(f, &buf);
 }
 
