@@ -296,8 +296,8 @@ double fm_sim_drive_torque(const fm_simsys *ss, const fm_motion *mo, double t, d
     terms[0] = d->kp * (r - th);
     terms[1] = d->kd * (rd - thd);
     terms[2] = d->ki * z;
-    terms[3] = d->kw * w;
-    terms[4] = d->km * mr;
+    terms[3] = d->kw * w + 0.0; /* + 0: no -0 in the history at rest */
+    terms[4] = d->km * mr + 0.0;
     raw = terms[0] + terms[1] + terms[2] + terms[3] + terms[4];
     dtau[0] = -d->kp;
     dtau[1] = -d->kd;
