@@ -60,19 +60,28 @@ static double rel_error(const fm_sim_result *r, const fm_sim_result *f, long s, 
   return sqrt(se / sy);
 }
 
+/* The deck NAME, its link and options as `simulate NAME` runs them
+ * (cli/cmd_simulate.c), at ELEMENTS a segment and move + T_AFTER s. */
+static void deck_setup(const char *name, fm_deck *d, fm_link *l, fm_sim_opts *o) {
+  *d = fm_test_deck(name, 0);
+  *l = d->link;
+  for (int s = 0; s < l->nseg; s++)
+    l->seg[s].elements = ELEMENTS;
+  *o = d->sim;
+  o->extrapolate = 1;
+  o->t_end = fm_motion_end(&o->motion) + T_AFTER;
+  if (!o->resolve_modes && !o->basis)
+    o->resolve_modes = d->model.modes;
+  l->t0 = o->t0;
+}
+
 /* The deck NAME as `simulate NAME` runs it (cli/cmd_simulate.c), at
  * ELEMENTS a segment and move + T_AFTER s; asserts the acceptance. */
 static void check_deck(const char *name) {
-  fm_deck d = fm_test_deck(name, 0);
-  fm_link l = d.link;
-  for (int s = 0; s < l.nseg; s++)
-    l.seg[s].elements = ELEMENTS;
-  fm_sim_opts o = d.sim;
-  o.extrapolate = 1;
-  o.t_end = fm_motion_end(&o.motion) + T_AFTER;
-  if (!o.resolve_modes && !o.basis)
-    o.resolve_modes = d.model.modes;
-  l.t0 = o.t0;
+  fm_deck d;
+  fm_link l;
+  fm_sim_opts o;
+  deck_setup(name, &d, &l, &o);
 
   clock_t c0 = clock();
   fm_sim_result *r = run(&l, &o, 0.0);
@@ -140,16 +149,10 @@ END_TEST
  * and an estimate of 2.47e-3, 0.90 of the true error: the run must either
  * bound its error or say it cannot (err_ok 0, the warning). */
 START_TEST(pretensioned_hub_default_step) {
-  fm_deck d = fm_test_deck("pretensioned_hub", 0);
-  fm_link l = d.link;
-  for (int s = 0; s < l.nseg; s++)
-    l.seg[s].elements = ELEMENTS;
-  fm_sim_opts o = d.sim;
-  o.extrapolate = 1;
-  o.t_end = fm_motion_end(&o.motion) + T_AFTER;
-  if (!o.resolve_modes && !o.basis)
-    o.resolve_modes = d.model.modes;
-  l.t0 = o.t0;
+  fm_deck d;
+  fm_link l;
+  fm_sim_opts o;
+  deck_setup("pretensioned_hub", &d, &l, &o);
   o.rtol = 0.0; /* the default step, its error estimated only */
   o.dt = 0.0;
   fm_sim_result *r = NULL, *f = NULL;
